@@ -1,0 +1,29 @@
+# libdemix: one library, folders are layers (see docs/architecture.md).
+add_library(demix
+  demix/core/error.cpp
+  demix/core/progress.cpp
+  demix/geometry/cell_grid.cpp
+  demix/geometry/domain.cpp
+  demix/geometry/pair_search.cpp
+  demix/geometry/primitives.cpp
+  demix/geometry/tangent_sphere.cpp
+  demix/mesh/gmsh_mesher.cpp
+  demix/mesh/tet_mesh.cpp
+  demix/packing/metrics.cpp
+  demix/packing/sphere_padder.cpp
+  demix/io/assembly_file.cpp
+  demix/io/scenario.cpp
+  demix/io/summary.cpp
+  demix/io/vtk_output.cpp
+  demix/io/output_dir.cpp
+)
+target_include_directories(demix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(demix PRIVATE ${GMSH_INCLUDE_DIR})
+target_compile_options(demix PRIVATE -Wall -Wextra)
+target_link_libraries(demix
+  PUBLIC Eigen3::Eigen
+  PRIVATE fmt::fmt PkgConfig::TOMLPP nlohmann_json::nlohmann_json ${GMSH_LIBRARY}
+          VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+if(DEMIX_USE_OPENMP)
+  target_link_libraries(demix PUBLIC OpenMP::OpenMP_CXX)
+endif()

@@ -1,0 +1,22 @@
+#pragma once
+// Two tiers of errors: InputError for anything a user can get wrong (always
+// on, names the file/line/key), DEMIX_ASSERT for internal invariants.
+#include <cassert>
+#include <stdexcept>
+#include <string>
+
+namespace demix {
+
+/// Bad user input: a file, a key, a value. `what()` is the full message.
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(const std::string& message) : std::runtime_error(message) {}
+
+  /// "<file>:<line>: key '<key>': <what was expected>"; line <= 0 omits it.
+  static InputError at(const std::string& file, long line, const std::string& key,
+                       const std::string& expected);
+};
+
+}  // namespace demix
+
+#define DEMIX_ASSERT(cond) assert(cond)

@@ -1,0 +1,30 @@
+#include "demix/geometry/pair_search.hpp"
+
+#include <algorithm>
+
+#include "demix/geometry/cell_grid.hpp"
+
+namespace demix {
+
+std::vector<std::array<int, 2>> findPairs(const std::vector<Vec3>& center, const std::vector<double>& radius,
+                                          double factor) {
+  std::vector<std::array<int, 2>> pairs;
+  if (center.empty()) return pairs;
+  Box3 box;
+  for (const auto& c : center) box.extend(c);
+  double rmax = *std::max_element(radius.begin(), radius.end());
+  CellGrid grid(box, 2 * factor * rmax);
+  grid.buildPoints(center);
+  for (std::size_t i = 0; i < center.size(); ++i) {
+    double reach = factor * (radius[i] + rmax);
+    grid.forEachInBox(center[i] - Vec3::Constant(reach), center[i] + Vec3::Constant(reach), [&](int j) {
+      if (j <= int(i)) return;
+      double s = factor * (radius[i] + radius[j]);
+      if ((center[i] - center[j]).squaredNorm() < s * s) pairs.push_back({int(i), j});
+    });
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+}  // namespace demix

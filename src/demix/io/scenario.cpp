@@ -1,0 +1,259 @@
+#include "demix/io/scenario.hpp"
+
+#include <filesystem>
+#include <set>
+#include <toml++/toml.h>
+
+#include "demix/core/error.hpp"
+
+namespace demix {
+
+namespace {
+
+// Reads typed values by dotted key, remembers which keys were read, and
+// rejects the rest at the end: one message per mistake, with its line.
+class Reader {
+ public:
+  Reader(const toml::table& root, std::string file) : root_(root), file_(std::move(file)) {}
+
+  bool has(const std::string& key) const { return bool(root_.at_path(key).node()); }
+
+  double number(const std::string& key, double def, double lo, double hi, bool loOpen = false,
+                bool hiOpen = false) {
+    const toml::node* n = take(key);
+    if (!n) return def;
+    double v;
+    if (auto f = n->as_floating_point()) v = f->get();
+    else if (auto i = n->as_integer()) v = double(i->get());
+    else fail(n, key, "expected a number");
+    bool ok = (loOpen ? v > lo : v >= lo) && (hiOpen ? v < hi : v <= hi);
+    if (!ok) fail(n, key, "expected a value in " + range(lo, hi, loOpen, hiOpen) + ", got " + toml_value(v));
+    return v;
+  }
+
+  std::int64_t integer(const std::string& key, std::int64_t def, std::int64_t lo, std::int64_t hi) {
+    const toml::node* n = take(key);
+    if (!n) return def;
+    auto i = n->as_integer();
+    if (!i) fail(n, key, "expected an integer");
+    if (i->get() < lo || i->get() > hi)
+      fail(n, key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                       std::to_string(i->get()));
+    return i->get();
+  }
+
+  bool boolean(const std::string& key, bool def) {
+    const toml::node* n = take(key);
+    if (!n) return def;
+    auto b = n->as_boolean();
+    if (!b) fail(n, key, "expected true or false");
+    return b->get();
+  }
+
+  std::string string(const std::string& key, const std::string& def, const std::vector<std::string>& allowed = {}) {
+    const toml::node* n = take(key);
+    if (!n) return def;
+    auto s = n->as_string();
+    if (!s) fail(n, key, "expected a string");
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s->get()) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
+      fail(n, key, "expected one of " + list + ", got \"" + s->get() + "\"");
+    }
+    return s->get();
+  }
+
+  Vec3 positiveVec3(const std::string& key, const Vec3& def) {
+    const toml::node* n = take(key);
+    if (!n) return def;
+    auto a = n->as_array();
+    if (!a || a->size() != 3) fail(n, key, "expected an array of three lengths [m], like [0.1, 0.1, 0.2]");
+    Vec3 v;
+    for (int k = 0; k < 3; ++k) {
+      auto x = (*a)[k].value<double>();
+      if (!x || !(*x > 0)) fail(n, key, "expected three positive numbers [m]");
+      v[k] = *x;
+    }
+    return v;
+  }
+
+  void markSection(const std::string& key) {
+    if (auto n = root_.at_path(key).node()) {
+      if (!n->is_table()) fail(n, key, "expected a section [" + key + "]");
+      used_.insert(key);
+    }
+  }
+
+  /// The first key that nobody read is a mistake (a typo, a misplaced key).
+  void rejectUnknown() const { walk(root_, ""); }
+
+  [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& what) const {
+    std::string file = file_;
+    long line = 0;
+    if (n) {
+      const auto& src = n->source();
+      if (src.path && !src.path->empty()) file = *src.path;
+      line = long(src.begin.line);
+    }
+    throw InputError::at(file, line, key, what);
+  }
+
+ private:
+  const toml::node* take(const std::string& key) {
+    auto n = root_.at_path(key).node();
+    if (n) used_.insert(key);
+    return n;
+  }
+
+  void walk(const toml::table& t, const std::string& prefix) const {
+    for (const auto& [k, v] : t) {
+      std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      if (!used_.count(key)) {
+        std::string hint = prefix.empty() ? "unknown section or key" : "unknown key in [" + prefix + "]";
+        fail(&v, key, hint + " (see docs/scenario.md for the keys demix knows)");
+      }
+      if (auto sub = v.as_table()) walk(*sub, key);
+    }
+  }
+
+  static std::string toml_value(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+  static std::string range(double lo, double hi, bool lo_open, bool hi_open) {
+    auto f = [](double x) { return x >= 1e300 ? std::string("inf") : toml_value(x); };
+    return std::string(lo_open ? "(" : "[") + f(lo) + ", " + f(hi) + (hi_open ? ")" : "]");
+  }
+
+  const toml::table& root_;
+  std::string file_;
+  std::set<std::string> used_;
+};
+
+// Apply "a.b.c=value" over the parsed table.
+void applyOverride(toml::table& root, const std::string& assignment) {
+  auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set " + assignment + ": expected KEY=VALUE, like geometry.tets_per_edge=5");
+  std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value, std::string_view("--set " + assignment));
+  } catch (const toml::parse_error& e) {
+    throw InputError("--set " + assignment + ": the value is not valid TOML (quote strings: key=\"text\")");
+  }
+  toml::table* t = &root;
+  std::size_t start = 0;
+  for (;;) {
+    auto dot = key.find('.', start);
+    std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (dot == std::string::npos) {
+      t->insert_or_assign(part, *parsed.get("v"));
+      return;
+    }
+    auto [it, fresh] = t->insert(part, toml::table{});
+    t = it->second.as_table();
+    if (!t) throw InputError("--set " + assignment + ": '" + part + "' is a value, not a section");
+    start = dot + 1;
+  }
+}
+
+constexpr double kInf = 1e300;
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": scenario file not found");
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError::at(path, long(e.source().begin.line), "", std::string("not valid TOML: ") +
+                                                                     std::string(e.description()));
+  }
+  for (const auto& o : overrides) applyOverride(root, o);
+
+  Reader r(root, path);
+  Scenario s;
+  s.path = path;
+  s.title = r.string("title", "");
+  for (const char* sec : {"geometry", "packing", "material", "loading", "output"}) r.markSection(sec);
+
+  // [geometry]
+  auto& g = s.geometry;
+  g.shape = r.string("geometry.shape", "box", {"box", "cylinder", "notched_plate", "beam", "mesh_file"});
+  if (g.shape == "box" || g.shape == "beam") {
+    g.spec.kind = ShapeKind::Box;
+    g.spec.size = r.positiveVec3("geometry.size", g.shape == "beam" ? Vec3(1.3, 0.15, 0.2) : Vec3(0.1, 0.1, 0.2));
+  } else if (g.shape == "cylinder") {
+    g.spec.kind = ShapeKind::Cylinder;
+    g.spec.diameter = r.number("geometry.diameter", 0.16, 0, kInf, true);
+    g.spec.length = r.number("geometry.length", 0.32, 0, kInf, true);
+  } else if (g.shape == "notched_plate") {
+    g.spec.kind = ShapeKind::NotchedPlate;
+    g.spec.width = r.number("geometry.width", 0.2, 0, kInf, true);
+    g.spec.height = r.number("geometry.height", 0.2, 0, kInf, true);
+    g.spec.thickness = r.number("geometry.thickness", 0.05, 0, kInf, true);
+    g.spec.notchDepth = r.number("geometry.notch_depth", 0.025, 0, 0.5 * g.spec.width, true, true);
+    g.spec.notchWidth = r.number("geometry.notch_width", 0.005, 0, g.spec.height, true, true);
+  } else {
+    if (!r.has("geometry.file"))
+      r.fail(root.at_path("geometry.shape").node(), "geometry.file", "shape = \"mesh_file\" needs the key file = \"path.msh\"");
+    std::string f = r.string("geometry.file", "");
+    fs::path p(f);
+    if (p.is_relative()) p = fs::path(path).parent_path() / p;
+    g.meshFile = p.lexically_normal().string();
+  }
+  if (g.shape != "mesh_file") {
+    if (r.has("geometry.element_size") && r.has("geometry.tets_per_edge"))
+      r.fail(root.at_path("geometry.tets_per_edge").node(), "geometry.tets_per_edge",
+             "give either element_size or tets_per_edge, not both");
+    g.elementSize = r.number("geometry.element_size", 0, 0, kInf, true);
+    g.tetsPerEdge = int(r.integer("geometry.tets_per_edge", 0, 1, 1000));
+  }
+
+  // [packing]
+  auto& p = s.packing;
+  bool hasMin = r.has("packing.rmin"), hasMax = r.has("packing.rmax");
+  if (hasMin != hasMax)
+    r.fail(root.at_path(hasMin ? "packing.rmin" : "packing.rmax").node(), hasMin ? "packing.rmax" : "packing.rmin",
+           "give both rmin and rmax, or neither (then they follow the mesh)");
+  p.rmin = r.number("packing.rmin", 0, 0, kInf, true);
+  p.rmax = r.number("packing.rmax", 0, 0, kInf, true);
+  if (hasMin && p.rmin >= p.rmax)
+    r.fail(root.at_path("packing.rmin").node(), "packing.rmin", "rmin must be smaller than rmax");
+  p.radiusRatio = r.number("packing.radius_ratio", 3.0, 1, 100, true);
+  p.edgeToDiameter = r.number("packing.edge_to_diameter", 4.0, 0, 100, true);
+  p.overlapTolerance = r.number("packing.overlap_tolerance", 1e-4, 0, 0.1, true);
+  p.seed = std::uint64_t(r.integer("packing.seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
+  p.maxFillPasses = int(r.integer("packing.max_fill_passes", 12, 1, 1000));
+  s.interactionRange = r.number("packing.interaction_range", 1.2, 1.0, 3.0);
+
+  // [material]: read now so that mistakes surface before any long work.
+  auto& m = s.material;
+  if (r.has("material.density")) m.density = r.number("material.density", 0, 0, kInf, true);
+  if (r.has("material.young_modulus")) m.youngModulus = r.number("material.young_modulus", 0, 0, kInf, true);
+  if (r.has("material.poisson_ratio")) m.poissonRatio = r.number("material.poisson_ratio", 0, -1, 0.5, true, true);
+
+  // [output]
+  s.output.directory = r.string("output.directory", s.output.directory);
+  s.output.vtk = r.boolean("output.vtk", true);
+  s.output.plots = r.boolean("output.plots", true);
+
+  r.rejectUnknown();
+  return s;
+}
+
+double targetElementSize(const Scenario& s) {
+  const auto& g = s.geometry;
+  if (g.elementSize > 0) return g.elementSize;
+  if (g.tetsPerEdge > 0) return g.spec.referenceLength() / g.tetsPerEdge;
+  if (s.packing.rmin > 0)  // mean diameter x edge_to_diameter
+    return s.packing.edgeToDiameter * (s.packing.rmin + s.packing.rmax);
+  return g.spec.referenceLength() / 4;
+}
+
+}  // namespace demix

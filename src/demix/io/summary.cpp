@@ -1,0 +1,63 @@
+#include "demix/io/summary.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "demix/core/error.hpp"
+#include "demix/mesh/tet_mesh.hpp"
+#include "demix/packing/metrics.hpp"
+#include "demix/packing/sphere_padder.hpp"
+
+namespace demix {
+
+nlohmann::json toJson(const PackingMetrics& m) {
+  nlohmann::json rosettes = nlohmann::json::array();
+  for (const auto& r : m.rosettes)
+    rosettes.push_back({{"plane", r.plane},
+                        {"bin_count", r.binCount},
+                        {"projected_links", r.projected},
+                        {"anisotropy", r.anisotropy},
+                        {"bin_variation", r.binVariation}});
+  return {{"count", m.count},
+          {"radius", {{"min", m.rmin}, {"max", m.rmax}, {"mean", m.rmean}}},
+          {"radius_histogram", {{"edges", m.histogramEdges}, {"count", m.histogram}}},
+          {"domain_volume", m.domainVolume},
+          {"sphere_volume", m.sphereVolume},
+          {"solid_fraction", m.solidFraction},
+          {"probe_solid_fraction", m.probeSolidFraction},
+          {"probe_radius", m.probeRadius},
+          {"interaction_range", m.interactionRange},
+          {"links", m.links},
+          {"coordination", m.coordination},
+          {"contact_coordination", m.contactCoordination},
+          {"max_overlap", m.maxOverlap},
+          {"fabric_eigenvalues", m.fabricEigen},
+          {"rosettes", rosettes}};
+}
+
+nlohmann::json toJson(const EdgeStats& e) {
+  return {{"count", e.count}, {"min", e.min}, {"mean", e.mean}, {"max", e.max}};
+}
+
+nlohmann::json toJson(const PaddingReport& r) {
+  return {{"from_nodes", r.fromNodes}, {"from_edges", r.fromEdges}, {"from_voids", r.fromVoids},
+          {"fill_passes", r.fillPasses}};
+}
+
+void writeJson(const nlohmann::json& j, const std::string& path) {
+  std::ofstream out(path);
+  out << j.dump(2) << "\n";
+  if (!out) throw InputError(path + ": cannot write");
+}
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": not found");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw InputError(path + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
+}  // namespace demix

@@ -1,0 +1,20 @@
+#pragma once
+// summary.json: the figures of a command, for scripts and regression tests.
+// Keys are documented in docs/summary.md.
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+
+namespace demix {
+
+struct PackingMetrics;
+struct EdgeStats;
+struct PaddingReport;
+
+nlohmann::json toJson(const PackingMetrics& m);
+nlohmann::json toJson(const EdgeStats& e);
+nlohmann::json toJson(const PaddingReport& r);
+
+void writeJson(const nlohmann::json& j, const std::string& path);
+nlohmann::json readJson(const std::string& path);
+
+}  // namespace demix

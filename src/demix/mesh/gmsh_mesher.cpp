@@ -1,0 +1,286 @@
+#include "demix/mesh/gmsh_mesher.hpp"
+
+#include <gmsh.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <unordered_map>
+
+#include "demix/core/error.hpp"
+
+namespace demix {
+
+namespace {
+
+// Gmsh keeps global state: one session at a time, always finalized.
+class GmshSession {
+ public:
+  GmshSession() {
+    gmsh::initialize(0, nullptr, false);
+    gmsh::option::setNumber("General.Terminal", 0);
+    gmsh::option::setNumber("General.NumThreads", 1);  // deterministic meshes
+    gmsh::logger::start();
+  }
+  ~GmshSession() { gmsh::finalize(); }
+  std::string lastError() {
+    std::string e;
+    gmsh::logger::getLastError(e);
+    return e;
+  }
+};
+
+// Pull nodes, tets (with volume groups) and boundary triangles (with surface
+// groups) of the current Gmsh model into a TetMesh.
+TetMesh extractMesh(const std::string& source) {
+  TetMesh mesh;
+  std::vector<std::size_t> nodeTags;
+  std::vector<double> coord, param;
+  gmsh::model::mesh::getNodes(nodeTags, coord, param, -1, -1, true, false);
+  std::unordered_map<std::size_t, int> index;
+  index.reserve(nodeTags.size());
+  mesh.nodes.reserve(nodeTags.size());
+  for (std::size_t i = 0; i < nodeTags.size(); ++i) {
+    index[nodeTags[i]] = int(mesh.nodes.size());
+    mesh.nodes.emplace_back(coord[3 * i], coord[3 * i + 1], coord[3 * i + 2]);
+  }
+  auto node = [&](std::size_t tag) {
+    auto it = index.find(tag);
+    if (it == index.end()) throw InputError(source + ": an element refers to undefined node " + std::to_string(tag));
+    return it->second;
+  };
+
+  gmsh::vectorpair physical;
+  gmsh::model::getPhysicalGroups(physical);
+  std::map<std::pair<int, int>, int> entityGroup;  // (dim, entity) -> physical tag (first one)
+  for (auto [dim, tag] : physical) {
+    if (dim != 2 && dim != 3) continue;
+    std::string name;
+    gmsh::model::getPhysicalName(dim, tag, name);
+    mesh.groups.push_back({dim, tag, name});
+    std::vector<int> entities;
+    gmsh::model::getEntitiesForPhysicalGroup(dim, tag, entities);
+    for (int e : entities) entityGroup.try_emplace({dim, e}, tag);
+  }
+  auto groupOf = [&](int dim, int e) {
+    auto it = entityGroup.find({dim, e});
+    return it == entityGroup.end() ? 0 : it->second;
+  };
+
+  gmsh::vectorpair volumes, surfaces;
+  gmsh::model::getEntities(volumes, 3);
+  for (auto [dim, ent] : volumes) {
+    std::vector<std::size_t> elems, conn;
+    gmsh::model::mesh::getElementsByType(4, elems, conn, ent);
+    int g = groupOf(3, ent);
+    for (std::size_t i = 0; i + 3 < conn.size(); i += 4) {
+      mesh.tets.push_back({node(conn[i]), node(conn[i + 1]), node(conn[i + 2]), node(conn[i + 3])});
+      mesh.tetGroup.push_back(g);
+    }
+  }
+  gmsh::model::getEntities(surfaces, 2);
+  for (auto [dim, ent] : surfaces) {
+    int g = groupOf(2, ent);
+    if (g == 0) continue;
+    std::vector<std::size_t> elems, conn;
+    gmsh::model::mesh::getElementsByType(2, elems, conn, ent);
+    for (std::size_t i = 0; i + 2 < conn.size(); i += 3) {
+      mesh.boundaryFaces.push_back({node(conn[i]), node(conn[i + 1]), node(conn[i + 2])});
+      mesh.faceGroup.push_back(g);
+    }
+  }
+  // Drop nodes used by no tet (e.g. geometry points), keeping order.
+  std::vector<int> remap(mesh.nodes.size(), -1);
+  for (auto& q : mesh.tets)
+    for (int n : q) remap[n] = 0;
+  std::vector<Vec3> used;
+  for (std::size_t i = 0; i < remap.size(); ++i)
+    if (remap[i] == 0) {
+      remap[i] = int(used.size());
+      used.push_back(mesh.nodes[i]);
+    }
+  mesh.nodes = std::move(used);
+  for (auto& q : mesh.tets)
+    for (int& n : q) n = remap[n];
+  std::vector<std::array<int, 3>> faces;
+  std::vector<int> tags;
+  for (std::size_t i = 0; i < mesh.boundaryFaces.size(); ++i) {
+    auto f = mesh.boundaryFaces[i];
+    if (remap[f[0]] < 0 || remap[f[1]] < 0 || remap[f[2]] < 0) continue;
+    faces.push_back({remap[f[0]], remap[f[1]], remap[f[2]]});
+    tags.push_back(mesh.faceGroup[i]);
+  }
+  mesh.boundaryFaces = std::move(faces);
+  mesh.faceGroup = std::move(tags);
+  mesh.finalize(source);
+  return mesh;
+}
+
+void nameSurfaces(const std::vector<std::pair<std::string, std::vector<int>>>& named) {
+  int tag = 1;
+  for (const auto& [name, ents] : named) {
+    if (ents.empty()) continue;
+    gmsh::model::addPhysicalGroup(2, ents, tag);
+    gmsh::model::setPhysicalName(2, tag, name);
+    ++tag;
+  }
+}
+
+}  // namespace
+
+double ShapeSpec::referenceLength() const {
+  switch (kind) {
+    case ShapeKind::Box: return size.minCoeff();
+    case ShapeKind::Cylinder: return std::min(diameter, length);
+    case ShapeKind::NotchedPlate: return std::min({width, height, thickness});
+  }
+  return 0;
+}
+
+TetMesh meshShape(const ShapeSpec& s, double h) {
+  if (!(h > 0)) throw InputError("element size must be positive, got " + std::to_string(h));
+  GmshSession session;
+  gmsh::model::add("demix");
+  namespace occ = gmsh::model::occ;
+  int vol = 0;
+  if (s.kind == ShapeKind::Box) {
+    vol = occ::addBox(0, 0, 0, s.size.x(), s.size.y(), s.size.z());
+  } else if (s.kind == ShapeKind::Cylinder) {
+    vol = occ::addCylinder(0, 0, 0, 0, 0, s.length, 0.5 * s.diameter);
+  } else {
+    if (!(s.notchDepth > 0 && 2 * s.notchDepth < s.width && s.notchWidth > 0 && s.notchWidth < s.height))
+      throw InputError("notched plate: notches must be shallower than half the width and narrower than the height");
+    int plate = occ::addBox(0, 0, 0, s.width, s.height, s.thickness);
+    double y0 = 0.5 * (s.height - s.notchWidth);
+    int n1 = occ::addBox(-s.width, y0, -s.thickness, s.width + s.notchDepth, s.notchWidth, 3 * s.thickness);
+    int n2 = occ::addBox(s.width - s.notchDepth, y0, -s.thickness, s.width + s.notchDepth, s.notchWidth,
+                         3 * s.thickness);
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    occ::cut({{3, plate}}, {{3, n1}, {3, n2}}, out, map);
+    vol = out.at(0).second;
+  }
+  occ::synchronize();
+  gmsh::model::addPhysicalGroup(3, {vol}, 1);
+  gmsh::model::setPhysicalName(3, 1, "concrete");
+
+  // Name boundary surfaces by where their centre of mass lies.
+  gmsh::vectorpair faces;
+  gmsh::model::getBoundary({{3, vol}}, faces, false, false, false);
+  Box3 box;
+  {
+    double x0, y0, z0, x1, y1, z1;
+    gmsh::model::getBoundingBox(3, vol, x0, y0, z0, x1, y1, z1);
+    box.lo = {x0, y0, z0};
+    box.hi = {x1, y1, z1};
+  }
+  double tol = 1e-6 * box.size().maxCoeff();
+  std::vector<std::pair<std::string, std::vector<int>>> named;
+  auto add = [&](const std::string& n, int e) {
+    for (auto& [name, ents] : named)
+      if (name == n) return ents.push_back(e);
+    named.push_back({n, {e}});
+  };
+  for (auto [dim, f] : faces) {
+    f = std::abs(f);
+    double cx, cy, cz;
+    occ::getCenterOfMass(2, f, cx, cy, cz);
+    Vec3 c{cx, cy, cz};
+    if (s.kind == ShapeKind::Cylinder) {
+      add(std::abs(c.z() - box.lo.z()) < tol ? "bottom" : std::abs(c.z() - box.hi.z()) < tol ? "top" : "side", f);
+      continue;
+    }
+    static const char* lo[3] = {"xmin", "ymin", "zmin"};
+    static const char* hi[3] = {"xmax", "ymax", "zmax"};
+    std::string name = "notch";
+    for (int a = 0; a < 3; ++a) {
+      if (std::abs(c[a] - box.lo[a]) < tol) name = lo[a];
+      if (std::abs(c[a] - box.hi[a]) < tol) name = hi[a];
+    }
+    add(name, f);
+  }
+  nameSurfaces(named);
+
+  gmsh::option::setNumber("Mesh.MeshSizeMax", h);
+  gmsh::option::setNumber("Mesh.MeshSizeMin", 0.0);
+  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", s.kind == ShapeKind::Cylinder ? 12 : 0);
+  gmsh::option::setNumber("Mesh.Optimize", 1);
+  try {
+    gmsh::model::mesh::generate(3);
+  } catch (...) {
+    throw InputError("gmsh could not mesh the shape: " + session.lastError());
+  }
+  return extractMesh("built-in shape");
+}
+
+TetMesh readGmshFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": mesh file not found");
+  if (!std::ifstream(path).good()) throw InputError(path + ": mesh file cannot be read");
+  GmshSession session;
+  try {
+    gmsh::open(path);
+  } catch (...) {
+    throw InputError(path + ": not a readable Gmsh mesh (" + session.lastError() + ")");
+  }
+  std::string err = session.lastError();
+  if (!err.empty()) throw InputError(path + ": not a readable Gmsh mesh (" + err + ")");
+  return extractMesh(path);
+}
+
+void writeGmshFile(const TetMesh& mesh, const std::string& path) {
+  GmshSession session;
+  gmsh::model::add("demix");
+  // One discrete volume per physical volume group, one discrete surface per
+  // surface group, so that groups survive the round trip.
+  std::map<int, std::vector<std::size_t>> tetsOf, facesOf;
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) tetsOf[mesh.tetGroup[t]].push_back(t);
+  for (std::size_t f = 0; f < mesh.boundaryFaces.size(); ++f)
+    if (mesh.faceGroup[f] != 0) facesOf[mesh.faceGroup[f]].push_back(f);
+  std::vector<std::size_t> nodeTags(mesh.nodes.size());
+  std::vector<double> coord;
+  for (std::size_t i = 0; i < mesh.nodes.size(); ++i) {
+    nodeTags[i] = i + 1;
+    coord.insert(coord.end(), {mesh.nodes[i].x(), mesh.nodes[i].y(), mesh.nodes[i].z()});
+  }
+  std::size_t elemTag = 1;
+  int entity = 1;
+  bool nodesAdded = false;
+  for (auto& [g, list] : tetsOf) {
+    gmsh::model::addDiscreteEntity(3, entity);
+    if (!nodesAdded) {
+      gmsh::model::mesh::addNodes(3, entity, nodeTags, coord);
+      nodesAdded = true;
+    }
+    std::vector<std::size_t> tags, conn;
+    for (auto t : list) {
+      tags.push_back(elemTag++);
+      for (int n : mesh.tets[t]) conn.push_back(std::size_t(n) + 1);
+    }
+    gmsh::model::mesh::addElementsByType(entity, 4, tags, conn);
+    if (g != 0) {
+      gmsh::model::addPhysicalGroup(3, {entity}, g);
+      gmsh::model::setPhysicalName(3, g, mesh.groupName(3, g));
+    }
+    ++entity;
+  }
+  int sEntity = 1;
+  for (auto& [g, list] : facesOf) {
+    gmsh::model::addDiscreteEntity(2, sEntity);
+    std::vector<std::size_t> tags, conn;
+    for (auto f : list) {
+      tags.push_back(elemTag++);
+      for (int n : mesh.boundaryFaces[f]) conn.push_back(std::size_t(n) + 1);
+    }
+    gmsh::model::mesh::addElementsByType(sEntity, 2, tags, conn);
+    gmsh::model::addPhysicalGroup(2, {sEntity}, g);
+    gmsh::model::setPhysicalName(2, g, mesh.groupName(2, g));
+    ++sEntity;
+  }
+  gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+  gmsh::write(path);
+}
+
+}  // namespace demix

@@ -1,0 +1,112 @@
+#include "demix/mesh/tet_mesh.hpp"
+
+#include <algorithm>
+#include <unordered_map>
+
+#include "demix/core/error.hpp"
+
+namespace demix {
+
+namespace {
+double signedVolume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return (b - a).dot((c - a).cross(d - a)) / 6.0;
+}
+std::uint64_t faceKey(std::array<int, 3> f) {
+  std::sort(f.begin(), f.end());
+  return (std::uint64_t(f[0]) << 42) ^ (std::uint64_t(f[1]) << 21) ^ std::uint64_t(f[2]);
+}
+}  // namespace
+
+void TetMesh::finalize(const std::string& source) {
+  if (tets.empty()) throw InputError(source + ": the mesh holds no tetrahedra (expected a 3D tetrahedral mesh)");
+  if (tetGroup.size() != tets.size()) tetGroup.assign(tets.size(), 0);
+  Box3 box = bounds();
+  double scale = box.size().maxCoeff();
+  for (std::size_t t = 0; t < tets.size(); ++t) {
+    auto& q = tets[t];
+    for (int n : q)
+      if (n < 0 || std::size_t(n) >= nodes.size())
+        throw InputError(source + ": tetrahedron " + std::to_string(t) + " refers to a missing node");
+    double v = signedVolume(nodes[q[0]], nodes[q[1]], nodes[q[2]], nodes[q[3]]);
+    if (std::abs(v) <= 1e-14 * scale * scale * scale)
+      throw InputError(source + ": tetrahedron " + std::to_string(t) + " has zero volume");
+    if (v < 0) std::swap(q[2], q[3]);
+  }
+  // Boundary = faces seen once. Face i of a positive tet is opposite node i;
+  // these node orders make each face's normal point out of the tet.
+  static constexpr int kFace[4][3] = {{1, 3, 2}, {0, 2, 3}, {0, 3, 1}, {0, 1, 2}};
+  std::unordered_map<std::uint64_t, std::pair<std::array<int, 3>, int>> seen;
+  seen.reserve(tets.size() * 4);
+  for (const auto& q : tets)
+    for (const auto& f : kFace) {
+      std::array<int, 3> tri{q[f[0]], q[f[1]], q[f[2]]};
+      auto [it, fresh] = seen.try_emplace(faceKey(tri), tri, 0);
+      ++it->second.second;
+    }
+  std::vector<std::array<int, 3>> surface;
+  for (auto& [key, v] : seen)
+    if (v.second == 1) surface.push_back(v.first);
+  // Deterministic order regardless of hashing.
+  std::sort(surface.begin(), surface.end());
+  // Carry over surface tags given for boundary faces (e.g. from a .msh file).
+  std::unordered_map<std::uint64_t, int> tagOf;
+  for (std::size_t i = 0; i < boundaryFaces.size() && i < faceGroup.size(); ++i)
+    tagOf[faceKey(boundaryFaces[i])] = faceGroup[i];
+  boundaryFaces = std::move(surface);
+  faceGroup.assign(boundaryFaces.size(), 0);
+  for (std::size_t i = 0; i < boundaryFaces.size(); ++i)
+    if (auto it = tagOf.find(faceKey(boundaryFaces[i])); it != tagOf.end()) faceGroup[i] = it->second;
+}
+
+double TetMesh::tetVolume(std::size_t t) const {
+  const auto& q = tets[t];
+  return signedVolume(nodes[q[0]], nodes[q[1]], nodes[q[2]], nodes[q[3]]);
+}
+
+double TetMesh::volume() const {
+  double v = 0;
+  for (std::size_t t = 0; t < tets.size(); ++t) v += tetVolume(t);
+  return v;
+}
+
+Box3 TetMesh::bounds() const {
+  Box3 b;
+  for (const auto& p : nodes) b.extend(p);
+  return b;
+}
+
+std::vector<std::array<int, 2>> TetMesh::edges() const {
+  std::vector<std::array<int, 2>> e;
+  e.reserve(tets.size() * 6);
+  for (const auto& q : tets)
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) e.push_back({std::min(q[i], q[j]), std::max(q[i], q[j])});
+  std::sort(e.begin(), e.end());
+  e.erase(std::unique(e.begin(), e.end()), e.end());
+  return e;
+}
+
+std::string TetMesh::groupName(int dim, int tag) const {
+  for (const auto& g : groups)
+    if (g.dim == dim && g.tag == tag) return g.name;
+  return "";
+}
+
+EdgeStats edgeStats(const TetMesh& mesh) {
+  EdgeStats s;
+  auto e = mesh.edges();
+  if (e.empty()) return s;
+  s.min = 1e300;
+  double sum = 0;
+  for (auto [a, b] : e) {
+    double l = (mesh.nodes[a] - mesh.nodes[b]).norm();
+    s.min = std::min(s.min, l);
+    s.max = std::max(s.max, l);
+    sum += l;
+  }
+  s.count = e.size();
+  s.mean = sum / double(e.size());
+  return s;
+}
+
+}  // namespace demix

@@ -1,0 +1,366 @@
+#include "demix/packing/sphere_padder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "demix/core/error.hpp"
+#include "demix/core/progress.hpp"
+#include "demix/geometry/domain.hpp"
+#include "demix/geometry/tangent_sphere.hpp"
+
+namespace demix {
+
+namespace {
+
+// Small, fast, portable random stream (same numbers on every platform).
+struct SplitMix64 {
+  std::uint64_t s;
+  std::uint64_t next() {
+    std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return double(next() >> 11) * 0x1.0p-53; }
+};
+
+// Spheres binned in cells of edge 2 rmax as they are inserted.
+class GrowingSphereGrid {
+ public:
+  GrowingSphereGrid(const Box3& box, double cell) {
+    origin_ = box.lo - Vec3::Constant(cell);
+    double c = cell;
+    Vec3 size = box.size();
+    double n = (size.x() / c + 3) * (size.y() / c + 3) * (size.z() / c + 3);
+    if (n > 3e7) c *= std::cbrt(n / 3e7);
+    cell_ = c;
+    for (int a = 0; a < 3; ++a) dims_[a] = std::max(1, int(std::ceil(size[a] / c)) + 3);
+    cells_.resize(std::size_t(dims_[0]) * dims_[1] * dims_[2]);
+  }
+  void insert(int id, const Vec3& p) { cells_[flat(index(p))].push_back(id); }
+  template <class F>
+  void forEachNear(const Vec3& p, double reach, F&& f) const {
+    auto lo = index(p - Vec3::Constant(reach)), hi = index(p + Vec3::Constant(reach));
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i)
+          for (int id : cells_[flat({i, j, k})]) f(id);
+  }
+
+ private:
+  std::array<int, 3> index(const Vec3& p) const {
+    std::array<int, 3> c;
+    for (int a = 0; a < 3; ++a) c[a] = std::clamp(int(std::floor((p[a] - origin_[a]) / cell_)), 0, dims_[a] - 1);
+    return c;
+  }
+  std::size_t flat(std::array<int, 3> c) const { return (std::size_t(c[2]) * dims_[1] + c[1]) * dims_[0] + c[0]; }
+  Vec3 origin_;
+  double cell_;
+  std::array<int, 3> dims_;
+  std::vector<std::vector<int>> cells_;
+};
+
+class Padder {
+ public:
+  Padder(const TetMesh& mesh, const PaddingParams& p, RadiusRange r)
+      : mesh_(mesh), params_(p), rmin_(r.rmin), rmax_(r.rmax), tol_(p.overlapTolerance), domain_(mesh),
+        grid_(mesh.bounds(), 2 * r.rmax) {}
+
+  Assembly run(PaddingReport& report) {
+    placeOnNodes();
+    report.fromNodes = out_.size();
+    placeOnEdges();
+    report.fromEdges = out_.size() - report.fromNodes;
+    report.fillPasses = fillVoids();
+    report.fromVoids = out_.size() - report.fromNodes - report.fromEdges;
+    return std::move(out_);
+  }
+
+ private:
+  // --- acceptance ---------------------------------------------------------
+
+  // Largest radius (<= r) a sphere centred at c may take without leaving the
+  // domain or overlapping a placed sphere; negative if c is outside.
+  double roomAt(const Vec3& c, double r) const {
+    if (domain_.locate(c) < 0) return -1;
+    auto b = domain_.nearestBoundary(c, r);
+    r = std::min(r, b.distance);
+    grid_.forEachNear(c, r + rmax_, [&](int j) {
+      r = std::min(r, (c - out_.center[j]).norm() - out_.radius[j]);
+    });
+    return r;
+  }
+
+  // Full check: radius in range, no overlap beyond tolerance, inside the domain.
+  bool fits(const Vec3& c, double r) const {
+    if (r < rmin_ * (1 - 1e-12) || r > rmax_ * (1 + 1e-12)) return false;
+    bool clear = true;
+    grid_.forEachNear(c, r + rmax_, [&](int j) {
+      double s = (r + out_.radius[j]) * (1 - tol_);
+      if ((c - out_.center[j]).squaredNorm() < s * s) clear = false;
+    });
+    return clear && domain_.nearestBoundary(c, r * (1 - tol_)).face < 0 && domain_.locate(c) >= 0;
+  }
+
+  void insert(const Vec3& c, double r) {
+    r = std::clamp(r, rmin_, rmax_);
+    int t = domain_.locate(c);
+    grid_.insert(int(out_.size()), c);
+    out_.add(c, r, t >= 0 ? mesh_.tetGroup[t] : 0);
+  }
+
+  // Move c inward until a sphere of radius r clears the boundary.
+  bool pushInside(Vec3& c, double r) const {
+    for (int it = 0; it < 12; ++it) {
+      if (domain_.locate(c) < 0) return false;
+      auto b = domain_.nearestBoundary(c, r);
+      if (b.face < 0) return true;
+      Vec3 away = c - b.closest;
+      double d = away.norm();
+      Vec3 dir = d > 1e-12 * r ? Vec3(away / d) : Vec3(-domain_.faceNormal(b.face));
+      c += (r - d) * (1 + 1e-6) * dir;
+    }
+    return domain_.locate(c) >= 0 && domain_.nearestBoundary(c, r * (1 - tol_)).face < 0;
+  }
+
+  // Place at c with radius r, shrunk to the room there; false if below rmin.
+  bool placeShrinking(Vec3 c, double r) {
+    r = std::clamp(r, rmin_, rmax_);
+    if (!pushInside(c, r)) return false;
+    double room = roomAt(c, r);
+    if (room < rmin_) return false;
+    insert(c, std::min(r, room));
+    return true;
+  }
+
+  // --- 1. nodes, 2. edges ------------------------------------------------
+
+  void placeOnNodes() {
+    std::vector<double> shortest(mesh_.n_nodes(), 1e300);
+    edges_ = mesh_.edges();
+    for (auto [a, b] : edges_) {
+      double l = (mesh_.nodes[a] - mesh_.nodes[b]).norm();
+      shortest[a] = std::min(shortest[a], l);
+      shortest[b] = std::min(shortest[b], l);
+    }
+    nodeSphere_.assign(mesh_.n_nodes(), -1);
+    for (std::size_t n = 0; n < mesh_.n_nodes(); ++n)
+      if (placeShrinking(mesh_.nodes[n], 0.25 * shortest[n])) nodeSphere_[n] = int(out_.size()) - 1;
+  }
+
+  void placeOnEdges() {
+    for (auto [a, b] : edges_) {
+      int sa = nodeSphere_[a], sb = nodeSphere_[b];
+      Vec3 c;
+      double r;
+      if (sa >= 0 && sb >= 0) {
+        // Tangent to both end spheres along the edge, or centred in the gap.
+        Vec3 A = out_.center[sa], B = out_.center[sb];
+        double l = (B - A).norm();
+        if (l <= 0) continue;
+        Vec3 dir = (B - A) / l;
+        double gap = l - out_.radius[sa] - out_.radius[sb];
+        r = 0.5 * gap;
+        if (r < rmin_) continue;
+        r = std::min(r, rmax_);
+        c = A + dir * (out_.radius[sa] + 0.5 * gap);
+      } else {
+        c = 0.5 * (mesh_.nodes[a] + mesh_.nodes[b]);
+        r = (mesh_.nodes[a] - mesh_.nodes[b]).norm() / 8;
+      }
+      placeShrinking(c, r);
+    }
+  }
+
+  // --- 3. voids -----------------------------------------------------------
+
+  struct Neighbour {
+    double gap;
+    Tangency t;
+  };
+
+  // Quick rejection against the spheres gathered around the query point.
+  bool clearOfNeighbours(const Vec3& c, double r) const {
+    for (const auto& nb : near_) {
+      if (nb.t.plane) continue;
+      double s = (r + nb.t.radius) * (1 - tol_);
+      if ((c - nb.t.point).squaredNorm() < s * s) return false;
+    }
+    return true;
+  }
+
+  // Try to place one sphere in the void around x: tangent to four of the
+  // nearest spheres/boundary planes (largest radius in range wins), or of
+  // radius rmax tangent to three when the void is larger than rmax.
+  bool fillAt(const Vec3& x) {
+    const double reach = 3 * rmax_;
+    near_.clear();
+    bool covered = false;
+    grid_.forEachNear(x, reach, [&](int j) {
+      double g = (x - out_.center[j]).norm() - out_.radius[j];
+      if (g < 0) covered = true;
+      if (g < reach) near_.push_back({g, Tangency::sphere(out_.center[j], out_.radius[j])});
+    });
+    if (covered || domain_.locate(x) < 0) return false;
+    domain_.facesNear(x, reach, faces_);
+    int planes = 0;
+    for (auto [d, f] : faces_) {
+      const Vec3& n = domain_.faceNormal(f);
+      bool distinct = true;
+      for (const auto& nb : near_)
+        if (nb.t.plane && nb.t.normal.dot(-n) > 0.999) distinct = false;
+      if (!distinct) continue;
+      const Vec3& p = mesh_.nodes[mesh_.boundaryFaces[f][0]];
+      near_.push_back({d, Tangency::halfSpace(p, -n)});
+      if (++planes == 3) break;
+    }
+    constexpr std::size_t K = 7;
+    std::size_t k = std::min(K, near_.size());
+    std::partial_sort(near_.begin(), near_.begin() + k, near_.end(),
+                      [](const Neighbour& a, const Neighbour& b) { return a.gap < b.gap; });
+    if (k < 4) {
+      double room = roomAt(x, rmax_);
+      if (room >= rmin_) {
+        insert(x, room);
+        return true;
+      }
+      return false;
+    }
+    // Every tangent sphere in range, largest first; the first that fits wins.
+    bool largeVoid = false;
+    fits_.clear();
+    std::array<SphereFit, 2> fit;
+    for (std::size_t a = 0; a < k; ++a)
+      for (std::size_t b = a + 1; b < k; ++b)
+        for (std::size_t c = b + 1; c < k; ++c)
+          for (std::size_t d = c + 1; d < k; ++d) {
+            int n = tangentSphere4({near_[a].t, near_[b].t, near_[c].t, near_[d].t}, fit);
+            for (int s = 0; s < n; ++s) {
+              const auto& f = fit[s];
+              if ((f.center - x).norm() > reach) continue;
+              if (f.radius > rmax_) largeVoid = true;
+              else if (f.radius >= rmin_ && clearOfNeighbours(f.center, f.radius)) fits_.push_back(f);
+            }
+          }
+    std::sort(fits_.begin(), fits_.end(), [](const SphereFit& a, const SphereFit& b) {
+      return a.radius > b.radius;
+    });
+    for (const auto& f : fits_)
+      if (fits(f.center, f.radius)) {
+        insert(f.center, f.radius);
+        return true;
+      }
+    if (!largeVoid) return false;
+    std::array<Vec3, 2> centre;
+    double bestD = 1e300;
+    Vec3 best;
+    for (std::size_t a = 0; a < k; ++a)
+      for (std::size_t b = a + 1; b < k; ++b)
+        for (std::size_t c = b + 1; c < k; ++c) {
+          int n = tangentSphere3({near_[a].t, near_[b].t, near_[c].t}, rmax_, centre);
+          for (int s = 0; s < n; ++s) {
+            double d = (centre[s] - x).norm();
+            if (d < bestD && d < reach && clearOfNeighbours(centre[s], rmax_) && fits(centre[s], rmax_)) {
+              bestD = d;
+              best = centre[s];
+            }
+          }
+        }
+    if (bestD < 1e300) {
+      insert(best, rmax_);
+      return true;
+    }
+    return false;
+  }
+
+  Vec3 randomPointInTet(std::size_t t, SplitMix64& rng) const {
+    double u[3] = {rng.uniform(), rng.uniform(), rng.uniform()};
+    std::sort(u, u + 3);
+    const auto& q = mesh_.tets[t];
+    return u[0] * mesh_.nodes[q[0]] + (u[1] - u[0]) * mesh_.nodes[q[1]] + (u[2] - u[1]) * mesh_.nodes[q[2]] +
+           (1 - u[2]) * mesh_.nodes[q[3]];
+  }
+
+  int fillVoids() {
+    const double rmean = 0.5 * (rmin_ + rmax_);
+    const double sphereVolume = 4.0 / 3.0 * std::numbers::pi * rmean * rmean * rmean;
+    Progress progress("pad", std::size_t(params_.maxFillPasses) * mesh_.n_tets());
+    std::size_t done = 0;
+    int pass = 0;
+    for (; pass < params_.maxFillPasses; ++pass) {
+      std::size_t before = out_.size();
+      for (std::size_t t = 0; t < mesh_.n_tets(); ++t, ++done) {
+        const auto& q = mesh_.tets[t];
+        const Vec3 &A = mesh_.nodes[q[0]], &B = mesh_.nodes[q[1]], &C = mesh_.nodes[q[2]], &D = mesh_.nodes[q[3]];
+        if (pass == 0) {
+          // Jerier's systematic points: face centroids, centroid, and the
+          // points two thirds of the way from each node to the centroid.
+          const Vec3 g = 0.25 * (A + B + C + D);
+          const std::array<Vec3, 9> points{Vec3((B + C + D) / 3), Vec3((A + C + D) / 3), Vec3((A + B + D) / 3),
+                                           Vec3((A + B + C) / 3), g,
+                                           Vec3((A + 2 * g) / 3), Vec3((B + 2 * g) / 3), Vec3((C + 2 * g) / 3),
+                                           Vec3((D + 2 * g) / 3)};
+          for (const Vec3& p : points) fillAt(p);
+        } else {
+          SplitMix64 rng{params_.seed * 0x9e3779b97f4a7c15ULL ^ (std::uint64_t(pass) << 40) ^ t};
+          int n = std::clamp(int(std::ceil(2.0 * mesh_.tetVolume(t) / sphereVolume)), 2, 400);
+          for (int i = 0; i < n; ++i) fillAt(randomPointInTet(t, rng));
+        }
+        if ((t & 63) == 0) progress.update(done);
+      }
+      std::size_t added = out_.size() - before;
+      if (pass > 0 && added <= out_.size() / 500) {
+        ++pass;
+        break;
+      }
+    }
+    progress.update(done);
+    return pass;
+  }
+
+  const TetMesh& mesh_;
+  PaddingParams params_;
+  double rmin_, rmax_, tol_;
+  Domain domain_;
+  GrowingSphereGrid grid_;
+  Assembly out_;
+  std::vector<std::array<int, 2>> edges_;
+  std::vector<int> nodeSphere_;
+  std::vector<Neighbour> near_;
+  std::vector<SphereFit> fits_;
+  std::vector<std::pair<double, int>> faces_;
+};
+
+}  // namespace
+
+RadiusRange resolveRadii(const TetMesh& mesh, const PaddingParams& p) {
+  RadiusRange r{p.rmin, p.rmax};
+  if (r.rmin == 0 && r.rmax == 0) {
+    if (!(p.radiusRatio > 1)) throw InputError("packing: radius_ratio must be > 1, got " + std::to_string(p.radiusRatio));
+    if (!(p.edgeToDiameter > 0))
+      throw InputError("packing: edge_to_diameter must be positive, got " + std::to_string(p.edgeToDiameter));
+    // Mean radius from the mean edge; rmin, rmax around it with the given ratio.
+    double rmean = edgeStats(mesh).mean / (2 * p.edgeToDiameter);
+    r.rmin = 2 * rmean / (p.radiusRatio + 1);
+    r.rmax = p.radiusRatio * r.rmin;
+  }
+  if (!(r.rmin > 0) || !(r.rmax > 0))
+    throw InputError("packing: rmin and rmax must both be positive (got rmin = " + std::to_string(r.rmin) +
+                     ", rmax = " + std::to_string(r.rmax) + ")");
+  if (r.rmin >= r.rmax)
+    throw InputError("packing: rmin must be smaller than rmax (got rmin = " + std::to_string(r.rmin) +
+                     ", rmax = " + std::to_string(r.rmax) + ")");
+  return r;
+}
+
+Assembly padMesh(const TetMesh& mesh, const PaddingParams& params, PaddingReport* report) {
+  RadiusRange r = resolveRadii(mesh, params);
+  PaddingReport local;
+  Padder padder(mesh, params, r);
+  Assembly a = padder.run(local);
+  if (report) *report = local;
+  return a;
+}
+
+}  // namespace demix

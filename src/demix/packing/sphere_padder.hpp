@@ -1,0 +1,41 @@
+#pragma once
+// Geometric padding of a tetrahedral mesh with polydisperse spheres, after
+// Jerier et al. (Granular Matter 2009): spheres on mesh nodes, then on edges,
+// then voids filled with spheres tangent to four neighbours (spheres or the
+// boundary), radii in [rmin, rmax]. See docs/packing.md.
+#include <cstdint>
+
+#include "demix/mesh/tet_mesh.hpp"
+#include "demix/packing/assembly.hpp"
+
+namespace demix {
+
+struct PaddingParams {
+  double rmin = 0;                 ///< [m]; 0: derived from the mesh
+  double rmax = 0;                 ///< [m]; 0: derived from the mesh
+  double radiusRatio = 3.0;        ///< rmax / rmin when derived [-]
+  double edgeToDiameter = 4.0;     ///< mean tet edge / mean sphere diameter when derived [-]
+  double overlapTolerance = 1e-4;  ///< allowed overlap / (R_i + R_j) [-]
+  std::uint64_t seed = 1;          ///< random stream of the void filling
+  int maxFillPasses = 12;          ///< void-filling passes at most
+};
+
+/// Radii actually used, after deriving them from the mesh when not given.
+struct RadiusRange {
+  double rmin, rmax;
+};
+/// Throws InputError if rmin >= rmax or either is not positive.
+RadiusRange resolveRadii(const TetMesh& mesh, const PaddingParams& params);
+
+struct PaddingReport {
+  std::size_t fromNodes = 0, fromEdges = 0, fromVoids = 0;
+  int fillPasses = 0;
+};
+
+/// Pad `mesh` (finalized). Deterministic for given mesh and parameters.
+/// Guarantees: every radius in [rmin, rmax], every sphere inside the mesh
+/// volume (centre inside, distance to the boundary >= R (1 - tol)), pair
+/// overlaps below overlapTolerance (R_i + R_j).
+Assembly padMesh(const TetMesh& mesh, const PaddingParams& params, PaddingReport* report = nullptr);
+
+}  // namespace demix
