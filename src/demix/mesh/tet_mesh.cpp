@@ -34,7 +34,7 @@ void TetMesh::finalize(const std::string& source) {
   }
   // Boundary = faces seen once. Face i of a positive tet is opposite node i;
   // these node orders make each face's normal point out of the tet.
-  static constexpr int kFace[4][3] = {{1, 3, 2}, {0, 2, 3}, {0, 3, 1}, {0, 1, 2}};
+  static constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
   std::unordered_map<std::uint64_t, std::pair<std::array<int, 3>, int>> seen;
   seen.reserve(tets.size() * 4);
   for (const auto& q : tets)
