@@ -38,8 +38,15 @@ std::string scriptsDir() {
   return DEMIX_SCRIPTS_DIR;
 }
 
+// Debian's interpreter carries python3-matplotlib; another python3 earlier
+// on PATH may not. DEMIX_PYTHON overrides.
+std::string python() {
+  if (const char* env = std::getenv("DEMIX_PYTHON")) return env;
+  return fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+}
+
 void runPlotScript(const std::string& script, const fs::path& dir) {
-  std::string cmd = fmt::format("python3 '{}/{}' '{}'", scriptsDir(), script, dir.string());
+  std::string cmd = fmt::format("'{}' '{}/{}' '{}'", python(), scriptsDir(), script, dir.string());
   if (std::system(cmd.c_str()) != 0)
     throw InputError(fmt::format("plotting failed ({}); install python3-matplotlib or set output.plots = false",
                                  cmd));

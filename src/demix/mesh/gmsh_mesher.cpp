@@ -204,6 +204,9 @@ TetMesh meshShape(const ShapeSpec& s, double h) {
 
   gmsh::option::setNumber("Mesh.MeshSizeMax", h);
   gmsh::option::setNumber("Mesh.MeshSizeMin", 0.0);
+  // Gmsh's default size at geometry points (a tenth of the model size)
+  // would cap coarse meshes; the element size alone decides.
+  gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
   gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", s.kind == ShapeKind::Cylinder ? 12 : 0);
   gmsh::option::setNumber("Mesh.Optimize", 1);
   try {
@@ -230,7 +233,7 @@ TetMesh readGmshFile(const std::string& path) {
   return extractMesh(path);
 }
 
-void writeGmshFile(const TetMesh& mesh, const std::string& path) {
+void writeGmshFile(const TetMesh& mesh, const std::string& path, bool binary) {
   GmshSession session;
   gmsh::model::add("demix");
   // One discrete volume per physical volume group, one discrete surface per
@@ -280,6 +283,8 @@ void writeGmshFile(const TetMesh& mesh, const std::string& path) {
     ++sEntity;
   }
   gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+  gmsh::option::setNumber("Mesh.Binary", binary ? 1 : 0);
+  if (tetsOf.count(0)) gmsh::option::setNumber("Mesh.SaveAll", 1);  // keep tets outside any group
   gmsh::write(path);
 }
 

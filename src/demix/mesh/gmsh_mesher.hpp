@@ -33,7 +33,7 @@ TetMesh meshShape(const ShapeSpec& shape, double elementSize);
 /// Throws InputError naming the file if it is missing, unreadable or holds no tetrahedra.
 TetMesh readGmshFile(const std::string& path);
 
-/// Write a mesh as a Gmsh .msh 4.1 ASCII file (physical groups kept).
-void writeGmshFile(const TetMesh& mesh, const std::string& path);
+/// Write a mesh as a Gmsh .msh 4.1 file, ASCII or binary (physical groups kept).
+void writeGmshFile(const TetMesh& mesh, const std::string& path, bool binary = false);
 
 }  // namespace demix

@@ -42,7 +42,7 @@ struct PackingMetrics {
 };
 
 struct MetricsOptions {
-  double interactionRange = 1.0;
+  double interactionRange = 1.2;
   int radiusBins = 20;
   int angleBins = 18;  ///< 10 degree sectors
 };

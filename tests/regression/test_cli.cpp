@@ -1,0 +1,93 @@
+// The command line end to end, as a user runs it: a small padding job and
+// its files, and bad input that must fail cleanly without leaving results.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CommandResult {
+  int status;
+  std::string err;
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("demix_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  CommandResult demix(const std::string& args) {
+    std::string cmd = "cd '" + dir_.string() + "' && '" DEMIX_BINARY "' " + args + " > stdout.txt 2> stderr.txt";
+    int rc = std::system(cmd.c_str());
+    std::ifstream in(dir_ / "stderr.txt");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return {WEXITSTATUS(rc), ss.str()};
+  }
+  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(Cli, PackWritesAssemblyVtkMetricsAndPlots) {
+  write("box.toml",
+        "title = \"small box\"\n[geometry]\nshape = \"box\"\nsize = [0.05, 0.05, 0.1]\ntets_per_edge = 3\n"
+        "[output]\ndirectory = \"out\"\n");
+  CommandResult r = demix("pack box.toml");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"summary.json", "assembly.dea", "mesh.msh", "spheres.vtu", "mesh.vtu",
+                        "radius_histogram.png", "rosettes.png"})
+    EXPECT_TRUE(fs::exists(dir_ / "out" / f)) << f;
+  EXPECT_FALSE(fs::exists(dir_ / "out.partial"));
+  auto j = nlohmann::json::parse(std::ifstream(dir_ / "out/summary.json"));
+  EXPECT_EQ(j["command"], "pack");
+  const auto& m = j["metrics"];
+  EXPECT_GT(m["count"].get<int>(), 100);
+  EXPECT_GT(m["solid_fraction"].get<double>(), 0.5);
+  EXPECT_LT(m["max_overlap"].get<double>(), 1e-4);
+  EXPECT_EQ(m["rosettes"].size(), 3u);
+  // The saved assembly answers the same metrics through `demix metrics`.
+  CommandResult again = demix("metrics out/assembly.dea --mesh out/mesh.msh --range 1.2");
+  ASSERT_EQ(again.status, 0) << again.err;
+  auto mj = nlohmann::json::parse(std::ifstream(dir_ / "stdout.txt"));
+  EXPECT_EQ(mj["count"], m["count"]);
+  EXPECT_EQ(mj["links"], m["links"]);
+  EXPECT_DOUBLE_EQ(mj["solid_fraction"].get<double>(), m["solid_fraction"].get<double>());
+}
+
+TEST_F(Cli, BadInputFailsWithOneMessageAndNoResult) {
+  struct Case {
+    std::string scenario, expected;
+  };
+  const std::vector<Case> cases = {
+      {"[packing]\nrmin = 0.01\nrmax = 0.005\n", "rmin must be smaller than rmax"},
+      {"[geometry]\nelement_size = -0.01\n", "key 'geometry.element_size'"},
+      {"[geometry]\nshape = \"mesh_file\"\nfile = \"missing.msh\"\n", "missing.msh: mesh file not found"},
+      {"[geometry]\nshape = \"mesh_file\"\nfile = \"flat.msh\"\n", "no tetrahedra"},
+      {"[geometry]\nshape = \"box\"\ncolour = \"grey\"\n", "key 'geometry.colour'"},
+  };
+  write("flat.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 3 1 3\n2 1 0 3\n1\n2\n3\n"
+                    "0 0 0\n1 0 0\n0 1 0\n$EndNodes\n$Elements\n1 1 1 1\n2 1 2 1\n1 1 2 3\n$EndElements\n");
+  for (const auto& c : cases) {
+    write("bad.toml", c.scenario + "[output]\ndirectory = \"out\"\n");
+    CommandResult r = demix("pack bad.toml");
+    EXPECT_EQ(r.status, 2) << c.scenario;
+    EXPECT_NE(r.err.find("demix: error: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << c.scenario;
+    EXPECT_FALSE(fs::exists(dir_ / "out.partial")) << c.scenario;
+  }
+  EXPECT_EQ(demix("pack nowhere.toml").status, 2);
+}

@@ -1,0 +1,192 @@
+// Files: assembly round trip, VTK read back by VTK, scenario validation,
+// and the staging of output folders.
+#include <gtest/gtest.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "demix/core/error.hpp"
+#include "demix/io/assembly_file.hpp"
+#include "demix/io/output_dir.hpp"
+#include "demix/io/scenario.hpp"
+#include "demix/io/vtk_output.hpp"
+#include "demix/mesh/gmsh_mesher.hpp"
+
+using namespace demix;
+namespace fs = std::filesystem;
+
+namespace {
+fs::path tmp(const std::string& name) { return fs::temp_directory_path() / ("demix_io_" + name); }
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+fs::path writeScenario(const std::string& name, const std::string& text) {
+  fs::path p = tmp(name);
+  std::ofstream(p) << text;
+  return p;
+}
+}  // namespace
+
+TEST(AssemblyFile, RoundTripIsExact) {
+  Assembly a;
+  a.add(Vec3(0.1 + 0.2, -1e-300, 1.0 / 3.0), 0.0035000000000000001, 1);
+  a.add(Vec3(1e10, 2.5, -0.0), 1e-7, 0);
+  a.add(Vec3(0.123456789012345678, 9.87654321e-5, 4), 0.0105, 42);
+  fs::path p = tmp("a.dea");
+  saveAssembly(a, p.string());
+  Assembly b = loadAssembly(p.string());
+  EXPECT_TRUE(a == b);
+  fs::remove(p);
+}
+
+TEST(AssemblyFile, MalformedFilesNameTheLine) {
+  fs::path p = tmp("bad.dea");
+  std::ofstream(p) << "something else 1\n";
+  EXPECT_NE(errorOf([&] { loadAssembly(p.string()); }).find(p.string() + ":1: not a demix assembly"), std::string::npos);
+  std::ofstream(p) << "demix-assembly 1\ncount 3\n0 0 0 0.1 1\n0 0 1 0.1 1\n";
+  EXPECT_NE(errorOf([&] { loadAssembly(p.string()); }).find("file ends after 2 of 3"), std::string::npos);
+  std::ofstream(p) << "demix-assembly 1\ncount 1\n0 0 zero 0.1 1\n";
+  EXPECT_NE(errorOf([&] { loadAssembly(p.string()); }).find(":3: expected 'x y z radius group'"), std::string::npos);
+  std::ofstream(p) << "demix-assembly 1\ncount 1\n0 0 0 -0.1 1\n";
+  EXPECT_NE(errorOf([&] { loadAssembly(p.string()); }).find("radius must be positive"), std::string::npos);
+  fs::remove(p);
+  EXPECT_NE(errorOf([&] { loadAssembly("/no/such.dea"); }).find("not found"), std::string::npos);
+}
+
+TEST(Vtk, SpheresReadBackWithVtk) {
+  Assembly a;
+  for (int i = 0; i < 5; ++i) a.add(Vec3(i, 2 * i, 3 * i), 0.1 * (i + 1), i % 2);
+  fs::path p = tmp("spheres.vtu");
+  writeSpheresVtu(a, p.string());
+  vtkNew<vtkXMLUnstructuredGridReader> r;
+  r->SetFileName(p.string().c_str());
+  r->Update();
+  vtkUnstructuredGrid* g = r->GetOutput();
+  ASSERT_EQ(g->GetNumberOfPoints(), 5);
+  EXPECT_EQ(g->GetNumberOfCells(), 5);
+  vtkDataArray* radius = g->GetPointData()->GetArray("radius");
+  vtkDataArray* group = g->GetPointData()->GetArray("group");
+  ASSERT_NE(radius, nullptr);
+  ASSERT_NE(group, nullptr);
+  ASSERT_NE(g->GetPointData()->GetArray("id"), nullptr);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_DOUBLE_EQ(radius->GetTuple1(i), a.radius[i]);
+    EXPECT_EQ(int(group->GetTuple1(i)), a.group[i]);
+    double x[3];
+    g->GetPoint(i, x);
+    EXPECT_DOUBLE_EQ(x[2], 3.0 * i);
+  }
+  fs::remove(p);
+}
+
+TEST(Vtk, TetMeshReadsBackWithVtk) {
+  ShapeSpec box;
+  TetMesh m = meshShape(box, 0.05);
+  fs::path p = tmp("mesh.vtu");
+  writeMeshVtu(m, p.string());
+  vtkNew<vtkXMLUnstructuredGridReader> r;
+  r->SetFileName(p.string().c_str());
+  r->Update();
+  vtkUnstructuredGrid* g = r->GetOutput();
+  EXPECT_EQ(g->GetNumberOfPoints(), vtkIdType(m.n_nodes()));
+  ASSERT_EQ(g->GetNumberOfCells(), vtkIdType(m.n_tets()));
+  EXPECT_EQ(g->GetCellType(0), VTK_TETRA);
+  ASSERT_NE(g->GetCellData()->GetArray("group"), nullptr);
+  fs::remove(p);
+}
+
+TEST(Scenario, ValidFileWithDefaultsAndOverrides) {
+  auto p = writeScenario("ok.toml",
+                         "title = \"t\"\n[geometry]\nshape = \"box\"\nsize = [0.1, 0.1, 0.2]\ntets_per_edge = 4\n"
+                         "[packing]\nseed = 7\n[material]\nyoung_modulus = 30e9\npoisson_ratio = 0.2\n"
+                         "[output]\ndirectory = \"o\"\nplots = false\n");
+  Scenario s = loadScenario(p.string(), {"geometry.tets_per_edge=5", "packing.interaction_range=1.4"});
+  EXPECT_EQ(s.title, "t");
+  EXPECT_EQ(s.geometry.tetsPerEdge, 5);
+  EXPECT_DOUBLE_EQ(targetElementSize(s), 0.1 / 5);
+  EXPECT_EQ(s.packing.seed, 7u);
+  EXPECT_DOUBLE_EQ(s.interactionRange, 1.4);
+  EXPECT_DOUBLE_EQ(*s.material.youngModulus, 30e9);
+  EXPECT_FALSE(s.output.plots);
+  EXPECT_DOUBLE_EQ(s.packing.radiusRatio, 3.0);
+  fs::remove(p);
+}
+
+TEST(Scenario, MistakesNameFileLineAndKey) {
+  struct Case {
+    std::string text, expected;
+  };
+  const std::vector<Case> cases = {
+      {"[geometry]\nshape = \"box\"\nsizes = [1, 1, 1]\n", ":3: key 'geometry.sizes': unknown key in [geometry]"},
+      {"[geometry]\nshape = \"sphere\"\n", ":2: key 'geometry.shape': expected one of \"box\""},
+      {"[packing]\nrmin = \"small\"\nrmax = 0.01\n", ":2: key 'packing.rmin': expected a number"},
+      {"[packing]\nrmin = -0.001\nrmax = 0.01\n", ":2: key 'packing.rmin': expected a value in (0, inf]"},
+      {"[packing]\nrmin = 0.02\nrmax = 0.01\n", "key 'packing.rmin': rmin must be smaller than rmax"},
+      {"[packing]\nrmin = 0.002\n", "key 'packing.rmax': give both rmin and rmax"},
+      {"[geometry]\nelement_size = 0\n", ":2: key 'geometry.element_size': expected a value in (0, inf]"},
+      {"[geometry]\nelement_size = 0.01\ntets_per_edge = 3\n", "give either element_size or tets_per_edge"},
+      {"[geometry]\nshape = \"mesh_file\"\n", "key 'geometry.file': shape = \"mesh_file\" needs"},
+      {"[material]\npoisson_ratio = 0.5\n", ":2: key 'material.poisson_ratio': expected a value in (-1, 0.5)"},
+      {"[loading]\nvelocity = 1.0\n", ":2: key 'loading.velocity': unknown key in [loading]"},
+      {"[output]\nvtk = 1\n", ":2: key 'output.vtk': expected true or false"},
+      {"packing = 3\n", ":1: key 'packing': expected a section [packing]"},
+      {"[geometry\n", ":1: not valid TOML"},
+  };
+  for (const auto& c : cases) {
+    auto p = writeScenario("bad.toml", c.text);
+    std::string e = errorOf([&] { loadScenario(p.string()); });
+    EXPECT_NE(e.find(p.string()), std::string::npos) << c.text << " -> " << e;
+    EXPECT_NE(e.find(c.expected), std::string::npos) << c.text << " -> " << e;
+  }
+  EXPECT_NE(errorOf([] { loadScenario("/no/such.toml"); }).find("/no/such.toml: scenario file not found"),
+            std::string::npos);
+  auto p = writeScenario("ok2.toml", "[geometry]\nshape = \"box\"\n");
+  EXPECT_NE(errorOf([&] { loadScenario(p.string(), {"geometry.tets_per_edge"}); }).find("expected KEY=VALUE"),
+            std::string::npos);
+  EXPECT_NE(errorOf([&] { loadScenario(p.string(), {"geometry.tets_per_edge=0"}); })
+                .find("key 'geometry.tets_per_edge': expected an integer in [1, 1000]"),
+            std::string::npos);
+}
+
+TEST(Scenario, MeshFileIsResolvedBesideTheScenario) {
+  auto p = writeScenario("mf.toml", "[geometry]\nshape = \"mesh_file\"\nfile = \"parts/beam.msh\"\n");
+  Scenario s = loadScenario(p.string());
+  EXPECT_EQ(s.geometry.meshFile, (p.parent_path() / "parts/beam.msh").string());
+}
+
+TEST(OutputDir, NothingIsLeftUnlessCommitted) {
+  fs::path dir = tmp("out");
+  fs::remove_all(dir);
+  {
+    OutputDir out(dir);
+    std::ofstream(out.file("summary.json")) << "{}";
+  }
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
+  {
+    OutputDir out(dir);
+    std::ofstream(out.file("summary.json")) << "{}";
+    out.commit();
+  }
+  EXPECT_TRUE(fs::exists(dir / "summary.json"));
+  { OutputDir again(dir); }  // an earlier result may be replaced
+  fs::path foreign = tmp("foreign");
+  fs::create_directories(foreign);
+  std::ofstream(foreign / "thesis.tex") << "x";
+  EXPECT_THROW(OutputDir{foreign}, InputError);
+  fs::remove_all(dir);
+  fs::remove_all(foreign);
+}

@@ -1,0 +1,110 @@
+// Invariants of every packing: radii in range, inside the domain, overlaps
+// within tolerance, deterministic; and the real 5 mm notch.
+#include <gtest/gtest.h>
+
+#include "demix/core/error.hpp"
+#include "demix/geometry/domain.hpp"
+#include "demix/geometry/pair_search.hpp"
+#include "demix/mesh/gmsh_mesher.hpp"
+#include "demix/packing/metrics.hpp"
+#include "demix/packing/sphere_padder.hpp"
+
+using namespace demix;
+
+namespace {
+
+void expectValidPacking(const Assembly& a, const TetMesh& mesh, RadiusRange r, double tol) {
+  ASSERT_GT(a.size(), 0u);
+  Domain dom(mesh);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_GE(a.radius[i], r.rmin * (1 - 1e-12)) << "sphere " << i;
+    ASSERT_LE(a.radius[i], r.rmax * (1 + 1e-12)) << "sphere " << i;
+    ASSERT_GE(dom.locate(a.center[i]), 0) << "centre of sphere " << i << " outside";
+    ASSERT_GE(dom.nearestBoundary(a.center[i], a.radius[i]).distance, a.radius[i] * (1 - tol))
+        << "sphere " << i << " crosses the boundary";
+  }
+  // Overlaps: every pair closer than R_I + R_J.
+  for (auto [i, j] : findPairs(a.center, a.radius, 1.0)) {
+    double s = a.radius[i] + a.radius[j];
+    ASSERT_LE((s - (a.center[i] - a.center[j]).norm()) / s, tol) << "pair " << i << "," << j;
+  }
+}
+
+}  // namespace
+
+TEST(Padding, BoxInvariantsAndDensity) {
+  ShapeSpec box;  // 0.1 x 0.1 x 0.2
+  TetMesh mesh = meshShape(box, box.referenceLength() / 4);
+  PaddingParams p;
+  PaddingReport report;
+  Assembly a = padMesh(mesh, p, &report);
+  RadiusRange r = resolveRadii(mesh, p);
+  expectValidPacking(a, mesh, r, p.overlapTolerance);
+  EXPECT_EQ(report.fromNodes + report.fromEdges + report.fromVoids, a.size());
+  EXPECT_GT(report.fromNodes, mesh.n_nodes() / 2);  // boundary nodes are pushed inside, not dropped
+  PackingMetrics m = computeMetrics(a, &mesh, {});
+  EXPECT_GT(m.solidFraction, 0.55);
+  // Group of the tet that holds each centre.
+  for (int g : a.group) EXPECT_EQ(g, mesh.tetGroup[0]);
+}
+
+TEST(Padding, DeterministicForASeedAndDifferentAcrossSeeds) {
+  ShapeSpec box;
+  TetMesh mesh = meshShape(box, box.referenceLength() / 3);
+  PaddingParams p;
+  Assembly a = padMesh(mesh, p), b = padMesh(mesh, p);
+  EXPECT_TRUE(a == b);
+  p.seed = 2;
+  Assembly c = padMesh(mesh, p);
+  EXPECT_FALSE(a == c);
+}
+
+TEST(Padding, DefaultRadiiFollowTheMesh) {
+  ShapeSpec box;
+  TetMesh mesh = meshShape(box, 0.05);
+  RadiusRange r = resolveRadii(mesh, PaddingParams{});
+  // Mean tet edge / mean diameter = 4 and rmax / rmin = 3 (seed defaults).
+  EXPECT_NEAR(r.rmax / r.rmin, 3.0, 1e-12);
+  EXPECT_NEAR(edgeStats(mesh).mean / (r.rmin + r.rmax), 4.0, 1e-12);
+}
+
+TEST(Padding, GivenRadiiAreUsedAndBadOnesRejected) {
+  ShapeSpec box;
+  TetMesh mesh = meshShape(box, 0.04);
+  PaddingParams p;
+  p.rmin = 0.003;
+  p.rmax = 0.006;
+  Assembly a = padMesh(mesh, p);
+  expectValidPacking(a, mesh, {0.003, 0.006}, p.overlapTolerance);
+  p.rmin = 0.006;
+  EXPECT_THROW(padMesh(mesh, p), InputError);
+  p.rmin = -0.001;
+  EXPECT_THROW(padMesh(mesh, p), InputError);
+}
+
+TEST(Padding, RealFiveMillimetreNotch) {
+  ShapeSpec plate;
+  plate.kind = ShapeKind::NotchedPlate;
+  TetMesh mesh = meshShape(plate, 0.025);
+  PaddingParams p;
+  p.rmin = 0.0015;
+  p.rmax = 0.0045;
+  Assembly a = padMesh(mesh, p);
+  expectValidPacking(a, mesh, {p.rmin, p.rmax}, p.overlapTolerance);
+  // No sphere enters either notch (x < 25 mm or x > 175 mm, |y - 100 mm| < 2.5 mm),
+  // and both flanks of each notch are padded up to the notch faces.
+  std::size_t flankBelow = 0, flankAbove = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Vec3& c = a.center[i];
+    const double r = a.radius[i] * (1 - p.overlapTolerance);
+    for (double x0 : {0.0, 0.175}) {
+      double dx = std::max({x0 - c.x(), 0.0, c.x() - (x0 + 0.025)});
+      double dy = std::max({0.0975 - c.y(), 0.0, c.y() - 0.1025});
+      ASSERT_GE(std::hypot(dx, dy), r) << "sphere " << i << " enters a notch";
+    }
+    if (c.x() < 0.02 && std::abs(c.y() + a.radius[i] - 0.0975) < 2e-3 * p.rmax) ++flankBelow;
+    if (c.x() < 0.02 && std::abs(c.y() - a.radius[i] - 0.1025) < 2e-3 * p.rmax) ++flankAbove;
+  }
+  EXPECT_GT(flankBelow, 5u);
+  EXPECT_GT(flankAbove, 5u);
+}
