@@ -38,6 +38,13 @@ Domain::Domain(const TetMesh& mesh) : mesh_(mesh) {
   stamp_.assign(mesh.boundaryFaces.size(), 0);
 }
 
+void Domain::nextQuery() const {
+  if (++query_ == 0) {  // wrapped: clear the stamps once
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    query_ = 1;
+  }
+}
+
 int Domain::locate(const Vec3& p) const {
   const auto c = tetGrid_.cellOf(p);
   const auto d = tetGrid_.dims();
@@ -53,10 +60,7 @@ int Domain::locate(const Vec3& p) const {
 
 void Domain::facesNear(const Vec3& p, double reach, std::vector<std::pair<double, int>>& out) const {
   out.clear();
-  if (++query_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0);
-    query_ = 1;
-  }
+  nextQuery();
   faceGrid_.forEachInBox(p - Vec3::Constant(reach), p + Vec3::Constant(reach), [&](int f) {
     if (stamp_[f] == query_) return;
     stamp_[f] = query_;
@@ -69,10 +73,7 @@ void Domain::facesNear(const Vec3& p, double reach, std::vector<std::pair<double
 
 BoundaryDistance Domain::nearestBoundary(const Vec3& p, double reach) const {
   BoundaryDistance best;
-  if (++query_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0);
-    query_ = 1;
-  }
+  nextQuery();
   double best2 = reach * reach;
   faceGrid_.forEachInBox(p - Vec3::Constant(reach), p + Vec3::Constant(reach), [&](int f) {
     if (stamp_[f] == query_) return;

@@ -14,7 +14,8 @@ struct BoundaryDistance {
   int face = -1;            ///< index into TetMesh::boundaryFaces, -1 if none within reach
 };
 
-/// Holds a reference to `mesh`: the mesh must outlive the Domain.
+/// Holds a reference to `mesh`: the mesh must outlive the Domain. Queries
+/// are not thread-safe (one Domain per thread).
 class Domain {
  public:
   explicit Domain(const TetMesh& mesh);
@@ -34,7 +35,8 @@ class Domain {
   CellGrid tetGrid_, faceGrid_;
   std::vector<Vec3> faceNormal_;
   std::vector<Eigen::Matrix3d> tetInverse_;  // maps p - node0 to barycentric (l1, l2, l3)
-  mutable std::vector<std::uint32_t> stamp_;  // de-duplicates faces per query
+  void nextQuery() const;
+  mutable std::vector<std::uint32_t> stamp_;  // de-duplicates faces per query (not thread-safe)
   mutable std::uint32_t query_ = 0;
 };
 
