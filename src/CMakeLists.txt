@@ -1,6 +1,14 @@
 # libdemix: one library, folders are layers (see docs/architecture.md).
 add_library(demix
+  demix/analysis/strain_fit.cpp
   demix/core/error.cpp
+  demix/dem/cohesive_links.cpp
+  demix/dem/laws/elastic_link.cpp
+  demix/dem/particles.cpp
+  demix/dem/time_step.cpp
+  demix/loading/zones.cpp
+  demix/solver/dem_solver.cpp
+  demix/solver/lab_test.cpp
   demix/core/progress.cpp
   demix/geometry/cell_grid.cpp
   demix/geometry/domain.cpp

@@ -1,0 +1,36 @@
+#include "demix/dem/cohesive_links.hpp"
+
+#include "demix/geometry/pair_search.hpp"
+
+namespace demix {
+
+CohesiveLinks createLinks(const Particles& p, double range, const MicroMacroParams& params) {
+  validate(params);
+  CohesiveLinks l;
+  l.ends = findPairs(p.position, p.radius, range);
+  const std::size_t n = l.ends.size();
+  l.state.resize(n);
+  l.forces.assign(n, LinkForces{0.0, Vec3::Zero(), Vec3::Zero()});
+  for (std::size_t k = 0; k < n; ++k) {
+    auto [i, j] = l.ends[k];
+    const Vec3 d = p.position[j] - p.position[i];
+    const double len = d.norm();
+    LinkStiffness s = linkStiffness(params, p.radius[i], p.radius[j], len);
+    l.state[k] = {s.normal, s.shear, len, p.radius[i] / (p.radius[i] + p.radius[j]), d / len, Vec3::Zero()};
+  }
+  l.adjacencyStart.assign(p.size() + 1, 0);
+  for (auto [i, j] : l.ends) {
+    ++l.adjacencyStart[i + 1];
+    ++l.adjacencyStart[j + 1];
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) l.adjacencyStart[i + 1] += l.adjacencyStart[i];
+  l.adjacency.resize(2 * n);
+  std::vector<int> fill(l.adjacencyStart.begin(), l.adjacencyStart.end() - 1);
+  for (std::size_t k = 0; k < n; ++k) {
+    l.adjacency[fill[l.ends[k][0]]++] = int(2 * k);
+    l.adjacency[fill[l.ends[k][1]]++] = int(2 * k + 1);
+  }
+  return l;
+}
+
+}  // namespace demix

@@ -1,0 +1,28 @@
+#pragma once
+// Cohesive links between discrete elements, created once at the start
+// between every pair closer than interaction_range x (R_I + R_J).
+#include <array>
+#include <vector>
+
+#include "demix/dem/laws/elastic_link.hpp"
+#include "demix/dem/particles.hpp"
+
+namespace demix {
+
+struct CohesiveLinks {
+  std::vector<std::array<int, 2>> ends;  ///< (I, J), I < J
+  std::vector<LinkState> state;          ///< constants and history per link
+  std::vector<LinkForces> forces;        ///< result of the last update
+  /// Per particle, its links in CSR form: entries link * 2 + (0 if the
+  /// particle is I, 1 if J), in increasing link order.
+  std::vector<int> adjacencyStart, adjacency;
+
+  std::size_t size() const { return ends.size(); }
+  /// Links per particle on average.
+  double perParticle(std::size_t nParticles) const { return nParticles ? 2.0 * size() / nParticles : 0.0; }
+};
+
+/// Link every pair with centre distance < range x (R_I + R_J), stiffness from Eq. (1).
+CohesiveLinks createLinks(const Particles& p, double range, const MicroMacroParams& params);
+
+}  // namespace demix

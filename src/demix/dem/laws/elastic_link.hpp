@@ -1,0 +1,78 @@
+#pragma once
+// The linear elastic cohesive link of the seed paper, Eq. (1): stiffnesses
+// from macroscopic E, nu and the packing parameters alpha, beta, gamma, and
+// the incremental, objective force update. Pure functions, inlined in the
+// link loop (no virtual call per link).
+#include "demix/core/vec3.hpp"
+
+namespace demix {
+
+/// Parameters of Eq. (1).
+struct MicroMacroParams {
+  double youngModulus = 0;  ///< E [Pa]
+  double poissonRatio = 0;  ///< nu [-]
+  double alpha = 0;         ///< packing parameter [-]
+  double beta = 0;          ///< packing parameter [-]
+  double gamma = 0;         ///< packing parameter [-]
+};
+
+struct LinkStiffness {
+  double normal;  ///< K_N [N/m]
+  double shear;   ///< K_S [N/m]
+};
+
+/// Throws InputError (naming material.*) when E <= 0, nu outside (-1, 0.5),
+/// or alpha, beta, gamma give a negative or infinite stiffness.
+void validate(const MicroMacroParams& p);
+
+/// Eq. (1): K_N = E S_int / D (1 + alpha) / (beta (1 + nu) + gamma (1 - alpha nu)),
+/// K_S = K_N (1 - alpha nu) / (1 + nu), S_int = min(pi R_I^2, pi R_J^2).
+LinkStiffness linkStiffness(const MicroMacroParams& p, double ri, double rj, double distance);
+
+/// State and constants of one link, as the law sees them.
+struct LinkState {
+  double kn, ks;         ///< stiffnesses [N/m]
+  double restLength;     ///< D_init [m]
+  double shareI;         ///< R_I / (R_I + R_J): where the link is cut into lever arms [-]
+  Vec3 normal;           ///< unit normal at the previous step (I towards J)
+  Vec3 shearForce;       ///< tangential force on I [N]
+};
+
+/// Result of one update: force on I (on J: minus it) and torques.
+struct LinkForces {
+  double normalForce;  ///< F_n, positive in tension [N]
+  Vec3 forceOnI;       ///< F_n n + F_s [N]
+  Vec3 couple;         ///< D (n x F_s): torque on I = shareI couple, on J = (1 - shareI) couple [N m]
+};
+
+/// Advance the link over dt given positions at t and velocities at t - dt/2.
+/// The stored shear force is carried along with the pair's rotation (change
+/// of normal, then the mean spin about it), so that a rigid motion of the
+/// pair creates no force and rotates an existing one with it. Lever arms
+/// split the current length D in the ratio of the radii, so a rigid rotation
+/// gives no tangential relative velocity at the split point.
+inline LinkForces updateElasticLink(LinkState& s, const Vec3& xi, const Vec3& xj, const Vec3& vi, const Vec3& vj,
+                                    const Vec3& wi, const Vec3& wj, double dt) {
+  const Vec3 d = xj - xi;
+  const double len = d.norm();
+  const Vec3 n = d / len;
+  Vec3 fs = s.shearForce;
+  fs += (s.normal.cross(n)).cross(fs);           // follow the change of normal
+  fs += (0.5 * dt * (wi + wj).dot(n)) * n.cross(fs);  // follow the mean spin about it
+  fs -= fs.dot(n) * n;                           // stay in the tangent plane
+  const double ai = s.shareI * len, aj = len - ai;
+  const Vec3 vrel = (vj - aj * wj.cross(n)) - (vi + ai * wi.cross(n));
+  const Vec3 vt = vrel - vrel.dot(n) * n;
+  fs += (s.ks * dt) * vt;
+  s.shearForce = fs;
+  s.normal = n;
+  const double fn = s.kn * (len - s.restLength);
+  return {fn, fn * n + fs, len * n.cross(fs)};
+}
+
+/// Elastic energy stored in a link [J].
+inline double linkEnergy(const LinkState& s, double normalForce) {
+  return 0.5 * normalForce * normalForce / s.kn + (s.ks > 0 ? 0.5 * s.shearForce.squaredNorm() / s.ks : 0.0);
+}
+
+}  // namespace demix

@@ -1,0 +1,86 @@
+#include "demix/loading/zones.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "demix/core/error.hpp"
+#include "demix/geometry/domain.hpp"
+
+namespace demix {
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+
+int faceAxis(const std::string& face) { return face[0] - 'x'; }
+bool faceIsMax(const std::string& face) { return face.substr(1) == "max"; }
+}  // namespace
+
+Vec3 Zone::displacementAt(double t) const {
+  const double T = duration;
+  if (velocity) {
+    if (T <= 0) return *velocity * t;
+    if (t < T) return *velocity * (0.5 * t - 0.5 * T / kPi * std::sin(kPi * t / T));
+    return *velocity * (t - 0.5 * T);
+  }
+  if (T <= 0 || t >= T) return displacement;
+  const double x = t / T;
+  return displacement * (x - std::sin(2 * kPi * x) / (2 * kPi));
+}
+
+Zone makeZone(const ZoneSpec& s, const Particles& p, const TetMesh* mesh) {
+  Zone z;
+  z.name = s.name;
+  z.imposed = s.imposed;
+  z.displacement = s.displacement;
+  z.velocity = s.velocity;
+  z.duration = s.duration;
+  Box3 box;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    box.extend(p.position[i] - Vec3::Constant(p.radius[i]));
+    box.extend(p.position[i] + Vec3::Constant(p.radius[i]));
+  }
+  std::string what;
+  if (!s.face.empty()) {
+    const int a = faceAxis(s.face);
+    const bool hi = faceIsMax(s.face);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      double depth = hi ? box.hi[a] - p.position[i][a] : p.position[i][a] - box.lo[a];
+      if (depth < s.thickness) z.members.push_back(int(i));
+    }
+    Vec3 size = box.size();
+    z.area = size[(a + 1) % 3] * size[(a + 2) % 3];
+    what = "face " + s.face + ", thickness " + std::to_string(s.thickness) + " m";
+  } else {
+    if (!mesh) throw InputError(s.source + ": zone '" + s.name + "' names a mesh group but no mesh is at hand");
+    const PhysicalGroup* g = nullptr;
+    for (const auto& pg : mesh->groups)
+      if (pg.name == s.group) g = &pg;
+    if (!g) throw InputError(s.source + ": zone '" + s.name + "': the mesh has no physical group '" + s.group + "'");
+    if (g->dim == 3) {
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (p.group[i] == g->tag) z.members.push_back(int(i));
+    } else {
+      Domain dom(*mesh);
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        std::vector<std::pair<double, int>> near;
+        dom.facesNear(p.position[i], s.thickness + p.radius[i], near);
+        for (auto [d, f] : near)
+          if (mesh->faceGroup[f] == g->tag && d - p.radius[i] < s.thickness) {
+            z.members.push_back(int(i));
+            break;
+          }
+      }
+      for (std::size_t f = 0; f < mesh->boundaryFaces.size(); ++f) {
+        if (mesh->faceGroup[f] != g->tag) continue;
+        const auto& q = mesh->boundaryFaces[f];
+        z.area += 0.5 * (mesh->nodes[q[1]] - mesh->nodes[q[0]]).cross(mesh->nodes[q[2]] - mesh->nodes[q[0]]).norm();
+      }
+    }
+    what = "group " + s.group;
+  }
+  if (z.members.empty())
+    throw InputError(s.source + ": zone '" + s.name + "' selects no DE (" + what + "); widen its thickness");
+  return z;
+}
+
+}  // namespace demix

@@ -1,0 +1,129 @@
+#include "demix/solver/dem_solver.hpp"
+
+#include <algorithm>
+
+#include "demix/core/error.hpp"
+
+namespace demix {
+
+namespace {
+// Sum of f(i) over [0, n) in fixed blocks added in order: the same result
+// on any number of threads.
+template <class F>
+double deterministicSum(std::size_t n, F&& f) {
+  constexpr std::size_t kBlock = 4096;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  std::vector<double> partial(blocks, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < blocks; ++b) {
+    double s = 0;
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) s += f(i);
+    partial[b] = s;
+  }
+  double total = 0;
+  for (double s : partial) total += s;
+  return total;
+}
+}  // namespace
+
+DemSolver::DemSolver(Particles particles, CohesiveLinks links, std::vector<Zone> zones, double timeStep)
+    : p_(std::move(particles)), l_(std::move(links)), zones_(std::move(zones)), dt_(timeStep) {
+  if (!(dt_ > 0)) throw InputError("time step must be positive");
+  zoneOf_.assign(p_.size(), -1);
+  for (std::size_t z = 0; z < zones_.size(); ++z)
+    for (int i : zones_[z].members)
+      if (zoneOf_[i] < 0) zoneOf_[i] = int(z);
+  zoneVelocity_.assign(zones_.size(), Vec3::Zero());
+}
+
+void DemSolver::computeLinkForces() {
+  const auto n = std::ptrdiff_t(l_.size());
+  const auto* ends = l_.ends.data();
+  auto* state = l_.state.data();
+  auto* out = l_.forces.data();
+  const Vec3* x = p_.position.data();
+  const Vec3* v = p_.velocity.data();
+  const Vec3* w = p_.angularVelocity.data();
+  const double dt = dt_;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const int i = ends[k][0], j = ends[k][1];
+    out[k] = updateElasticLink(state[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
+  }
+}
+
+void DemSolver::gatherForces() {
+  const auto n = std::ptrdiff_t(p_.size());
+  const int* start = l_.adjacencyStart.data();
+  const int* adj = l_.adjacency.data();
+  const LinkForces* f = l_.forces.data();
+  const LinkState* s = l_.state.data();
+  Vec3* force = p_.force.data();
+  Vec3* torque = p_.torque.data();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    Vec3 F = Vec3::Zero(), T = Vec3::Zero();
+    for (int e = start[i]; e < start[i + 1]; ++e) {
+      const int k = adj[e] >> 1;
+      if (adj[e] & 1) {  // this particle is J
+        F -= f[k].forceOnI;
+        T += (1.0 - s[k].shareI) * f[k].couple;
+      } else {
+        F += f[k].forceOnI;
+        T += s[k].shareI * f[k].couple;
+      }
+    }
+    force[i] = F;
+    torque[i] = T;
+  }
+}
+
+void DemSolver::updateReactions() {
+  for (std::size_t z = 0; z < zones_.size(); ++z) {
+    Zone& zone = zones_[z];
+    Vec3 r = Vec3::Zero();
+    for (int i : zone.members)
+      if (zoneOf_[i] == int(z)) r += p_.force[i];
+    zone.reaction = -r;  // what holds the zone in place acts on the sample
+    zoneVelocity_[z] = (zone.displacementAt(time_ + dt_) - zone.displacementAt(time_)) / dt_;
+    for (int a = 0; a < 3; ++a)
+      if (zone.imposed[a]) work_ += zone.reaction[a] * zoneVelocity_[z][a] * dt_;
+  }
+}
+
+void DemSolver::integrate() {
+  const auto n = std::ptrdiff_t(p_.size());
+  const double dt = dt_;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    Vec3& v = p_.velocity[i];
+    v += (dt / p_.mass[i]) * p_.force[i];
+    if (const int z = zoneOf_[i]; z >= 0)
+      for (int a = 0; a < 3; ++a)
+        if (zones_[z].imposed[a]) v[a] = zoneVelocity_[z][a];
+    p_.angularVelocity[i] += (dt / p_.inertia[i]) * p_.torque[i];
+    p_.position[i] += dt * v;
+  }
+}
+
+void DemSolver::step() {
+  computeLinkForces();
+  gatherForces();
+  updateReactions();
+  integrate();
+  time_ += dt_;
+  ++steps_;
+}
+
+Energies DemSolver::energies() const {
+  Energies e;
+  e.kinetic = deterministicSum(p_.size(), [&](std::size_t i) {
+    return 0.5 * p_.mass[i] * p_.velocity[i].squaredNorm() + 0.5 * p_.inertia[i] * p_.angularVelocity[i].squaredNorm();
+  });
+  e.elastic = deterministicSum(l_.size(), [&](std::size_t k) { return linkEnergy(l_.state[k], l_.forces[k].normalForce); });
+  e.work = work_;
+  return e;
+}
+
+}  // namespace demix

@@ -1,0 +1,56 @@
+#pragma once
+// The explicit central-difference time loop of the DEM. One step reads as
+// its phases: link forces -> gather per particle -> zone reactions ->
+// integrate (imposed components follow their zone) -> work of the zones.
+// Loops over links and over particles run in parallel with OpenMP; each
+// writes only its own entries and sums in a fixed order, so results are the
+// same bit for bit on any number of threads. A step allocates nothing.
+#include <vector>
+
+#include "demix/dem/cohesive_links.hpp"
+#include "demix/dem/particles.hpp"
+#include "demix/loading/zones.hpp"
+
+namespace demix {
+
+struct Energies {
+  double kinetic = 0;  ///< translation + rotation, from velocities at t - dt/2 [J]
+  double elastic = 0;  ///< stored in the links [J]
+  double work = 0;     ///< done by the imposed zones since t = 0 [J]
+};
+
+class DemSolver {
+ public:
+  /// Zones must not share particles (the first zone listing one keeps it).
+  DemSolver(Particles particles, CohesiveLinks links, std::vector<Zone> zones, double timeStep);
+
+  void step();
+  void run(long steps) {
+    for (long s = 0; s < steps; ++s) step();
+  }
+  Energies energies() const;
+
+  const Particles& particles() const { return p_; }
+  Particles& particles() { return p_; }
+  const CohesiveLinks& links() const { return l_; }
+  const std::vector<Zone>& zones() const { return zones_; }
+  double time() const { return time_; }
+  double timeStep() const { return dt_; }
+  long steps() const { return steps_; }
+
+ private:
+  void computeLinkForces();
+  void gatherForces();
+  void updateReactions();
+  void integrate();
+
+  Particles p_;
+  CohesiveLinks l_;
+  std::vector<Zone> zones_;
+  std::vector<int> zoneOf_;            // per particle: zone index or -1
+  std::vector<Vec3> zoneVelocity_;     // imposed velocity over the current step, per zone
+  double dt_, time_ = 0, work_ = 0;
+  long steps_ = 0;
+};
+
+}  // namespace demix

@@ -1,0 +1,70 @@
+#pragma once
+// Virtual laboratory tests on a DE sample in the elastic regime: uniaxial
+// compression/tension and simple shear, loaded slowly through slabs of DEs at
+// two opposite faces, with the quasi-static check of the seed (kinetic
+// energy small against elastic energy). Used by `demix run` and by the
+// calibration.
+#include <functional>
+
+#include "demix/analysis/strain_fit.hpp"
+#include "demix/dem/laws/elastic_link.hpp"
+#include "demix/packing/assembly.hpp"
+#include "demix/solver/dem_solver.hpp"
+
+namespace demix {
+
+struct LabTestSpec {
+  enum class Kind { Uniaxial, Shear } kind = Kind::Uniaxial;
+  int axis = 2;               ///< uniaxial: loading axis; shear: normal of the sheared faces
+  int shearDirection = 0;     ///< shear: direction of the top face's displacement
+  double strain = -1e-4;      ///< uniaxial: dL / L (negative: compression); shear: dx / H
+  double duration = 0;        ///< ramp [s]; 0: `transits` P-wave transits over the sample
+  double transits = 20;       ///< [-]
+  double hold = 0.0;          ///< extra time after the ramp, as a fraction of it [-]
+  double zoneThickness = 0;   ///< loaded slabs [m]; 0: 2 Rmax
+};
+
+struct DemControls {
+  double density = 2400;           ///< [kg/m^3]
+  double interactionRange = 1.2;   ///< link creation factor [-]
+  double timeStep = 0;             ///< [s]; 0: safety x critical
+  double timeStepSafety = 0.5;     ///< [-]
+  int samples = 200;               ///< time-series rows over the run
+  int frames = 0;                  ///< ParaView frames over the run (0: none)
+};
+
+struct LabTestResult {
+  double youngModulus = 0;   ///< sigma / eps along the axis (uniaxial) [Pa]
+  double poissonRatio = 0;   ///< -eps_lateral / eps_axial (uniaxial) [-]
+  double shearModulus = 0;   ///< tau / (2 eps_xz) (shear) [Pa]
+  double stress = 0;         ///< axial (or shear) stress from the zone reactions [Pa]
+  double strain = 0;         ///< fitted axial strain (or engineering shear strain) [-]
+  double kineticToElastic = 0;     ///< at the end of the run [-]
+  double maxKineticToElastic = 0;  ///< over the second half of the ramp and the hold [-]
+  double timeStep = 0, criticalTimeStep = 0;
+  bool timeStepRotational = false;
+  long steps = 0;
+  double duration = 0;
+  std::size_t particles = 0, links = 0;
+  StrainFit fit;
+};
+
+/// What an observer sees: the solver after a step, and the test's own figures.
+struct LabSample {
+  double nominalStrain;  ///< imposed so far [-]
+  double stress;         ///< from the reactions [Pa]
+  Energies energy;
+};
+
+struct LabObserver {
+  std::function<void(const DemSolver&, const LabSample&)> sample;  ///< `samples` times
+  std::function<void(const DemSolver&, int frame)> frame;          ///< `frames` times
+  std::function<void(long step, long total)> progress;
+};
+
+/// Throws InputError for bad parameters; std::runtime_error with the step
+/// and the particle when the run goes unstable.
+LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& material, const LabTestSpec& spec,
+                         const DemControls& controls, const LabObserver& observer = {});
+
+}  // namespace demix

@@ -1,0 +1,218 @@
+// The elastic cohesive link and the explicit loop against hand calculations.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "demix/analysis/strain_fit.hpp"
+#include "demix/core/error.hpp"
+#include "demix/dem/time_step.hpp"
+#include "demix/mesh/gmsh_mesher.hpp"
+#include "demix/packing/sphere_padder.hpp"
+#include "demix/solver/dem_solver.hpp"
+
+using namespace demix;
+
+namespace {
+
+MicroMacroParams concrete() { return {30e9, 0.2, 4.0, 1.0, 1.0}; }
+
+// Two spheres of radii 1 and 2 mm, 3 mm apart along x, linked.
+struct Pair {
+  Particles p;
+  CohesiveLinks l;
+  Pair() {
+    Assembly a;
+    a.add(Vec3(0, 0, 0), 1e-3, 1);
+    a.add(Vec3(3e-3, 0, 0), 2e-3, 1);
+    p = Particles::fromAssembly(a, 2400);
+    l = createLinks(p, 1.01, concrete());
+  }
+  LinkForces update(double dt) {
+    return updateElasticLink(l.state[0], p.position[0], p.position[1], p.velocity[0], p.velocity[1],
+                             p.angularVelocity[0], p.angularVelocity[1], dt);
+  }
+};
+
+}  // namespace
+
+TEST(ElasticLink, StiffnessOfEquationOne) {
+  // S_int = pi (1 mm)^2, D = 3 mm; (1 + 4) / (1 (1.2) + 1 (1 - 0.8)) = 5 / 1.4.
+  LinkStiffness k = linkStiffness(concrete(), 1e-3, 2e-3, 3e-3);
+  const double kn = 30e9 * std::numbers::pi * 1e-6 / 3e-3 * 5.0 / 1.4;
+  EXPECT_NEAR(k.normal, kn, 1e-9 * kn);
+  EXPECT_NEAR(k.shear, kn * 0.2 / 1.2, 1e-9 * kn);
+}
+
+TEST(ElasticLink, BadParametersNameTheKey) {
+  auto msg = [](MicroMacroParams p) {
+    try {
+      validate(p);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  MicroMacroParams p = concrete();
+  p.poissonRatio = 0.5;
+  EXPECT_NE(msg(p).find("material.poisson_ratio"), std::string::npos);
+  p = concrete();
+  p.youngModulus = 0;
+  EXPECT_NE(msg(p).find("material.young_modulus"), std::string::npos);
+  p = concrete();
+  p.beta = -3;
+  EXPECT_NE(msg(p).find("non-positive normal stiffness"), std::string::npos);
+  p = concrete();
+  p.alpha = 6;  // 1 - alpha nu < 0
+  EXPECT_NE(msg(p).find("negative shear stiffness"), std::string::npos);
+}
+
+TEST(ElasticLink, TensionAndCompression) {
+  Pair pair;
+  const double kn = pair.l.state[0].kn, delta = 1e-7;
+  pair.p.position[1].x() += delta;
+  LinkForces f = pair.update(1e-8);
+  EXPECT_NEAR(f.normalForce, kn * delta, 1e-6 * kn * delta);
+  EXPECT_NEAR(f.forceOnI.x(), kn * delta, 1e-6 * kn * delta);  // I is pulled towards J
+  EXPECT_NEAR(f.couple.norm(), 0.0, 1e-20);
+  pair.p.position[1].x() -= 2 * delta;
+  f = pair.update(1e-8);
+  EXPECT_NEAR(f.forceOnI.x(), -kn * delta, 1e-6 * kn * delta);  // pushed away
+}
+
+TEST(ElasticLink, ShearForceTorquesAndMomentBalance) {
+  Pair pair;
+  const double ks = pair.l.state[0].ks, v = 0.01, dt = 1e-7;
+  pair.p.velocity[1] = Vec3(0, v, 0);  // J slides along y
+  LinkForces f = pair.update(dt);
+  EXPECT_NEAR(f.forceOnI.y(), ks * v * dt, 1e-9 * ks * v * dt);
+  EXPECT_NEAR(f.forceOnI.x(), 0.0, 1e-12);
+  // couple = D (n x F_s) = 3 mm * ks v dt along z; torques split by the radii.
+  EXPECT_NEAR(f.couple.z(), 3e-3 * ks * v * dt, 1e-9 * 3e-3 * ks * v * dt);
+  const double share = pair.l.state[0].shareI;
+  EXPECT_DOUBLE_EQ(share, 1.0 / 3.0);
+  // Moment balance about the origin: x_i x F + x_j x (-F) + T_i + T_j = 0.
+  Vec3 m = pair.p.position[0].cross(f.forceOnI) - pair.p.position[1].cross(f.forceOnI) + f.couple;
+  EXPECT_LT(m.norm(), 1e-12 * f.couple.norm() + 1e-30);
+  // Spinning I about z moves its lever end (1 mm) along y like J's slide, opposite sign.
+  Pair spin;
+  spin.p.angularVelocity[0] = Vec3(0, 0, v / 1e-3);
+  LinkForces g = spin.update(dt);
+  EXPECT_NEAR(g.forceOnI.y(), -ks * v * dt, 1e-9 * ks * v * dt);
+}
+
+TEST(ElasticLink, RigidRotationCreatesNoForceAndCarriesAnExistingOne) {
+  Pair pair;
+  const double dt = 1e-7;
+  // Load in shear along z first, then stop.
+  pair.p.velocity[1] = Vec3(0, 0, 0.02);
+  pair.update(dt);
+  pair.p.velocity[1] = Vec3::Zero();
+  const Vec3 fs0 = pair.l.state[0].shearForce;
+  ASSERT_GT(fs0.norm(), 0);
+  // Rigid rotation of the pair about y through I, omega = 100 rad/s, 2000 steps:
+  // exact positions, velocities omega x r at mid-step, spins omega.
+  const Vec3 omega(0, 100.0, 0);
+  const Vec3 r0 = pair.p.position[1] - pair.p.position[0];
+  LinkForces f{};
+  double angle = 0;
+  for (int s = 0; s < 2000; ++s) {
+    angle += omega.norm() * dt;
+    Eigen::AngleAxisd R(angle, omega.normalized()), Rmid(angle - 0.5 * omega.norm() * dt, omega.normalized());
+    pair.p.position[1] = pair.p.position[0] + R * r0;
+    pair.p.velocity[1] = omega.cross(Rmid * r0);
+    pair.p.angularVelocity[0] = pair.p.angularVelocity[1] = omega;
+    f = pair.update(dt);
+  }
+  const Eigen::AngleAxisd R(angle, omega.normalized());
+  // Round-off only: the length is kept to machine precision.
+  EXPECT_NEAR(f.normalForce, 0.0, 1e-12 * pair.l.state[0].kn * pair.l.state[0].restLength);
+  // The shear force turned with the pair, magnitude kept (0.1 % over 0.02 rad).
+  EXPECT_NEAR(pair.l.state[0].shearForce.norm(), fs0.norm(), 1e-3 * fs0.norm());
+  EXPECT_LT((pair.l.state[0].shearForce - R * fs0).norm(), 2e-3 * fs0.norm());
+}
+
+TEST(ElasticLink, SpinAboutTheAxisTurnsTheShearForce) {
+  Pair pair;
+  pair.p.velocity[1] = Vec3(0, 0.02, 0);
+  pair.update(1e-7);
+  pair.p.velocity[1] = Vec3::Zero();
+  const Vec3 fs0 = pair.l.state[0].shearForce;
+  // Both spheres spin together about x (the link axis): no relative motion.
+  pair.p.angularVelocity[0] = pair.p.angularVelocity[1] = Vec3(1000, 0, 0);
+  for (int s = 0; s < 1000; ++s) pair.update(1e-6);  // 1 rad
+  const Vec3 expected = Eigen::AngleAxisd(1.0, Vec3::UnitX()) * fs0;
+  EXPECT_LT((pair.l.state[0].shearForce - expected).norm(), 2e-3 * fs0.norm());
+}
+
+namespace {
+Assembly smallSample() {
+  ShapeSpec box;
+  box.size = {0.05, 0.05, 0.1};
+  TetMesh mesh = meshShape(box, 0.05 / 3);
+  return padMesh(mesh, PaddingParams{});
+}
+
+DemSolver vibratingSample(const Assembly& a) {
+  Particles p = Particles::fromAssembly(a, 2400);
+  CohesiveLinks l = createLinks(p, 1.2, concrete());
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0, 0.01);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.velocity[i] = Vec3(g(rng), g(rng), g(rng));
+    p.angularVelocity[i] = Vec3(g(rng), g(rng), g(rng)) / p.radius[i];
+  }
+  double dt = 0.5 * criticalTimeStep(p, l).critical;
+  return DemSolver(std::move(p), std::move(l), {}, dt);
+}
+}  // namespace
+
+TEST(ExplicitLoop, FreeVibrationConservesEnergy) {
+  // No damping, no load: kinetic + elastic stays constant over many periods
+  // of the highest modes (2000 steps at half the critical step).
+  Assembly a = smallSample();
+  DemSolver s = vibratingSample(a);
+  const Energies e0 = s.energies();
+  double lo = 1e300, hi = 0;
+  for (int k = 0; k < 40; ++k) {
+    s.run(50);
+    Energies e = s.energies();
+    lo = std::min(lo, e.kinetic + e.elastic);
+    hi = std::max(hi, e.kinetic + e.elastic);
+  }
+  const double total0 = e0.kinetic + e0.elastic;
+  EXPECT_GT(s.energies().elastic, 0.1 * total0);  // energy did flow into the links
+  // Central differences with half-step velocities: a bounded O(dt^2) wobble, stated at 3 %.
+  EXPECT_LT(hi / total0 - 1, 0.03);
+  EXPECT_GT(lo / total0 - 1, -0.03);
+}
+
+TEST(ExplicitLoop, SameBitsOnOneAndTwoThreads) {
+  Assembly a = smallSample();
+  auto runWith = [&](int threads) {
+    omp_set_num_threads(threads);
+    DemSolver s = vibratingSample(a);
+    s.run(300);
+    return std::make_pair(s.particles().position, s.energies().elastic);
+  };
+  auto one = runWith(1);
+  auto two = runWith(2);
+  omp_set_num_threads(omp_get_num_procs());
+  ASSERT_EQ(one.first.size(), two.first.size());
+  for (std::size_t i = 0; i < one.first.size(); ++i)
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(one.first[i][c], two.first[i][c]) << "particle " << i;
+  EXPECT_EQ(one.second, two.second);
+}
+
+TEST(StrainFit, RecoversAnAffineField) {
+  Assembly a = smallSample();
+  Particles p = Particles::fromAssembly(a, 2400);
+  Eigen::Matrix3d G;
+  G << 1e-4, 2e-5, 0, -3e-5, -2e-5, 1e-5, 0, 4e-5, 5e-5;
+  for (std::size_t i = 0; i < p.size(); ++i) p.position[i] = p.initialPosition[i] + G * p.initialPosition[i] + Vec3(1, 2, 3) * 1e-6;
+  StrainFit f = fitStrain(p);
+  EXPECT_LT((f.gradient - G).norm(), 1e-12);
+  EXPECT_LT((f.strain - 0.5 * (G + G.transpose())).norm(), 1e-12);
+}
