@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_padding bench_padding.cpp)
 target_link_libraries(bench_padding PRIVATE demix benchmark::benchmark)
+add_executable(bench_dem_step bench_dem_step.cpp)
+target_link_libraries(bench_dem_step PRIVATE demix benchmark::benchmark)

@@ -31,7 +31,7 @@ struct Pair {
     l = createLinks(p, 1.01, concrete());
   }
   LinkForces update(double dt) {
-    return updateElasticLink(l.state[0], p.position[0], p.position[1], p.velocity[0], p.velocity[1],
+    return updateElasticLink(l.state[0], l.shareI[0], p.position[0], p.position[1], p.velocity[0], p.velocity[1],
                              p.angularVelocity[0], p.angularVelocity[1], dt);
   }
 };
@@ -89,13 +89,14 @@ TEST(ElasticLink, ShearForceTorquesAndMomentBalance) {
   LinkForces f = pair.update(dt);
   EXPECT_NEAR(f.forceOnI.y(), ks * v * dt, 1e-9 * ks * v * dt);
   EXPECT_NEAR(f.forceOnI.x(), 0.0, 1e-12);
-  // couple = D (n x F_s) = 3 mm * ks v dt along z; torques split by the radii.
-  EXPECT_NEAR(f.couple.z(), 3e-3 * ks * v * dt, 1e-9 * 3e-3 * ks * v * dt);
-  const double share = pair.l.state[0].shareI;
+  // Lever arms split D = 3 mm in the ratio of the radii: 1 mm on I, 2 mm on J.
+  const double fs = ks * v * dt, share = pair.l.shareI[0];
   EXPECT_DOUBLE_EQ(share, 1.0 / 3.0);
+  EXPECT_NEAR(share * f.couple.z(), 1e-3 * fs, 1e-9 * 1e-3 * fs);
+  EXPECT_NEAR((1 - share) * f.couple.z(), 2e-3 * fs, 1e-9 * 2e-3 * fs);
   // Moment balance about the origin: x_i x F + x_j x (-F) + T_i + T_j = 0.
   Vec3 m = pair.p.position[0].cross(f.forceOnI) - pair.p.position[1].cross(f.forceOnI) + f.couple;
-  EXPECT_LT(m.norm(), 1e-12 * f.couple.norm() + 1e-30);
+  EXPECT_LT(m.norm(), 1e-12 * 3e-3 * fs);
   // Spinning I about z moves its lever end (1 mm) along y like J's slide, opposite sign.
   Pair spin;
   spin.p.angularVelocity[0] = Vec3(0, 0, v / 1e-3);

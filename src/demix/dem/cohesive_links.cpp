@@ -10,13 +10,15 @@ CohesiveLinks createLinks(const Particles& p, double range, const MicroMacroPara
   l.ends = findPairs(p.position, p.radius, range);
   const std::size_t n = l.ends.size();
   l.state.resize(n);
+  l.shareI.resize(n);
   l.forces.assign(n, LinkForces{0.0, Vec3::Zero(), Vec3::Zero()});
   for (std::size_t k = 0; k < n; ++k) {
     auto [i, j] = l.ends[k];
     const Vec3 d = p.position[j] - p.position[i];
     const double len = d.norm();
     LinkStiffness s = linkStiffness(params, p.radius[i], p.radius[j], len);
-    l.state[k] = {s.normal, s.shear, len, p.radius[i] / (p.radius[i] + p.radius[j]), d / len, Vec3::Zero()};
+    l.state[k] = {s.normal, s.shear, len, Vec3::Zero()};
+    l.shareI[k] = p.radius[i] / (p.radius[i] + p.radius[j]);
   }
   l.adjacencyStart.assign(p.size() + 1, 0);
   for (auto [i, j] : l.ends) {

@@ -12,6 +12,7 @@ namespace demix {
 struct CohesiveLinks {
   std::vector<std::array<int, 2>> ends;  ///< (I, J), I < J
   std::vector<LinkState> state;          ///< constants and history per link
+  std::vector<double> shareI;            ///< R_I / (R_I + R_J): lever arm split [-]
   std::vector<LinkForces> forces;        ///< result of the last update
   /// Per particle, its links in CSR form: entries link * 2 + (0 if the
   /// particle is I, 1 if J), in increasing link order.

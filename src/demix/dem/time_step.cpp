@@ -11,7 +11,7 @@ TimeStepEstimate criticalTimeStep(const Particles& p, const CohesiveLinks& l) {
     auto [i, j] = l.ends[k];
     const LinkState& s = l.state[k];
     const double kmax = std::max(s.kn, s.ks);
-    const double ai = s.shareI * s.restLength, aj = s.restLength - ai;
+    const double ai = l.shareI[k] * s.restLength, aj = s.restLength - ai;
     kt[i] += kmax;
     kt[j] += kmax;
     // A rotation of I moves its lever end by a_i theta, coupled to J's rotation.

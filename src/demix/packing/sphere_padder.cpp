@@ -354,11 +354,40 @@ RadiusRange resolveRadii(const TetMesh& mesh, const PaddingParams& p) {
   return r;
 }
 
+namespace {
+// Interleave the low 21 bits of x, y, z (Morton / Z-order code).
+std::uint64_t spreadBits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+// Spheres in Z-order of cells of edge 2 rmax, so that neighbours in space
+// are neighbours in memory for every later loop over spheres and links.
+Assembly spatiallySorted(const Assembly& a, const Box3& box, double cell) {
+  std::vector<std::pair<std::uint64_t, int>> key(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    Vec3 c = (a.center[i] - box.lo) / cell;
+    key[i] = {spreadBits(std::uint64_t(std::max(0.0, c.x()))) | spreadBits(std::uint64_t(std::max(0.0, c.y()))) << 1 |
+                  spreadBits(std::uint64_t(std::max(0.0, c.z()))) << 2,
+              int(i)};
+  }
+  std::sort(key.begin(), key.end());
+  Assembly out;
+  for (auto [k, i] : key) out.add(a.center[i], a.radius[i], a.group[i]);
+  return out;
+}
+}  // namespace
+
 Assembly padMesh(const TetMesh& mesh, const PaddingParams& params, PaddingReport* report) {
   RadiusRange r = resolveRadii(mesh, params);
   PaddingReport local;
   Padder padder(mesh, params, r);
-  Assembly a = padder.run(local);
+  Assembly a = spatiallySorted(padder.run(local), mesh.bounds(), 2 * r.rmax);
   if (report) *report = local;
   return a;
 }

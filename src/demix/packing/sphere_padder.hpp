@@ -33,6 +33,7 @@ struct PaddingReport {
 };
 
 /// Pad `mesh` (finalized). Deterministic for given mesh and parameters.
+/// Spheres come in Z-order of space (memory locality for the DEM loops).
 /// Guarantees: every radius in [rmin, rmax], every sphere inside the mesh
 /// volume (centre inside, distance to the boundary >= R (1 - tol)), pair
 /// overlaps below overlapTolerance (R_i + R_j).

@@ -42,6 +42,7 @@ void DemSolver::computeLinkForces() {
   const auto* ends = l_.ends.data();
   auto* state = l_.state.data();
   auto* out = l_.forces.data();
+  const double* share = l_.shareI.data();
   const Vec3* x = p_.position.data();
   const Vec3* v = p_.velocity.data();
   const Vec3* w = p_.angularVelocity.data();
@@ -49,18 +50,24 @@ void DemSolver::computeLinkForces() {
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const int i = ends[k][0], j = ends[k][1];
-    out[k] = updateElasticLink(state[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
+    out[k] = updateElasticLink(state[k], share[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
   }
 }
 
-void DemSolver::gatherForces() {
+void DemSolver::prepareZones() {
+  for (std::size_t z = 0; z < zones_.size(); ++z)
+    zoneVelocity_[z] = (zones_[z].displacementAt(time_ + dt_) - zones_[z].displacementAt(time_)) / dt_;
+}
+
+// Sum the link forces on each particle (in the fixed order of its links),
+// then advance it: free components by Newton, imposed ones by their zone.
+void DemSolver::gatherAndIntegrate() {
   const auto n = std::ptrdiff_t(p_.size());
   const int* start = l_.adjacencyStart.data();
   const int* adj = l_.adjacency.data();
   const LinkForces* f = l_.forces.data();
-  const LinkState* s = l_.state.data();
-  Vec3* force = p_.force.data();
-  Vec3* torque = p_.torque.data();
+  const double* share = l_.shareI.data();
+  const double dt = dt_;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     Vec3 F = Vec3::Zero(), T = Vec3::Zero();
@@ -68,50 +75,43 @@ void DemSolver::gatherForces() {
       const int k = adj[e] >> 1;
       if (adj[e] & 1) {  // this particle is J
         F -= f[k].forceOnI;
-        T += (1.0 - s[k].shareI) * f[k].couple;
+        T += (1.0 - share[k]) * f[k].couple;
       } else {
         F += f[k].forceOnI;
-        T += s[k].shareI * f[k].couple;
+        T += share[k] * f[k].couple;
       }
     }
-    force[i] = F;
-    torque[i] = T;
+    p_.force[i] = F;
+    p_.torque[i] = T;
+    Vec3& v = p_.velocity[i];
+    v += (dt / p_.mass[i]) * F;
+    if (const int z = zoneOf_[i]; z >= 0)
+      for (int a = 0; a < 3; ++a)
+        if (zones_[z].imposed[a]) v[a] = zoneVelocity_[z][a];
+    p_.angularVelocity[i] += (dt / p_.inertia[i]) * T;
+    p_.position[i] += dt * v;
   }
 }
 
+// What holds each zone on its path acts on the sample with minus the link
+// forces on its particles; its power over the step is the zones' work.
 void DemSolver::updateReactions() {
   for (std::size_t z = 0; z < zones_.size(); ++z) {
     Zone& zone = zones_[z];
     Vec3 r = Vec3::Zero();
     for (int i : zone.members)
       if (zoneOf_[i] == int(z)) r += p_.force[i];
-    zone.reaction = -r;  // what holds the zone in place acts on the sample
-    zoneVelocity_[z] = (zone.displacementAt(time_ + dt_) - zone.displacementAt(time_)) / dt_;
+    zone.reaction = -r;
     for (int a = 0; a < 3; ++a)
       if (zone.imposed[a]) work_ += zone.reaction[a] * zoneVelocity_[z][a] * dt_;
   }
 }
 
-void DemSolver::integrate() {
-  const auto n = std::ptrdiff_t(p_.size());
-  const double dt = dt_;
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    Vec3& v = p_.velocity[i];
-    v += (dt / p_.mass[i]) * p_.force[i];
-    if (const int z = zoneOf_[i]; z >= 0)
-      for (int a = 0; a < 3; ++a)
-        if (zones_[z].imposed[a]) v[a] = zoneVelocity_[z][a];
-    p_.angularVelocity[i] += (dt / p_.inertia[i]) * p_.torque[i];
-    p_.position[i] += dt * v;
-  }
-}
-
 void DemSolver::step() {
   computeLinkForces();
-  gatherForces();
+  prepareZones();
+  gatherAndIntegrate();
   updateReactions();
-  integrate();
   time_ += dt_;
   ++steps_;
 }

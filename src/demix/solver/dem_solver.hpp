@@ -1,7 +1,8 @@
 #pragma once
 // The explicit central-difference time loop of the DEM. One step reads as
-// its phases: link forces -> gather per particle -> zone reactions ->
-// integrate (imposed components follow their zone) -> work of the zones.
+// its phases: link forces -> zone velocities -> per particle, gather its
+// link forces and integrate (imposed components follow their zone) ->
+// zone reactions and work.
 // Loops over links and over particles run in parallel with OpenMP; each
 // writes only its own entries and sums in a fixed order, so results are the
 // same bit for bit on any number of threads. A step allocates nothing.
@@ -40,9 +41,9 @@ class DemSolver {
 
  private:
   void computeLinkForces();
-  void gatherForces();
+  void prepareZones();
+  void gatherAndIntegrate();
   void updateReactions();
-  void integrate();
 
   Particles p_;
   CohesiveLinks l_;

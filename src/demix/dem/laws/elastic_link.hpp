@@ -3,6 +3,8 @@
 // from macroscopic E, nu and the packing parameters alpha, beta, gamma, and
 // the incremental, objective force update. Pure functions, inlined in the
 // link loop (no virtual call per link).
+#include <cmath>
+
 #include "demix/core/vec3.hpp"
 
 namespace demix {
@@ -33,39 +35,42 @@ LinkStiffness linkStiffness(const MicroMacroParams& p, double ri, double rj, dou
 struct LinkState {
   double kn, ks;         ///< stiffnesses [N/m]
   double restLength;     ///< D_init [m]
-  double shareI;         ///< R_I / (R_I + R_J): where the link is cut into lever arms [-]
-  Vec3 normal;           ///< unit normal at the previous step (I towards J)
   Vec3 shearForce;       ///< tangential force on I [N]
 };
 
-/// Result of one update: force on I (on J: minus it) and torques.
+/// Result of one update: force on I (on J: minus it) and the torques.
+/// With the lever arms a_I = shareI D and a_J = D - a_I, the torques are
+/// a_I n x F_s on I and a_J n x F_s on J: shareI `couple` and
+/// (1 - shareI) `couple`; together they balance the moment of the forces.
 struct LinkForces {
   double normalForce;  ///< F_n, positive in tension [N]
   Vec3 forceOnI;       ///< F_n n + F_s [N]
-  Vec3 couple;         ///< D (n x F_s): torque on I = shareI couple, on J = (1 - shareI) couple [N m]
+  Vec3 couple;         ///< D n x F_s [N m]
 };
 
 /// Advance the link over dt given positions at t and velocities at t - dt/2.
-/// The stored shear force is carried along with the pair's rotation (change
-/// of normal, then the mean spin about it), so that a rigid motion of the
-/// pair creates no force and rotates an existing one with it. Lever arms
-/// split the current length D in the ratio of the radii, so a rigid rotation
-/// gives no tangential relative velocity at the split point.
-inline LinkForces updateElasticLink(LinkState& s, const Vec3& xi, const Vec3& xj, const Vec3& vi, const Vec3& vj,
-                                    const Vec3& wi, const Vec3& wj, double dt) {
+/// `shareI` = R_I / (R_I + R_J) cuts the current length D into lever arms,
+/// so that a rigid rotation gives no tangential relative velocity at the cut.
+/// The stored shear force follows the pair's rotation: projected on the new
+/// tangent plane with its magnitude kept (the change of normal, to first
+/// order), then turned by the mean spin about the normal. A rigid motion of
+/// the pair thus creates no force and carries an existing one along.
+inline LinkForces updateElasticLink(LinkState& s, double shareI, const Vec3& xi, const Vec3& xj, const Vec3& vi,
+                                    const Vec3& vj, const Vec3& wi, const Vec3& wj, double dt) {
   const Vec3 d = xj - xi;
   const double len = d.norm();
   const Vec3 n = d / len;
   Vec3 fs = s.shearForce;
-  fs += (s.normal.cross(n)).cross(fs);           // follow the change of normal
-  fs += (0.5 * dt * (wi + wj).dot(n)) * n.cross(fs);  // follow the mean spin about it
-  fs -= fs.dot(n) * n;                           // stay in the tangent plane
-  const double ai = s.shareI * len, aj = len - ai;
+  const double before = fs.squaredNorm();
+  fs -= fs.dot(n) * n;
+  const double after = fs.squaredNorm();
+  if (after > 0) fs *= std::sqrt(before / after);
+  fs += (0.5 * dt * (wi + wj).dot(n)) * n.cross(fs);
+  const double ai = shareI * len, aj = len - ai;
   const Vec3 vrel = (vj - aj * wj.cross(n)) - (vi + ai * wi.cross(n));
   const Vec3 vt = vrel - vrel.dot(n) * n;
   fs += (s.ks * dt) * vt;
   s.shearForce = fs;
-  s.normal = n;
   const double fn = s.kn * (len - s.restLength);
   return {fn, fn * n + fs, len * n.cross(fs)};
 }
