@@ -1,6 +1,7 @@
 # libdemix: one library, folders are layers (see docs/architecture.md).
 add_library(demix
   demix/analysis/strain_fit.cpp
+  demix/calibration/elastic_calibration.cpp
   demix/core/error.cpp
   demix/dem/cohesive_links.cpp
   demix/dem/laws/elastic_link.cpp
@@ -23,6 +24,7 @@ add_library(demix
   demix/io/scenario.cpp
   demix/io/summary.cpp
   demix/io/vtk_output.cpp
+  demix/io/vtk_series.cpp
   demix/io/output_dir.cpp
 )
 target_include_directories(demix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -180,7 +180,8 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   Scenario s;
   s.path = path;
   s.title = r.string("title", "");
-  for (const char* sec : {"geometry", "packing", "material", "loading", "output"}) r.markSection(sec);
+  for (const char* sec : {"geometry", "packing", "material", "dem", "loading", "calibration", "output"})
+    r.markSection(sec);
 
   // [geometry]
   auto& g = s.geometry;
@@ -231,20 +232,80 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   p.seed = std::uint64_t(r.integer("packing.seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   p.maxFillPasses = int(r.integer("packing.max_fill_passes", 12, 1, 1000));
   s.interactionRange = r.number("packing.interaction_range", 1.2, 1.0, 3.0);
+  if (r.has("packing.assembly")) {
+    fs::path a(r.string("packing.assembly", ""));
+    if (a.is_relative()) a = fs::path(path).parent_path() / a;
+    s.assemblyFile = a.lexically_normal().string();
+  }
 
   // [material]: read now so that mistakes surface before any long work.
   auto& m = s.material;
   if (r.has("material.density")) m.density = r.number("material.density", 0, 0, kInf, true);
   if (r.has("material.young_modulus")) m.youngModulus = r.number("material.young_modulus", 0, 0, kInf, true);
   if (r.has("material.poisson_ratio")) m.poissonRatio = r.number("material.poisson_ratio", 0, -1, 0.5, true, true);
+  for (auto [key, field] : {std::pair{"material.alpha", &m.alpha}, {"material.beta", &m.beta}, {"material.gamma", &m.gamma}})
+    if (r.has(key)) *field = r.number(key, 0, -kInf, kInf);
+  if (r.has("material.calibration")) {
+    if (m.alpha || m.beta || m.gamma)
+      r.fail(root.at_path("material.calibration").node(), "material.calibration",
+             "give alpha, beta, gamma or a calibration file, not both");
+    fs::path c(r.string("material.calibration", ""));
+    if (c.is_relative()) c = fs::path(path).parent_path() / c;
+    m.calibration = c.lexically_normal().string();
+    readCalibration(m.calibration, m);
+  }
+
+  // [dem]
+  s.dem.timeStep = r.number("dem.time_step", 0, 0, kInf);
+  s.dem.timeStepSafety = r.number("dem.time_step_safety", 0.5, 0, 1, true);
+
+  // [loading]
+  auto& L = s.loading;
+  L.test = r.string("loading.test", "", {"compression", "tension", "shear"});
+  auto axisOf = [&](const std::string& key, const std::string& def) {
+    return r.string(key, def, {"x", "y", "z"})[0] - 'x';
+  };
+  L.axis = axisOf("loading.axis", "z");
+  L.shearDirection = axisOf("loading.shear_direction", L.axis == 0 ? "y" : "x");
+  if (L.shearDirection == L.axis)
+    r.fail(root.at_path("loading.shear_direction").node(), "loading.shear_direction",
+           "must differ from loading.axis (the normal of the sheared faces)");
+  L.strain = r.number("loading.strain", 1e-4, 0, 0.1, true);
+  L.duration = r.number("loading.duration", 0, 0, kInf);
+  L.transits = r.number("loading.transits", 20, 1, 1e4);
+  L.hold = r.number("loading.hold", 0, 0, 100);
+  L.zoneThickness = r.number("loading.zone_thickness", 0, 0, kInf);
+
+  // [calibration]
+  s.calibration.tolerance = r.number("calibration.tolerance", 0.005, 0, 0.5, true);
+  s.calibration.maxIterations = int(r.integer("calibration.max_iterations", 12, 1, 100));
 
   // [output]
   s.output.directory = r.string("output.directory", s.output.directory);
   s.output.vtk = r.boolean("output.vtk", true);
   s.output.plots = r.boolean("output.plots", true);
+  s.output.frames = int(r.integer("output.frames", 10, 0, 100000));
+  s.output.samples = int(r.integer("output.samples", 200, 1, 10000000));
 
   r.rejectUnknown();
   return s;
+}
+
+void readCalibration(const std::string& path, MaterialSection& into) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": calibration file not found");
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw InputError::at(path, long(e.source().begin.line), "", "not valid TOML: " + std::string(e.description()));
+  }
+  for (auto [key, field] : {std::pair{"alpha", &into.alpha}, {"beta", &into.beta}, {"gamma", &into.gamma}}) {
+    auto v = root.at_path(std::string("material.") + key).value<double>();
+    if (!v) throw InputError::at(path, 0, std::string("material.") + key, "missing in the calibration file");
+    *field = *v;
+  }
 }
 
 double targetElementSize(const Scenario& s) {

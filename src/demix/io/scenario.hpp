@@ -24,12 +24,37 @@ struct MaterialSection {
   std::optional<double> density;       ///< [kg/m^3]
   std::optional<double> youngModulus;  ///< [Pa]
   std::optional<double> poissonRatio;  ///< [-]
+  std::optional<double> alpha, beta, gamma;  ///< packing parameters of Eq. (1) [-]
+  std::string calibration;             ///< file with alpha, beta, gamma (from `demix calibrate`)
+};
+
+struct DemSection {
+  double timeStep = 0;          ///< [s]; 0: automatic
+  double timeStepSafety = 0.5;  ///< fraction of the critical step [-]
+};
+
+struct LoadingSection {
+  std::string test;             ///< "", "compression", "tension", "shear"
+  int axis = 2;                 ///< loading axis (shear: normal of the sheared faces)
+  int shearDirection = 0;       ///< shear: direction of sliding
+  double strain = 1e-4;         ///< magnitude of the imposed strain [-]
+  double duration = 0;          ///< ramp [s]; 0: from `transits`
+  double transits = 20;         ///< ramp as P-wave transits over the sample [-]
+  double hold = 0;              ///< extra time after the ramp, fraction of it [-]
+  double zoneThickness = 0;     ///< loaded slabs [m]; 0: 2 Rmax
+};
+
+struct CalibrationSection {
+  double tolerance = 0.005;     ///< relative, on E and nu [-]
+  int maxIterations = 12;
 };
 
 struct OutputSection {
   std::string directory = "demix-out";  ///< results folder, relative to the working directory
-  bool vtk = true;                      ///< spheres.vtu, mesh.vtu
+  bool vtk = true;                      ///< spheres.vtu, mesh.vtu; series of frames for runs
   bool plots = true;                    ///< PNG plots through matplotlib
+  int frames = 10;                      ///< ParaView frames over a run
+  int samples = 200;                    ///< rows of the time series over a run
 };
 
 struct Scenario {
@@ -37,8 +62,12 @@ struct Scenario {
   std::string title;
   GeometrySection geometry;
   PaddingParams packing;
+  std::string assemblyFile;       ///< packing.assembly: use this assembly instead of padding
   double interactionRange = 1.2;  ///< links join pairs closer than this x (R_I + R_J) [-]
   MaterialSection material;
+  DemSection dem;
+  LoadingSection loading;
+  CalibrationSection calibration;
   OutputSection output;
 };
 
@@ -48,5 +77,8 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
 
 /// The element size a scenario asks for, given the padding radii (if set).
 double targetElementSize(const Scenario& s);
+
+/// Read alpha, beta, gamma from a calibration file written by `demix calibrate`.
+void readCalibration(const std::string& path, MaterialSection& into);
 
 }  // namespace demix

@@ -1,6 +1,9 @@
 #include "demix/mesh/gmsh_mesher.hpp"
 
 #include <gmsh.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include <algorithm>
 #include <filesystem>
@@ -14,21 +17,34 @@ namespace demix {
 
 namespace {
 
-// Gmsh keeps global state: one session at a time, always finalized.
+// Gmsh keeps global state: one session at a time, always finalized. Its
+// General.NumThreads sets the process-wide OpenMP thread count, so the
+// count is restored when the session ends.
 class GmshSession {
  public:
   GmshSession() {
+#ifdef _OPENMP
+    threads_ = omp_get_max_threads();
+#endif
     gmsh::initialize(0, nullptr, false);
     gmsh::option::setNumber("General.Terminal", 0);
     gmsh::option::setNumber("General.NumThreads", 1);  // deterministic meshes
     gmsh::logger::start();
   }
-  ~GmshSession() { gmsh::finalize(); }
+  ~GmshSession() {
+    gmsh::finalize();
+#ifdef _OPENMP
+    omp_set_num_threads(threads_);
+#endif
+  }
   std::string lastError() {
     std::string e;
     gmsh::logger::getLastError(e);
     return e;
   }
+
+ private:
+  int threads_ = 1;
 };
 
 // Pull nodes, tets (with volume groups) and boundary triangles (with surface

@@ -1,0 +1,18 @@
+#pragma once
+// One function per subcommand; each returns the exit status.
+#include <string>
+#include <vector>
+
+namespace demix::cli {
+
+struct CommonArgs {
+  std::string scenario, output;
+  std::vector<std::string> overrides;
+};
+
+int pack(const CommonArgs& a);
+int run(const CommonArgs& a);
+int calibrate(const CommonArgs& a);
+int metrics(const std::string& assembly, const std::string& mesh, double range);
+
+}  // namespace demix::cli

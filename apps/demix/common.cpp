@@ -1,0 +1,149 @@
+#include "common.hpp"
+
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+
+#include "demix/core/error.hpp"
+#include "demix/io/assembly_file.hpp"
+#include "demix/io/summary.hpp"
+#include "demix/mesh/gmsh_mesher.hpp"
+#include "demix/packing/sphere_padder.hpp"
+
+namespace fs = std::filesystem;
+
+namespace demix::cli {
+
+namespace {
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+Assembly obtainAssembly(const Scenario& s, TetMesh& mesh, nlohmann::json& info) {
+  if (!s.assemblyFile.empty()) {
+    Assembly a = loadAssembly(s.assemblyFile);
+    info["assembly"] = s.assemblyFile;
+    return a;
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  double h = 0;
+  if (s.geometry.shape == "mesh_file") {
+    mesh = readGmshFile(s.geometry.meshFile);
+  } else {
+    h = targetElementSize(s);
+    fmt::print(stderr, "demix: meshing {} with element size {:.4g} m\n", s.geometry.shape, h);
+    mesh = meshShape(s.geometry.spec, h);
+  }
+  const double tMesh = secondsSince(t0);
+  EdgeStats edges = edgeStats(mesh);
+  RadiusRange radii = resolveRadii(mesh, s.packing);
+  fmt::print(stderr, "demix: {} nodes, {} tets, mean edge {:.4g} m; radii [{:.4g}, {:.4g}] m\n", mesh.n_nodes(),
+             mesh.n_tets(), edges.mean, radii.rmin, radii.rmax);
+  auto t1 = std::chrono::steady_clock::now();
+  PaddingReport report;
+  Assembly a = padMesh(mesh, s.packing, &report);
+  const double tPad = secondsSince(t1);
+  info["mesh"] = {{"source", s.geometry.shape == "mesh_file" ? s.geometry.meshFile : s.geometry.shape},
+                  {"element_size", h},
+                  {"nodes", mesh.n_nodes()},
+                  {"tets", mesh.n_tets()},
+                  {"boundary_faces", mesh.boundaryFaces.size()},
+                  {"volume", mesh.volume()},
+                  {"edges", toJson(edges)}};
+  info["padding"] = {{"rmin", radii.rmin},
+                     {"rmax", radii.rmax},
+                     {"seed", s.packing.seed},
+                     {"overlap_tolerance", s.packing.overlapTolerance},
+                     {"stages", toJson(report)}};
+  info["timing"] = {{"mesh_seconds", tMesh}, {"pad_seconds", tPad}};
+  fmt::print(stderr, "demix: {} spheres in {:.2f} s\n", a.size(), tPad);
+  return a;
+}
+
+MicroMacroParams materialParams(const Scenario& s) {
+  const auto& m = s.material;
+  auto need = [&](const std::optional<double>& v, const char* key) {
+    if (!v) throw InputError(s.path + ": key 'material." + key + "' is required (" +
+                             (std::string(key).size() <= 5 ? "or material.calibration = \"file\" from demix calibrate"
+                                                           : "in SI units") +
+                             ")");
+    return *v;
+  };
+  MicroMacroParams p;
+  p.youngModulus = need(m.youngModulus, "young_modulus");
+  p.poissonRatio = need(m.poissonRatio, "poisson_ratio");
+  p.alpha = need(m.alpha, "alpha");
+  p.beta = need(m.beta, "beta");
+  p.gamma = need(m.gamma, "gamma");
+  try {
+    validate(p);
+  } catch (const InputError& e) {
+    throw InputError(s.path + ": " + e.what());
+  }
+  return p;
+}
+
+DemControls demControls(const Scenario& s) {
+  DemControls c;
+  if (!s.material.density) throw InputError(s.path + ": key 'material.density' is required [kg/m^3]");
+  c.density = *s.material.density;
+  c.interactionRange = s.interactionRange;
+  c.timeStep = s.dem.timeStep;
+  c.timeStepSafety = s.dem.timeStepSafety;
+  c.samples = s.output.samples;
+  c.frames = s.output.vtk ? s.output.frames : 0;
+  return c;
+}
+
+LabTestSpec labTestSpec(const Scenario& s) {
+  const auto& L = s.loading;
+  if (L.test.empty())
+    throw InputError(s.path + ": key 'loading.test' is required: \"compression\", \"tension\" or \"shear\"");
+  LabTestSpec t;
+  t.kind = L.test == "shear" ? LabTestSpec::Kind::Shear : LabTestSpec::Kind::Uniaxial;
+  t.axis = L.axis;
+  t.shearDirection = L.shearDirection;
+  t.strain = L.test == "compression" ? -L.strain : L.strain;
+  t.duration = L.duration;
+  t.transits = L.transits;
+  t.hold = L.hold;
+  t.zoneThickness = L.zoneThickness;
+  return t;
+}
+
+nlohmann::json toJson(const LabTestResult& r) {
+  return {{"young_modulus", r.youngModulus},
+          {"poisson_ratio", r.poissonRatio},
+          {"shear_modulus", r.shearModulus},
+          {"stress", r.stress},
+          {"strain", r.strain},
+          {"kinetic_to_elastic", r.kineticToElastic},
+          {"max_kinetic_to_elastic", r.maxKineticToElastic},
+          {"time_step", r.timeStep},
+          {"critical_time_step", r.criticalTimeStep},
+          {"time_step_limited_by", r.timeStepRotational ? "rotation" : "translation"},
+          {"steps", r.steps},
+          {"duration", r.duration},
+          {"particles", r.particles},
+          {"links", r.links},
+          {"links_per_particle", r.particles ? 2.0 * double(r.links) / double(r.particles) : 0.0},
+          {"strain_tensor",
+           {{r.fit.strain(0, 0), r.fit.strain(0, 1), r.fit.strain(0, 2)},
+            {r.fit.strain(1, 0), r.fit.strain(1, 1), r.fit.strain(1, 2)},
+            {r.fit.strain(2, 0), r.fit.strain(2, 1), r.fit.strain(2, 2)}}}};
+}
+
+void runPlotScript(const std::string& script, const std::string& dir) {
+  std::string scripts = std::getenv("DEMIX_SCRIPTS_DIR") ? std::getenv("DEMIX_SCRIPTS_DIR") : DEMIX_SCRIPTS_DIR;
+  std::string python = std::getenv("DEMIX_PYTHON")            ? std::getenv("DEMIX_PYTHON")
+                       : fs::exists("/usr/bin/python3") ? "/usr/bin/python3"
+                                                        : "python3";
+  std::string cmd = fmt::format("'{}' '{}/{}' '{}'", python, scripts, script, dir);
+  if (std::system(cmd.c_str()) != 0)
+    throw InputError(fmt::format("plotting failed ({}); install python3-matplotlib or set output.plots = false", cmd));
+}
+
+}  // namespace demix::cli

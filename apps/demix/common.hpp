@@ -1,0 +1,29 @@
+#pragma once
+// What the commands share: from a scenario to an assembly, a material, a test.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "demix/io/scenario.hpp"
+#include "demix/mesh/tet_mesh.hpp"
+#include "demix/packing/assembly.hpp"
+#include "demix/solver/lab_test.hpp"
+
+namespace demix::cli {
+
+/// The scenario's assembly: packing.assembly if given, else mesh + pad.
+/// Fills `info` with what was done (mesh, padding, timings).
+Assembly obtainAssembly(const Scenario& s, TetMesh& mesh, nlohmann::json& info);
+
+/// E, nu, alpha, beta, gamma; InputError naming the first missing key.
+MicroMacroParams materialParams(const Scenario& s);
+/// Density, interaction range, time step; InputError naming missing keys.
+DemControls demControls(const Scenario& s);
+/// The virtual test of [loading]; InputError if loading.test is missing.
+LabTestSpec labTestSpec(const Scenario& s);
+
+nlohmann::json toJson(const LabTestResult& r);
+
+/// Run scripts/<script> DIR with Debian's python3 (DEMIX_PYTHON overrides).
+void runPlotScript(const std::string& script, const std::string& dir);
+
+}  // namespace demix::cli

@@ -1,0 +1,131 @@
+#include "demix/io/vtk_series.hpp"
+
+#include <fmt/format.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include <fstream>
+
+#include "demix/core/error.hpp"
+
+namespace demix {
+
+namespace {
+
+vtkNew<vtkDoubleArray> vectorArray(const char* name, std::size_t n) {
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(3);
+  a->SetNumberOfTuples(vtkIdType(n));
+  return a;
+}
+
+void write(vtkUnstructuredGrid* grid, const std::string& path) {
+  vtkNew<vtkXMLUnstructuredGridWriter> w;
+  w->SetFileName(path.c_str());
+  w->SetInputData(grid);
+  w->SetDataModeToAppended();
+  w->EncodeAppendedDataOff();
+  if (w->Write() != 1) throw InputError(path + ": cannot write VTK file");
+}
+
+vtkNew<vtkPoints> pointsOf(const Particles& p) {
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(vtkIdType(p.size()));
+  for (std::size_t i = 0; i < p.size(); ++i) pts->SetPoint(vtkIdType(i), p.position[i].data());
+  return pts;
+}
+
+}  // namespace
+
+void writeParticlesVtu(const Particles& p, const std::string& path) {
+  const std::size_t n = p.size();
+  auto disp = vectorArray("displacement", n);
+  auto vel = vectorArray("velocity", n);
+  auto force = vectorArray("force", n);
+  vtkNew<vtkDoubleArray> radius;
+  radius->SetName("radius");
+  radius->SetNumberOfValues(vtkIdType(n));
+  vtkNew<vtkIntArray> id;
+  id->SetName("id");
+  id->SetNumberOfValues(vtkIdType(n));
+  vtkNew<vtkCellArray> cells;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 u = p.position[i] - p.initialPosition[i];
+    disp->SetTuple(vtkIdType(i), u.data());
+    vel->SetTuple(vtkIdType(i), p.velocity[i].data());
+    force->SetTuple(vtkIdType(i), p.force[i].data());
+    radius->SetValue(vtkIdType(i), p.radius[i]);
+    id->SetValue(vtkIdType(i), int(i));
+    vtkIdType v = vtkIdType(i);
+    cells->InsertNextCell(1, &v);
+  }
+  vtkNew<vtkUnstructuredGrid> g;
+  g->SetPoints(pointsOf(p));
+  g->SetCells(VTK_VERTEX, cells);
+  for (vtkDataArray* a : {static_cast<vtkDataArray*>(disp), static_cast<vtkDataArray*>(vel),
+                          static_cast<vtkDataArray*>(force), static_cast<vtkDataArray*>(radius),
+                          static_cast<vtkDataArray*>(id)})
+    g->GetPointData()->AddArray(a);
+  g->GetPointData()->SetActiveScalars("radius");
+  write(g, path);
+}
+
+void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string& path) {
+  vtkNew<vtkCellArray> cells;
+  vtkNew<vtkDoubleArray> fn;
+  fn->SetName("normal_force");
+  fn->SetNumberOfValues(vtkIdType(l.size()));
+  auto fs = vectorArray("tangential_force", l.size());
+  for (std::size_t k = 0; k < l.size(); ++k) {
+    vtkIdType ids[2] = {l.ends[k][0], l.ends[k][1]};
+    cells->InsertNextCell(2, ids);
+    fn->SetValue(vtkIdType(k), l.forces[k].normalForce);
+    fs->SetTuple(vtkIdType(k), l.state[k].shearForce.data());
+  }
+  vtkNew<vtkUnstructuredGrid> g;
+  g->SetPoints(pointsOf(p));
+  g->SetCells(VTK_LINE, cells);
+  g->GetCellData()->AddArray(fn);
+  g->GetCellData()->AddArray(fs);
+  write(g, path);
+}
+
+PvdSeries::PvdSeries(std::filesystem::path dir, std::string name) : dir_(std::move(dir)), name_(std::move(name)) {
+  std::filesystem::create_directories(dir_ / "frames");
+}
+
+void PvdSeries::writeFrame(double time, int frame, const Particles& p, const CohesiveLinks& l) {
+  const std::string spheres = fmt::format("frames/spheres_{:05d}.vtu", frame);
+  const std::string links = fmt::format("frames/links_{:05d}.vtu", frame);
+  writeParticlesVtu(p, (dir_ / spheres).string());
+  writeLinksVtu(p, l, (dir_ / links).string());
+  entries_.push_back({time, 0, spheres});
+  entries_.push_back({time, 1, links});
+  writeIndex();
+}
+
+void PvdSeries::writeIndex() const {
+  std::ofstream out(dir_ / (name_ + ".pvd"));
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
+  for (const auto& e : entries_)
+    out << fmt::format("    <DataSet timestep=\"{:.9g}\" part=\"{}\" file=\"{}\"/>\n", e.time, e.part, e.file);
+  out << "  </Collection>\n</VTKFile>\n";
+  if (!out) throw InputError((dir_ / (name_ + ".pvd")).string() + ": cannot write");
+}
+
+std::vector<std::string> PvdSeries::files() const {
+  std::vector<std::string> f{name_ + ".pvd"};
+  for (const auto& e : entries_) f.push_back(e.file);
+  return f;
+}
+
+}  // namespace demix

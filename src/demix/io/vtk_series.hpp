@@ -1,0 +1,38 @@
+#pragma once
+// A ParaView time series: one .pvd file indexing frames of .vtu files,
+// spheres (displacement, velocity, force) and links (line cells with their
+// normal and tangential forces), so that one file opens the whole run.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "demix/dem/cohesive_links.hpp"
+#include "demix/dem/particles.hpp"
+
+namespace demix {
+
+class PvdSeries {
+ public:
+  /// Frames go to `dir`/frames/, the index to `dir`/`name`.pvd.
+  PvdSeries(std::filesystem::path dir, std::string name);
+  /// Write the spheres and links at `time` as frame number `frame`.
+  void writeFrame(double time, int frame, const Particles& p, const CohesiveLinks& l);
+  /// Rewrite the index (after every frame, so it is valid if a run stops).
+  void writeIndex() const;
+  std::vector<std::string> files() const;
+
+ private:
+  std::filesystem::path dir_;
+  std::string name_;
+  struct Entry {
+    double time;
+    int part;
+    std::string file;
+  };
+  std::vector<Entry> entries_;
+};
+
+void writeParticlesVtu(const Particles& p, const std::string& path);
+void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string& path);
+
+}  // namespace demix
