@@ -91,3 +91,63 @@ TEST_F(Cli, BadInputFailsWithOneMessageAndNoResult) {
   }
   EXPECT_EQ(demix("pack nowhere.toml").status, 2);
 }
+
+TEST_F(Cli, RunAndCalibrateOnASmallSample) {
+  write("c.toml",
+        "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n"
+        "[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\n"
+        "[loading]\ntest = \"compression\"\ntransits = 10\n[calibration]\ntolerance = 0.01\n"
+        "[output]\ndirectory = \"cal\"\nframes = 2\n");
+  CommandResult c = demix("calibrate c.toml");
+  ASSERT_EQ(c.status, 0) << c.err;
+  ASSERT_TRUE(fs::exists(dir_ / "cal/calibration.toml"));
+  CommandResult r = demix("run c.toml --set 'material.calibration=\"cal/calibration.toml\"' -o run");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(std::ifstream(dir_ / "run/summary.json"));
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_NEAR(j["result"]["young_modulus"].get<double>(), 30e9, 0.01 * 30e9);
+  EXPECT_NEAR(j["result"]["poisson_ratio"].get<double>(), 0.2, 0.01 * 0.2);
+  for (const char* f : {"series.csv", "dem.pvd", "frames/spheres_00000.vtu", "frames/links_00001.vtu", "curves.png"})
+    EXPECT_TRUE(fs::exists(dir_ / "run" / f)) << f;
+}
+
+TEST_F(Cli, UnstableRunStopsAndKeepsItsGoodOutput) {
+  write("u.toml",
+        "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n"
+        "[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\nalpha = 4\nbeta = 3\ngamma = 3\n"
+        "[dem]\ntime_step = 2e-6\n[loading]\ntest = \"tension\"\n[output]\ndirectory = \"u\"\nplots = false\n");
+  CommandResult r = demix("run u.toml");
+  EXPECT_EQ(r.status, 4) << r.err;
+  EXPECT_NE(r.err.find("went unstable at step"), std::string::npos) << r.err;
+  auto j = nlohmann::json::parse(std::ifstream(dir_ / "u/summary.json"));
+  EXPECT_EQ(j["status"], "unstable");
+  EXPECT_TRUE(fs::exists(dir_ / "u/series.csv"));
+}
+
+TEST_F(Cli, RunNamesMissingOrBadKeys) {
+  const std::string base = "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n";
+  struct Case {
+    std::string extra, expected;
+  };
+  const std::vector<Case> cases = {
+      {"[material]\nyoung_modulus = 30e9\npoisson_ratio = 0.2\nalpha = 4\nbeta = 3\ngamma = 3\n[loading]\ntest = \"compression\"\n",
+       "key 'material.density' is required"},
+      {"[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\n[loading]\ntest = \"compression\"\n",
+       "key 'material.alpha' is required"},
+      {"[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\nalpha = 4\nbeta = -9\ngamma = 1\n"
+       "[loading]\ntest = \"compression\"\n",
+       "non-positive normal stiffness"},
+      {"[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.7\n", "key 'material.poisson_ratio'"},
+      {"[material]\ndensity = -1\n", "key 'material.density'"},
+      {"[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\nalpha = 4\nbeta = 3\ngamma = 3\n"
+       "[loading]\ntest = \"compression\"\nzone_thickness = 1e-6\n",
+       "selects no DE"},
+  };
+  for (const auto& c : cases) {
+    write("bad.toml", base + c.extra + "[output]\ndirectory = \"out\"\n");
+    CommandResult r = demix("run bad.toml");
+    EXPECT_EQ(r.status, 2) << c.extra << r.err;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out")) << c.extra;
+  }
+}

@@ -1,14 +1,13 @@
 #include "demix/core/error.hpp"
 
+#include <fmt/format.h>
+
 namespace demix {
 
-InputError InputError::at(const std::string& file, long line, const std::string& key,
-                          const std::string& expected) {
-  std::string m = file;
-  if (line > 0) m += ":" + std::to_string(line);
-  if (!key.empty()) m += ": key '" + key + "'";
-  m += ": " + expected;
-  return InputError(m);
+InputError InputError::at(const std::string& file, long line, const std::string& key, const std::string& expected) {
+  std::string where = line > 0 ? fmt::format("{}:{}", file, line) : file;
+  if (!key.empty()) where += fmt::format(": key '{}'", key);
+  return InputError(fmt::format("{}: {}", where, expected));
 }
 
 }  // namespace demix

@@ -136,7 +136,11 @@ void applyOverride(toml::table& root, const std::string& assignment) {
   auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set " + assignment + ": expected KEY=VALUE, like geometry.tets_per_edge=5");
-  std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  auto trim = [](std::string t) {
+    const auto b = t.find_first_not_of(" \t"), e = t.find_last_not_of(" \t");
+    return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
+  };
+  std::string key = trim(assignment.substr(0, eq)), value = trim(assignment.substr(eq + 1));
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value, std::string_view("--set " + assignment));

@@ -15,16 +15,16 @@ int faceAxis(const std::string& face) { return face[0] - 'x'; }
 bool faceIsMax(const std::string& face) { return face.substr(1) == "max"; }
 }  // namespace
 
-Vec3 Zone::displacementAt(double t) const {
+double Zone::profile(double t) const {
   const double T = duration;
-  if (velocity) {
-    if (T <= 0) return *velocity * t;
-    if (t < T) return *velocity * (0.5 * t - 0.5 * T / kPi * std::sin(kPi * t / T));
-    return *velocity * (t - 0.5 * T);
+  if (velocityMode) {
+    if (T <= 0) return t;
+    if (t < T) return 0.5 * t - 0.5 * T / kPi * std::sin(kPi * t / T);
+    return t - 0.5 * T;
   }
-  if (T <= 0 || t >= T) return displacement;
+  if (T <= 0 || t >= T) return 1.0;
   const double x = t / T;
-  return displacement * (x - std::sin(2 * kPi * x) / (2 * kPi));
+  return x - std::sin(2 * kPi * x) / (2 * kPi);
 }
 
 Zone makeZone(const ZoneSpec& s, const Particles& p, const TetMesh* mesh) {
@@ -32,7 +32,9 @@ Zone makeZone(const ZoneSpec& s, const Particles& p, const TetMesh* mesh) {
   z.name = s.name;
   z.imposed = s.imposed;
   z.displacement = s.displacement;
-  z.velocity = s.velocity;
+  z.gradient = s.gradient;
+  z.centre = s.centre;
+  z.velocityMode = s.velocityMode;
   z.duration = s.duration;
   Box3 box;
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "demix/core/vec3.hpp"
 #include "demix/dem/particles.hpp"
 #include "demix/mesh/tet_mesh.hpp"
@@ -17,28 +19,35 @@ struct ZoneSpec {
   std::string face;              ///< "xmin" ... "zmax": a slab of the sample's bounding box
   std::string group;             ///< or a mesh physical group (surface: within thickness of it; volume: inside)
   double thickness = 0;          ///< slab / surface layer thickness [m]
-  Vec3 displacement{Vec3::Zero()};  ///< displacement reached at the end of the ramp [m]
-  std::optional<Vec3> velocity;  ///< or a velocity reached at the end of the ramp [m/s]
+  Vec3 displacement{Vec3::Zero()};  ///< uniform part of the motion [m] (velocity mode: [m/s])
+  Eigen::Matrix3d gradient{Eigen::Matrix3d::Zero()};  ///< affine part: + gradient (x0 - centre) [-] ([1/s])
+  Vec3 centre{Vec3::Zero()};        ///< [m]
+  bool velocityMode = false;        ///< the motion is a velocity reached at the end of the ramp
   std::array<bool, 3> imposed{true, true, true};  ///< which components are imposed
   double duration = 0;           ///< ramp duration [s]
   std::string source;            ///< where it was defined, for messages
 };
 
-/// A zone ready for the time loop.
+/// A zone ready for the time loop. Particle i of the zone follows
+/// motionOf(x0_i) profile(t): a uniform and an affine part (for a pure
+/// shear imposed on all faces, say), times a smooth ramp.
 struct Zone {
   std::string name;
   std::vector<int> members;             ///< particle indices, increasing
   std::array<bool, 3> imposed{true, true, true};
   Vec3 displacement{Vec3::Zero()};
-  std::optional<Vec3> velocity;
+  Eigen::Matrix3d gradient{Eigen::Matrix3d::Zero()};
+  Vec3 centre{Vec3::Zero()};
+  bool velocityMode = false;
   double duration = 0;
   Vec3 reaction{Vec3::Zero()};          ///< force the zone applies to the rest of the sample [N]
   double area = 0;                      ///< loaded section, for stresses [m^2]
 
-  /// Imposed displacement at time t. Displacement mode: smooth ramp
-  /// u s(t/T), s(x) = x - sin(2 pi x) / (2 pi), at rest at both ends.
-  /// Velocity mode: v (1 - cos(pi t/T)) / 2 then v, integrated.
-  Vec3 displacementAt(double t) const;
+  Vec3 motionOf(const Vec3& x0) const { return displacement + gradient * (x0 - centre); }
+  /// Displacement mode: s(t/T) with s(x) = x - sin(2 pi x) / (2 pi), from
+  /// rest to rest, 1 after T. Velocity mode: the integral of the ramp
+  /// (1 - cos(pi t/T)) / 2, then t - T/2 [s].
+  double profile(double t) const;
 };
 
 /// Select the DEs of a zone. Throws InputError naming the zone if it selects none.

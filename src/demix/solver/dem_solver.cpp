@@ -34,7 +34,7 @@ DemSolver::DemSolver(Particles particles, CohesiveLinks links, std::vector<Zone>
   for (std::size_t z = 0; z < zones_.size(); ++z)
     for (int i : zones_[z].members)
       if (zoneOf_[i] < 0) zoneOf_[i] = int(z);
-  zoneVelocity_.assign(zones_.size(), Vec3::Zero());
+  zoneRate_.assign(zones_.size(), 0.0);
 }
 
 void DemSolver::computeLinkForces() {
@@ -56,7 +56,7 @@ void DemSolver::computeLinkForces() {
 
 void DemSolver::prepareZones() {
   for (std::size_t z = 0; z < zones_.size(); ++z)
-    zoneVelocity_[z] = (zones_[z].displacementAt(time_ + dt_) - zones_[z].displacementAt(time_)) / dt_;
+    zoneRate_[z] = (zones_[z].profile(time_ + dt_) - zones_[z].profile(time_)) / dt_;
 }
 
 // Sum the link forces on each particle (in the fixed order of its links),
@@ -85,9 +85,11 @@ void DemSolver::gatherAndIntegrate() {
     p_.torque[i] = T;
     Vec3& v = p_.velocity[i];
     v += (dt / p_.mass[i]) * F;
-    if (const int z = zoneOf_[i]; z >= 0)
+    if (const int z = zoneOf_[i]; z >= 0) {
+      const Vec3 imposed = zones_[z].motionOf(p_.initialPosition[i]) * zoneRate_[z];
       for (int a = 0; a < 3; ++a)
-        if (zones_[z].imposed[a]) v[a] = zoneVelocity_[z][a];
+        if (zones_[z].imposed[a]) v[a] = imposed[a];
+    }
     p_.angularVelocity[i] += (dt / p_.inertia[i]) * T;
     p_.position[i] += dt * v;
   }
@@ -99,11 +101,14 @@ void DemSolver::updateReactions() {
   for (std::size_t z = 0; z < zones_.size(); ++z) {
     Zone& zone = zones_[z];
     Vec3 r = Vec3::Zero();
-    for (int i : zone.members)
-      if (zoneOf_[i] == int(z)) r += p_.force[i];
+    for (int i : zone.members) {
+      if (zoneOf_[i] != int(z)) continue;
+      r += p_.force[i];
+      const Vec3 v = zone.motionOf(p_.initialPosition[i]) * zoneRate_[z];
+      for (int a = 0; a < 3; ++a)
+        if (zone.imposed[a]) work_ -= p_.force[i][a] * v[a] * dt_;
+    }
     zone.reaction = -r;
-    for (int a = 0; a < 3; ++a)
-      if (zone.imposed[a]) work_ += zone.reaction[a] * zoneVelocity_[z][a] * dt_;
   }
 }
 

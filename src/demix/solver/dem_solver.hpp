@@ -49,7 +49,7 @@ class DemSolver {
   CohesiveLinks l_;
   std::vector<Zone> zones_;
   std::vector<int> zoneOf_;            // per particle: zone index or -1
-  std::vector<Vec3> zoneVelocity_;     // imposed velocity over the current step, per zone
+  std::vector<double> zoneRate_;       // d profile / dt over the current step, per zone
   double dt_, time_ = 0, work_ = 0;
   long steps_ = 0;
 };

@@ -56,23 +56,38 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
   const double wave = std::sqrt(material.youngModulus / c.density);
   const double ramp = spec.duration > 0 ? spec.duration : spec.transits * length / wave;
 
-  std::vector<ZoneSpec> specs(2);
-  for (int side = 0; side < 2; ++side) {
-    ZoneSpec& z = specs[side];
-    z.name = side ? "top" : "bottom";
-    z.face = faceName(a, side == 1);
+  std::vector<ZoneSpec> specs;
+  const Vec3 centre = 0.5 * (box.lo + box.hi);
+  auto slab = [&](const char* name, int axis, bool hi) {
+    ZoneSpec z;
+    z.name = name;
+    z.face = faceName(axis, hi);
     z.thickness = thickness;
     z.duration = ramp;
+    z.centre = centre;
     z.source = "loading";
-    if (spec.kind == LabTestSpec::Kind::Uniaxial) {
-      // Both ends move half the elongation along the axis; lateral motion free.
+    return z;
+  };
+  if (spec.kind == LabTestSpec::Kind::Uniaxial) {
+    // Both ends move half the elongation along the axis; lateral motion free.
+    for (int side = 0; side < 2; ++side) {
+      ZoneSpec z = slab(side ? "top" : "bottom", a, side == 1);
       z.imposed = {false, false, false};
       z.imposed[a] = true;
       z.displacement[a] = (side ? 0.5 : -0.5) * spec.strain * length;
-    } else {
-      // Bottom held, top slides along shearDirection; all components imposed.
-      if (side) z.displacement[spec.shearDirection] = spec.strain * length;
+      specs.push_back(z);
     }
+  } else {
+    // Pure shear imposed on every face: u = H (x0 - centre) with
+    // H(d, a) = H(a, d) = gamma / 2, so the sample deforms homogeneously.
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    H(spec.shearDirection, a) = H(a, spec.shearDirection) = 0.5 * spec.strain;
+    specs.push_back(slab("bottom", a, false));
+    specs.push_back(slab("top", a, true));
+    for (int b = 0; b < 3; ++b)
+      if (b != a)
+        for (int side = 0; side < 2; ++side) specs.push_back(slab(faceName(b, side == 1), b, side == 1));
+    for (auto& z : specs) z.gradient = H;
   }
   std::vector<Zone> zones;
   for (const auto& s : specs) zones.push_back(makeZone(s, p, nullptr));
@@ -94,7 +109,8 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     const Zone& bottom = s.zones()[0];
     const Zone& top = s.zones()[1];
     if (spec.kind == LabTestSpec::Kind::Uniaxial) return 0.5 * (top.reaction[a] - bottom.reaction[a]) / top.area;
-    return top.reaction[spec.shearDirection] / top.area;
+    // Shear traction on the two faces normal to the axis, averaged.
+    return 0.5 * (top.reaction[spec.shearDirection] - bottom.reaction[spec.shearDirection]) / top.area;
   };
   const long sampleEvery = std::max(1L, steps / std::max(1, c.samples));
   const long frameEvery = c.frames > 0 ? std::max(1L, steps / c.frames) : 0;
@@ -118,10 +134,7 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
       const double ratio = e.kinetic / std::max(e.elastic, energyFloor);
       if (solver.time() > 0.5 * ramp) r.maxKineticToElastic = std::max(r.maxKineticToElastic, ratio);
       if (sampleNow && obs.sample) {
-        double nominal = solver.zones()[1].displacementAt(solver.time())[spec.kind == LabTestSpec::Kind::Uniaxial
-                                                                             ? a
-                                                                             : spec.shearDirection] /
-                         (spec.kind == LabTestSpec::Kind::Uniaxial ? 0.5 * length : length);
+        const double nominal = spec.strain * solver.zones()[1].profile(solver.time());
         obs.sample(solver, {nominal, stressNow(solver), e});
       }
       if (s == steps) r.kineticToElastic = ratio;

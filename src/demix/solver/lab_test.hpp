@@ -1,7 +1,8 @@
 #pragma once
 // Virtual laboratory tests on a DE sample in the elastic regime: uniaxial
-// compression/tension and simple shear, loaded slowly through slabs of DEs at
-// two opposite faces, with the quasi-static check of the seed (kinetic
+// compression/tension (slabs of DEs at two opposite faces move along the
+// axis, free laterally) and pure shear (the affine shear field imposed on
+// slabs at all faces), loaded slowly, with the quasi-static check of the seed (kinetic
 // energy small against elastic energy). Used by `demix run` and by the
 // calibration.
 #include <functional>
@@ -17,7 +18,7 @@ struct LabTestSpec {
   enum class Kind { Uniaxial, Shear } kind = Kind::Uniaxial;
   int axis = 2;               ///< uniaxial: loading axis; shear: normal of the sheared faces
   int shearDirection = 0;     ///< shear: direction of the top face's displacement
-  double strain = -1e-4;      ///< uniaxial: dL / L (negative: compression); shear: dx / H
+  double strain = -1e-4;      ///< uniaxial: dL / L (negative: compression); shear: engineering gamma = 2 eps
   double duration = 0;        ///< ramp [s]; 0: `transits` P-wave transits over the sample
   double transits = 20;       ///< [-]
   double hold = 0.0;          ///< extra time after the ramp, as a fraction of it [-]
