@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <numbers>
 #include <random>
 
@@ -14,6 +17,16 @@
 #include "demix/solver/dem_solver.hpp"
 
 using namespace demix;
+
+// Count C++ heap allocations, to check that a time step makes none.
+static std::atomic<long> gAllocations{0};
+void* operator new(std::size_t n) {
+  ++gAllocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -205,6 +218,25 @@ TEST(ExplicitLoop, SameBitsOnOneAndTwoThreads) {
   for (std::size_t i = 0; i < one.first.size(); ++i)
     for (int c = 0; c < 3; ++c) ASSERT_EQ(one.first[i][c], two.first[i][c]) << "particle " << i;
   EXPECT_EQ(one.second, two.second);
+}
+
+TEST(ExplicitLoop, AStepAllocatesNothing) {
+  Assembly a = smallSample();
+  Particles p = Particles::fromAssembly(a, 2400);
+  ZoneSpec top;
+  top.name = "top";
+  top.face = "zmax";
+  top.thickness = 0.01;
+  top.displacement = Vec3(0, 0, 1e-6);
+  top.duration = 1e-4;
+  std::vector<Zone> zones{makeZone(top, p, nullptr)};
+  CohesiveLinks l = createLinks(p, 1.2, concrete());
+  const double dt = 0.5 * criticalTimeStep(p, l).critical;
+  DemSolver s(std::move(p), std::move(l), std::move(zones), dt);
+  s.run(5);
+  const long before = gAllocations.load();
+  s.run(200);
+  EXPECT_EQ(gAllocations.load(), before);
 }
 
 TEST(StrainFit, RecoversAnAffineField) {
