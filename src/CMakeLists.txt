@@ -10,6 +10,8 @@ add_library(demix
   demix/loading/zones.cpp
   demix/solver/dem_solver.cpp
   demix/solver/lab_test.cpp
+  demix/solver/time_loop.cpp
+  demix/solver/zone_run.cpp
   demix/core/progress.cpp
   demix/geometry/cell_grid.cpp
   demix/geometry/domain.cpp

@@ -1,13 +1,17 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Unit tests, one executable per module; labels let `ctest -L unit` pick them.
+# One executable per module; `ctest -L unit` or `ctest -L regression` picks a tier.
 function(demix_test name)
   add_executable(${name} ${ARGN})
+  set(label unit)
+  if(ARGN MATCHES "^regression/")
+    set(label regression)
+  endif()
   target_link_libraries(${name} PRIVATE demix GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE DEMIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                             DEMIX_BINARY="$<TARGET_FILE:demix_cli>")
-  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 demix_test(test_geometry unit/test_geometry.cpp)

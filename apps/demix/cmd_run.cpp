@@ -12,14 +12,97 @@
 #include "demix/io/output_dir.hpp"
 #include "demix/io/summary.hpp"
 #include "demix/io/vtk_series.hpp"
+#include "demix/solver/zone_run.hpp"
 
 namespace demix::cli {
+
+namespace {
+
+nlohmann::json materialJson(const MicroMacroParams& m, const DemControls& c) {
+  return {{"young_modulus", m.youngModulus}, {"poisson_ratio", m.poissonRatio}, {"alpha", m.alpha},
+          {"beta", m.beta},  {"gamma", m.gamma}, {"density", c.density}, {"interaction_range", c.interactionRange}};
+}
+
+// [[loading.zone]] for loading.duration: reactions of every zone over time.
+int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroParams& material,
+                 const DemControls& controls) {
+  OutputDir out(args.output.empty() ? s.output.directory : args.output);
+  TetMesh mesh;
+  nlohmann::json info;
+  Assembly a = obtainAssembly(s, mesh, info);
+  auto csv = fmt::output_file(out.file("series.csv").string());
+  csv.print("time,kinetic_energy,elastic_energy,work");
+  for (const auto& z : s.loading.zones) csv.print(",{0}_fx,{0}_fy,{0}_fz", z.name);
+  csv.print("\n");
+  std::unique_ptr<PvdSeries> series;
+  if (s.output.vtk && controls.frames > 0) series = std::make_unique<PvdSeries>(out.file(""), "dem");
+  std::unique_ptr<Progress> progress;
+  LoopHooks hooks;
+  hooks.sample = [&](const DemSolver& solver, const Energies& e) {
+    csv.print("{:.9g},{:.9g},{:.9g},{:.9g}", solver.time(), e.kinetic, e.elastic, e.work);
+    for (const auto& z : solver.zones()) csv.print(",{:.9g},{:.9g},{:.9g}", z.reaction.x(), z.reaction.y(), z.reaction.z());
+    csv.print("\n");
+  };
+  if (series) hooks.frame = [&](const DemSolver& solver, int frame) {
+      series->writeFrame(solver.time(), frame, solver.particles(), solver.links());
+    };
+  hooks.progress = [&](long step, long total) {
+    if (!progress) progress = std::make_unique<Progress>("zones", std::size_t(total));
+    progress->update(std::size_t(step));
+  };
+  nlohmann::json j = {{"command", "run"}, {"demix_version", DEMIX_VERSION}, {"scenario", args.scenario},
+                      {"title", s.title}, {"test", "zones"}, {"material", materialJson(material, controls)}};
+  j.update(info);
+  ZoneRunResult r;
+  try {
+    r = runZones(a, material, s.loading.zones, s.loading.duration, controls, mesh.n_tets() ? &mesh : nullptr, hooks);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    if (progress) progress->finish();
+    csv.close();
+    j["status"] = "unstable";
+    j["error"] = e.what();
+    writeJson(j, out.file("summary.json").string());
+    out.commit();
+    fmt::print(stderr, "demix: error: {}\ndemix: output up to the last good step in {}/\n", e.what(),
+               out.finalPath().string());
+    return 4;
+  }
+  if (progress) progress->finish();
+  csv.close();
+  nlohmann::json zones = nlohmann::json::array();
+  for (std::size_t z = 0; z < r.zoneNames.size(); ++z)
+    zones.push_back({{"name", r.zoneNames[z]},
+                     {"particles", r.zoneSizes[z]},
+                     {"reaction", {r.reactions[z].x(), r.reactions[z].y(), r.reactions[z].z()}}});
+  j["status"] = "ok";
+  j["result"] = {{"zones", zones},
+                 {"kinetic_energy", r.energies.kinetic},
+                 {"elastic_energy", r.energies.elastic},
+                 {"work", r.energies.work},
+                 {"time_step", r.timeStep},
+                 {"critical_time_step", r.criticalTimeStep},
+                 {"steps", r.steps},
+                 {"particles", r.particles},
+                 {"links", r.links}};
+  j["files"] = {"series.csv"};
+  if (series)
+    for (const auto& f : series->files()) j["files"].push_back(f);
+  writeJson(j, out.file("summary.json").string());
+  out.commit();
+  fmt::print(stderr, "demix: {} steps; results in {}/\n", r.steps, out.finalPath().string());
+  return 0;
+}
+
+}  // namespace
 
 int run(const CommonArgs& args) {
   Scenario s = loadScenario(args.scenario, args.overrides);
   // Check every parameter before any long work.
   MicroMacroParams material = materialParams(s);
   DemControls controls = demControls(s);
+  if (s.loading.test == "zones") return runWithZones(s, args, material, controls);
   LabTestSpec spec = labTestSpec(s);
   OutputDir out(args.output.empty() ? s.output.directory : args.output);
   TetMesh mesh;
@@ -47,14 +130,7 @@ int run(const CommonArgs& args) {
 
   nlohmann::json j = {{"command", "run"}, {"demix_version", DEMIX_VERSION}, {"scenario", args.scenario},
                       {"title", s.title}, {"test", s.loading.test},
-                      {"material",
-                       {{"young_modulus", material.youngModulus},
-                        {"poisson_ratio", material.poissonRatio},
-                        {"alpha", material.alpha},
-                        {"beta", material.beta},
-                        {"gamma", material.gamma},
-                        {"density", controls.density},
-                        {"interaction_range", controls.interactionRange}}}};
+                      {"material", materialJson(material, controls)}};
   j.update(info);
   auto t0 = std::chrono::steady_clock::now();
   LabTestResult r;

@@ -151,3 +151,40 @@ TEST_F(Cli, RunNamesMissingOrBadKeys) {
     EXPECT_FALSE(fs::exists(dir_ / "out")) << c.extra;
   }
 }
+
+TEST_F(Cli, ZonesFromFacesAndMeshGroups) {
+  write("z.toml",
+        "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n"
+        "[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\nalpha = 3.8\nbeta = 2.8\ngamma = 2.8\n"
+        "[loading]\ntest = \"zones\"\nduration = 1e-4\n"
+        "[[loading.zone]]\nname = \"base\"\ngroup = \"zmin\"\nthickness = 0.005\n"
+        "[[loading.zone]]\nname = \"head\"\nface = \"zmax\"\nthickness = 0.005\ndisplacement = [0, 0, -1e-5]\n"
+        "components = \"z\"\nramp = 8e-5\n[output]\ndirectory = \"z\"\nframes = 0\n");
+  CommandResult r = demix("run z.toml");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(std::ifstream(dir_ / "z/summary.json"));
+  const auto& zones = j["result"]["zones"];
+  ASSERT_EQ(zones.size(), 2u);
+  // The base holds the column up, the head pushes it down: opposite axial forces.
+  EXPECT_GT(zones[0]["reaction"][2].get<double>(), 0);
+  EXPECT_LT(zones[1]["reaction"][2].get<double>(), 0);
+  // Energy balance: the work of the zones is what the sample holds.
+  const double work = j["result"]["work"], stored = j["result"]["elastic_energy"].get<double>() +
+                                                     j["result"]["kinetic_energy"].get<double>();
+  EXPECT_NEAR(stored, work, 0.02 * work);
+  // A zone key that does not exist, and a zone that selects nothing.
+  write("bad.toml", "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n"
+                    "[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\nalpha = 3.8\nbeta = 2.8\n"
+                    "gamma = 2.8\n[loading]\ntest = \"zones\"\nduration = 1e-4\n"
+                    "[[loading.zone]]\nname = \"head\"\nface = \"zmax\"\nthickness = 0.005\nspeed = 3\n");
+  r = demix("run bad.toml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("key 'loading.zone[1].speed'"), std::string::npos) << r.err;
+  write("bad.toml", "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n"
+                    "[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\nalpha = 3.8\nbeta = 2.8\n"
+                    "gamma = 2.8\n[loading]\ntest = \"zones\"\nduration = 1e-4\n"
+                    "[[loading.zone]]\nname = \"pin\"\ngroup = \"no_such_group\"\nthickness = 0.005\n");
+  r = demix("run bad.toml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no physical group 'no_such_group'"), std::string::npos) << r.err;
+}

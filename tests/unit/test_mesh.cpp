@@ -46,6 +46,15 @@ TEST(Shapes, BoxVolumeAreaAndGroups) {
   EXPECT_NEAR(edgeStats(m).mean, 0.025, 0.25 * 0.025);
 }
 
+TEST(Shapes, SmallBoxStillNamesItsFaces) {
+  // OCC pads bounding boxes by 1e-7 m: faces of a 1 cm box must still be told apart.
+  ShapeSpec box;
+  box.size = {0.01, 0.01, 0.02};
+  TetMesh m = meshShape(box, 0.005);
+  for (const char* face : {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"}) EXPECT_GT(groupTag(m, 2, face), 0) << face;
+  EXPECT_EQ(groupTag(m, 2, "notch"), -1);
+}
+
 TEST(Shapes, TetsPerEdgeSetsTheSize) {
   ShapeSpec box;
   TetMesh coarse = meshShape(box, box.referenceLength() / 2);

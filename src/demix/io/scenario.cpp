@@ -14,7 +14,8 @@ namespace {
 // rejects the rest at the end: one message per mistake, with its line.
 class Reader {
  public:
-  Reader(const toml::table& root, std::string file) : root_(root), file_(std::move(file)) {}
+  Reader(const toml::table& root, std::string file, std::string prefix = "")
+      : root_(root), file_(std::move(file)), prefix_(std::move(prefix)) {}
 
   bool has(const std::string& key) const { return bool(root_.at_path(key).node()); }
 
@@ -95,7 +96,24 @@ class Reader {
       if (src.path && !src.path->empty()) file = *src.path;
       line = long(src.begin.line);
     }
-    throw InputError::at(file, line, key, what);
+    throw InputError::at(file, line, prefix_ + key, what);
+  }
+
+  /// Mark a key as read (for arrays handled by the caller).
+  void markUsed(const std::string& key) { used_.insert(key); }
+
+  Vec3 vec3(const std::string& key, const Vec3& def) {
+    const toml::node* n = take(key);
+    if (!n) return def;
+    auto a = n->as_array();
+    if (!a || a->size() != 3) fail(n, key, "expected an array of three numbers, like [0, 0, -1e-5]");
+    Vec3 v;
+    for (int k = 0; k < 3; ++k) {
+      auto x = (*a)[k].value<double>();
+      if (!x) fail(n, key, "expected three numbers");
+      v[k] = *x;
+    }
+    return v;
   }
 
  private:
@@ -128,6 +146,7 @@ class Reader {
 
   const toml::table& root_;
   std::string file_;
+  std::string prefix_;
   std::set<std::string> used_;
 };
 
@@ -265,7 +284,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
 
   // [loading]
   auto& L = s.loading;
-  L.test = r.string("loading.test", "", {"compression", "tension", "shear"});
+  L.test = r.string("loading.test", "", {"compression", "tension", "shear", "zones"});
   auto axisOf = [&](const std::string& key, const std::string& def) {
     return r.string(key, def, {"x", "y", "z"})[0] - 'x';
   };
@@ -279,6 +298,45 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   L.transits = r.number("loading.transits", 20, 1, 1e4);
   L.hold = r.number("loading.hold", 0, 0, 100);
   L.zoneThickness = r.number("loading.zone_thickness", 0, 0, kInf);
+  if (const toml::node* zn = root.at_path("loading.zone").node()) {
+    r.markUsed("loading.zone");
+    const toml::array* arr = zn->as_array();
+    if (!arr || !arr->is_array_of_tables()) r.fail(zn, "loading.zone", "expected [[loading.zone]] tables");
+    int k = 0;
+    for (const auto& el : *arr) {
+      const std::string prefix = "loading.zone[" + std::to_string(++k) + "].";
+      Reader z(*el.as_table(), path, prefix);
+      ZoneSpec spec;
+      spec.source = path;
+      if (!z.has("name")) z.fail(&el, "name", "each zone needs a name");
+      spec.name = z.string("name", "");
+      const bool face = z.has("face"), group = z.has("group");
+      if (face == group) z.fail(&el, "face", "give either face = \"xmin\" ... \"zmax\" or group = \"<physical group>\"");
+      spec.face = z.string("face", "", {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"});
+      spec.group = z.string("group", "");
+      spec.thickness = z.number("thickness", 0, 0, kInf, true);
+      if (!z.has("thickness") && face) z.fail(&el, "thickness", "a face zone needs its thickness [m]");
+      const bool disp = z.has("displacement"), vel = z.has("velocity");
+      if (disp && vel) z.fail(&el, "velocity", "give displacement or velocity, not both");
+      spec.velocityMode = vel;
+      spec.displacement = vel ? z.vec3("velocity", Vec3::Zero()) : z.vec3("displacement", Vec3::Zero());
+      const std::string comps = z.string("components", "xyz");
+      if (comps.empty() || comps.find_first_not_of("xyz") != std::string::npos)
+        z.fail(el.as_table()->get("components"), "components", "expected letters among x, y, z, like \"z\" or \"xyz\"");
+      for (int a = 0; a < 3; ++a) spec.imposed[a] = comps.find(char('x' + a)) != std::string::npos;
+      spec.duration = z.number("ramp", 0, 0, kInf);
+      z.rejectUnknown();
+      L.zones.push_back(spec);
+    }
+  }
+  if (L.test == "zones") {
+    if (L.zones.empty())
+      r.fail(root.at_path("loading.test").node(), "loading.zone", "test = \"zones\" needs at least one [[loading.zone]]");
+    if (!(L.duration > 0))
+      r.fail(root.at_path("loading.test").node(), "loading.duration", "test = \"zones\" needs the run's duration [s]");
+  } else if (!L.zones.empty()) {
+    r.fail(root.at_path("loading.zone").node(), "loading.zone", "zones are used with test = \"zones\"");
+  }
 
   // [calibration]
   s.calibration.tolerance = r.number("calibration.tolerance", 0.005, 0, 0.5, true);

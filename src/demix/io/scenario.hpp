@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "demix/loading/zones.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
 #include "demix/packing/sphere_padder.hpp"
 
@@ -34,7 +35,7 @@ struct DemSection {
 };
 
 struct LoadingSection {
-  std::string test;             ///< "", "compression", "tension", "shear"
+  std::string test;             ///< "", "compression", "tension", "shear", "zones"
   int axis = 2;                 ///< loading axis (shear: normal of the sheared faces)
   int shearDirection = 0;       ///< shear: direction of sliding
   double strain = 1e-4;         ///< magnitude of the imposed strain [-]
@@ -42,6 +43,7 @@ struct LoadingSection {
   double transits = 20;         ///< ramp as P-wave transits over the sample [-]
   double hold = 0;              ///< extra time after the ramp, fraction of it [-]
   double zoneThickness = 0;     ///< loaded slabs [m]; 0: 2 Rmax
+  std::vector<ZoneSpec> zones;  ///< [[loading.zone]], for test = "zones"
 };
 
 struct CalibrationSection {

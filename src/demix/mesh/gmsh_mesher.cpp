@@ -191,7 +191,8 @@ TetMesh meshShape(const ShapeSpec& s, double h) {
     box.lo = {x0, y0, z0};
     box.hi = {x1, y1, z1};
   }
-  double tol = 1e-6 * box.size().maxCoeff();
+  // OCC pads bounding boxes by its confusion tolerance (1e-7): compare loosely.
+  double tol = 1e-4 * box.size().minCoeff();
   std::vector<std::pair<std::string, std::vector<int>>> named;
   auto add = [&](const std::string& n, int e) {
     for (auto& [name, ents] : named)

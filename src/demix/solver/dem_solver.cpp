@@ -123,7 +123,10 @@ void DemSolver::step() {
 
 Energies DemSolver::energies() const {
   Energies e;
+  // The zones' DEs move as imposed: their kinetic energy belongs to the
+  // loading device, not to the sample's balance with the zones' work.
   e.kinetic = deterministicSum(p_.size(), [&](std::size_t i) {
+    if (zoneOf_[i] >= 0) return 0.0;
     return 0.5 * p_.mass[i] * p_.velocity[i].squaredNorm() + 0.5 * p_.inertia[i] * p_.angularVelocity[i].squaredNorm();
   });
   e.elastic = deterministicSum(l_.size(), [&](std::size_t k) { return linkEnergy(l_.state[k], l_.forces[k].normalForce); });

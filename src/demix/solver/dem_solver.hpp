@@ -15,7 +15,7 @@
 namespace demix {
 
 struct Energies {
-  double kinetic = 0;  ///< translation + rotation, from velocities at t - dt/2 [J]
+  double kinetic = 0;  ///< of the DEs outside zones, translation + rotation, velocities at t - dt/2 [J]
   double elastic = 0;  ///< stored in the links [J]
   double work = 0;     ///< done by the imposed zones since t = 0 [J]
 };

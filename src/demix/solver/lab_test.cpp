@@ -7,6 +7,7 @@
 
 #include "demix/core/error.hpp"
 #include "demix/dem/time_step.hpp"
+#include "demix/solver/time_loop.hpp"
 
 namespace demix {
 
@@ -17,31 +18,13 @@ const char* faceName(int axis, bool hi) {
   return names[axis][hi ? 1 : 0];
 }
 
-// The first particle with a non-finite or the largest velocity.
-int worstParticle(const Particles& p) {
-  int worst = 0;
-  double vmax = -1;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    double v = p.velocity[i].squaredNorm() + p.position[i].squaredNorm();
-    if (!std::isfinite(v)) return int(i);
-    if (p.velocity[i].squaredNorm() > vmax) {
-      vmax = p.velocity[i].squaredNorm();
-      worst = int(i);
-    }
-  }
-  return worst;
-}
-
 }  // namespace
 
 LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& material, const LabTestSpec& spec,
                          const DemControls& c, const LabObserver& obs) {
-  validate(material);
   if (sample.size() < 8) throw InputError("the sample has too few DEs for a test (" + std::to_string(sample.size()) + ")");
-  if (!(c.timeStepSafety > 0 && c.timeStepSafety <= 1))
-    throw InputError("dem.time_step_safety must lie in (0, 1], got " + std::to_string(c.timeStepSafety));
-  Particles p = Particles::fromAssembly(sample, c.density);
-  CohesiveLinks links = createLinks(p, c.interactionRange, material);
+  DemSetup setup = prepareDem(sample, material, c);
+  Particles& p = setup.particles;
 
   Box3 box;
   double rmax = 0;
@@ -92,8 +75,8 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
   std::vector<Zone> zones;
   for (const auto& s : specs) zones.push_back(makeZone(s, p, nullptr));
 
-  TimeStepEstimate crit = criticalTimeStep(p, links);
-  const double dt = c.timeStep > 0 ? c.timeStep : c.timeStepSafety * crit.critical;
+  const TimeStepEstimate crit = setup.critical;
+  const double dt = setup.timeStep;
   const double total = ramp * (1 + spec.hold);
   const long steps = std::max(1L, long(std::ceil(total / dt)));
 
@@ -102,8 +85,8 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
   r.criticalTimeStep = crit.critical;
   r.timeStepRotational = crit.rotational;
   r.particles = p.size();
-  r.links = links.size();
-  DemSolver solver(std::move(p), std::move(links), std::move(zones), dt);
+  r.links = setup.links.size();
+  DemSolver solver(std::move(setup.particles), std::move(setup.links), std::move(zones), dt);
 
   auto stressNow = [&](const DemSolver& s) {
     const Zone& bottom = s.zones()[0];
@@ -112,36 +95,16 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     // Shear traction on the two faces normal to the axis, averaged.
     return 0.5 * (top.reaction[spec.shearDirection] - bottom.reaction[spec.shearDirection]) / top.area;
   };
-  const long sampleEvery = std::max(1L, steps / std::max(1, c.samples));
-  const long frameEvery = c.frames > 0 ? std::max(1L, steps / c.frames) : 0;
-  const double energyFloor = 1e-30;
-  double initialEnergy = 0;
-  int frame = 0;
-  for (long s = 1; s <= steps; ++s) {
-    solver.step();
-    const bool sampleNow = s % sampleEvery == 0 || s == steps;
-    if (sampleNow || s % 1000 == 0) {
-      Energies e = solver.energies();
-      // Unstable: a NaN, or more energy in the sample than was put in.
-      const double inside = e.kinetic + e.elastic;
-      if (!std::isfinite(inside) || inside > 2.0 * (std::abs(e.work) + initialEnergy) + 1e-9) {
-        const int i = worstParticle(solver.particles());
-        throw std::runtime_error("the run went unstable at step " + std::to_string(s) + " (t = " +
-                                 std::to_string(solver.time()) + " s) near DE " + std::to_string(i) +
-                                 ": energy " + std::to_string(inside) + " J against work " +
-                                 std::to_string(e.work) + " J; reduce dem.time_step or dem.time_step_safety");
-      }
-      const double ratio = e.kinetic / std::max(e.elastic, energyFloor);
-      if (solver.time() > 0.5 * ramp) r.maxKineticToElastic = std::max(r.maxKineticToElastic, ratio);
-      if (sampleNow && obs.sample) {
-        const double nominal = spec.strain * solver.zones()[1].profile(solver.time());
-        obs.sample(solver, {nominal, stressNow(solver), e});
-      }
-      if (s == steps) r.kineticToElastic = ratio;
-    }
-    if (frameEvery && (s % frameEvery == 0 || s == steps) && obs.frame) obs.frame(solver, frame++);
-    if (obs.progress && (s % 256 == 0 || s == steps)) obs.progress(s, steps);
-  }
+  LoopHooks hooks;
+  hooks.sample = [&](const DemSolver& solver, const Energies& e) {
+    const double ratio = e.kinetic / std::max(e.elastic, 1e-30);
+    if (solver.time() > 0.5 * ramp) r.maxKineticToElastic = std::max(r.maxKineticToElastic, ratio);
+    r.kineticToElastic = ratio;  // the last sample is at the end
+    if (obs.sample) obs.sample(solver, {spec.strain * solver.zones()[1].profile(solver.time()), stressNow(solver), e});
+  };
+  hooks.frame = obs.frame;
+  hooks.progress = obs.progress;
+  runSteps(solver, steps, c.samples, c.frames, hooks);
 
   // Moduli from the interior: the loaded slabs are excluded from the fit.
   std::vector<char> interior(solver.particles().size(), 1);

@@ -10,7 +10,7 @@
 #include "demix/analysis/strain_fit.hpp"
 #include "demix/dem/laws/elastic_link.hpp"
 #include "demix/packing/assembly.hpp"
-#include "demix/solver/dem_solver.hpp"
+#include "demix/solver/time_loop.hpp"
 
 namespace demix {
 
@@ -23,15 +23,6 @@ struct LabTestSpec {
   double transits = 20;       ///< [-]
   double hold = 0.0;          ///< extra time after the ramp, as a fraction of it [-]
   double zoneThickness = 0;   ///< loaded slabs [m]; 0: 2 Rmax
-};
-
-struct DemControls {
-  double density = 2400;           ///< [kg/m^3]
-  double interactionRange = 1.2;   ///< link creation factor [-]
-  double timeStep = 0;             ///< [s]; 0: safety x critical
-  double timeStepSafety = 0.5;     ///< [-]
-  int samples = 200;               ///< time-series rows over the run
-  int frames = 0;                  ///< ParaView frames over the run (0: none)
 };
 
 struct LabTestResult {

@@ -1,0 +1,26 @@
+#pragma once
+// A run driven by user-defined zones ([[loading.zone]]) for a given time:
+// the general loading of `demix run` when no built-in test fits.
+#include <string>
+#include <vector>
+
+#include "demix/loading/zones.hpp"
+#include "demix/solver/time_loop.hpp"
+
+namespace demix {
+
+struct ZoneRunResult {
+  std::vector<std::string> zoneNames;
+  std::vector<std::size_t> zoneSizes;   ///< DEs per zone
+  std::vector<Vec3> reactions;          ///< final force of each zone on the sample [N]
+  Energies energies;                    ///< at the end
+  double timeStep = 0, criticalTimeStep = 0;
+  long steps = 0;
+  std::size_t particles = 0, links = 0;
+};
+
+/// `mesh` (may be null) resolves zones given by physical group.
+ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material, const std::vector<ZoneSpec>& zones,
+                       double duration, const DemControls& controls, const TetMesh* mesh, const LoopHooks& hooks);
+
+}  // namespace demix
