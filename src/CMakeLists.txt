@@ -1,9 +1,11 @@
 # libdemix: one library, folders are layers (see docs/architecture.md).
 add_library(demix
+  demix/analysis/fragments.cpp
   demix/analysis/strain_fit.cpp
   demix/calibration/elastic_calibration.cpp
   demix/core/error.cpp
   demix/dem/cohesive_links.cpp
+  demix/dem/laws/concrete_link.cpp
   demix/dem/laws/elastic_link.cpp
   demix/dem/particles.cpp
   demix/dem/time_step.cpp

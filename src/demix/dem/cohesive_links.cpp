@@ -1,5 +1,9 @@
 #include "demix/dem/cohesive_links.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
 #include "demix/geometry/pair_search.hpp"
 
 namespace demix {
@@ -33,6 +37,31 @@ CohesiveLinks createLinks(const Particles& p, double range, const MicroMacroPara
     l.adjacency[fill[l.ends[k][1]]++] = int(2 * k + 1);
   }
   return l;
+}
+
+}  // namespace demix
+
+namespace demix {
+
+std::size_t LinkFracture::n_broken() const { return std::size_t(std::count(broken.begin(), broken.end(), 1)); }
+
+void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& c) {
+  validate(c);
+  LinkFracture& f = l.fracture;
+  f.enabled = true;
+  f.tanFriction = std::tan(c.frictionAngle);
+  f.softening = c.softening;
+  const std::size_t n = l.size();
+  f.tensileForce.resize(n);
+  f.cohesionForce.resize(n);
+  f.maxStretch.assign(n, 0.0);
+  f.broken.assign(n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double r = std::min(p.radius[l.ends[k][0]], p.radius[l.ends[k][1]]);
+    const double area = std::numbers::pi * r * r;  // S_int
+    f.tensileForce[k] = area * c.tensileStrength;
+    f.cohesionForce[k] = area * c.cohesion;
+  }
 }
 
 }  // namespace demix

@@ -4,10 +4,25 @@
 #include <array>
 #include <vector>
 
+#include <cstdint>
+
+#include "demix/dem/laws/concrete_link.hpp"
 #include "demix/dem/laws/elastic_link.hpp"
 #include "demix/dem/particles.hpp"
 
 namespace demix {
+
+/// Strength and history of the links when the concrete law is on.
+struct LinkFracture {
+  bool enabled = false;
+  double tanFriction = 0;            ///< tan(Phi_i) [-]
+  double softening = 0;              ///< xi [-]
+  std::vector<double> tensileForce;  ///< S_int T per link [N]
+  std::vector<double> cohesionForce; ///< S_int C0 per link [N]
+  std::vector<double> maxStretch;    ///< history of the softening branch [m]
+  std::vector<std::uint8_t> broken;  ///< 1 once broken, for ever
+  std::size_t n_broken() const;
+};
 
 struct CohesiveLinks {
   std::vector<std::array<int, 2>> ends;  ///< (I, J), I < J
@@ -17,6 +32,7 @@ struct CohesiveLinks {
   /// Per particle, its links in CSR form: entries link * 2 + (0 if the
   /// particle is I, 1 if J), in increasing link order.
   std::vector<int> adjacencyStart, adjacency;
+  LinkFracture fracture;
 
   std::size_t size() const { return ends.size(); }
   /// Links per particle on average.
@@ -25,5 +41,8 @@ struct CohesiveLinks {
 
 /// Link every pair with centre distance < range x (R_I + R_J), stiffness from Eq. (1).
 CohesiveLinks createLinks(const Particles& p, double range, const MicroMacroParams& params);
+
+/// Switch the links to the concrete law (Eqs. (2)-(5)) with these strengths.
+void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& strength);
 
 }  // namespace demix

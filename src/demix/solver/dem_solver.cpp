@@ -47,10 +47,34 @@ void DemSolver::computeLinkForces() {
   const Vec3* v = p_.velocity.data();
   const Vec3* w = p_.angularVelocity.data();
   const double dt = dt_;
+  if (!l_.fracture.enabled) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t k = 0; k < n; ++k) {
+      const int i = ends[k][0], j = ends[k][1];
+      out[k] = updateElasticLink(state[k], share[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
+    }
+    return;
+  }
+  LinkFracture& f = l_.fracture;
+  const double xi = f.softening, tanPhi = f.tanFriction;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
+    if (f.broken[k]) {
+      out[k] = LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
+      continue;
+    }
     const int i = ends[k][0], j = ends[k][1];
-    out[k] = updateElasticLink(state[k], share[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
+    const LinkGeometry g = updateShear(state[k], share[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
+    const NormalResponse r =
+        concreteNormalForce(state[k].kn, f.tensileForce[k], xi, g.length - state[k].restLength, f.maxStretch[k]);
+    f.maxStretch[k] = r.maxStretch;
+    if (r.ruptured || shearRupture(state[k].shearForce.norm(), r.force, f.cohesionForce[k], tanPhi)) {
+      f.broken[k] = 1;  // for ever: the pair may touch again as a contact
+      state[k].shearForce.setZero();
+      out[k] = LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
+      continue;
+    }
+    out[k] = linkForces(g, r.force, state[k].shearForce);
   }
 }
 

@@ -48,15 +48,22 @@ struct LinkForces {
   Vec3 couple;         ///< D n x F_s [N m]
 };
 
-/// Advance the link over dt given positions at t and velocities at t - dt/2.
+/// Where the pair stands after a step.
+struct LinkGeometry {
+  double length;  ///< D [m]
+  Vec3 normal;    ///< n, I towards J
+};
+
+/// Advance the link's shear force over dt, given positions at t and
+/// velocities at t - dt/2, and return the current geometry.
 /// `shareI` = R_I / (R_I + R_J) cuts the current length D into lever arms,
 /// so that a rigid rotation gives no tangential relative velocity at the cut.
 /// The stored shear force follows the pair's rotation: projected on the new
 /// tangent plane with its magnitude kept (the change of normal, to first
 /// order), then turned by the mean spin about the normal. A rigid motion of
 /// the pair thus creates no force and carries an existing one along.
-inline LinkForces updateElasticLink(LinkState& s, double shareI, const Vec3& xi, const Vec3& xj, const Vec3& vi,
-                                    const Vec3& vj, const Vec3& wi, const Vec3& wj, double dt) {
+inline LinkGeometry updateShear(LinkState& s, double shareI, const Vec3& xi, const Vec3& xj, const Vec3& vi,
+                                const Vec3& vj, const Vec3& wi, const Vec3& wj, double dt) {
   const Vec3 d = xj - xi;
   const double len = d.norm();
   const Vec3 n = d / len;
@@ -71,8 +78,19 @@ inline LinkForces updateElasticLink(LinkState& s, double shareI, const Vec3& xi,
   const Vec3 vt = vrel - vrel.dot(n) * n;
   fs += (s.ks * dt) * vt;
   s.shearForce = fs;
-  const double fn = s.kn * (len - s.restLength);
-  return {fn, fn * n + fs, len * n.cross(fs)};
+  return {len, n};
+}
+
+/// Forces of a link given its normal force and current shear force.
+inline LinkForces linkForces(const LinkGeometry& g, double normalForce, const Vec3& shearForce) {
+  return {normalForce, normalForce * g.normal + shearForce, g.length * g.normal.cross(shearForce)};
+}
+
+/// The linear elastic link: F_n = K_N (D - D_init), F_s incremental.
+inline LinkForces updateElasticLink(LinkState& s, double shareI, const Vec3& xi, const Vec3& xj, const Vec3& vi,
+                                    const Vec3& vj, const Vec3& wi, const Vec3& wj, double dt) {
+  const LinkGeometry g = updateShear(s, shareI, xi, xj, vi, vj, wi, wj, dt);
+  return linkForces(g, s.kn * (g.length - s.restLength), s.shearForce);
 }
 
 /// Elastic energy stored in a link [J].

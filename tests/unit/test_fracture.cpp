@@ -1,0 +1,151 @@
+// The concrete link law, branch by branch, and the fragment detector.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "demix/analysis/fragments.hpp"
+#include "demix/core/error.hpp"
+#include "demix/dem/laws/concrete_link.hpp"
+#include "demix/solver/dem_solver.hpp"
+
+using namespace demix;
+
+namespace {
+// K_N = 1e8 N/m, S_int T = 100 N: peak at 1 um, xi = 5: rupture at 6 um.
+constexpr double kn = 1e8, ft = 100, xi = 5, peak = 1e-6, dmax = 6e-6;
+}  // namespace
+
+TEST(ConcreteLink, ElasticUpToTheTensilePeak) {
+  NormalResponse r = concreteNormalForce(kn, ft, xi, 0.5 * peak, 0.0);
+  EXPECT_DOUBLE_EQ(r.force, 50.0);
+  EXPECT_FALSE(r.ruptured);
+  EXPECT_EQ(r.maxStretch, 0.0);
+  r = concreteNormalForce(kn, ft, xi, peak, 0.0);
+  EXPECT_NEAR(r.force, ft, 1e-9);  // f2 = S_int T - F_n = 0
+}
+
+TEST(ConcreteLink, CompressionIsElasticAndUnlimited) {
+  EXPECT_DOUBLE_EQ(concreteNormalForce(kn, ft, xi, -1e-4, 0.0).force, -1e4);
+  // ...even after softening: closed cracks carry compression.
+  EXPECT_DOUBLE_EQ(concreteNormalForce(kn, ft, xi, -1e-6, 3e-6).force, -100.0);
+}
+
+TEST(ConcreteLink, SofteningOfEquationFive) {
+  // Eq. (4): D_max - D_init = (1 + xi) S_int T / K_N = 6 um; Eq. (5): F = K_N / xi (D_max - D).
+  NormalResponse r = concreteNormalForce(kn, ft, xi, 3.5e-6, 0.0);
+  EXPECT_NEAR(r.force, kn / xi * (dmax - 3.5e-6), 1e-9);  // 50 N
+  EXPECT_DOUBLE_EQ(r.maxStretch, 3.5e-6);
+  EXPECT_FALSE(r.ruptured);
+}
+
+TEST(ConcreteLink, RuptureAtDmax) {
+  NormalResponse r = concreteNormalForce(kn, ft, xi, dmax, 2e-6);
+  EXPECT_TRUE(r.ruptured);
+  EXPECT_EQ(r.force, 0.0);
+  EXPECT_FALSE(concreteNormalForce(kn, ft, xi, 0.999 * dmax, 2e-6).ruptured);
+}
+
+TEST(ConcreteLink, SecantUnloadingAndReloading) {
+  // Largest stretch 3.5 um at 50 N: unloading to 1.75 um gives 25 N, reloading
+  // follows the same line, and past 3.5 um the envelope again.
+  const double kappa = 3.5e-6;
+  NormalResponse r = concreteNormalForce(kn, ft, xi, 1.75e-6, kappa);
+  EXPECT_NEAR(r.force, 25.0, 1e-9);
+  EXPECT_DOUBLE_EQ(r.maxStretch, kappa);  // history kept
+  EXPECT_NEAR(concreteNormalForce(kn, ft, xi, 0.0, kappa).force, 0.0, 1e-12);
+  r = concreteNormalForce(kn, ft, xi, 4e-6, kappa);
+  EXPECT_NEAR(r.force, kn / xi * (dmax - 4e-6), 1e-9);
+  EXPECT_DOUBLE_EQ(r.maxStretch, 4e-6);
+}
+
+TEST(ConcreteLink, MohrCoulombShearLimit) {
+  // Limit = S_int C0 - tan(Phi_i) F_n: 200 N without normal force, more in compression.
+  const double c0 = 200, t15 = std::tan(15 * std::numbers::pi / 180);
+  EXPECT_FALSE(shearRupture(199, 0, c0, t15));
+  EXPECT_TRUE(shearRupture(201, 0, c0, t15));
+  EXPECT_FALSE(shearRupture(250, -1000, c0, t15));  // limit 468 N
+  EXPECT_TRUE(shearRupture(150, 200, c0, t15));     // limit 146 N in tension
+}
+
+TEST(ConcreteLink, BadStrengthsNameTheKey) {
+  auto msg = [](ConcreteParams p) {
+    try {
+      validate(p);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  ConcreteParams ok{3e6, 6e6, 15 * std::numbers::pi / 180, 5};
+  EXPECT_EQ(msg(ok), "");
+  ConcreteParams p = ok;
+  p.softening = 0;
+  EXPECT_NE(msg(p).find("material.softening"), std::string::npos);
+  p = ok;
+  p.frictionAngle = std::numbers::pi / 2;
+  EXPECT_NE(msg(p).find("material.friction_angle"), std::string::npos);
+  p = ok;
+  p.tensileStrength = -1;
+  EXPECT_NE(msg(p).find("material.tensile_strength"), std::string::npos);
+}
+
+TEST(ConcreteLink, TwoSpheresPulledApartBreakAtDmax) {
+  Assembly a;
+  a.add(Vec3(0, 0, 0), 1e-3, 1);
+  a.add(Vec3(2e-3, 0, 0), 1e-3, 1);
+  Particles p = Particles::fromAssembly(a, 2400);
+  CohesiveLinks l = createLinks(p, 1.01, {30e9, 0.2, 4.0, 1.0, 1.0});
+  enableFracture(l, p, {3e6, 6e6, 0.26, 5});
+  const double kn = l.state[0].kn, peakStretch = l.fracture.tensileForce[0] / kn;
+  // Pull J away at constant speed; I held by a zone, J imposed too.
+  ZoneSpec hold, pull;
+  hold.name = "I";
+  hold.face = "xmin";
+  hold.thickness = 1.5e-3;
+  pull.name = "J";
+  pull.face = "xmax";
+  pull.thickness = 1.5e-3;
+  pull.velocityMode = true;
+  pull.displacement = Vec3(1e-3, 0, 0);  // 1 mm/s
+  std::vector<Zone> zones{makeZone(hold, p, nullptr), makeZone(pull, p, nullptr)};
+  DemSolver s(std::move(p), std::move(l), std::move(zones), 1e-6);
+  double peak = 0;
+  long brokeAt = -1;
+  for (long k = 0; k < 10000 && brokeAt < 0; ++k) {
+    s.step();
+    peak = std::max(peak, s.links().forces[0].normalForce);
+    if (s.links().fracture.broken[0]) brokeAt = k;
+  }
+  ASSERT_GT(brokeAt, 0);
+  EXPECT_NEAR(peak, s.links().fracture.tensileForce[0], 1e-3 * s.links().fracture.tensileForce[0]);
+  // Stretch at rupture: (1 + xi) times the peak stretch (one step of 1 nm of slack).
+  const double stretch = (s.particles().position[1] - s.particles().position[0]).norm() - 2e-3;
+  EXPECT_NEAR(stretch, 6 * peakStretch, 2e-9);
+  s.run(10);
+  EXPECT_EQ(s.links().forces[0].normalForce, 0.0);  // never comes back
+}
+
+TEST(Fragments, HandMadeGraphs) {
+  // Chain 0-1-2-3-4 and pair 5-6; then break 1-2.
+  CohesiveLinks l;
+  l.ends = {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {5, 6}};
+  l.fracture.enabled = true;
+  l.fracture.broken.assign(5, 0);
+  l.adjacencyStart = {0, 1, 3, 5, 7, 8, 9, 10};
+  l.adjacency = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+  std::vector<double> mass{1, 1, 1, 1, 1, 2, 2, 0.5};  // DE 7 has no link
+  Fragments f = findFragments(l, mass);
+  EXPECT_EQ(f.size, (std::vector<std::size_t>{5, 2, 1}));
+  EXPECT_EQ(f.id, (std::vector<int>{0, 0, 0, 0, 0, 1, 1, 2}));
+  EXPECT_DOUBLE_EQ(f.mass[1], 4.0);
+  l.fracture.broken[1] = 1;
+  f = findFragments(l, mass);
+  EXPECT_EQ(f.size, (std::vector<std::size_t>{3, 2, 2, 1}));
+  // Ties in size (0-1 and 5-6) ordered by smallest DE index.
+  EXPECT_EQ(f.id, (std::vector<int>{1, 1, 0, 0, 0, 2, 2, 3}));
+  std::vector<double> d = damagePerParticle(l, 8);
+  EXPECT_DOUBLE_EQ(d[1], 0.5);  // one of its two links broke
+  EXPECT_DOUBLE_EQ(d[2], 0.5);
+  EXPECT_DOUBLE_EQ(d[0], 0.0);
+  EXPECT_DOUBLE_EQ(d[7], 0.0);
+}
