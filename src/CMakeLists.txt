@@ -5,6 +5,7 @@ add_library(demix
   demix/calibration/elastic_calibration.cpp
   demix/core/error.cpp
   demix/dem/cohesive_links.cpp
+  demix/dem/contacts.cpp
   demix/dem/laws/concrete_link.cpp
   demix/dem/laws/elastic_link.cpp
   demix/dem/particles.cpp

@@ -149,3 +149,58 @@ TEST(Fragments, HandMadeGraphs) {
   EXPECT_DOUBLE_EQ(d[0], 0.0);
   EXPECT_DOUBLE_EQ(d[7], 0.0);
 }
+
+namespace {
+DemSolver collidingPair(double v, double tanPhi, bool linkedAndBroken) {
+  Assembly a;
+  a.add(Vec3(0, 0, 0), 1e-3, 1);
+  a.add(Vec3(2.1e-3, 0, 0), 1e-3, 1);
+  Particles p = Particles::fromAssembly(a, 2400);
+  const MicroMacroParams m{30e9, 0.2, 3.8, 2.8, 2.8};
+  CohesiveLinks l = createLinks(p, linkedAndBroken ? 1.1 : 1.0, m);
+  enableFracture(l, p, {3e6, 6e6, 0.26, 5});
+  if (linkedAndBroken) l.fracture.broken.assign(l.size(), 1);
+  p.velocity[0] = Vec3(v, 0, 0);
+  p.velocity[1] = Vec3(-v, 0, 0);
+  const double kn = linkStiffness(m, 1e-3, 1e-3, 2e-3).normal;
+  const double dt = 0.1 * std::sqrt(p.mass[0] / kn);
+  DemSolver s(std::move(p), std::move(l), {}, dt);
+  s.enableContacts({m, tanPhi, 2e-4});
+  return s;
+}
+}  // namespace
+
+TEST(Contact, HeadOnCollisionGivesBackItsEnergy) {
+  for (bool broken : {false, true}) {
+    DemSolver s = collidingPair(0.1, std::tan(0.26), broken);
+    const double e0 = s.energies().kinetic;
+    double maxOverlap = 0;
+    for (int k = 0; k < 20000; ++k) {
+      s.step();
+      const double d = (s.particles().position[1] - s.particles().position[0]).norm();
+      maxOverlap = std::max(maxOverlap, 2e-3 - d);
+    }
+    const auto& v = s.particles().velocity;
+    EXPECT_GT(maxOverlap, 0) << "they met";
+    // Peak overlap v sqrt(m / (2 K_N)) = 1.5 % of R_I + R_J at 0.1 m/s each.
+    EXPECT_LT(maxOverlap, 0.02 * 2e-3) << "overlap stays small (2 % of R_I + R_J)";
+    EXPECT_NEAR(v[0].x(), -0.1, 0.002) << "bounced back, 2 % (no damping)";
+    EXPECT_NEAR((v[0] * s.particles().mass[0] + v[1] * s.particles().mass[1]).norm(), 0.0, 1e-15);
+    EXPECT_NEAR(s.energies().kinetic, e0, 0.02 * e0);
+    EXPECT_GE(s.contacts()->builds, 1);
+  }
+}
+
+TEST(Contact, CoulombCapsTheShearForce) {
+  LinkState st{1e8, 2e7, 2e-3, Vec3::Zero()};
+  const Vec3 xi(0, 0, 0), xj(1.99e-3, 0, 0);  // overlap 10 um: F_n = -1000 N
+  const Vec3 z = Vec3::Zero();
+  LinkForces f{};
+  for (int k = 0; k < 100; ++k) f = contactForce(st, 0.5, 0.5, xi, xj, z, Vec3(0, 1, 0), z, z, 1e-6);
+  EXPECT_NEAR(f.normalForce, -1000, 1e-6);
+  EXPECT_NEAR(st.shearForce.norm(), 500, 1e-9);  // tan(Phi_c) |F_n|
+  // Apart: no force, and the history is forgotten.
+  f = contactForce(st, 0.5, 0.5, xi, Vec3(2.5e-3, 0, 0), z, z, z, z, 1e-6);
+  EXPECT_EQ(f.normalForce, 0.0);
+  EXPECT_EQ(st.shearForce.norm(), 0.0);
+}

@@ -8,8 +8,8 @@
 
 namespace demix {
 
-/// Pairs (i < j) with |c_i - c_j| < factor (r_i + r_j), sorted.
+/// Pairs (i < j) with |c_i - c_j| < factor (r_i + r_j) + margin, sorted.
 std::vector<std::array<int, 2>> findPairs(const std::vector<Vec3>& center, const std::vector<double>& radius,
-                                          double factor);
+                                          double factor, double margin = 0);
 
 }  // namespace demix

@@ -78,6 +78,32 @@ void DemSolver::computeLinkForces() {
   }
 }
 
+void DemSolver::enableContacts(const ContactParams& params) {
+  c_.emplace();
+  c_->params = params;
+  updateContactList(*c_, p_, l_, true);
+}
+
+void DemSolver::computeContactForces() {
+  Contacts& c = *c_;
+  const auto n = std::ptrdiff_t(c.size());
+  const Vec3* x = p_.position.data();
+  const Vec3* v = p_.velocity.data();
+  const Vec3* w = p_.angularVelocity.data();
+  const double dt = dt_, tanPhi = c.params.tanFriction;
+  const bool fracture = l_.fracture.enabled;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const int link = c.link[k];
+    if (link >= 0 && !(fracture && l_.fracture.broken[link])) {  // the link still holds the pair
+      c.forces[k] = LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
+      continue;
+    }
+    const int i = c.pairs[k][0], j = c.pairs[k][1];
+    c.forces[k] = contactForce(c.state[k], c.shareI[k], tanPhi, x[i], x[j], v[i], v[j], w[i], w[j], dt);
+  }
+}
+
 void DemSolver::prepareZones() {
   for (std::size_t z = 0; z < zones_.size(); ++z)
     zoneRate_[z] = (zones_[z].profile(time_ + dt_) - zones_[z].profile(time_)) / dt_;
@@ -91,6 +117,10 @@ void DemSolver::gatherAndIntegrate() {
   const int* adj = l_.adjacency.data();
   const LinkForces* f = l_.forces.data();
   const double* share = l_.shareI.data();
+  const int* cStart = c_ ? c_->adjacencyStart.data() : nullptr;
+  const int* cAdj = c_ ? c_->adjacency.data() : nullptr;
+  const LinkForces* cf = c_ ? c_->forces.data() : nullptr;
+  const double* cShare = c_ ? c_->shareI.data() : nullptr;
   const double dt = dt_;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
@@ -105,6 +135,17 @@ void DemSolver::gatherAndIntegrate() {
         T += share[k] * f[k].couple;
       }
     }
+    if (cStart)
+      for (int e = cStart[i]; e < cStart[i + 1]; ++e) {
+        const int k = cAdj[e] >> 1;
+        if (cAdj[e] & 1) {
+          F -= cf[k].forceOnI;
+          T += (1.0 - cShare[k]) * cf[k].couple;
+        } else {
+          F += cf[k].forceOnI;
+          T += cShare[k] * cf[k].couple;
+        }
+      }
     p_.force[i] = F;
     p_.torque[i] = T;
     Vec3& v = p_.velocity[i];
@@ -138,6 +179,10 @@ void DemSolver::updateReactions() {
 
 void DemSolver::step() {
   computeLinkForces();
+  if (c_) {
+    updateContactList(*c_, p_, l_);
+    computeContactForces();
+  }
   prepareZones();
   gatherAndIntegrate();
   updateReactions();
@@ -154,6 +199,8 @@ Energies DemSolver::energies() const {
     return 0.5 * p_.mass[i] * p_.velocity[i].squaredNorm() + 0.5 * p_.inertia[i] * p_.angularVelocity[i].squaredNorm();
   });
   e.elastic = deterministicSum(l_.size(), [&](std::size_t k) { return linkEnergy(l_.state[k], l_.forces[k].normalForce); });
+  if (c_)
+    e.elastic += deterministicSum(c_->size(), [&](std::size_t k) { return linkEnergy(c_->state[k], c_->forces[k].normalForce); });
   e.work = work_;
   return e;
 }

@@ -8,7 +8,10 @@
 // same bit for bit on any number of threads. A step allocates nothing.
 #include <vector>
 
+#include <optional>
+
 #include "demix/dem/cohesive_links.hpp"
+#include "demix/dem/contacts.hpp"
 #include "demix/dem/particles.hpp"
 #include "demix/loading/zones.hpp"
 
@@ -25,6 +28,9 @@ class DemSolver {
   /// Zones must not share particles (the first zone listing one keeps it).
   DemSolver(Particles particles, CohesiveLinks links, std::vector<Zone> zones, double timeStep);
 
+  /// Frictional contacts between DEs without an intact link (after fracture).
+  void enableContacts(const ContactParams& params);
+
   void step();
   void run(long steps) {
     for (long s = 0; s < steps; ++s) step();
@@ -34,6 +40,7 @@ class DemSolver {
   const Particles& particles() const { return p_; }
   Particles& particles() { return p_; }
   const CohesiveLinks& links() const { return l_; }
+  const std::optional<Contacts>& contacts() const { return c_; }
   const std::vector<Zone>& zones() const { return zones_; }
   double time() const { return time_; }
   double timeStep() const { return dt_; }
@@ -41,12 +48,14 @@ class DemSolver {
 
  private:
   void computeLinkForces();
+  void computeContactForces();
   void prepareZones();
   void gatherAndIntegrate();
   void updateReactions();
 
   Particles p_;
   CohesiveLinks l_;
+  std::optional<Contacts> c_;
   std::vector<Zone> zones_;
   std::vector<int> zoneOf_;            // per particle: zone index or -1
   std::vector<double> zoneRate_;       // d profile / dt over the current step, per zone

@@ -1,0 +1,66 @@
+#include "demix/dem/contacts.hpp"
+
+#include <algorithm>
+
+#include "demix/geometry/pair_search.hpp"
+
+namespace demix {
+
+std::size_t Contacts::n_active() const {
+  return std::size_t(std::count_if(forces.begin(), forces.end(), [](const LinkForces& f) { return f.normalForce < 0; }));
+}
+
+void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& links, bool force) {
+  if (!force && !c.positionAtBuild.empty()) {
+    double max2 = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      max2 = std::max(max2, (p.position[i] - c.positionAtBuild[i]).squaredNorm());
+    if (4 * max2 < c.params.skin * c.params.skin) return;
+  }
+  auto pairs = findPairs(p.position, p.radius, 1.0, c.params.skin);
+  // Linked pairs stay listed with their link: the force loop skips them
+  // while the link holds, so a link that breaks needs no rebuild.
+  std::vector<std::array<int, 2>>& kept = pairs;
+  std::vector<int> linkOf(kept.size(), -1);
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    auto [i, j] = kept[k];
+    for (int e = links.adjacencyStart[i]; e < links.adjacencyStart[i + 1]; ++e) {
+      const int l = links.adjacency[e] >> 1;
+      if (links.ends[l][0] == i && links.ends[l][1] == j) linkOf[k] = l;
+    }
+  }
+  // New states; shear history carried over for pairs already listed (both lists sorted).
+  std::vector<LinkState> state(kept.size());
+  std::vector<double> share(kept.size());
+  std::size_t old = 0;
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    auto [i, j] = kept[k];
+    const double sum = p.radius[i] + p.radius[j];
+    LinkStiffness s = linkStiffness(c.params.stiffness, p.radius[i], p.radius[j], sum);
+    state[k] = {s.normal, s.shear, sum, Vec3::Zero()};
+    share[k] = p.radius[i] / sum;
+    while (old < c.pairs.size() && c.pairs[old] < kept[k]) ++old;
+    if (old < c.pairs.size() && c.pairs[old] == kept[k]) state[k].shearForce = c.state[old].shearForce;
+  }
+  c.pairs = std::move(kept);
+  c.link = std::move(linkOf);
+  c.state = std::move(state);
+  c.shareI = std::move(share);
+  c.forces.assign(c.pairs.size(), LinkForces{0.0, Vec3::Zero(), Vec3::Zero()});
+  c.adjacencyStart.assign(p.size() + 1, 0);
+  for (auto [i, j] : c.pairs) {
+    ++c.adjacencyStart[i + 1];
+    ++c.adjacencyStart[j + 1];
+  }
+  for (std::size_t i = 0; i < p.size(); ++i) c.adjacencyStart[i + 1] += c.adjacencyStart[i];
+  c.adjacency.resize(2 * c.pairs.size());
+  std::vector<int> fill(c.adjacencyStart.begin(), c.adjacencyStart.end() - 1);
+  for (std::size_t k = 0; k < c.pairs.size(); ++k) {
+    c.adjacency[fill[c.pairs[k][0]]++] = int(2 * k);
+    c.adjacency[fill[c.pairs[k][1]]++] = int(2 * k + 1);
+  }
+  c.positionAtBuild = p.position;
+  ++c.builds;
+}
+
+}  // namespace demix

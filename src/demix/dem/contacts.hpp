@@ -1,0 +1,59 @@
+#pragma once
+// Unilateral frictional contacts between DEs that touch without an intact
+// cohesive link: never linked, or linked and broken (seed Fig. 7). Found at
+// run time from a Verlet list (pairs closer than R_I + R_J + skin), rebuilt
+// when some DE has moved more than skin / 2 since the last build. Linked
+// pairs stay in the list and act only once their link is broken.
+#include <array>
+#include <vector>
+
+#include "demix/dem/cohesive_links.hpp"
+
+namespace demix {
+
+struct ContactParams {
+  MicroMacroParams stiffness;  ///< Eq. (1) with D = R_I + R_J
+  double tanFriction = 0;      ///< tan(Phi_c) [-]
+  double skin = 0;             ///< Verlet margin [m]
+};
+
+struct Contacts {
+  ContactParams params;
+  std::vector<std::array<int, 2>> pairs;  ///< candidates (I < J), sorted
+  std::vector<int> link;                  ///< the link joining the pair, or -1
+  std::vector<LinkState> state;           ///< K_N, K_S, R_I + R_J, shear history
+  std::vector<double> shareI;             ///< R_I / (R_I + R_J)
+  std::vector<LinkForces> forces;
+  std::vector<int> adjacencyStart, adjacency;  ///< per particle, as for links
+  std::vector<Vec3> positionAtBuild;
+  long builds = 0;
+
+  std::size_t size() const { return pairs.size(); }
+  /// Pairs touching now (force non-zero).
+  std::size_t n_active() const;
+};
+
+/// Rebuild the candidate list if needed; keeps the shear history of the
+/// pairs that stay. Allocates when it rebuilds (not at every step).
+void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& links, bool force = false);
+
+/// Contact force: F_n = -K_N overlap (repulsive), incremental shear capped
+/// by Coulomb, |F_s| <= tan(Phi_c) |F_n|; zero and history reset when the
+/// pair is apart.
+inline LinkForces contactForce(LinkState& s, double shareI, double tanFriction, const Vec3& xi, const Vec3& xj,
+                               const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj, double dt) {
+  const double d = (xj - xi).norm();
+  const double overlap = s.restLength - d;
+  if (overlap <= 0) {
+    s.shearForce.setZero();
+    return {0.0, Vec3::Zero(), Vec3::Zero()};
+  }
+  const LinkGeometry g = updateShear(s, shareI, xi, xj, vi, vj, wi, wj, dt);
+  const double fn = -s.kn * overlap;
+  const double limit = tanFriction * (-fn);
+  const double fs = s.shearForce.norm();
+  if (fs > limit) s.shearForce *= limit / fs;  // sliding
+  return linkForces(g, fn, s.shearForce);
+}
+
+}  // namespace demix
