@@ -131,7 +131,7 @@ TEST(Fragments, HandMadeGraphs) {
   l.ends = {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {5, 6}};
   l.fracture.enabled = true;
   l.fracture.broken.assign(5, 0);
-  l.adjacencyStart = {0, 1, 3, 5, 7, 8, 9, 10};
+  l.adjacencyStart = {0, 1, 3, 5, 7, 8, 9, 10, 10};  // DE 7 has none
   l.adjacency = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
   std::vector<double> mass{1, 1, 1, 1, 1, 2, 2, 0.5};  // DE 7 has no link
   Fragments f = findFragments(l, mass);
