@@ -95,6 +95,16 @@ DemControls demControls(const Scenario& s) {
   c.timeStepSafety = s.dem.timeStepSafety;
   c.samples = s.output.samples;
   c.frames = s.output.vtk ? s.output.frames : 0;
+  const auto& m = s.material;
+  if (m.tensileStrength) {
+    c.fracture = ConcreteParams{*m.tensileStrength, *m.cohesion, *m.frictionAngle, *m.softening};
+    c.contactFrictionAngle = *m.contactFrictionAngle;
+    try {
+      validate(*c.fracture);
+    } catch (const InputError& e) {
+      throw InputError(s.path + ": " + e.what());
+    }
+  }
   return c;
 }
 
@@ -130,6 +140,11 @@ nlohmann::json toJson(const LabTestResult& r) {
           {"particles", r.particles},
           {"links", r.links},
           {"links_per_particle", r.particles ? 2.0 * double(r.links) / double(r.particles) : 0.0},
+          {"peak_stress", r.peakStress},
+          {"strain_at_peak", r.strainAtPeak},
+          {"broken_links", r.brokenLinks},
+          {"fragments", r.fragments},
+          {"largest_fragment", r.largestFragment},
           {"strain_tensor",
            {{r.fit.strain(0, 0), r.fit.strain(0, 1), r.fit.strain(0, 2)},
             {r.fit.strain(1, 0), r.fit.strain(1, 1), r.fit.strain(1, 2)},

@@ -278,6 +278,26 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     readCalibration(m.calibration, m);
   }
 
+  {
+    const char* keys[] = {"material.tensile_strength", "material.cohesion", "material.friction_angle",
+                          "material.contact_friction_angle", "material.softening"};
+    int given = 0;
+    for (const char* k : keys) given += r.has(k);
+    if (given > 0 && given < 5)
+      for (const char* k : keys)
+        if (!r.has(k))
+          r.fail(root.at_path("material").node(), k,
+                 "fracture needs all of tensile_strength, cohesion, friction_angle, contact_friction_angle, softening");
+    if (given == 5) {
+      constexpr double deg = 3.14159265358979323846 / 180;
+      m.tensileStrength = r.number("material.tensile_strength", 0, 0, kInf);
+      m.cohesion = r.number("material.cohesion", 0, 0, kInf);
+      m.frictionAngle = deg * r.number("material.friction_angle", 0, 0, 90, false, true);
+      m.contactFrictionAngle = deg * r.number("material.contact_friction_angle", 0, 0, 90, false, true);
+      m.softening = r.number("material.softening", 0, 0, kInf, true);
+    }
+  }
+
   // [dem]
   s.dem.timeStep = r.number("dem.time_step", 0, 0, kInf);
   s.dem.timeStepSafety = r.number("dem.time_step_safety", 0.5, 0, 1, true);

@@ -27,6 +27,12 @@ struct MaterialSection {
   std::optional<double> poissonRatio;  ///< [-]
   std::optional<double> alpha, beta, gamma;  ///< packing parameters of Eq. (1) [-]
   std::string calibration;             ///< file with alpha, beta, gamma (from `demix calibrate`)
+  // Fracture (seed Eqs. (2)-(5)): all five or none.
+  std::optional<double> tensileStrength;       ///< T [Pa]
+  std::optional<double> cohesion;              ///< C0 [Pa]
+  std::optional<double> frictionAngle;         ///< Phi_i [rad] (given in degrees)
+  std::optional<double> contactFrictionAngle;  ///< Phi_c [rad] (given in degrees)
+  std::optional<double> softening;             ///< xi [-]
 };
 
 struct DemSection {

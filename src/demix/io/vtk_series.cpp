@@ -13,6 +13,7 @@
 
 #include <fstream>
 
+#include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
 
 namespace demix {
@@ -46,7 +47,7 @@ vtkNew<vtkPoints> pointsOf(const Particles& p) {
 
 }  // namespace
 
-void writeParticlesVtu(const Particles& p, const std::string& path) {
+void writeParticlesVtu(const Particles& p, const std::string& path, const CohesiveLinks* links) {
   const std::size_t n = p.size();
   auto disp = vectorArray("displacement", n);
   auto vel = vectorArray("velocity", n);
@@ -71,6 +72,22 @@ void writeParticlesVtu(const Particles& p, const std::string& path) {
   vtkNew<vtkUnstructuredGrid> g;
   g->SetPoints(pointsOf(p));
   g->SetCells(VTK_VERTEX, cells);
+  if (links && links->fracture.enabled) {
+    const std::vector<double> d = damagePerParticle(*links, n);
+    const Fragments f = findFragments(*links, p.mass);
+    vtkNew<vtkDoubleArray> damage;
+    damage->SetName("damage");
+    damage->SetNumberOfValues(vtkIdType(n));
+    vtkNew<vtkIntArray> fragment;
+    fragment->SetName("fragment");
+    fragment->SetNumberOfValues(vtkIdType(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      damage->SetValue(vtkIdType(i), d[i]);
+      fragment->SetValue(vtkIdType(i), f.id[i]);
+    }
+    g->GetPointData()->AddArray(damage);
+    g->GetPointData()->AddArray(fragment);
+  }
   for (vtkDataArray* a : {static_cast<vtkDataArray*>(disp), static_cast<vtkDataArray*>(vel),
                           static_cast<vtkDataArray*>(force), static_cast<vtkDataArray*>(radius),
                           static_cast<vtkDataArray*>(id)})
@@ -96,6 +113,13 @@ void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string
   g->SetCells(VTK_LINE, cells);
   g->GetCellData()->AddArray(fn);
   g->GetCellData()->AddArray(fs);
+  if (l.fracture.enabled) {
+    vtkNew<vtkIntArray> broken;
+    broken->SetName("broken");
+    broken->SetNumberOfValues(vtkIdType(l.size()));
+    for (std::size_t k = 0; k < l.size(); ++k) broken->SetValue(vtkIdType(k), l.fracture.broken[k]);
+    g->GetCellData()->AddArray(broken);
+  }
   write(g, path);
 }
 
@@ -106,7 +130,7 @@ PvdSeries::PvdSeries(std::filesystem::path dir, std::string name) : dir_(std::mo
 void PvdSeries::writeFrame(double time, int frame, const Particles& p, const CohesiveLinks& l) {
   const std::string spheres = fmt::format("frames/spheres_{:05d}.vtu", frame);
   const std::string links = fmt::format("frames/links_{:05d}.vtu", frame);
-  writeParticlesVtu(p, (dir_ / spheres).string());
+  writeParticlesVtu(p, (dir_ / spheres).string(), &l);
   writeLinksVtu(p, l, (dir_ / links).string());
   entries_.push_back({time, 0, spheres});
   entries_.push_back({time, 1, links});

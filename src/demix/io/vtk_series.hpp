@@ -32,7 +32,9 @@ class PvdSeries {
   std::vector<Entry> entries_;
 };
 
-void writeParticlesVtu(const Particles& p, const std::string& path);
+/// Spheres with displacement, velocity, force, radius, id; with `links`
+/// under fracture also damage (share of broken links) and fragment id.
+void writeParticlesVtu(const Particles& p, const std::string& path, const CohesiveLinks* links = nullptr);
 void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string& path);
 
 }  // namespace demix

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
 #include "demix/dem/time_step.hpp"
 #include "demix/solver/time_loop.hpp"
@@ -87,6 +88,7 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
   r.particles = p.size();
   r.links = setup.links.size();
   DemSolver solver(std::move(setup.particles), std::move(setup.links), std::move(zones), dt);
+  if (setup.contacts) solver.enableContacts(*setup.contacts);
 
   auto stressNow = [&](const DemSolver& s) {
     const Zone& bottom = s.zones()[0];
@@ -100,7 +102,12 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     const double ratio = e.kinetic / std::max(e.elastic, 1e-30);
     if (solver.time() > 0.5 * ramp) r.maxKineticToElastic = std::max(r.maxKineticToElastic, ratio);
     r.kineticToElastic = ratio;  // the last sample is at the end
-    if (obs.sample) obs.sample(solver, {spec.strain * solver.zones()[1].profile(solver.time()), stressNow(solver), e});
+    const double nominal = spec.strain * solver.zones()[1].profile(solver.time()), stress = stressNow(solver);
+    if (std::abs(stress) > std::abs(r.peakStress)) {
+      r.peakStress = stress;
+      r.strainAtPeak = nominal;
+    }
+    if (obs.sample) obs.sample(solver, {nominal, stress, e});
   };
   hooks.frame = obs.frame;
   hooks.progress = obs.progress;
@@ -112,6 +119,12 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     for (int i : z.members) interior[i] = 0;
   r.fit = fitStrain(solver.particles(), interior);
   r.stress = stressNow(solver);
+  if (solver.links().fracture.enabled) {
+    r.brokenLinks = solver.links().fracture.n_broken();
+    Fragments f = findFragments(solver.links(), solver.particles().mass);
+    r.fragments = f.n_fragments();
+    r.largestFragment = f.size.empty() ? 0 : f.size[0];
+  }
   r.steps = steps;
   r.duration = solver.time();
   if (spec.kind == LabTestSpec::Kind::Uniaxial) {

@@ -39,6 +39,11 @@ struct LabTestResult {
   double duration = 0;
   std::size_t particles = 0, links = 0;
   StrainFit fit;
+  double peakStress = 0;          ///< largest |stress| over the run, with its sign [Pa]
+  double strainAtPeak = 0;        ///< imposed nominal strain there [-]
+  std::size_t brokenLinks = 0;    ///< at the end (with fracture)
+  std::size_t fragments = 0;      ///< groups of DEs joined by intact links, at the end
+  std::size_t largestFragment = 0;
 };
 
 /// What an observer sees: the solver after a step, and the test's own figures.

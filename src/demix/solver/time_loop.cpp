@@ -34,7 +34,16 @@ DemSetup prepareDem(const Assembly& sample, const MicroMacroParams& material, co
   CohesiveLinks l = createLinks(p, c.interactionRange, material);
   TimeStepEstimate crit = criticalTimeStep(p, l);
   const double dt = c.timeStep > 0 ? c.timeStep : c.timeStepSafety * crit.critical;
-  return {std::move(p), std::move(l), crit, dt};
+  std::optional<ContactParams> contacts;
+  if (c.fracture) {
+    enableFracture(l, p, *c.fracture);
+    if (!(c.contactFrictionAngle >= 0 && c.contactFrictionAngle < 1.5707963267948966))
+      throw InputError("material.contact_friction_angle must lie in [0, 90) deg");
+    double rmin = 1e300;
+    for (double r : p.radius) rmin = std::min(rmin, r);
+    contacts = ContactParams{material, std::tan(c.contactFrictionAngle), 0.2 * rmin};
+  }
+  return {std::move(p), std::move(l), crit, dt, contacts};
 }
 
 void runSteps(DemSolver& solver, long steps, int samples, int frames, const LoopHooks& hooks, double initialEnergy) {

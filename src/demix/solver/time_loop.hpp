@@ -2,6 +2,7 @@
 // Advancing a DemSolver over many steps with what every run needs: samples
 // for time series, ParaView frames, progress, and the instability check.
 #include <functional>
+#include <optional>
 
 #include "demix/dem/time_step.hpp"
 #include "demix/packing/assembly.hpp"
@@ -17,6 +18,8 @@ struct DemControls {
   double timeStepSafety = 0.5;     ///< [-]
   int samples = 200;               ///< time-series rows over the run
   int frames = 0;                  ///< ParaView frames over the run (0: none)
+  std::optional<ConcreteParams> fracture;  ///< concrete law; elastic links without it
+  double contactFrictionAngle = 0;         ///< Phi_c [rad], with fracture
 };
 
 /// Spheres at rest, their links, and the time step to use.
@@ -25,6 +28,7 @@ struct DemSetup {
   CohesiveLinks links;
   TimeStepEstimate critical;
   double timeStep;
+  std::optional<ContactParams> contacts;  ///< to enable on the solver (with fracture)
 };
 /// Throws InputError for bad material or controls.
 DemSetup prepareDem(const Assembly& sample, const MicroMacroParams& material, const DemControls& controls);

@@ -23,6 +23,7 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
   r.links = setup.links.size();
   r.steps = std::max(1L, long(std::ceil(duration / setup.timeStep)));
   DemSolver solver(std::move(setup.particles), std::move(setup.links), std::move(zones), setup.timeStep);
+  if (setup.contacts) solver.enableContacts(*setup.contacts);
   runSteps(solver, r.steps, c.samples, c.frames, hooks);
   for (const auto& z : solver.zones()) r.reactions.push_back(z.reaction);
   r.energies = solver.energies();
