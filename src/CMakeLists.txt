@@ -10,6 +10,7 @@ add_library(demix
   demix/dem/laws/elastic_link.cpp
   demix/dem/particles.cpp
   demix/dem/time_step.cpp
+  demix/loading/platen.cpp
   demix/loading/zones.cpp
   demix/solver/dem_solver.cpp
   demix/solver/lab_test.cpp

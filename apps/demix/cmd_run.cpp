@@ -33,6 +33,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
   auto csv = fmt::output_file(out.file("series.csv").string());
   csv.print("time,kinetic_energy,elastic_energy,work");
   for (const auto& z : s.loading.zones) csv.print(",{0}_fx,{0}_fy,{0}_fz", z.name);
+  for (const auto& w : s.loading.platens) csv.print(",{0}_fx,{0}_fy,{0}_fz", w.name);
   csv.print("\n");
   std::unique_ptr<PvdSeries> series;
   if (s.output.vtk && controls.frames > 0) series = std::make_unique<PvdSeries>(out.file(""), "dem");
@@ -41,6 +42,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
   hooks.sample = [&](const DemSolver& solver, const Energies& e) {
     csv.print("{:.9g},{:.9g},{:.9g},{:.9g}", solver.time(), e.kinetic, e.elastic, e.work);
     for (const auto& z : solver.zones()) csv.print(",{:.9g},{:.9g},{:.9g}", z.reaction.x(), z.reaction.y(), z.reaction.z());
+    for (const auto& w : solver.platens()) csv.print(",{:.9g},{:.9g},{:.9g}", w.reaction.x(), w.reaction.y(), w.reaction.z());
     csv.print("\n");
   };
   if (series) hooks.frame = [&](const DemSolver& solver, int frame) {
@@ -55,7 +57,8 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
   j.update(info);
   ZoneRunResult r;
   try {
-    r = runZones(a, material, s.loading.zones, s.loading.duration, controls, mesh.n_tets() ? &mesh : nullptr, hooks);
+    r = runZones(a, material, s.loading.zones, s.loading.platens, s.loading.duration, controls,
+                 mesh.n_tets() ? &mesh : nullptr, hooks);
   } catch (const InputError&) {
     throw;
   } catch (const std::runtime_error& e) {
@@ -76,8 +79,17 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
     zones.push_back({{"name", r.zoneNames[z]},
                      {"particles", r.zoneSizes[z]},
                      {"reaction", {r.reactions[z].x(), r.reactions[z].y(), r.reactions[z].z()}}});
+  nlohmann::json platens = nlohmann::json::array();
+  for (const auto& w : r.platens)
+    platens.push_back({{"name", w.name},
+                       {"reaction", {w.reaction.x(), w.reaction.y(), w.reaction.z()}},
+                       {"peak_normal_force", w.peakNormalForce}});
   j["status"] = "ok";
   j["result"] = {{"zones", zones},
+                 {"platens", platens},
+                 {"broken_links", r.brokenLinks},
+                 {"fragments", r.fragments},
+                 {"largest_fragments", r.largestFragments},
                  {"kinetic_energy", r.energies.kinetic},
                  {"elastic_energy", r.energies.elastic},
                  {"work", r.energies.work},

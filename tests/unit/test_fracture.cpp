@@ -204,3 +204,42 @@ TEST(Contact, CoulombCapsTheShearForce) {
   EXPECT_EQ(f.normalForce, 0.0);
   EXPECT_EQ(st.shearForce.norm(), 0.0);
 }
+
+TEST(Platen, PushesASphereAndReportsTheReaction) {
+  Assembly a;
+  a.add(Vec3(0, 0, 0), 1e-3, 1);
+  Particles p = Particles::fromAssembly(a, 2400);
+  const MicroMacroParams m{30e9, 0.2, 3.8, 2.8, 2.8};
+  CohesiveLinks l = createLinks(p, 1.2, m);  // none: a lone sphere
+  Platen w;
+  w.name = "top";
+  w.point = Vec3(0, 0, 5e-3);  // 4 mm above the sphere: slid down onto it (touch = true)
+  w.normal = Vec3(0, 0, -1);
+  w.velocity = Vec3(0, 0, -0.01);
+  DemSolver s(std::move(p), std::move(l), {}, 1e-8);
+  s.addPlaten(w, m);
+  EXPECT_NEAR(s.platens()[0].point.z(), 1e-3, 1e-15);
+  // At each step the platen force is K overlap, with K of Eq. (1) for D = R,
+  // from the positions at the start of the step.
+  const double k = linkStiffness(m, 1e-3, 1e-3, 1e-3).normal;
+  int touching = 0;
+  for (int step = 0; step < 200; ++step) {
+    const double gap = s.platens()[0].pointAt(s.time()).z() - s.particles().position[0].z();
+    const double overlap = std::max(0.0, 1e-3 - gap);
+    s.step();
+    touching += overlap > 0;
+    EXPECT_NEAR(s.platens()[0].reaction.z(), -k * overlap, 1e-9 * k * 1e-3);
+  }
+  EXPECT_GT(touching, 10);
+  EXPECT_LT(s.particles().velocity[0].z(), 0);  // pushed down
+  // A platen that is placed off the sample, and asked not to move onto it.
+  Platen far = w;
+  far.name = "far";
+  far.touch = false;
+  try {
+    s.addPlaten(far, m);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("loading.platen 'far' touches no DE"), std::string::npos);
+  }
+}

@@ -1,5 +1,6 @@
 #include "demix/io/scenario.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <set>
 #include <toml++/toml.h>
@@ -349,13 +350,40 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
       L.zones.push_back(spec);
     }
   }
+  if (const toml::node* pn = root.at_path("loading.platen").node()) {
+    r.markUsed("loading.platen");
+    const toml::array* arr = pn->as_array();
+    if (!arr || !arr->is_array_of_tables()) r.fail(pn, "loading.platen", "expected [[loading.platen]] tables");
+    int k = 0;
+    for (const auto& el : *arr) {
+      Reader z(*el.as_table(), path, "loading.platen[" + std::to_string(++k) + "].");
+      Platen w;
+      if (!z.has("name")) z.fail(&el, "name", "each platen needs a name");
+      w.name = z.string("name", "");
+      if (!z.has("point") || !z.has("normal")) z.fail(&el, "point", "a platen needs a point and a normal (towards the sample)");
+      w.point = z.vec3("point", Vec3::Zero());
+      w.normal = z.vec3("normal", Vec3::UnitZ());
+      if (!(w.normal.norm() > 0)) z.fail(el.as_table()->get("normal"), "normal", "expected a non-zero vector");
+      w.velocity = z.vec3("velocity", Vec3::Zero());
+      w.ramp = z.number("ramp", 0, 0, kInf);
+      w.touch = z.boolean("touch", true);
+      constexpr double deg = 3.14159265358979323846 / 180;
+      const double phi = z.number("friction_angle", m.contactFrictionAngle ? *m.contactFrictionAngle / deg : 0.0, 0, 90,
+                                  false, true);
+      w.tanFriction = std::tan(phi * deg);
+      z.rejectUnknown();
+      L.platens.push_back(std::move(w));
+    }
+  }
   if (L.test == "zones") {
-    if (L.zones.empty())
-      r.fail(root.at_path("loading.test").node(), "loading.zone", "test = \"zones\" needs at least one [[loading.zone]]");
+    if (L.zones.empty() && L.platens.empty())
+      r.fail(root.at_path("loading.test").node(), "loading.zone",
+             "test = \"zones\" needs at least one [[loading.zone]] or [[loading.platen]]");
     if (!(L.duration > 0))
       r.fail(root.at_path("loading.test").node(), "loading.duration", "test = \"zones\" needs the run's duration [s]");
-  } else if (!L.zones.empty()) {
-    r.fail(root.at_path("loading.zone").node(), "loading.zone", "zones are used with test = \"zones\"");
+  } else if (!L.zones.empty() || !L.platens.empty()) {
+    const char* key = L.zones.empty() ? "loading.platen" : "loading.zone";
+    r.fail(root.at_path(key).node(), key, "zones and platens are used with test = \"zones\"");
   }
 
   // [calibration]

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "demix/loading/platen.hpp"
 #include "demix/loading/zones.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
 #include "demix/packing/sphere_padder.hpp"
@@ -50,6 +51,7 @@ struct LoadingSection {
   double hold = 0;              ///< extra time after the ramp, fraction of it [-]
   double zoneThickness = 0;     ///< loaded slabs [m]; 0: 2 Rmax
   std::vector<ZoneSpec> zones;  ///< [[loading.zone]], for test = "zones"
+  std::vector<Platen> platens;  ///< [[loading.platen]], for test = "zones"
 };
 
 struct CalibrationSection {

@@ -104,6 +104,46 @@ void DemSolver::computeContactForces() {
   }
 }
 
+void DemSolver::addPlaten(Platen w, const MicroMacroParams& m) {
+  w.normal.normalize();
+  double nearest = 1e300, rmax = 0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    nearest = std::min(nearest, (p_.position[i] - w.point).dot(w.normal) - p_.radius[i]);
+    rmax = std::max(rmax, p_.radius[i]);
+  }
+  if (w.touch) w.point += nearest * w.normal;  // the outermost DE just touches the plane
+  else if (nearest > 0.5 * rmax)
+    throw InputError("loading.platen '" + w.name + "' touches no DE: the nearest is " + std::to_string(nearest) +
+                     " m away from its plane; place the platen on the sample");
+  w.stiffness.resize(p_.size());
+  for (std::size_t i = 0; i < p_.size(); ++i) w.stiffness[i] = linkStiffness(m, p_.radius[i], p_.radius[i], p_.radius[i]).normal;
+  w.shearStiffnessRatio = (1 - m.alpha * m.poissonRatio) / (1 + m.poissonRatio);  // K_S / K_N of Eq. (1)
+  w.shear.assign(p_.size(), Vec3::Zero());
+  w.force.assign(p_.size(), Vec3::Zero());
+  platens_.push_back(std::move(w));
+}
+
+// Platen forces per DE (parallel, each DE its own entry), added to the
+// link forces before integration; reactions summed in DE order.
+void DemSolver::applyPlatens() {
+  const auto n = std::ptrdiff_t(p_.size());
+  for (Platen& w : platens_) {
+    const Vec3 p = w.pointAt(time_);
+    const Vec3 vw = w.velocity * ((w.travel(time_ + dt_) - w.travel(time_)) / dt_);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      const double k = w.stiffness[i];
+      w.force[i] = platenForce(k, k * w.shearStiffnessRatio, w.tanFriction, p, w.normal, vw, p_.position[i],
+                               p_.radius[i], p_.velocity[i], p_.angularVelocity[i], dt_, w.shear[i]);
+    }
+    Vec3 r = Vec3::Zero();
+    for (std::ptrdiff_t i = 0; i < n; ++i) r += w.force[i];
+    w.reaction = r;
+    work_ += r.dot(vw) * dt_;
+    w.peakNormalForce = std::max(w.peakNormalForce, std::abs(r.dot(w.normal)));
+  }
+}
+
 void DemSolver::prepareZones() {
   for (std::size_t z = 0; z < zones_.size(); ++z)
     zoneRate_[z] = (zones_[z].profile(time_ + dt_) - zones_[z].profile(time_)) / dt_;
@@ -146,6 +186,10 @@ void DemSolver::gatherAndIntegrate() {
           T += cShare[k] * cf[k].couple;
         }
       }
+    for (const Platen& w : platens_) {
+      F += w.force[i];
+      T += (-p_.radius[i] * w.normal).cross(w.force[i]);
+    }
     p_.force[i] = F;
     p_.torque[i] = T;
     Vec3& v = p_.velocity[i];
@@ -183,6 +227,7 @@ void DemSolver::step() {
     updateContactList(*c_, p_, l_);
     computeContactForces();
   }
+  if (!platens_.empty()) applyPlatens();
   prepareZones();
   gatherAndIntegrate();
   updateReactions();

@@ -13,6 +13,7 @@
 #include "demix/dem/cohesive_links.hpp"
 #include "demix/dem/contacts.hpp"
 #include "demix/dem/particles.hpp"
+#include "demix/loading/platen.hpp"
 #include "demix/loading/zones.hpp"
 
 namespace demix {
@@ -30,6 +31,10 @@ class DemSolver {
 
   /// Frictional contacts between DEs without an intact link (after fracture).
   void enableContacts(const ContactParams& params);
+  /// A rigid platen; its contact stiffness follows Eq. (1) with D = R.
+  /// Throws InputError if it touches no DE at the start.
+  void addPlaten(Platen platen, const MicroMacroParams& stiffness);
+  const std::vector<Platen>& platens() const { return platens_; }
 
   void step();
   void run(long steps) {
@@ -52,11 +57,13 @@ class DemSolver {
   void prepareZones();
   void gatherAndIntegrate();
   void updateReactions();
+  void applyPlatens();
 
   Particles p_;
   CohesiveLinks l_;
   std::optional<Contacts> c_;
   std::vector<Zone> zones_;
+  std::vector<Platen> platens_;
   std::vector<int> zoneOf_;            // per particle: zone index or -1
   std::vector<double> zoneRate_;       // d profile / dt over the current step, per zone
   double dt_, time_ = 0, work_ = 0;

@@ -13,14 +13,18 @@ struct ZoneRunResult {
   std::vector<std::string> zoneNames;
   std::vector<std::size_t> zoneSizes;   ///< DEs per zone
   std::vector<Vec3> reactions;          ///< final force of each zone on the sample [N]
+  std::vector<Platen> platens;          ///< with their final and peak reactions
   Energies energies;                    ///< at the end
   double timeStep = 0, criticalTimeStep = 0;
   long steps = 0;
   std::size_t particles = 0, links = 0;
+  std::size_t brokenLinks = 0, fragments = 0;
+  std::vector<std::size_t> largestFragments;  ///< DEs in the largest few fragments
 };
 
 /// `mesh` (may be null) resolves zones given by physical group.
 ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material, const std::vector<ZoneSpec>& zones,
-                       double duration, const DemControls& controls, const TetMesh* mesh, const LoopHooks& hooks);
+                       const std::vector<Platen>& platens, double duration, const DemControls& controls,
+                       const TetMesh* mesh, const LoopHooks& hooks);
 
 }  // namespace demix
