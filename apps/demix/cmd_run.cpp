@@ -23,6 +23,34 @@ nlohmann::json materialJson(const MicroMacroParams& m, const DemControls& c) {
           {"beta", m.beta},  {"gamma", m.gamma}, {"density", c.density}, {"interaction_range", c.interactionRange}};
 }
 
+void finish(std::unique_ptr<Progress>& progress, fmt::ostream& csv) {
+  if (progress) progress->finish();
+  csv.close();
+}
+
+// Run `body`; `done` closes the outputs either way. If the run goes
+// unstable, keep what was good (the series so far), say why it stopped in
+// summary.json, commit, and return false.
+template <class Body, class Done>
+bool guarded(OutputDir& out, nlohmann::json& j, Body&& body, Done&& done) {
+  try {
+    body();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    done();
+    j["status"] = "unstable";
+    j["error"] = e.what();
+    writeJson(j, out.file("summary.json").string());
+    out.commit();
+    fmt::print(stderr, "demix: error: {}\ndemix: output up to the last good step in {}/\n", e.what(),
+               out.finalPath().string());
+    return false;
+  }
+  done();
+  return true;
+}
+
 // [[loading.zone]] for loading.duration: reactions of every zone over time.
 int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroParams& material,
                  const DemControls& controls) {
@@ -56,24 +84,11 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
                       {"title", s.title}, {"test", "zones"}, {"material", materialJson(material, controls)}};
   j.update(info);
   ZoneRunResult r;
-  try {
-    r = runZones(a, material, s.loading.zones, s.loading.platens, s.loading.duration, controls,
-                 mesh.n_tets() ? &mesh : nullptr, hooks);
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    if (progress) progress->finish();
-    csv.close();
-    j["status"] = "unstable";
-    j["error"] = e.what();
-    writeJson(j, out.file("summary.json").string());
-    out.commit();
-    fmt::print(stderr, "demix: error: {}\ndemix: output up to the last good step in {}/\n", e.what(),
-               out.finalPath().string());
+  if (!guarded(out, j, [&] {
+        r = runZones(a, material, s.loading.zones, s.loading.platens, s.loading.duration, controls,
+                     mesh.n_tets() ? &mesh : nullptr, hooks);
+      }, [&] { finish(progress, csv); }))
     return 4;
-  }
-  if (progress) progress->finish();
-  csv.close();
   nlohmann::json zones = nlohmann::json::array();
   for (std::size_t z = 0; z < r.zoneNames.size(); ++z)
     zones.push_back({{"name", r.zoneNames[z]},
@@ -146,24 +161,8 @@ int run(const CommonArgs& args) {
   j.update(info);
   auto t0 = std::chrono::steady_clock::now();
   LabTestResult r;
-  try {
-    r = runLabTest(a, material, spec, controls, obs);
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    // Keep what was good: the series so far, and say why it stopped.
-    if (progress) progress->finish();
-    csv.close();
-    j["status"] = "unstable";
-    j["error"] = e.what();
-    writeJson(j, out.file("summary.json").string());
-    out.commit();
-    fmt::print(stderr, "demix: error: {}\ndemix: output up to the last good step in {}/\n", e.what(),
-               out.finalPath().string());
+  if (!guarded(out, j, [&] { r = runLabTest(a, material, spec, controls, obs); }, [&] { finish(progress, csv); }))
     return 4;
-  }
-  if (progress) progress->finish();
-  csv.close();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   j["status"] = "ok";
   j["result"] = toJson(r);
