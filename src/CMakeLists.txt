@@ -3,6 +3,7 @@ add_library(demix
   demix/analysis/fragments.cpp
   demix/analysis/strain_fit.cpp
   demix/calibration/elastic_calibration.cpp
+  demix/calibration/strength_calibration.cpp
   demix/core/error.cpp
   demix/dem/cohesive_links.cpp
   demix/dem/contacts.cpp

@@ -276,7 +276,6 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     fs::path c(r.string("material.calibration", ""));
     if (c.is_relative()) c = fs::path(path).parent_path() / c;
     m.calibration = c.lexically_normal().string();
-    readCalibration(m.calibration, m);
   }
 
   {
@@ -298,6 +297,8 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
       m.softening = r.number("material.softening", 0, 0, kInf, true);
     }
   }
+
+  if (!m.calibration.empty()) readCalibration(m.calibration, m);
 
   // [dem]
   s.dem.timeStep = r.number("dem.time_step", 0, 0, kInf);
@@ -389,6 +390,14 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   // [calibration]
   s.calibration.tolerance = r.number("calibration.tolerance", 0.005, 0, 0.5, true);
   s.calibration.maxIterations = int(r.integer("calibration.max_iterations", 12, 1, 100));
+  s.calibration.compressiveStrength = r.number("calibration.compressive_strength", 0, 0, kInf);
+  s.calibration.strengthTolerance = r.number("calibration.strength_tolerance", 0.02, 0, 0.5, true);
+  s.calibration.strengthStrain = r.number("calibration.strength_strain", 5e-3, 0, 0.1, true);
+  s.calibration.strengthTransits = r.number("calibration.strength_transits", 60, 1, 1e5);
+  if (s.calibration.compressiveStrength > 0 && !m.tensileStrength)
+    r.fail(root.at_path("calibration.compressive_strength").node(), "calibration.compressive_strength",
+           "identifying C0 needs the concrete law: give material.tensile_strength, cohesion (first guess), "
+           "friction_angle, contact_friction_angle, softening");
 
   // [output]
   s.output.directory = r.string("output.directory", s.output.directory);
@@ -416,6 +425,8 @@ void readCalibration(const std::string& path, MaterialSection& into) {
     if (!v) throw InputError::at(path, 0, std::string("material.") + key, "missing in the calibration file");
     *field = *v;
   }
+  // An identified cohesion replaces the scenario's (its first guess).
+  if (auto c0 = root.at_path("material.cohesion").value<double>(); c0 && into.tensileStrength) into.cohesion = *c0;
 }
 
 double targetElementSize(const Scenario& s) {

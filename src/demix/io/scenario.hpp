@@ -57,6 +57,10 @@ struct LoadingSection {
 struct CalibrationSection {
   double tolerance = 0.005;     ///< relative, on E and nu [-]
   int maxIterations = 12;
+  double compressiveStrength = 0;  ///< target sigma_c for C0 [Pa]; 0: no strength stage
+  double strengthTolerance = 0.02; ///< relative, on sigma_c [-]
+  double strengthStrain = 5e-3;    ///< compression driven to this strain at most [-]
+  double strengthTransits = 60;    ///< its ramp, in P-wave transits [-]
 };
 
 struct OutputSection {

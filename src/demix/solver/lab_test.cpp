@@ -111,7 +111,9 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
   };
   hooks.frame = obs.frame;
   hooks.progress = obs.progress;
-  runSteps(solver, steps, c.samples, c.frames, hooks);
+  if (spec.stopAfterPeak > 0)
+    hooks.stop = [&] { return std::abs(stressNow(solver)) < spec.stopAfterPeak * std::abs(r.peakStress); };
+  const long ran = runSteps(solver, steps, c.samples, c.frames, hooks);
 
   // Moduli from the interior: the loaded slabs are excluded from the fit.
   std::vector<char> interior(solver.particles().size(), 1);
@@ -125,7 +127,7 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     r.fragments = f.n_fragments();
     r.largestFragment = f.size.empty() ? 0 : f.size[0];
   }
-  r.steps = steps;
+  r.steps = ran;
   r.duration = solver.time();
   if (spec.kind == LabTestSpec::Kind::Uniaxial) {
     const double ea = r.fit.strain(a, a);

@@ -23,6 +23,7 @@ struct LabTestSpec {
   double transits = 20;       ///< [-]
   double hold = 0.0;          ///< extra time after the ramp, as a fraction of it [-]
   double zoneThickness = 0;   ///< loaded slabs [m]; 0: 2 Rmax
+  double stopAfterPeak = 0;   ///< end once |stress| fell below this fraction of its peak (0: never) [-]
 };
 
 struct LabTestResult {

@@ -46,7 +46,7 @@ DemSetup prepareDem(const Assembly& sample, const MicroMacroParams& material, co
   return {std::move(p), std::move(l), crit, dt, contacts};
 }
 
-void runSteps(DemSolver& solver, long steps, int samples, int frames, const LoopHooks& hooks, double initialEnergy) {
+long runSteps(DemSolver& solver, long steps, int samples, int frames, const LoopHooks& hooks, double initialEnergy) {
   const long sampleEvery = std::max(1L, steps / std::max(1, samples));
   const long frameEvery = frames > 0 ? std::max(1L, steps / frames) : 0;
   int frame = 0;
@@ -64,10 +64,15 @@ void runSteps(DemSolver& solver, long steps, int samples, int frames, const Loop
                                  " J; reduce dem.time_step or dem.time_step_safety");
       }
       if (sampleNow && hooks.sample) hooks.sample(solver, e);
+      if (sampleNow && hooks.stop && hooks.stop()) {
+        if (frameEvery && hooks.frame) hooks.frame(solver, frame++);
+        return s;
+      }
     }
     if (frameEvery && (s % frameEvery == 0 || s == steps) && hooks.frame) hooks.frame(solver, frame++);
     if (hooks.progress && (s % 256 == 0 || s == steps)) hooks.progress(s, steps);
   }
+  return steps;
 }
 
 }  // namespace demix

@@ -37,13 +37,14 @@ struct LoopHooks {
   std::function<void(const DemSolver&, const Energies&)> sample;  ///< `samples` times, last at the end
   std::function<void(const DemSolver&, int frame)> frame;         ///< `frames` times, last at the end
   std::function<void(long step, long total)> progress;
+  std::function<bool()> stop;  ///< asked after every sample: true ends the run early
 };
 
-/// Run `steps` steps. Every 1000 steps and at every sample the energies are
+/// Run `steps` steps (fewer if `hooks.stop` says so); returns the steps run. Every 1000 steps and at every sample the energies are
 /// checked: a NaN, or more kinetic + elastic energy than twice the work of
 /// the zones (plus `initialEnergy`), throws std::runtime_error naming the
 /// step, the time and the DE with the largest velocity.
-void runSteps(DemSolver& solver, long steps, int samples, int frames, const LoopHooks& hooks,
+long runSteps(DemSolver& solver, long steps, int samples, int frames, const LoopHooks& hooks,
               double initialEnergy = 0);
 
 }  // namespace demix
