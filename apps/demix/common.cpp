@@ -65,19 +65,17 @@ Assembly obtainAssembly(const Scenario& s, TetMesh& mesh, nlohmann::json& info) 
 
 MicroMacroParams materialParams(const Scenario& s) {
   const auto& m = s.material;
-  auto need = [&](const std::optional<double>& v, const char* key) {
-    if (!v) throw InputError(s.path + ": key 'material." + key + "' is required (" +
-                             (std::string(key).size() <= 5 ? "or material.calibration = \"file\" from demix calibrate"
-                                                           : "in SI units") +
-                             ")");
+  auto need = [&](const std::optional<double>& v, const char* key, const char* hint) {
+    if (!v) throw InputError(s.path + ": key 'material." + key + "' is required (" + hint + ")");
     return *v;
   };
+  const char* packing = "or material.calibration = \"calibration.toml\" from demix calibrate";
   MicroMacroParams p;
-  p.youngModulus = need(m.youngModulus, "young_modulus");
-  p.poissonRatio = need(m.poissonRatio, "poisson_ratio");
-  p.alpha = need(m.alpha, "alpha");
-  p.beta = need(m.beta, "beta");
-  p.gamma = need(m.gamma, "gamma");
+  p.youngModulus = need(m.youngModulus, "young_modulus", "[Pa]");
+  p.poissonRatio = need(m.poissonRatio, "poisson_ratio", "[-]");
+  p.alpha = need(m.alpha, "alpha", packing);
+  p.beta = need(m.beta, "beta", packing);
+  p.gamma = need(m.gamma, "gamma", packing);
   try {
     validate(p);
   } catch (const InputError& e) {
