@@ -142,6 +142,21 @@ TEST_F(Cli, RunNamesMissingOrBadKeys) {
       {"[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\nalpha = 4\nbeta = 3\ngamma = 3\n"
        "[loading]\ntest = \"compression\"\nzone_thickness = 1e-6\n",
        "selects no DE"},
+      // The concrete law's keys (docs/fracture.md).
+      {"[material]\ntensile_strength = 3e6\ncohesion = 6e6\nfriction_angle = 90\ncontact_friction_angle = 15\n"
+       "softening = 5\n",
+       "key 'material.friction_angle': expected a value in [0, 90)"},
+      {"[material]\ntensile_strength = -3e6\ncohesion = 6e6\nfriction_angle = 15\ncontact_friction_angle = 15\n"
+       "softening = 5\n",
+       "key 'material.tensile_strength'"},
+      {"[material]\ntensile_strength = 3e6\ncohesion = 6e6\nfriction_angle = 15\ncontact_friction_angle = 15\n"
+       "softening = 0\n",
+       "key 'material.softening': expected a value in (0, inf]"},
+      {"[material]\ntensile_strength = 3e6\ncohesion = 6e6\n", "key 'material.friction_angle': fracture needs all of"},
+      {"[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\nalpha = 4\nbeta = 3\ngamma = 3\n"
+       "[loading]\ntest = \"zones\"\nduration = 1e-4\n[[loading.platen]]\nname = \"top\"\npoint = [0, 0, 0.5]\n"
+       "normal = [0, 0, -1]\ntouch = false\n",
+       "loading.platen 'top' touches no DE"},
   };
   for (const auto& c : cases) {
     write("bad.toml", base + c.extra + "[output]\ndirectory = \"out\"\n");
