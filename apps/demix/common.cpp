@@ -97,6 +97,7 @@ DemControls demControls(const Scenario& s) {
   if (m.tensileStrength) {
     c.fracture = ConcreteParams{*m.tensileStrength, *m.cohesion, *m.frictionAngle, *m.softening};
     c.contactFrictionAngle = *m.contactFrictionAngle;
+    c.strainRate = m.strainRate;
     try {
       validate(*c.fracture);
     } catch (const InputError& e) {

@@ -243,3 +243,50 @@ TEST(Platen, PushesASphereAndReportsTheReaction) {
     EXPECT_NE(std::string(e.what()).find("loading.platen 'far' touches no DE"), std::string::npos);
   }
 }
+
+TEST(StrainRate, BilinearFactorInLogLog) {
+  StrainRateLaw law{true, 1.0, 10.0, 0.1, 0.5, 0.2};
+  EXPECT_DOUBLE_EQ(dynamicIncreaseFactor(law, 0.5), 1.0);   // below the threshold
+  EXPECT_NEAR(dynamicIncreaseFactor(law, 10.0), std::pow(10.0, 0.1), 1e-12);
+  EXPECT_NEAR(dynamicIncreaseFactor(law, -10.0), std::pow(10.0, 0.1), 1e-12);  // compression too
+  EXPECT_NEAR(dynamicIncreaseFactor(law, 100.0), std::pow(10.0, 0.1) * std::pow(10.0, 0.5), 1e-12);
+  law.enabled = false;
+  EXPECT_DOUBLE_EQ(dynamicIncreaseFactor(law, 100.0), 1.0);
+  // The IIR filter follows a step input geometrically: after n steps 1 - (1 - a)^n.
+  double r = 0;
+  for (int k = 0; k < 10; ++k) r = filterRate(r, 1.0, 0.2);
+  EXPECT_NEAR(r, 1 - std::pow(0.8, 10), 1e-15);
+}
+
+TEST(StrainRate, AFastPullBreaksAtAHigherForce) {
+  auto peakAt = [](double speed, bool rateLaw) {
+    Assembly a;
+    a.add(Vec3(0, 0, 0), 1e-3, 1);
+    a.add(Vec3(2e-3, 0, 0), 1e-3, 1);
+    Particles p = Particles::fromAssembly(a, 2400);
+    CohesiveLinks l = createLinks(p, 1.01, {30e9, 0.2, 4.0, 1.0, 1.0});
+    enableFracture(l, p, {3e6, 6e6, 0.26, 5}, StrainRateLaw{rateLaw, 1.0, 100.0, 0.2, 0.5, 0.5});
+    ZoneSpec hold, pull;
+    hold.name = "I";
+    hold.face = "xmin";
+    hold.thickness = 1.5e-3;
+    pull.name = "J";
+    pull.face = "xmax";
+    pull.thickness = 1.5e-3;
+    pull.velocityMode = true;
+    pull.displacement = Vec3(speed, 0, 0);
+    std::vector<Zone> zones{makeZone(hold, p, nullptr), makeZone(pull, p, nullptr)};
+    DemSolver s(std::move(p), std::move(l), std::move(zones), 1e-8);
+    double peak = 0;
+    for (int k = 0; k < 200000 && !s.links().fracture.broken[0]; ++k) {
+      s.step();
+      peak = std::max(peak, s.links().forces[0].normalForce);
+    }
+    return peak;
+  };
+  const double ft = 3e6 * std::numbers::pi * 1e-6;  // S_int T
+  // 0.1 m/s over D_init = 2 mm: 50 /s, DIF = 50^0.2 = 2.19.
+  EXPECT_NEAR(peakAt(0.1, false), ft, 0.01 * ft);
+  EXPECT_NEAR(peakAt(0.1, true), ft * std::pow(50.0, 0.2), 0.03 * ft * std::pow(50.0, 0.2));
+  EXPECT_NEAR(peakAt(1e-3, true), ft, 0.01 * ft);  // 0.5 /s: below the threshold
+}

@@ -45,8 +45,9 @@ namespace demix {
 
 std::size_t LinkFracture::n_broken() const { return std::size_t(std::count(broken.begin(), broken.end(), 1)); }
 
-void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& c) {
+void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& c, const StrainRateLaw& rate) {
   validate(c);
+  validate(rate);
   LinkFracture& f = l.fracture;
   f.enabled = true;
   f.tanFriction = std::tan(c.frictionAngle);
@@ -56,6 +57,8 @@ void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& 
   f.cohesionForce.resize(n);
   f.maxStretch.assign(n, 0.0);
   f.broken.assign(n, 0);
+  f.rate = rate;
+  f.filteredRate.assign(rate.enabled ? n : 0, 0.0);
   for (std::size_t k = 0; k < n; ++k) {
     const double r = std::min(p.radius[l.ends[k][0]], p.radius[l.ends[k][1]]);
     const double area = std::numbers::pi * r * r;  // S_int

@@ -8,6 +8,7 @@
 
 #include "demix/dem/laws/concrete_link.hpp"
 #include "demix/dem/laws/elastic_link.hpp"
+#include "demix/dem/laws/strain_rate.hpp"
 #include "demix/dem/particles.hpp"
 
 namespace demix {
@@ -21,6 +22,8 @@ struct LinkFracture {
   std::vector<double> cohesionForce; ///< S_int C0 per link [N]
   std::vector<double> maxStretch;    ///< history of the softening branch [m]
   std::vector<std::uint8_t> broken;  ///< 1 once broken, for ever
+  StrainRateLaw rate;                ///< off unless given
+  std::vector<double> filteredRate;  ///< IIR-filtered normal strain rate per link [1/s]
   std::size_t n_broken() const;
 };
 
@@ -43,6 +46,7 @@ struct CohesiveLinks {
 CohesiveLinks createLinks(const Particles& p, double range, const MicroMacroParams& params);
 
 /// Switch the links to the concrete law (Eqs. (2)-(5)) with these strengths.
-void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& strength);
+void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& strength,
+                    const StrainRateLaw& rate = {});
 
 }  // namespace demix

@@ -298,6 +298,42 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     }
   }
 
+  {
+    const char* keys[] = {"material.strain_rate_threshold", "material.strain_rate_break", "material.strain_rate_slopes",
+                          "material.strain_rate_filter"};
+    int given = 0;
+    for (const char* k : keys) given += r.has(k);
+    if (given > 0 && given < 4)
+      for (const char* k : keys)
+        if (!r.has(k))
+          r.fail(root.at_path("material").node(), k,
+                 "the strain-rate law needs strain_rate_threshold, strain_rate_break, strain_rate_slopes, "
+                 "strain_rate_filter");
+    if (given == 4) {
+      if (!m.tensileStrength)
+        r.fail(root.at_path("material.strain_rate_threshold").node(), "material.strain_rate_threshold",
+               "the strain-rate law scales T and C0: give the concrete law's keys too");
+      auto& law = m.strainRate;
+      law.enabled = true;
+      law.threshold = r.number("material.strain_rate_threshold", 1, 0, kInf, true);
+      law.breakRate = r.number("material.strain_rate_break", 10, 0, kInf, true);
+      if (law.breakRate <= law.threshold)
+        r.fail(root.at_path("material.strain_rate_break").node(), "material.strain_rate_break",
+               "must be larger than strain_rate_threshold");
+      Vec3 slopes = Vec3::Zero();
+      const toml::node* sn = root.at_path("material.strain_rate_slopes").node();
+      r.markUsed("material.strain_rate_slopes");
+      auto* arr = sn->as_array();
+      if (!arr || arr->size() != 2 || !(*arr)[0].value<double>() || !(*arr)[1].value<double>() ||
+          *(*arr)[0].value<double>() < 0 || *(*arr)[1].value<double>() < 0)
+        r.fail(sn, "material.strain_rate_slopes", "expected two non-negative slopes [low, high] of log(DIF) against log(rate)");
+      slopes[0] = *(*arr)[0].value<double>();
+      slopes[1] = *(*arr)[1].value<double>();
+      law.slopeLow = slopes[0];
+      law.slopeHigh = slopes[1];
+      law.filter = r.number("material.strain_rate_filter", 0.01, 0, 1, true);
+    }
+  }
   if (!m.calibration.empty()) readCalibration(m.calibration, m);
 
   // [dem]

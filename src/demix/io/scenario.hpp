@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "demix/dem/laws/strain_rate.hpp"
 #include "demix/loading/platen.hpp"
 #include "demix/loading/zones.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
@@ -34,6 +35,7 @@ struct MaterialSection {
   std::optional<double> frictionAngle;         ///< Phi_i [rad] (given in degrees)
   std::optional<double> contactFrictionAngle;  ///< Phi_c [rad] (given in degrees)
   std::optional<double> softening;             ///< xi [-]
+  StrainRateLaw strainRate;                    ///< strain_rate_*: off unless all four are given
 };
 
 struct DemSection {

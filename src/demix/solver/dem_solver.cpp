@@ -65,10 +65,16 @@ void DemSolver::computeLinkForces() {
     }
     const int i = ends[k][0], j = ends[k][1];
     const LinkGeometry g = updateShear(state[k], share[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
-    const NormalResponse r =
-        concreteNormalForce(state[k].kn, f.tensileForce[k], xi, g.length - state[k].restLength, f.maxStretch[k]);
+    double dif = 1.0;  // strengths raised at high strain rates (off by default)
+    if (f.rate.enabled) {
+      const double sample = (v[j] - v[i]).dot(g.normal) / state[k].restLength;
+      f.filteredRate[k] = filterRate(f.filteredRate[k], sample, f.rate.filter);
+      dif = dynamicIncreaseFactor(f.rate, f.filteredRate[k]);
+    }
+    const NormalResponse r = concreteNormalForce(state[k].kn, dif * f.tensileForce[k], xi,
+                                                 g.length - state[k].restLength, f.maxStretch[k]);
     f.maxStretch[k] = r.maxStretch;
-    if (r.ruptured || shearRupture(state[k].shearForce.norm(), r.force, f.cohesionForce[k], tanPhi)) {
+    if (r.ruptured || shearRupture(state[k].shearForce.norm(), r.force, dif * f.cohesionForce[k], tanPhi)) {
       f.broken[k] = 1;  // for ever: the pair may touch again as a contact
       state[k].shearForce.setZero();
       out[k] = LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};

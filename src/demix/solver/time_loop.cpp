@@ -36,7 +36,7 @@ DemSetup prepareDem(const Assembly& sample, const MicroMacroParams& material, co
   const double dt = c.timeStep > 0 ? c.timeStep : c.timeStepSafety * crit.critical;
   std::optional<ContactParams> contacts;
   if (c.fracture) {
-    enableFracture(l, p, *c.fracture);
+    enableFracture(l, p, *c.fracture, c.strainRate);
     if (!(c.contactFrictionAngle >= 0 && c.contactFrictionAngle < 1.5707963267948966))
       throw InputError("material.contact_friction_angle must lie in [0, 90) deg");
     double rmin = 1e300;

@@ -20,6 +20,7 @@ struct DemControls {
   int frames = 0;                  ///< ParaView frames over the run (0: none)
   std::optional<ConcreteParams> fracture;  ///< concrete law; elastic links without it
   double contactFrictionAngle = 0;         ///< Phi_c [rad], with fracture
+  StrainRateLaw strainRate;                ///< with fracture; off by default
 };
 
 /// Spheres at rest, their links, and the time step to use.
