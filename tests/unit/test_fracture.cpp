@@ -290,3 +290,39 @@ TEST(StrainRate, AFastPullBreaksAtAHigherForce) {
   EXPECT_NEAR(peakAt(0.1, true), ft * std::pow(50.0, 0.2), 0.03 * ft * std::pow(50.0, 0.2));
   EXPECT_NEAR(peakAt(1e-3, true), ft, 0.01 * ft);  // 0.5 /s: below the threshold
 }
+
+TEST(ForceControl, AColumnCarriesTheForceItWasGiven) {
+  // A linked column of 10 spheres, base held; the head zone is pushed by
+  // 1 N along x... along z, force-controlled, after a smooth ramp: the head
+  // settles where the links carry 1 N (the static solution), within 2 %.
+  Assembly a;
+  for (int k = 0; k < 10; ++k) a.add(Vec3(0, 0, 2e-3 * k), 1e-3, 1);
+  Particles p = Particles::fromAssembly(a, 2400);
+  CohesiveLinks l = createLinks(p, 1.01, {30e9, 0.2, 4.0, 1.0, 1.0});
+  const double kn = l.state[0].kn;
+  ZoneSpec base, head;
+  base.name = "base";
+  base.face = "zmin";
+  base.thickness = 1.5e-3;
+  head.name = "head";
+  head.face = "zmax";
+  head.thickness = 1.5e-3;
+  head.forceControlled = {false, false, true};
+  head.imposed = {true, true, false};
+  head.force = Vec3(0, 0, 1.0);  // pulls
+  head.duration = 5e-4;
+  std::vector<Zone> zones{makeZone(base, p, nullptr), makeZone(head, p, nullptr)};
+  const double dt = 0.2 * std::sqrt(p.mass[0] / kn);
+  DemSolver s(std::move(p), std::move(l), std::move(zones), dt);
+  double sum = 0;
+  int n = 0;
+  while (s.time() < 2e-3) {
+    s.step();
+    if (s.time() > 1e-3) {  // average the small oscillation left by the ramp
+      sum += s.particles().position[9].z() - s.particles().initialPosition[9].z();
+      ++n;
+    }
+  }
+  const double expected = 9 * 1.0 / kn;  // nine links in series
+  EXPECT_NEAR(sum / n, expected, 0.02 * expected);
+}

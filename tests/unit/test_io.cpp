@@ -190,3 +190,26 @@ TEST(OutputDir, NothingIsLeftUnlessCommitted) {
   fs::remove_all(dir);
   fs::remove_all(foreign);
 }
+
+TEST(Scenario, ZonesWithForceBoxAndStart) {
+  auto p = writeScenario("zones.toml",
+                         "[loading]\ntest = \"zones\"\nduration = 1e-3\n"
+                         "[[loading.zone]]\nname = \"push\"\nface = \"xmin\"\nthickness = 0.01\n"
+                         "within = [[-1, 0.1, -1], [1, 1, 1]]\ncomponents = \"x\"\nforce = [5e3, 0, 0]\nramp = 1e-4\n"
+                         "[[loading.zone]]\nname = \"pull\"\nface = \"ymax\"\nthickness = 0.01\n"
+                         "displacement = [0, 1e-4, 0]\ncomponents = \"y\"\nstart = 5e-4\n");
+  Scenario s = loadScenario(p.string());
+  ASSERT_EQ(s.loading.zones.size(), 2u);
+  const ZoneSpec& push = s.loading.zones[0];
+  EXPECT_TRUE(push.forceControlled[0]);
+  EXPECT_FALSE(push.forceControlled[1]);
+  EXPECT_DOUBLE_EQ(push.force.x(), 5e3);
+  ASSERT_TRUE(push.within.has_value());
+  EXPECT_DOUBLE_EQ(push.within->lo.y(), 0.1);
+  EXPECT_DOUBLE_EQ(s.loading.zones[1].start, 5e-4);
+  auto bad = writeScenario("zones_bad.toml",
+                           "[loading]\ntest = \"zones\"\nduration = 1e-3\n"
+                           "[[loading.zone]]\nname = \"push\"\nface = \"xmin\"\nthickness = 0.01\nwithin = [1, 2]\n");
+  EXPECT_NE(errorOf([&] { loadScenario(bad.string()); }).find("key 'loading.zone[1].within': expected a box"),
+            std::string::npos);
+}

@@ -70,3 +70,25 @@ TEST(Zones, AffineMotion) {
   z.centre = Vec3(0, 0, 1);
   EXPECT_TRUE(z.motionOf(Vec3(0, 0, 3)).isApprox(Vec3(2, 0, 0)));
 }
+
+TEST(Zones, StartTimeDelaysTheRamp) {
+  Zone z;
+  z.duration = 1.0;
+  z.start = 2.0;
+  EXPECT_DOUBLE_EQ(z.profile(1.5), 0.0);
+  EXPECT_DOUBLE_EQ(z.profile(2.5), 0.5);
+  EXPECT_DOUBLE_EQ(z.forceProfile(3.5), 1.0);
+}
+
+TEST(Zones, BoxFilterKeepsPartOfAFace) {
+  Particles p = column();
+  ZoneSpec s;
+  s.name = "upper half of the side";
+  s.face = "xmin";
+  s.thickness = 0.02;  // the whole column
+  Box3 box;
+  box.lo = Vec3(-1, -1, 0.05);
+  box.hi = Vec3(1, 1, 1);
+  s.within = box;
+  EXPECT_EQ(makeZone(s, p, nullptr).members, (std::vector<int>{5, 6, 7, 8, 9}));
+}

@@ -383,6 +383,37 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
         z.fail(el.as_table()->get("components"), "components", "expected letters among x, y, z, like \"z\" or \"xyz\"");
       for (int a = 0; a < 3; ++a) spec.imposed[a] = comps.find(char('x' + a)) != std::string::npos;
       spec.duration = z.number("ramp", 0, 0, kInf);
+      spec.start = z.number("start", 0, 0, kInf);
+      if (z.has("force")) {
+        spec.force = z.vec3("force", Vec3::Zero());
+        std::string fc;
+        for (int a = 0; a < 3; ++a)
+          if (spec.force[a] != 0) fc += char('x' + a);
+        fc = z.string("force_components", fc);
+        if (fc.empty() || fc.find_first_not_of("xyz") != std::string::npos)
+          z.fail(&el, "force_components", "expected letters among x, y, z: the components driven by the force");
+        for (int a = 0; a < 3; ++a) spec.forceControlled[a] = fc.find(char('x' + a)) != std::string::npos;
+      }
+      if (const toml::node* wn = el.as_table()->get("within")) {
+        z.markUsed("within");
+        const toml::array* w = wn->as_array();
+        auto corner = [&](std::size_t k) -> std::optional<Vec3> {
+          if (!w || w->size() != 2 || !(*w)[k].as_array() || (*w)[k].as_array()->size() != 3) return std::nullopt;
+          Vec3 v;
+          for (int a = 0; a < 3; ++a) {
+            auto x = (*(*w)[k].as_array())[a].value<double>();
+            if (!x) return std::nullopt;
+            v[a] = *x;
+          }
+          return v;
+        };
+        auto lo = corner(0), hi = corner(1);
+        if (!lo || !hi) z.fail(wn, "within", "expected a box [[xmin, ymin, zmin], [xmax, ymax, zmax]] [m]");
+        Box3 b;
+        b.lo = *lo;
+        b.hi = *hi;
+        spec.within = b;
+      }
       z.rejectUnknown();
       L.zones.push_back(spec);
     }

@@ -15,7 +15,17 @@ int faceAxis(const std::string& face) { return face[0] - 'x'; }
 bool faceIsMax(const std::string& face) { return face.substr(1) == "max"; }
 }  // namespace
 
+double Zone::forceProfile(double t) const {
+  t -= start;
+  if (t <= 0) return 0.0;
+  if (duration <= 0 || t >= duration) return 1.0;
+  const double x = t / duration;
+  return x - std::sin(2 * kPi * x) / (2 * kPi);
+}
+
 double Zone::profile(double t) const {
+  t -= start;
+  if (t <= 0) return 0.0;
   const double T = duration;
   if (velocityMode) {
     if (T <= 0) return t;
@@ -35,6 +45,9 @@ Zone makeZone(const ZoneSpec& s, const Particles& p, const TetMesh* mesh) {
   z.gradient = s.gradient;
   z.centre = s.centre;
   z.velocityMode = s.velocityMode;
+  z.start = s.start;
+  z.forceControlled = s.forceControlled;
+  z.force = s.force;
   z.duration = s.duration;
   Box3 box;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -80,8 +93,18 @@ Zone makeZone(const ZoneSpec& s, const Particles& p, const TetMesh* mesh) {
     }
     what = "group " + s.group;
   }
+  if (s.within) {
+    std::vector<int> kept;
+    for (int i : z.members) {
+      const Vec3& c = p.position[i];
+      if ((c.array() >= s.within->lo.array()).all() && (c.array() <= s.within->hi.array()).all()) kept.push_back(i);
+    }
+    z.members = std::move(kept);
+    what += ", within its box";
+  }
   if (z.members.empty())
     throw InputError(s.source + ": zone '" + s.name + "' selects no DE (" + what + "); widen its thickness");
+  for (int i : z.members) z.mass += p.mass[i];
   return z;
 }
 

@@ -25,6 +25,13 @@ struct ZoneSpec {
   bool velocityMode = false;        ///< the motion is a velocity reached at the end of the ramp
   std::array<bool, 3> imposed{true, true, true};  ///< which components are imposed
   double duration = 0;           ///< ramp duration [s]
+  double start = 0;              ///< the motion starts at this time [s]
+  std::optional<Box3> within;    ///< keep only DEs whose centre lies in this box
+  /// Force control: these components move the zone as one rigid body
+  /// driven by `force` s(t) (the ramp of displacement mode, held after it)
+  /// plus the sample's reaction; imposed components are ignored for them.
+  std::array<bool, 3> forceControlled{false, false, false};
+  Vec3 force{Vec3::Zero()};         ///< [N]
   std::string source;            ///< where it was defined, for messages
 };
 
@@ -40,6 +47,11 @@ struct Zone {
   Vec3 centre{Vec3::Zero()};
   bool velocityMode = false;
   double duration = 0;
+  double start = 0;
+  std::array<bool, 3> forceControlled{false, false, false};
+  Vec3 force{Vec3::Zero()};
+  double mass = 0;                      ///< of its DEs, for force control [kg]
+  Vec3 rigidVelocity{Vec3::Zero()};     ///< force-controlled components, at t - dt/2 [m/s]
   Vec3 reaction{Vec3::Zero()};          ///< force the zone applies to the rest of the sample [N]
   double area = 0;                      ///< loaded section, for stresses [m^2]
 
@@ -48,6 +60,9 @@ struct Zone {
   /// rest to rest, 1 after T. Velocity mode: the integral of the ramp
   /// (1 - cos(pi t/T)) / 2, then t - T/2 [s].
   double profile(double t) const;
+  /// s(t) of displacement mode, for the force of force-controlled components.
+  double forceProfile(double t) const;
+  bool anyForceControlled() const { return forceControlled[0] || forceControlled[1] || forceControlled[2]; }
 };
 
 /// Select the DEs of a zone. Throws InputError naming the zone if it selects none.

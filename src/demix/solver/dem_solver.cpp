@@ -150,9 +150,36 @@ void DemSolver::applyPlatens() {
   }
 }
 
+// The force on one particle from its links, contacts and platens (the
+// order of the gather).
+Vec3 DemSolver::forceOn(int i) const {
+  Vec3 F = Vec3::Zero();
+  for (int e = l_.adjacencyStart[i]; e < l_.adjacencyStart[i + 1]; ++e) {
+    const int k = l_.adjacency[e] >> 1;
+    F += (l_.adjacency[e] & 1) ? Vec3(-l_.forces[k].forceOnI) : l_.forces[k].forceOnI;
+  }
+  if (c_)
+    for (int e = c_->adjacencyStart[i]; e < c_->adjacencyStart[i + 1]; ++e) {
+      const int k = c_->adjacency[e] >> 1;
+      F += (c_->adjacency[e] & 1) ? Vec3(-c_->forces[k].forceOnI) : c_->forces[k].forceOnI;
+    }
+  for (const Platen& w : platens_) F += w.force[i];
+  return F;
+}
+
 void DemSolver::prepareZones() {
-  for (std::size_t z = 0; z < zones_.size(); ++z)
-    zoneRate_[z] = (zones_[z].profile(time_ + dt_) - zones_[z].profile(time_)) / dt_;
+  for (std::size_t z = 0; z < zones_.size(); ++z) {
+    Zone& zone = zones_[z];
+    zoneRate_[z] = (zone.profile(time_ + dt_) - zone.profile(time_)) / dt_;
+    if (!zone.anyForceControlled() || !(zone.mass > 0)) continue;
+    // Force control: the zone as one rigid body, v(t + dt/2) = v(t - dt/2) +
+    // dt (load + forces of the sample on it at t) / mass.
+    Vec3 r = Vec3::Zero();
+    for (int i : zone.members)
+      if (zoneOf_[i] == int(z)) r += forceOn(i);
+    for (int a = 0; a < 3; ++a)
+      if (zone.forceControlled[a]) zone.rigidVelocity[a] += dt_ * (zone.force[a] * zone.forceProfile(time_) + r[a]) / zone.mass;
+  }
 }
 
 // Sum the link forces on each particle (in the fixed order of its links),
@@ -201,9 +228,12 @@ void DemSolver::gatherAndIntegrate() {
     Vec3& v = p_.velocity[i];
     v += (dt / p_.mass[i]) * F;
     if (const int z = zoneOf_[i]; z >= 0) {
-      const Vec3 imposed = zones_[z].motionOf(p_.initialPosition[i]) * zoneRate_[z];
-      for (int a = 0; a < 3; ++a)
-        if (zones_[z].imposed[a]) v[a] = imposed[a];
+      const Zone& zone = zones_[z];
+      const Vec3 imposed = zone.motionOf(p_.initialPosition[i]) * zoneRate_[z];
+      for (int a = 0; a < 3; ++a) {
+        if (zone.forceControlled[a]) v[a] = zone.rigidVelocity[a];
+        else if (zone.imposed[a]) v[a] = imposed[a];
+      }
     }
     p_.angularVelocity[i] += (dt / p_.inertia[i]) * T;
     p_.position[i] += dt * v;
@@ -216,14 +246,17 @@ void DemSolver::updateReactions() {
   for (std::size_t z = 0; z < zones_.size(); ++z) {
     Zone& zone = zones_[z];
     Vec3 r = Vec3::Zero();
+    const Vec3 rigid = zone.rigidVelocity;  // what the force-controlled components moved with this step
     for (int i : zone.members) {
       if (zoneOf_[i] != int(z)) continue;
       r += p_.force[i];
       const Vec3 v = zone.motionOf(p_.initialPosition[i]) * zoneRate_[z];
       for (int a = 0; a < 3; ++a)
-        if (zone.imposed[a]) work_ -= p_.force[i][a] * v[a] * dt_;
+        if (!zone.forceControlled[a] && zone.imposed[a]) work_ -= p_.force[i][a] * v[a] * dt_;
     }
     zone.reaction = -r;
+    for (int a = 0; a < 3; ++a)
+      if (zone.forceControlled[a]) work_ += zone.force[a] * zone.forceProfile(time_) * rigid[a] * dt_;
   }
 }
 

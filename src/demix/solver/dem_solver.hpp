@@ -55,6 +55,7 @@ class DemSolver {
   void computeLinkForces();
   void computeContactForces();
   void prepareZones();
+  Vec3 forceOn(int particle) const;
   void gatherAndIntegrate();
   void updateReactions();
   void applyPlatens();
