@@ -9,6 +9,7 @@ function(demix_test name)
     set(label regression)
   endif()
   target_link_libraries(${name} PRIVATE demix GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE DEMIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                             DEMIX_BINARY="$<TARGET_FILE:demix_cli>")
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)

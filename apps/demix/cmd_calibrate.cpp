@@ -2,6 +2,7 @@
 #include <fmt/core.h>
 #include <fmt/os.h>
 
+#include <numbers>
 #include <optional>
 
 #include "commands.hpp"
@@ -106,7 +107,7 @@ int calibrate(const CommonArgs& args) {
                "[strength]\ncompressive_strength_target = {}\ncompressive_strength_measured = {}\n"
                "tensile_strength = {}\nfriction_angle_deg = {}\nsoftening = {}\n",
                s.calibration.compressiveStrength, strength->compressiveStrength, *s.material.tensileStrength,
-               *s.material.frictionAngle * 180 / 3.14159265358979323846, *s.material.softening);
+               *s.material.frictionAngle * 180 / std::numbers::pi, *s.material.softening);
   toml.close();
   nlohmann::json j = {{"command", "calibrate"},
                       {"demix_version", DEMIX_VERSION},

@@ -3,6 +3,7 @@
 #include <fmt/os.h>
 
 #include <chrono>
+#include <functional>
 #include <memory>
 
 #include "commands.hpp"
@@ -23,22 +24,71 @@ nlohmann::json materialJson(const MicroMacroParams& m, const DemControls& c) {
           {"beta", m.beta},  {"gamma", m.gamma}, {"density", c.density}, {"interaction_range", c.interactionRange}};
 }
 
-void finish(std::unique_ptr<Progress>& progress, fmt::ostream& csv) {
-  if (progress) progress->finish();
-  csv.close();
+// What every run writes as it goes: series.csv, the ParaView series (when
+// asked) and a progress line, all closed by finish().
+class RunOutputs {
+ public:
+  RunOutputs(const Scenario& s, const CommonArgs& args, const DemControls& controls, std::string stage)
+      : dir(args.output.empty() ? s.output.directory : args.output),
+        csv(fmt::output_file(dir.file("series.csv").string())),
+        stage_(std::move(stage)) {
+    if (s.output.vtk && controls.frames > 0) series_ = std::make_unique<PvdSeries>(dir.file(""), "dem");
+  }
+
+  std::function<void(const DemSolver&, int)> frameHook() {
+    if (!series_) return {};
+    return [this](const DemSolver& solver, int frame) {
+      series_->writeFrame(solver.time(), frame, solver.particles(), solver.links());
+    };
+  }
+  std::function<void(long, long)> progressHook() {
+    return [this](long step, long total) {
+      if (!progress_) progress_ = std::make_unique<Progress>(stage_, std::size_t(total));
+      progress_->update(std::size_t(step));
+    };
+  }
+  void finish() {
+    if (progress_) progress_->finish();
+    csv.close();
+  }
+  nlohmann::json files() const {
+    nlohmann::json f = {"series.csv"};
+    if (series_)
+      for (const auto& name : series_->files()) f.push_back(name);
+    return f;
+  }
+
+  OutputDir dir;
+  fmt::ostream csv;
+
+ private:
+  std::string stage_;
+  std::unique_ptr<PvdSeries> series_;
+  std::unique_ptr<Progress> progress_;
+};
+
+nlohmann::json summaryHead(const Scenario& s, const CommonArgs& args, const MicroMacroParams& material,
+                           const DemControls& controls) {
+  return {{"command", "run"},
+          {"demix_version", DEMIX_VERSION},
+          {"scenario", args.scenario},
+          {"title", s.title},
+          {"test", s.loading.test},
+          {"material", materialJson(material, controls)}};
 }
 
-// Run `body`; `done` closes the outputs either way. If the run goes
-// unstable, keep what was good (the series so far), say why it stopped in
+// Run `body`; the outputs are closed either way. If the run goes unstable,
+// keep what was good (the series so far), say why it stopped in
 // summary.json, commit, and return false.
-template <class Body, class Done>
-bool guarded(OutputDir& out, nlohmann::json& j, Body&& body, Done&& done) {
+template <class Body>
+bool guarded(RunOutputs& outputs, nlohmann::json& j, Body&& body) {
+  OutputDir& out = outputs.dir;
   try {
     body();
   } catch (const InputError&) {
     throw;
   } catch (const std::runtime_error& e) {
-    done();
+    outputs.finish();
     j["status"] = "unstable";
     j["error"] = e.what();
     writeJson(j, out.file("summary.json").string());
@@ -47,25 +97,22 @@ bool guarded(OutputDir& out, nlohmann::json& j, Body&& body, Done&& done) {
                out.finalPath().string());
     return false;
   }
-  done();
+  outputs.finish();
   return true;
 }
 
 // [[loading.zone]] for loading.duration: reactions of every zone over time.
 int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroParams& material,
                  const DemControls& controls) {
-  OutputDir out(args.output.empty() ? s.output.directory : args.output);
+  RunOutputs out(s, args, controls, "zones");
   TetMesh mesh;
   nlohmann::json info;
   Assembly a = obtainAssembly(s, mesh, info);
-  auto csv = fmt::output_file(out.file("series.csv").string());
+  auto& csv = out.csv;
   csv.print("time,kinetic_energy,elastic_energy,work");
   for (const auto& z : s.loading.zones) csv.print(",{0}_fx,{0}_fy,{0}_fz", z.name);
   for (const auto& w : s.loading.platens) csv.print(",{0}_fx,{0}_fy,{0}_fz", w.name);
   csv.print("\n");
-  std::unique_ptr<PvdSeries> series;
-  if (s.output.vtk && controls.frames > 0) series = std::make_unique<PvdSeries>(out.file(""), "dem");
-  std::unique_ptr<Progress> progress;
   LoopHooks hooks;
   hooks.sample = [&](const DemSolver& solver, const Energies& e) {
     csv.print("{:.9g},{:.9g},{:.9g},{:.9g}", solver.time(), e.kinetic, e.elastic, e.work);
@@ -73,21 +120,15 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
     for (const auto& w : solver.platens()) csv.print(",{:.9g},{:.9g},{:.9g}", w.reaction.x(), w.reaction.y(), w.reaction.z());
     csv.print("\n");
   };
-  if (series) hooks.frame = [&](const DemSolver& solver, int frame) {
-      series->writeFrame(solver.time(), frame, solver.particles(), solver.links());
-    };
-  hooks.progress = [&](long step, long total) {
-    if (!progress) progress = std::make_unique<Progress>("zones", std::size_t(total));
-    progress->update(std::size_t(step));
-  };
-  nlohmann::json j = {{"command", "run"}, {"demix_version", DEMIX_VERSION}, {"scenario", args.scenario},
-                      {"title", s.title}, {"test", "zones"}, {"material", materialJson(material, controls)}};
+  hooks.frame = out.frameHook();
+  hooks.progress = out.progressHook();
+  nlohmann::json j = summaryHead(s, args, material, controls);
   j.update(info);
   ZoneRunResult r;
   if (!guarded(out, j, [&] {
         r = runZones(a, material, s.loading.zones, s.loading.platens, s.loading.duration, controls,
                      mesh.n_tets() ? &mesh : nullptr, hooks);
-      }, [&] { finish(progress, csv); }))
+      }))
     return 4;
   nlohmann::json zones = nlohmann::json::array();
   for (std::size_t z = 0; z < r.zoneNames.size(); ++z)
@@ -113,12 +154,10 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
                  {"steps", r.steps},
                  {"particles", r.particles},
                  {"links", r.links}};
-  j["files"] = {"series.csv"};
-  if (series)
-    for (const auto& f : series->files()) j["files"].push_back(f);
-  writeJson(j, out.file("summary.json").string());
-  out.commit();
-  fmt::print(stderr, "demix: {} steps; results in {}/\n", r.steps, out.finalPath().string());
+  j["files"] = out.files();
+  writeJson(j, out.dir.file("summary.json").string());
+  out.dir.commit();
+  fmt::print(stderr, "demix: {} steps; results in {}/\n", r.steps, out.dir.finalPath().string());
   return 0;
 }
 
@@ -131,38 +170,27 @@ int run(const CommonArgs& args) {
   DemControls controls = demControls(s);
   if (s.loading.test == "zones") return runWithZones(s, args, material, controls);
   LabTestSpec spec = labTestSpec(s);
-  OutputDir out(args.output.empty() ? s.output.directory : args.output);
+  RunOutputs out(s, args, controls, s.loading.test);
   TetMesh mesh;
   nlohmann::json info;
   Assembly a = obtainAssembly(s, mesh, info);
 
-  auto csv = fmt::output_file(out.file("series.csv").string());
+  auto& csv = out.csv;
   csv.print("time,nominal_strain,stress,kinetic_energy,elastic_energy,work,kinetic_to_elastic\n");
-  std::unique_ptr<PvdSeries> series;
-  if (s.output.vtk && controls.frames > 0) series = std::make_unique<PvdSeries>(out.file(""), "dem");
-  std::unique_ptr<Progress> progress;
   LabObserver obs;
   obs.sample = [&](const DemSolver& solver, const LabSample& x) {
     csv.print("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g}\n", solver.time(), x.nominalStrain, x.stress,
               x.energy.kinetic, x.energy.elastic, x.energy.work,
               x.energy.elastic > 0 ? x.energy.kinetic / x.energy.elastic : 0.0);
   };
-  if (series) obs.frame = [&](const DemSolver& solver, int frame) {
-      series->writeFrame(solver.time(), frame, solver.particles(), solver.links());
-    };
-  obs.progress = [&](long step, long total) {
-    if (!progress) progress = std::make_unique<Progress>(s.loading.test, std::size_t(total));
-    progress->update(std::size_t(step));
-  };
+  obs.frame = out.frameHook();
+  obs.progress = out.progressHook();
 
-  nlohmann::json j = {{"command", "run"}, {"demix_version", DEMIX_VERSION}, {"scenario", args.scenario},
-                      {"title", s.title}, {"test", s.loading.test},
-                      {"material", materialJson(material, controls)}};
+  nlohmann::json j = summaryHead(s, args, material, controls);
   j.update(info);
   auto t0 = std::chrono::steady_clock::now();
   LabTestResult r;
-  if (!guarded(out, j, [&] { r = runLabTest(a, material, spec, controls, obs); }, [&] { finish(progress, csv); }))
-    return 4;
+  if (!guarded(out, j, [&] { r = runLabTest(a, material, spec, controls, obs); })) return 4;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   j["status"] = "ok";
   j["result"] = toJson(r);
@@ -170,20 +198,18 @@ int run(const CommonArgs& args) {
     j["result"]["shear_modulus_from_e_nu"] = r.youngModulus / (2 * (1 + r.poissonRatio));
   j["timing"]["run_seconds"] = wall;
   j["timing"]["link_updates_per_second"] = wall > 0 ? double(r.links) * double(r.steps) / wall : 0.0;
-  j["files"] = {"series.csv"};
-  if (series)
-    for (const auto& f : series->files()) j["files"].push_back(f);
+  j["files"] = out.files();
   if (s.output.plots) j["files"].push_back("curves.png");
-  writeJson(j, out.file("summary.json").string());
-  if (s.output.plots) runPlotScript("plot_run.py", out.file("").string());
-  out.commit();
+  writeJson(j, out.dir.file("summary.json").string());
+  if (s.output.plots) runPlotScript("plot_run.py", out.dir.file("").string());
+  out.dir.commit();
   if (spec.kind == LabTestSpec::Kind::Uniaxial)
     fmt::print(stderr, "demix: E = {:.4g} Pa, nu = {:.4f}, kinetic/elastic = {:.2e} ({} steps of {:.3g} s, {:.1f} s)\n",
                r.youngModulus, r.poissonRatio, r.kineticToElastic, r.steps, r.timeStep, wall);
   else
     fmt::print(stderr, "demix: G = {:.4g} Pa, kinetic/elastic = {:.2e} ({} steps of {:.3g} s, {:.1f} s)\n",
                r.shearModulus, r.kineticToElastic, r.steps, r.timeStep, wall);
-  fmt::print(stderr, "demix: results in {}/\n", out.finalPath().string());
+  fmt::print(stderr, "demix: results in {}/\n", out.dir.finalPath().string());
   return 0;
 }
 

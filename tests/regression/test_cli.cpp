@@ -54,6 +54,8 @@ TEST_F(Cli, PackWritesAssemblyVtkMetricsAndPlots) {
   auto j = nlohmann::json::parse(std::ifstream(dir_ / "out/summary.json"));
   EXPECT_EQ(j["command"], "pack");
   const auto& m = j["metrics"];
+  // This box holds about 3,900 DEs at a solid fraction of 0.65: the floors
+  // only check that a real padding came out (the figures are tested in test_packing).
   EXPECT_GT(m["count"].get<int>(), 100);
   EXPECT_GT(m["solid_fraction"].get<double>(), 0.5);
   EXPECT_LT(m["max_overlap"].get<double>(), 1e-4);
@@ -168,10 +170,12 @@ TEST_F(Cli, RunNamesMissingOrBadKeys) {
 }
 
 TEST_F(Cli, ZonesFromFacesAndMeshGroups) {
-  write("z.toml",
-        "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n"
+  // A small column with alpha, beta, gamma of the order calibrate finds.
+  const std::string column = "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n"
         "[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\nalpha = 3.8\nbeta = 2.8\ngamma = 2.8\n"
-        "[loading]\ntest = \"zones\"\nduration = 1e-4\n"
+        "[loading]\ntest = \"zones\"\nduration = 1e-4\n";
+  write("z.toml",
+        column +
         "[[loading.zone]]\nname = \"base\"\ngroup = \"zmin\"\nthickness = 0.005\n"
         "[[loading.zone]]\nname = \"head\"\nface = \"zmax\"\nthickness = 0.005\ndisplacement = [0, 0, -1e-5]\n"
         "components = \"z\"\nramp = 8e-5\n[output]\ndirectory = \"z\"\nframes = 0\n");
@@ -188,17 +192,11 @@ TEST_F(Cli, ZonesFromFacesAndMeshGroups) {
                                                      j["result"]["kinetic_energy"].get<double>();
   EXPECT_NEAR(stored, work, 0.02 * work);
   // A zone key that does not exist, and a zone that selects nothing.
-  write("bad.toml", "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n"
-                    "[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\nalpha = 3.8\nbeta = 2.8\n"
-                    "gamma = 2.8\n[loading]\ntest = \"zones\"\nduration = 1e-4\n"
-                    "[[loading.zone]]\nname = \"head\"\nface = \"zmax\"\nthickness = 0.005\nspeed = 3\n");
+  write("bad.toml", column + "[[loading.zone]]\nname = \"head\"\nface = \"zmax\"\nthickness = 0.005\nspeed = 3\n");
   r = demix("run bad.toml");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("key 'loading.zone[1].speed'"), std::string::npos) << r.err;
-  write("bad.toml", "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n"
-                    "[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\nalpha = 3.8\nbeta = 2.8\n"
-                    "gamma = 2.8\n[loading]\ntest = \"zones\"\nduration = 1e-4\n"
-                    "[[loading.zone]]\nname = \"pin\"\ngroup = \"no_such_group\"\nthickness = 0.005\n");
+  write("bad.toml", column + "[[loading.zone]]\nname = \"pin\"\ngroup = \"no_such_group\"\nthickness = 0.005\n");
   r = demix("run bad.toml");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("no physical group 'no_such_group'"), std::string::npos) << r.err;

@@ -15,6 +15,7 @@
 #include "demix/mesh/gmsh_mesher.hpp"
 #include "demix/packing/sphere_padder.hpp"
 #include "demix/solver/dem_solver.hpp"
+#include "support.hpp"
 
 using namespace demix;
 
@@ -60,14 +61,7 @@ TEST(ElasticLink, StiffnessOfEquationOne) {
 }
 
 TEST(ElasticLink, BadParametersNameTheKey) {
-  auto msg = [](MicroMacroParams p) {
-    try {
-      validate(p);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto msg = [](MicroMacroParams p) { return test_support::errorOf([&] { validate(p); }); };
   MicroMacroParams p = concrete();
   p.poissonRatio = 0.5;
   EXPECT_NE(msg(p).find("material.poisson_ratio"), std::string::npos);

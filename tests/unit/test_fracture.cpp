@@ -7,12 +7,35 @@
 #include "demix/core/error.hpp"
 #include "demix/dem/laws/concrete_link.hpp"
 #include "demix/solver/dem_solver.hpp"
+#include "support.hpp"
 
 using namespace demix;
 
 namespace {
 // K_N = 1e8 N/m, S_int T = 100 N: peak at 1 um, xi = 5: rupture at 6 um.
 constexpr double kn = 1e8, ft = 100, xi = 5, peak = 1e-6, dmax = 6e-6;
+
+// Two linked spheres of 1 mm, 2 mm apart along x, concrete law on; I held
+// by a zone, J pulled away along x at `speed`.
+DemSolver pulledPair(double speed, const StrainRateLaw& rate, double dt) {
+  Assembly a;
+  a.add(Vec3(0, 0, 0), 1e-3, 1);
+  a.add(Vec3(2e-3, 0, 0), 1e-3, 1);
+  Particles p = Particles::fromAssembly(a, 2400);
+  CohesiveLinks l = createLinks(p, 1.01, {30e9, 0.2, 4.0, 1.0, 1.0});
+  enableFracture(l, p, {3e6, 6e6, 0.26, 5}, rate);
+  ZoneSpec hold, pull;
+  hold.name = "I";
+  hold.face = "xmin";
+  hold.thickness = 1.5e-3;
+  pull.name = "J";
+  pull.face = "xmax";
+  pull.thickness = 1.5e-3;
+  pull.velocityMode = true;
+  pull.displacement = Vec3(speed, 0, 0);
+  std::vector<Zone> zones{makeZone(hold, p, nullptr), makeZone(pull, p, nullptr)};
+  return DemSolver(std::move(p), std::move(l), std::move(zones), dt);
+}
 }  // namespace
 
 TEST(ConcreteLink, ElasticUpToTheTensilePeak) {
@@ -69,12 +92,8 @@ TEST(ConcreteLink, MohrCoulombShearLimit) {
 
 TEST(ConcreteLink, BadStrengthsNameTheKey) {
   auto msg = [](ConcreteParams p) {
-    try {
-      validate(p);
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    std::string e = test_support::errorOf([&] { validate(p); });
+    return e == "(no error)" ? std::string() : e;
   };
   ConcreteParams ok{3e6, 6e6, 15 * std::numbers::pi / 180, 5};
   EXPECT_EQ(msg(ok), "");
@@ -90,25 +109,8 @@ TEST(ConcreteLink, BadStrengthsNameTheKey) {
 }
 
 TEST(ConcreteLink, TwoSpheresPulledApartBreakAtDmax) {
-  Assembly a;
-  a.add(Vec3(0, 0, 0), 1e-3, 1);
-  a.add(Vec3(2e-3, 0, 0), 1e-3, 1);
-  Particles p = Particles::fromAssembly(a, 2400);
-  CohesiveLinks l = createLinks(p, 1.01, {30e9, 0.2, 4.0, 1.0, 1.0});
-  enableFracture(l, p, {3e6, 6e6, 0.26, 5});
-  const double kn = l.state[0].kn, peakStretch = l.fracture.tensileForce[0] / kn;
-  // Pull J away at constant speed; I held by a zone, J imposed too.
-  ZoneSpec hold, pull;
-  hold.name = "I";
-  hold.face = "xmin";
-  hold.thickness = 1.5e-3;
-  pull.name = "J";
-  pull.face = "xmax";
-  pull.thickness = 1.5e-3;
-  pull.velocityMode = true;
-  pull.displacement = Vec3(1e-3, 0, 0);  // 1 mm/s
-  std::vector<Zone> zones{makeZone(hold, p, nullptr), makeZone(pull, p, nullptr)};
-  DemSolver s(std::move(p), std::move(l), std::move(zones), 1e-6);
+  DemSolver s = pulledPair(1e-3, {}, 1e-6);  // 1 mm/s
+  const double peakStretch = s.links().fracture.tensileForce[0] / s.links().state[0].kn;
   double peak = 0;
   long brokeAt = -1;
   for (long k = 0; k < 10000 && brokeAt < 0; ++k) {
@@ -260,23 +262,7 @@ TEST(StrainRate, BilinearFactorInLogLog) {
 
 TEST(StrainRate, AFastPullBreaksAtAHigherForce) {
   auto peakAt = [](double speed, bool rateLaw) {
-    Assembly a;
-    a.add(Vec3(0, 0, 0), 1e-3, 1);
-    a.add(Vec3(2e-3, 0, 0), 1e-3, 1);
-    Particles p = Particles::fromAssembly(a, 2400);
-    CohesiveLinks l = createLinks(p, 1.01, {30e9, 0.2, 4.0, 1.0, 1.0});
-    enableFracture(l, p, {3e6, 6e6, 0.26, 5}, StrainRateLaw{rateLaw, 1.0, 100.0, 0.2, 0.5, 0.5});
-    ZoneSpec hold, pull;
-    hold.name = "I";
-    hold.face = "xmin";
-    hold.thickness = 1.5e-3;
-    pull.name = "J";
-    pull.face = "xmax";
-    pull.thickness = 1.5e-3;
-    pull.velocityMode = true;
-    pull.displacement = Vec3(speed, 0, 0);
-    std::vector<Zone> zones{makeZone(hold, p, nullptr), makeZone(pull, p, nullptr)};
-    DemSolver s(std::move(p), std::move(l), std::move(zones), 1e-8);
+    DemSolver s = pulledPair(speed, StrainRateLaw{rateLaw, 1.0, 100.0, 0.2, 0.5, 0.5}, 1e-8);
     double peak = 0;
     for (int k = 0; k < 200000 && !s.links().fracture.broken[0]; ++k) {
       s.step();
@@ -292,9 +278,9 @@ TEST(StrainRate, AFastPullBreaksAtAHigherForce) {
 }
 
 TEST(ForceControl, AColumnCarriesTheForceItWasGiven) {
-  // A linked column of 10 spheres, base held; the head zone is pushed by
-  // 1 N along x... along z, force-controlled, after a smooth ramp: the head
-  // settles where the links carry 1 N (the static solution), within 2 %.
+  // A linked column of 10 spheres, base held; the head zone is pulled by
+  // 1 N along z, force-controlled, after a smooth ramp: the head settles
+  // where the links carry 1 N (the static solution), within 2 %.
   Assembly a;
   for (int k = 0; k < 10; ++k) a.add(Vec3(0, 0, 2e-3 * k), 1e-3, 1);
   Particles p = Particles::fromAssembly(a, 2400);

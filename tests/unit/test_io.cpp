@@ -17,6 +17,7 @@
 #include "demix/io/scenario.hpp"
 #include "demix/io/vtk_output.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
+#include "support.hpp"
 
 using namespace demix;
 namespace fs = std::filesystem;
@@ -24,14 +25,7 @@ namespace fs = std::filesystem;
 namespace {
 fs::path tmp(const std::string& name) { return fs::temp_directory_path() / ("demix_io_" + name); }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using demix::test_support::errorOf;
 
 fs::path writeScenario(const std::string& name, const std::string& text) {
   fs::path p = tmp(name);

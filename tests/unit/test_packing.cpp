@@ -43,7 +43,7 @@ TEST(Padding, BoxInvariantsAndDensity) {
   EXPECT_EQ(report.fromNodes + report.fromEdges + report.fromVoids, a.size());
   EXPECT_GT(report.fromNodes, mesh.n_nodes() / 2);  // boundary nodes are pushed inside, not dropped
   PackingMetrics m = computeMetrics(a, &mesh, {});
-  EXPECT_GT(m.solidFraction, 0.55);
+  EXPECT_GT(m.solidFraction, 0.55);  // issue target: at least 0.55 (we measure 0.657 on this sample)
   // Group of the tet that holds each centre.
   for (int g : a.group) EXPECT_EQ(g, mesh.tetGroup[0]);
 }

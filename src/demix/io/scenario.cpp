@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <numbers>
+#include <optional>
 #include <set>
 #include <toml++/toml.h>
 
@@ -66,16 +68,9 @@ class Reader {
   }
 
   Vec3 positiveVec3(const std::string& key, const Vec3& def) {
-    const toml::node* n = take(key);
-    if (!n) return def;
-    auto a = n->as_array();
-    if (!a || a->size() != 3) fail(n, key, "expected an array of three lengths [m], like [0.1, 0.1, 0.2]");
-    Vec3 v;
-    for (int k = 0; k < 3; ++k) {
-      auto x = (*a)[k].value<double>();
-      if (!x || !(*x > 0)) fail(n, key, "expected three positive numbers [m]");
-      v[k] = *x;
-    }
+    if (!has(key)) return def;
+    const Vec3 v = vec3(key, def);
+    if (!(v.minCoeff() > 0)) fail(root_.at_path(key).node(), key, "expected three positive lengths [m], like [0.1, 0.1, 0.2]");
     return v;
   }
 
@@ -98,6 +93,17 @@ class Reader {
       line = long(src.begin.line);
     }
     throw InputError::at(file, line, prefix_ + key, what);
+  }
+
+  /// Keys that make sense only together: true if all are given, false if
+  /// none; a partial set fails naming the first missing key.
+  bool allOrNone(std::initializer_list<const char*> keys, const std::string& what) {
+    int given = 0;
+    for (const char* k : keys) given += has(k);
+    if (given == 0) return false;
+    for (const char* k : keys)
+      if (!has(k)) fail(root_.at_path(std::string(k).substr(0, std::string(k).find('.'))).node(), k, what);
+    return true;
   }
 
   /// Mark a key as read (for arrays handled by the caller).
@@ -184,6 +190,7 @@ void applyOverride(toml::table& root, const std::string& assignment) {
 }
 
 constexpr double kInf = 1e300;
+constexpr double kDeg = std::numbers::pi / 180;  // angles are given in degrees
 
 }  // namespace
 
@@ -278,61 +285,42 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     m.calibration = c.lexically_normal().string();
   }
 
-  {
-    const char* keys[] = {"material.tensile_strength", "material.cohesion", "material.friction_angle",
-                          "material.contact_friction_angle", "material.softening"};
-    int given = 0;
-    for (const char* k : keys) given += r.has(k);
-    if (given > 0 && given < 5)
-      for (const char* k : keys)
-        if (!r.has(k))
-          r.fail(root.at_path("material").node(), k,
-                 "fracture needs all of tensile_strength, cohesion, friction_angle, contact_friction_angle, softening");
-    if (given == 5) {
-      constexpr double deg = 3.14159265358979323846 / 180;
-      m.tensileStrength = r.number("material.tensile_strength", 0, 0, kInf);
-      m.cohesion = r.number("material.cohesion", 0, 0, kInf);
-      m.frictionAngle = deg * r.number("material.friction_angle", 0, 0, 90, false, true);
-      m.contactFrictionAngle = deg * r.number("material.contact_friction_angle", 0, 0, 90, false, true);
-      m.softening = r.number("material.softening", 0, 0, kInf, true);
-    }
+  if (r.allOrNone({"material.tensile_strength", "material.cohesion", "material.friction_angle",
+                   "material.contact_friction_angle", "material.softening"},
+                  "fracture needs all of tensile_strength, cohesion, friction_angle, contact_friction_angle, softening")) {
+    m.tensileStrength = r.number("material.tensile_strength", 0, 0, kInf);
+    m.cohesion = r.number("material.cohesion", 0, 0, kInf);
+    m.frictionAngle = kDeg * r.number("material.friction_angle", 0, 0, 90, false, true);
+    m.contactFrictionAngle = kDeg * r.number("material.contact_friction_angle", 0, 0, 90, false, true);
+    m.softening = r.number("material.softening", 0, 0, kInf, true);
   }
-
-  {
-    const char* keys[] = {"material.strain_rate_threshold", "material.strain_rate_break", "material.strain_rate_slopes",
-                          "material.strain_rate_filter"};
-    int given = 0;
-    for (const char* k : keys) given += r.has(k);
-    if (given > 0 && given < 4)
-      for (const char* k : keys)
-        if (!r.has(k))
-          r.fail(root.at_path("material").node(), k,
-                 "the strain-rate law needs strain_rate_threshold, strain_rate_break, strain_rate_slopes, "
-                 "strain_rate_filter");
-    if (given == 4) {
-      if (!m.tensileStrength)
-        r.fail(root.at_path("material.strain_rate_threshold").node(), "material.strain_rate_threshold",
-               "the strain-rate law scales T and C0: give the concrete law's keys too");
-      auto& law = m.strainRate;
-      law.enabled = true;
-      law.threshold = r.number("material.strain_rate_threshold", 1, 0, kInf, true);
-      law.breakRate = r.number("material.strain_rate_break", 10, 0, kInf, true);
-      if (law.breakRate <= law.threshold)
-        r.fail(root.at_path("material.strain_rate_break").node(), "material.strain_rate_break",
-               "must be larger than strain_rate_threshold");
-      Vec3 slopes = Vec3::Zero();
-      const toml::node* sn = root.at_path("material.strain_rate_slopes").node();
-      r.markUsed("material.strain_rate_slopes");
-      auto* arr = sn->as_array();
-      if (!arr || arr->size() != 2 || !(*arr)[0].value<double>() || !(*arr)[1].value<double>() ||
-          *(*arr)[0].value<double>() < 0 || *(*arr)[1].value<double>() < 0)
-        r.fail(sn, "material.strain_rate_slopes", "expected two non-negative slopes [low, high] of log(DIF) against log(rate)");
-      slopes[0] = *(*arr)[0].value<double>();
-      slopes[1] = *(*arr)[1].value<double>();
-      law.slopeLow = slopes[0];
-      law.slopeHigh = slopes[1];
-      law.filter = r.number("material.strain_rate_filter", 0.01, 0, 1, true);
+  if (r.allOrNone({"material.strain_rate_threshold", "material.strain_rate_break", "material.strain_rate_slopes",
+                   "material.strain_rate_filter"},
+                  "the strain-rate law needs strain_rate_threshold, strain_rate_break, strain_rate_slopes, "
+                  "strain_rate_filter")) {
+    if (!m.tensileStrength)
+      r.fail(root.at_path("material.strain_rate_threshold").node(), "material.strain_rate_threshold",
+             "the strain-rate law scales T and C0: give the concrete law's keys too");
+    auto& law = m.strainRate;
+    law.enabled = true;
+    law.threshold = r.number("material.strain_rate_threshold", 1, 0, kInf, true);
+    law.breakRate = r.number("material.strain_rate_break", 10, 0, kInf, true);
+    if (law.breakRate <= law.threshold)
+      r.fail(root.at_path("material.strain_rate_break").node(), "material.strain_rate_break",
+             "must be larger than strain_rate_threshold");
+    const toml::node* sn = root.at_path("material.strain_rate_slopes").node();
+    r.markUsed("material.strain_rate_slopes");
+    const toml::array* arr = sn->as_array();
+    std::optional<double> low, high;
+    if (arr && arr->size() == 2) {
+      low = (*arr)[0].value<double>();
+      high = (*arr)[1].value<double>();
     }
+    if (!low || !high || *low < 0 || *high < 0)
+      r.fail(sn, "material.strain_rate_slopes", "expected two non-negative slopes [low, high] of log(DIF) against log(rate)");
+    law.slopeLow = *low;
+    law.slopeHigh = *high;
+    law.filter = r.number("material.strain_rate_filter", 0.01, 0, 1, true);
   }
   if (!m.calibration.empty()) readCalibration(m.calibration, m);
 
@@ -435,10 +423,9 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
       w.velocity = z.vec3("velocity", Vec3::Zero());
       w.ramp = z.number("ramp", 0, 0, kInf);
       w.touch = z.boolean("touch", true);
-      constexpr double deg = 3.14159265358979323846 / 180;
-      const double phi = z.number("friction_angle", m.contactFrictionAngle ? *m.contactFrictionAngle / deg : 0.0, 0, 90,
+      const double phi = z.number("friction_angle", m.contactFrictionAngle ? *m.contactFrictionAngle / kDeg : 0.0, 0, 90,
                                   false, true);
-      w.tanFriction = std::tan(phi * deg);
+      w.tanFriction = std::tan(phi * kDeg);
       z.rejectUnknown();
       L.platens.push_back(std::move(w));
     }

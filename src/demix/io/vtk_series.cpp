@@ -20,13 +20,16 @@ namespace demix {
 
 namespace {
 
-vtkNew<vtkDoubleArray> vectorArray(const char* name, std::size_t n) {
-  vtkNew<vtkDoubleArray> a;
+// A named data array of n tuples of `components` values.
+template <class Array>
+vtkNew<Array> namedArray(const char* name, std::size_t n, int components = 1) {
+  vtkNew<Array> a;
   a->SetName(name);
-  a->SetNumberOfComponents(3);
+  a->SetNumberOfComponents(components);
   a->SetNumberOfTuples(vtkIdType(n));
   return a;
 }
+vtkNew<vtkDoubleArray> vectorArray(const char* name, std::size_t n) { return namedArray<vtkDoubleArray>(name, n, 3); }
 
 void write(vtkUnstructuredGrid* grid, const std::string& path) {
   vtkNew<vtkXMLUnstructuredGridWriter> w;
@@ -52,12 +55,8 @@ void writeParticlesVtu(const Particles& p, const std::string& path, const Cohesi
   auto disp = vectorArray("displacement", n);
   auto vel = vectorArray("velocity", n);
   auto force = vectorArray("force", n);
-  vtkNew<vtkDoubleArray> radius;
-  radius->SetName("radius");
-  radius->SetNumberOfValues(vtkIdType(n));
-  vtkNew<vtkIntArray> id;
-  id->SetName("id");
-  id->SetNumberOfValues(vtkIdType(n));
+  auto radius = namedArray<vtkDoubleArray>("radius", n);
+  auto id = namedArray<vtkIntArray>("id", n);
   vtkNew<vtkCellArray> cells;
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 u = p.position[i] - p.initialPosition[i];
@@ -75,12 +74,8 @@ void writeParticlesVtu(const Particles& p, const std::string& path, const Cohesi
   if (links && links->fracture.enabled) {
     const std::vector<double> d = damagePerParticle(*links, n);
     const Fragments f = findFragments(*links, p.mass);
-    vtkNew<vtkDoubleArray> damage;
-    damage->SetName("damage");
-    damage->SetNumberOfValues(vtkIdType(n));
-    vtkNew<vtkIntArray> fragment;
-    fragment->SetName("fragment");
-    fragment->SetNumberOfValues(vtkIdType(n));
+    auto damage = namedArray<vtkDoubleArray>("damage", n);
+    auto fragment = namedArray<vtkIntArray>("fragment", n);
     for (std::size_t i = 0; i < n; ++i) {
       damage->SetValue(vtkIdType(i), d[i]);
       fragment->SetValue(vtkIdType(i), f.id[i]);
@@ -98,9 +93,7 @@ void writeParticlesVtu(const Particles& p, const std::string& path, const Cohesi
 
 void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string& path) {
   vtkNew<vtkCellArray> cells;
-  vtkNew<vtkDoubleArray> fn;
-  fn->SetName("normal_force");
-  fn->SetNumberOfValues(vtkIdType(l.size()));
+  auto fn = namedArray<vtkDoubleArray>("normal_force", l.size());
   auto fs = vectorArray("tangential_force", l.size());
   for (std::size_t k = 0; k < l.size(); ++k) {
     vtkIdType ids[2] = {l.ends[k][0], l.ends[k][1]};
@@ -114,9 +107,7 @@ void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string
   g->GetCellData()->AddArray(fn);
   g->GetCellData()->AddArray(fs);
   if (l.fracture.enabled) {
-    vtkNew<vtkIntArray> broken;
-    broken->SetName("broken");
-    broken->SetNumberOfValues(vtkIdType(l.size()));
+    auto broken = namedArray<vtkIntArray>("broken", l.size());
     for (std::size_t k = 0; k < l.size(); ++k) broken->SetValue(vtkIdType(k), l.fracture.broken[k]);
     g->GetCellData()->AddArray(broken);
   }

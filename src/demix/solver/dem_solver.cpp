@@ -25,6 +25,22 @@ double deterministicSum(std::size_t n, F&& f) {
   for (double s : partial) total += s;
   return total;
 }
+// Add to F and T what the pair interactions listed for one particle (CSR
+// entries pair * 2 + side, side 1 when the particle is J) exert on it, in
+// the fixed order of the list: links and contacts share this.
+inline void addPairForces(int i, const int* start, const int* adj, const LinkForces* f, const double* shareI,
+                          Vec3& F, Vec3& T) {
+  for (int e = start[i]; e < start[i + 1]; ++e) {
+    const int k = adj[e] >> 1;
+    if (adj[e] & 1) {
+      F -= f[k].forceOnI;
+      T += (1.0 - shareI[k]) * f[k].couple;
+    } else {
+      F += f[k].forceOnI;
+      T += shareI[k] * f[k].couple;
+    }
+  }
+}
 }  // namespace
 
 DemSolver::DemSolver(Particles particles, CohesiveLinks links, std::vector<Zone> zones, double timeStep)
@@ -123,7 +139,8 @@ void DemSolver::addPlaten(Platen w, const MicroMacroParams& m) {
                      " m away from its plane; place the platen on the sample");
   w.stiffness.resize(p_.size());
   for (std::size_t i = 0; i < p_.size(); ++i) w.stiffness[i] = linkStiffness(m, p_.radius[i], p_.radius[i], p_.radius[i]).normal;
-  w.shearStiffnessRatio = (1 - m.alpha * m.poissonRatio) / (1 + m.poissonRatio);  // K_S / K_N of Eq. (1)
+  const LinkStiffness unit = linkStiffness(m, 1, 1, 1);  // K_S / K_N of Eq. (1) is the same for every pair
+  w.shearStiffnessRatio = unit.shear / unit.normal;
   w.shear.assign(p_.size(), Vec3::Zero());
   w.force.assign(p_.size(), Vec3::Zero());
   platens_.push_back(std::move(w));
@@ -150,21 +167,18 @@ void DemSolver::applyPlatens() {
   }
 }
 
-// The force on one particle from its links, contacts and platens (the
-// order of the gather).
-Vec3 DemSolver::forceOn(int i) const {
-  Vec3 F = Vec3::Zero();
-  for (int e = l_.adjacencyStart[i]; e < l_.adjacencyStart[i + 1]; ++e) {
-    const int k = l_.adjacency[e] >> 1;
-    F += (l_.adjacency[e] & 1) ? Vec3(-l_.forces[k].forceOnI) : l_.forces[k].forceOnI;
-  }
+// The force and torque on one particle from its links, contacts and
+// platens, summed in the same order by the gather and by force control.
+void DemSolver::loadOn(int i, Vec3& F, Vec3& T) const {
+  F.setZero();
+  T.setZero();
+  addPairForces(i, l_.adjacencyStart.data(), l_.adjacency.data(), l_.forces.data(), l_.shareI.data(), F, T);
   if (c_)
-    for (int e = c_->adjacencyStart[i]; e < c_->adjacencyStart[i + 1]; ++e) {
-      const int k = c_->adjacency[e] >> 1;
-      F += (c_->adjacency[e] & 1) ? Vec3(-c_->forces[k].forceOnI) : c_->forces[k].forceOnI;
-    }
-  for (const Platen& w : platens_) F += w.force[i];
-  return F;
+    addPairForces(i, c_->adjacencyStart.data(), c_->adjacency.data(), c_->forces.data(), c_->shareI.data(), F, T);
+  for (const Platen& w : platens_) {
+    F += w.force[i];
+    T += (-p_.radius[i] * w.normal).cross(w.force[i]);
+  }
 }
 
 void DemSolver::prepareZones() {
@@ -174,55 +188,26 @@ void DemSolver::prepareZones() {
     if (!zone.anyForceControlled() || !(zone.mass > 0)) continue;
     // Force control: the zone as one rigid body, v(t + dt/2) = v(t - dt/2) +
     // dt (load + forces of the sample on it at t) / mass.
-    Vec3 r = Vec3::Zero();
+    Vec3 r = Vec3::Zero(), F, T;
     for (int i : zone.members)
-      if (zoneOf_[i] == int(z)) r += forceOn(i);
+      if (zoneOf_[i] == int(z)) {
+        loadOn(i, F, T);
+        r += F;
+      }
     for (int a = 0; a < 3; ++a)
       if (zone.forceControlled[a]) zone.rigidVelocity[a] += dt_ * (zone.force[a] * zone.forceProfile(time_) + r[a]) / zone.mass;
   }
 }
 
-// Sum the link forces on each particle (in the fixed order of its links),
-// then advance it: free components by Newton, imposed ones by their zone.
+// Sum the forces on each particle (in the fixed order of its lists), then
+// advance it: free components by Newton, imposed ones by their zone.
 void DemSolver::gatherAndIntegrate() {
   const auto n = std::ptrdiff_t(p_.size());
-  const int* start = l_.adjacencyStart.data();
-  const int* adj = l_.adjacency.data();
-  const LinkForces* f = l_.forces.data();
-  const double* share = l_.shareI.data();
-  const int* cStart = c_ ? c_->adjacencyStart.data() : nullptr;
-  const int* cAdj = c_ ? c_->adjacency.data() : nullptr;
-  const LinkForces* cf = c_ ? c_->forces.data() : nullptr;
-  const double* cShare = c_ ? c_->shareI.data() : nullptr;
   const double dt = dt_;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    Vec3 F = Vec3::Zero(), T = Vec3::Zero();
-    for (int e = start[i]; e < start[i + 1]; ++e) {
-      const int k = adj[e] >> 1;
-      if (adj[e] & 1) {  // this particle is J
-        F -= f[k].forceOnI;
-        T += (1.0 - share[k]) * f[k].couple;
-      } else {
-        F += f[k].forceOnI;
-        T += share[k] * f[k].couple;
-      }
-    }
-    if (cStart)
-      for (int e = cStart[i]; e < cStart[i + 1]; ++e) {
-        const int k = cAdj[e] >> 1;
-        if (cAdj[e] & 1) {
-          F -= cf[k].forceOnI;
-          T += (1.0 - cShare[k]) * cf[k].couple;
-        } else {
-          F += cf[k].forceOnI;
-          T += cShare[k] * cf[k].couple;
-        }
-      }
-    for (const Platen& w : platens_) {
-      F += w.force[i];
-      T += (-p_.radius[i] * w.normal).cross(w.force[i]);
-    }
+    Vec3 F, T;
+    loadOn(int(i), F, T);
     p_.force[i] = F;
     p_.torque[i] = T;
     Vec3& v = p_.velocity[i];

@@ -55,7 +55,7 @@ class DemSolver {
   void computeLinkForces();
   void computeContactForces();
   void prepareZones();
-  Vec3 forceOn(int particle) const;
+  void loadOn(int particle, Vec3& force, Vec3& torque) const;
   void gatherAndIntegrate();
   void updateReactions();
   void applyPlatens();
