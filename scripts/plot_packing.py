@@ -5,7 +5,6 @@ usage: plot_packing.py RESULT_DIR
 writes RESULT_DIR/radius_histogram.png and RESULT_DIR/rosettes.png
 """
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -13,6 +12,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from rosette import draw_rosette  # noqa: E402
 
 
 def main(out: Path) -> None:
@@ -34,16 +34,7 @@ def main(out: Path) -> None:
 
     fig, axes = plt.subplots(1, 3, subplot_kw={"projection": "polar"}, figsize=(12, 4.4))
     for ax, r in zip(axes, m["rosettes"]):
-        bins = r["bin_count"]
-        n = len(bins)
-        width = math.pi / n
-        # Links have no sense: each half-plane bin is drawn twice.
-        theta = [k * width for k in range(2 * n)]
-        values = bins + bins
-        total = max(1, sum(bins))
-        ax.bar(theta, [v / total for v in values], width=width, align="edge", edgecolor="black",
-               color="#d98f7f")
-        ax.set_yticklabels([])
+        draw_rosette(ax, r["bin_count"])
         ax.set_title(f"{r['plane']}: anisotropy {r['anisotropy']:.3f}", pad=12)
     fig.suptitle(f"{title}: link orientations at {m['interaction_range']} x (R_I + R_J), "
                  f"{m['links']} links")

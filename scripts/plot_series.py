@@ -4,7 +4,6 @@
 usage: plot_series.py SERIES_DIR   (holding sample-1 ... sample-9)
 """
 import json
-import math
 import sys
 from pathlib import Path
 
@@ -12,6 +11,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from rosette import draw_rosette  # noqa: E402
 
 
 def main(out: Path) -> None:
@@ -44,14 +44,8 @@ def main(out: Path) -> None:
     for col, (name, m) in enumerate(summaries):
         for row, r in enumerate(m["rosettes"]):
             ax = axes[row][col]
-            bins = r["bin_count"]
-            n = len(bins)
-            w = math.pi / n
-            total = max(1, sum(bins))
-            ax.bar([k * w for k in range(2 * n)], [v / total for v in bins + bins], width=w, align="edge",
-                   color="#d98f7f", edgecolor="black", linewidth=0.4)
+            draw_rosette(ax, r["bin_count"], linewidth=0.4)
             ax.set_xticklabels([])
-            ax.set_yticklabels([])
             if row == 0:
                 ax.set_title(f"sample {name}\n{m['count']} DEs", fontsize=9)
             if col == 0:
