@@ -11,6 +11,11 @@ add_library(demix
   demix/dem/laws/elastic_link.cpp
   demix/dem/particles.cpp
   demix/dem/time_step.cpp
+  demix/fem/beam.cpp
+  demix/fem/fe_model.cpp
+  demix/fem/material.cpp
+  demix/fem/solid.cpp
+  demix/coupling/fe_contact.cpp
   demix/loading/platen.cpp
   demix/loading/zones.cpp
   demix/solver/dem_solver.cpp

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "demix/core/error.hpp"
+#include "demix/core/ramp.hpp"
 #include "demix/geometry/domain.hpp"
 
 namespace demix {
@@ -27,11 +28,7 @@ double Zone::profile(double t) const {
   t -= start;
   if (t <= 0) return 0.0;
   const double T = duration;
-  if (velocityMode) {
-    if (T <= 0) return t;
-    if (t < T) return 0.5 * t - 0.5 * T / kPi * std::sin(kPi * t / T);
-    return t - 0.5 * T;
-  }
+  if (velocityMode) return rampTravel(t, T);
   if (T <= 0 || t >= T) return 1.0;
   const double x = t / T;
   return x - std::sin(2 * kPi * x) / (2 * kPi);

@@ -3,6 +3,8 @@
 #include <algorithm>
 
 #include "demix/core/error.hpp"
+#include "demix/coupling/fe_contact.hpp"
+#include "demix/fem/fe_model.hpp"
 
 namespace demix {
 
@@ -51,6 +53,20 @@ DemSolver::DemSolver(Particles particles, CohesiveLinks links, std::vector<Zone>
     for (int i : zones_[z].members)
       if (zoneOf_[i] < 0) zoneOf_[i] = int(z);
   zoneRate_.assign(zones_.size(), 0.0);
+}
+
+DemSolver::~DemSolver() = default;
+DemSolver::DemSolver(DemSolver&&) noexcept = default;
+
+void DemSolver::attachFem(FeModel fe, const MicroMacroParams& m, double tanFriction) {
+  fe_ = std::make_unique<FeModel>(std::move(fe));
+  FeContactParams c;
+  c.stiffness.resize(p_.size());
+  for (std::size_t i = 0; i < p_.size(); ++i) c.stiffness[i] = linkStiffness(m, p_.radius[i], p_.radius[i], p_.radius[i]).normal;
+  const LinkStiffness unit = linkStiffness(m, 1, 1, 1);
+  c.shearRatio = unit.shear / unit.normal;
+  c.tanFriction = tanFriction;
+  feContact_ = std::make_unique<FeContact>(*fe_, p_, std::move(c));
 }
 
 void DemSolver::computeLinkForces() {
@@ -179,6 +195,8 @@ void DemSolver::loadOn(int i, Vec3& F, Vec3& T) const {
     F += w.force[i];
     T += (-p_.radius[i] * w.normal).cross(w.force[i]);
   }
+  if (feContact_) feContact_->addTo(i, F, T);
+  F += p_.mass[i] * gravity_;
 }
 
 void DemSolver::prepareZones() {
@@ -252,8 +270,14 @@ void DemSolver::step() {
     computeContactForces();
   }
   if (!platens_.empty()) applyPlatens();
+  if (fe_) {
+    fe_->computeForces();
+    feContact_->update(p_, *fe_);
+    feContact_->compute(p_, *fe_, dt_);
+  }
   prepareZones();
   gatherAndIntegrate();
+  if (fe_) fe_->integrate(time_, dt_);
   updateReactions();
   time_ += dt_;
   ++steps_;
@@ -271,6 +295,18 @@ Energies DemSolver::energies() const {
   if (c_)
     e.elastic += deterministicSum(c_->size(), [&](std::size_t k) { return linkEnergy(c_->state[k], c_->forces[k].normalForce); });
   e.work = work_;
+  if (gravity_.squaredNorm() > 0)  // the work of constant gravity: its potential energy lost
+    e.work += deterministicSum(p_.size(), [&](std::size_t i) {
+      return p_.mass[i] * gravity_.dot(p_.position[i] - p_.initialPosition[i]);
+    });
+  if (fe_) {
+    const FeEnergies f = fe_->energies();
+    e.feKinetic = f.kinetic;
+    e.feStrain = f.strain + feContact_->energy();
+    e.kinetic += f.kinetic;
+    e.elastic += e.feStrain;
+    e.work += f.work;
+  }
   return e;
 }
 

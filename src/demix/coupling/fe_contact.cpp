@@ -1,0 +1,260 @@
+#include "demix/coupling/fe_contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "demix/core/error.hpp"
+#include "demix/geometry/cell_grid.hpp"
+
+namespace demix {
+
+namespace {
+// Closest point of triangle abc to p, as barycentric weights (Ericson,
+// Real-Time Collision Detection, 5.1.5).
+std::array<double, 3> closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return {1, 0, 0};
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return {0, 1, 0};
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double v = d1 / (d1 - d3);
+    return {1 - v, v, 0};
+  }
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return {0, 0, 1};
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double w = d2 / (d2 - d6);
+    return {1 - w, 0, w};
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return {0, 1 - w, w};
+  }
+  const double denom = 1 / (va + vb + vc);
+  const double v = vb * denom, w = vc * denom;
+  return {1 - v - w, v, w};
+}
+
+struct Touch {
+  double overlap = -1e300;
+  Vec3 normal{Vec3::Zero()};  // from the FE feature to the DE centre
+  std::array<double, 3> weight{0, 0, 0};
+  Vec3 arm{Vec3::Zero()};
+};
+}  // namespace
+
+FeContact::FeContact(const FeModel& fe, const Particles& p, FeContactParams params) : params_(std::move(params)) {
+  if (params_.stiffness.size() != p.size()) throw std::logic_error("FeContact: one stiffness per DE");
+  if (params_.skin <= 0) {
+    double rmax = 0;
+    for (double r : p.radius) rmax = std::max(rmax, r);
+    params_.skin = 0.2 * rmax;
+  }
+  for (std::size_t k = 0; k < fe.parts.size(); ++k) {
+    const FePart& part = fe.parts[k];
+    if (part.kind == FePart::Kind::Bar) {
+      for (int e = part.firstElement; e < part.firstElement + part.elementCount; ++e)
+        features_.push_back({int(k), 2, {fe.beams.nodes[e][0], fe.beams.nodes[e][1], -1}, part.radius});
+    } else {
+      for (const auto& f : part.faces) features_.push_back({int(k), 3, f, 0.0});
+    }
+  }
+  update(p, fe, true);
+}
+
+void FeContact::update(const Particles& p, const FeModel& fe, bool force) {
+  if (!force) {
+    double de = 0, fem = 0;
+    const auto n = std::ptrdiff_t(p.size());
+#pragma omp parallel for reduction(max : de) schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) de = std::max(de, (p.position[i] - deAtBuild_[i]).squaredNorm());
+    for (std::size_t i = 0; i < fe.nodes.size(); ++i)
+      fem = std::max(fem, (fe.nodes.position[i] - feAtBuild_[i]).squaredNorm());
+    if (std::sqrt(de) + std::sqrt(fem) < params_.skin) return;
+  }
+  rebuild(p, fe);
+}
+
+void FeContact::rebuild(const Particles& p, const FeModel& fe) {
+  ++rebuilds_;
+  deAtBuild_ = p.position;
+  feAtBuild_ = fe.nodes.position;
+  const double skin = params_.skin;
+  std::vector<Group> groups;
+  std::vector<int> candidates;
+  if (!features_.empty()) {
+    std::vector<Box3> boxes(features_.size());
+    Box3 all;
+    double extent = 0, rmax = 0;
+    for (std::size_t f = 0; f < features_.size(); ++f) {
+      const Feature& ft = features_[f];
+      for (int c = 0; c < ft.count; ++c) boxes[f].extend(fe.nodes.position[ft.nodes[c]]);
+      boxes[f].lo.array() -= ft.radius;
+      boxes[f].hi.array() += ft.radius;
+      all.extend(boxes[f].lo);
+      all.extend(boxes[f].hi);
+      extent = std::max(extent, boxes[f].size().maxCoeff());
+    }
+    for (double r : p.radius) rmax = std::max(rmax, r);
+    CellGrid binned(all, std::max(2 * (rmax + skin), extent));
+    binned.build(boxes);
+    std::vector<int> found;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec3 x = p.position[i];
+      const double reach = p.radius[i] + skin;
+      if ((x.array() + reach < all.lo.array()).any() || (x.array() - reach > all.hi.array()).any()) continue;
+      found.clear();
+      binned.forEachInBox(x.array() - reach, x.array() + reach, [&](int f) {
+        const Box3& b = boxes[f];
+        if ((x.array() + reach < b.lo.array()).any() || (x.array() - reach > b.hi.array()).any()) return;
+        found.push_back(f);
+      });
+      std::sort(found.begin(), found.end());  // features are numbered part by part
+      found.erase(std::unique(found.begin(), found.end()), found.end());
+      for (std::size_t a = 0; a < found.size();) {
+        std::size_t b = a;
+        while (b < found.size() && features_[found[b]].part == features_[found[a]].part) ++b;
+        groups.push_back({int(i), features_[found[a]].part, int(candidates.size()), int(b - a)});
+        candidates.insert(candidates.end(), found.begin() + a, found.begin() + b);
+        a = b;
+      }
+    }
+  }
+  // Keep the friction history of the pairs that stay candidates (both lists are in (DE, part) order).
+  std::vector<Vec3> shear(groups.size(), Vec3::Zero());
+  for (std::size_t a = 0, b = 0; a < groups.size() && b < groups_.size();) {
+    const auto ka = std::pair(groups[a].de, groups[a].part), kb = std::pair(groups_[b].de, groups_[b].part);
+    if (ka == kb) shear[a++] = shear_[b++];
+    else if (ka < kb) ++a;
+    else ++b;
+  }
+  groups_ = std::move(groups);
+  candidates_ = std::move(candidates);
+  shear_ = std::move(shear);
+  const std::size_t n = groups_.size();
+  force_.assign(n, Vec3::Zero());
+  torque_.assign(n, Vec3::Zero());
+  overlap_.assign(n, 0.0);
+  feature_.assign(n, -1);
+  weight_.assign(n, {0, 0, 0});
+  arm_.assign(n, Vec3::Zero());
+  deStart_.assign(p.size() + 1, 0);
+  for (const Group& g : groups_) ++deStart_[g.de + 1];
+  for (std::size_t i = 0; i < p.size(); ++i) deStart_[i + 1] += deStart_[i];
+}
+
+void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
+  const auto n = std::ptrdiff_t(groups_.size());
+  const auto& xn = fe.nodes.position;
+  const auto& vn = fe.nodes.velocity;
+  const auto& wn = fe.nodes.angularVelocity;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t g = 0; g < n; ++g) {
+    const Group& grp = groups_[g];
+    const int i = grp.de;
+    const Vec3 x = p.position[i];
+    const double R = p.radius[i];
+    Touch best;
+    int bestFeature = -1;
+    for (int c = grp.first; c < grp.first + grp.count; ++c) {
+      const Feature& f = features_[candidates_[c]];
+      Touch t;
+      if (f.count == 2) {
+        const Vec3 a = xn[f.nodes[0]], ab = xn[f.nodes[1]] - a;
+        const double s = std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+        const Vec3 d = x - (a + s * ab);
+        const double dist = d.norm();
+        if (dist < 1e-300) continue;
+        t.normal = d / dist;
+        t.overlap = R + f.radius - dist;
+        t.weight = {1 - s, s, 0};
+        t.arm = f.radius * t.normal;
+      } else {
+        const Vec3 a = xn[f.nodes[0]], b = xn[f.nodes[1]], cc = xn[f.nodes[2]];
+        t.weight = closestOnTriangle(x, a, b, cc);
+        const Vec3 q = t.weight[0] * a + t.weight[1] * b + t.weight[2] * cc;
+        const Vec3 outward = (b - a).cross(cc - a).normalized();
+        const Vec3 d = x - q;
+        const double dist = d.norm();
+        if (d.dot(outward) <= 0 || dist < 1e-12 * R) {  // centre behind the face: push out along its normal
+          t.normal = outward;
+          t.overlap = R + dist;
+        } else {
+          t.normal = d / dist;
+          t.overlap = R - dist;
+        }
+      }
+      if (t.overlap > best.overlap) best = t, bestFeature = candidates_[c];
+    }
+    if (bestFeature < 0 || best.overlap <= 0) {
+      shear_[g].setZero();
+      force_[g].setZero();
+      torque_[g].setZero();
+      overlap_[g] = 0;
+      feature_[g] = -1;
+      continue;
+    }
+    const Feature& f = features_[bestFeature];
+    const Vec3 nrm = best.normal;
+    Vec3 vFe = Vec3::Zero(), wFe = Vec3::Zero();
+    for (int c = 0; c < f.count; ++c) {
+      vFe += best.weight[c] * vn[f.nodes[c]];
+      wFe += best.weight[c] * wn[f.nodes[c]];
+    }
+    vFe += wFe.cross(best.arm);
+    const Vec3 vrel = vFe - (p.velocity[i] + p.angularVelocity[i].cross(-R * nrm));
+    const Vec3 vt = vrel - vrel.dot(nrm) * nrm;
+    const double k = params_.stiffness[i], fn = k * best.overlap;
+    Vec3& s = shear_[g];
+    s -= s.dot(nrm) * nrm;
+    s += params_.shearRatio * k * dt * vt;
+    const double limit = params_.tanFriction * fn, sn = s.norm();
+    if (sn > limit) s *= limit / sn;
+    force_[g] = fn * nrm + s;
+    torque_[g] = (-R * nrm).cross(force_[g]);
+    overlap_[g] = best.overlap;
+    feature_[g] = bestFeature;
+    weight_[g] = best.weight;
+    arm_[g] = best.arm;
+  }
+  // Onto the FE nodes in group order: the same sums on any thread count.
+  for (std::ptrdiff_t g = 0; g < n; ++g) {
+    if (feature_[g] < 0) continue;
+    const Feature& f = features_[feature_[g]];
+    const Vec3 onFe = -force_[g];
+    const Vec3 moment = arm_[g].cross(onFe);
+    for (int c = 0; c < f.count; ++c) {
+      fe.nodes.force[f.nodes[c]] += weight_[g][c] * onFe;
+      if (f.count == 2) fe.nodes.moment[f.nodes[c]] += weight_[g][c] * moment;
+    }
+  }
+}
+
+std::size_t FeContact::active() const {
+  return std::size_t(std::count_if(feature_.begin(), feature_.end(), [](int f) { return f >= 0; }));
+}
+
+double FeContact::maxOverlap() const {
+  double m = 0;
+  for (double o : overlap_) m = std::max(m, o);
+  return m;
+}
+
+double FeContact::energy() const {
+  double e = 0;
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    if (feature_[g] < 0) continue;
+    const double k = params_.stiffness[groups_[g].de];
+    e += 0.5 * k * overlap_[g] * overlap_[g];
+    if (params_.shearRatio > 0) e += 0.5 * shear_[g].squaredNorm() / (params_.shearRatio * k);
+  }
+  return e;
+}
+
+}  // namespace demix

@@ -1,0 +1,80 @@
+#pragma once
+// Unilateral frictional contact between the DEs and the FE model: spheres
+// against the surface triangles of solids and rigid bodies, and against
+// bars (a cylinder of the bar's radius around each element). Penalty
+// normal force k overlap, incremental tangential force capped by Coulomb.
+//
+// One contact per DE and FE part: the deepest of the part's features that
+// the sphere overlaps (a sphere on an edge of a convex part would
+// otherwise count twice). Its friction history lives with that pair.
+// The forces go to the FE nodes by the barycentric weights of the contact
+// point, which keeps force and moment balance; bars also take the moment of
+// the force about their axis.
+//
+// Candidates come from a cell grid over the FE features, with a skin: the
+// list is rebuilt only when DEs and FE nodes together moved more than it.
+#include <array>
+#include <vector>
+
+#include "demix/dem/particles.hpp"
+#include "demix/fem/fe_model.hpp"
+
+namespace demix {
+
+struct FeContactParams {
+  std::vector<double> stiffness;   ///< per DE: normal penalty K [N/m]
+  double shearRatio = 0;           ///< K_S / K_N [-]
+  double tanFriction = 0;          ///< tan(Phi_c) [-]
+  double skin = 0;                 ///< [m]; 0: a fifth of the largest DE radius
+};
+
+class FeContact {
+ public:
+  FeContact(const FeModel& fe, const Particles& p, FeContactParams params);
+
+  /// Rebuild the candidates if the skin may have been crossed (or `force`).
+  void update(const Particles& p, const FeModel& fe, bool force = false);
+  /// Contact forces at time t: kept per DE for the gather, and added to the
+  /// FE nodes (force, and moment for bar nodes).
+  void compute(const Particles& p, FeModel& fe, double dt);
+  /// Add what the FE model exerts on DE i.
+  void addTo(int i, Vec3& force, Vec3& torque) const {
+    for (int g = deStart_[i]; g < deStart_[i + 1]; ++g) {
+      force += force_[g];
+      torque += torque_[g];
+    }
+  }
+  std::size_t candidates() const { return groups_.size(); }
+  std::size_t active() const;
+  double energy() const;   ///< stored in the penalty springs [J]
+  double maxOverlap() const;  ///< of the acting contacts [m]
+  long rebuilds() const { return rebuilds_; }
+
+ private:
+  struct Feature {
+    int part;
+    int count;                 // 2: bar segment, 3: triangle
+    std::array<int, 3> nodes;
+    double radius;             // bars
+  };
+  struct Group {
+    int de, part, first, count;  // candidate features: features_[first, first + count)
+  };
+  void rebuild(const Particles& p, const FeModel& fe);
+
+  FeContactParams params_;
+  std::vector<Feature> features_;
+  std::vector<Group> groups_;
+  std::vector<int> candidates_;      // feature ids, by group
+  std::vector<int> deStart_;         // CSR: groups of DE i
+  std::vector<Vec3> shear_;          // per group: tangential force history
+  std::vector<Vec3> force_, torque_; // per group: on the DE
+  std::vector<double> overlap_;      // per group (0: apart)
+  std::vector<int> feature_;         // per group: the acting feature
+  std::vector<std::array<double, 3>> weight_;  // barycentric weights of the contact point
+  std::vector<Vec3> arm_;            // bars: from the axis to the contact point
+  std::vector<Vec3> deAtBuild_, feAtBuild_;
+  long rebuilds_ = 0;
+};
+
+}  // namespace demix
