@@ -16,6 +16,7 @@ add_library(demix
   demix/fem/material.cpp
   demix/fem/solid.cpp
   demix/coupling/fe_contact.cpp
+  demix/coupling/fe_setup.cpp
   demix/loading/platen.cpp
   demix/loading/zones.cpp
   demix/solver/dem_solver.cpp

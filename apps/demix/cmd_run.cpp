@@ -10,6 +10,7 @@
 #include "common.hpp"
 #include "demix/core/error.hpp"
 #include "demix/core/progress.hpp"
+#include "demix/fem/fe_model.hpp"
 #include "demix/io/output_dir.hpp"
 #include "demix/io/summary.hpp"
 #include "demix/io/vtk_series.hpp"
@@ -38,7 +39,7 @@ class RunOutputs {
   std::function<void(const DemSolver&, int)> frameHook() {
     if (!series_) return {};
     return [this](const DemSolver& solver, int frame) {
-      series_->writeFrame(solver.time(), frame, solver.particles(), solver.links());
+      series_->writeFrame(solver.time(), frame, solver.particles(), solver.links(), solver.fem());
     };
   }
   std::function<void(long, long)> progressHook() {
@@ -112,23 +113,34 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
   csv.print("time,kinetic_energy,elastic_energy,work");
   for (const auto& z : s.loading.zones) csv.print(",{0}_fx,{0}_fy,{0}_fz", z.name);
   for (const auto& w : s.loading.platens) csv.print(",{0}_fx,{0}_fy,{0}_fz", w.name);
+  for (const auto& d : s.fem.drives) csv.print(",{0}_fx,{0}_fy,{0}_fz", d.name);
+  if (!s.fem.empty()) csv.print(",fe_kinetic_energy,fe_strain_energy");
   csv.print("\n");
   LoopHooks hooks;
   hooks.sample = [&](const DemSolver& solver, const Energies& e) {
     csv.print("{:.9g},{:.9g},{:.9g},{:.9g}", solver.time(), e.kinetic, e.elastic, e.work);
     for (const auto& z : solver.zones()) csv.print(",{:.9g},{:.9g},{:.9g}", z.reaction.x(), z.reaction.y(), z.reaction.z());
     for (const auto& w : solver.platens()) csv.print(",{:.9g},{:.9g},{:.9g}", w.reaction.x(), w.reaction.y(), w.reaction.z());
+    if (const FeModel* fe = solver.fem()) {
+      for (const auto& d : fe->drives) csv.print(",{:.9g},{:.9g},{:.9g}", d.reaction.x(), d.reaction.y(), d.reaction.z());
+      csv.print(",{:.9g},{:.9g}", e.feKinetic, e.feStrain);
+    }
     csv.print("\n");
   };
   hooks.frame = out.frameHook();
   hooks.progress = out.progressHook();
+  hooks.note = [](const std::string& line) { fmt::print(stderr, "demix: {}\n", line); };
   nlohmann::json j = summaryHead(s, args, material, controls);
   j.update(info);
+  ZoneLoading loading;
+  loading.zones = s.loading.zones;
+  loading.platens = s.loading.platens;
+  loading.fem = s.fem;
+  loading.feFrictionAngle = s.fem.contactFrictionAngle.value_or(controls.contactFrictionAngle);
+  loading.gravity = s.loading.gravity;
+  loading.duration = s.loading.duration;
   ZoneRunResult r;
-  if (!guarded(out, j, [&] {
-        r = runZones(a, material, s.loading.zones, s.loading.platens, s.loading.duration, controls,
-                     mesh.n_tets() ? &mesh : nullptr, hooks);
-      }))
+  if (!guarded(out, j, [&] { r = runZones(a, material, loading, controls, mesh.n_tets() ? &mesh : nullptr, hooks); }))
     return 4;
   nlohmann::json zones = nlohmann::json::array();
   for (std::size_t z = 0; z < r.zoneNames.size(); ++z)
@@ -140,8 +152,18 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
     platens.push_back({{"name", w.name},
                        {"reaction", {w.reaction.x(), w.reaction.y(), w.reaction.z()}},
                        {"peak_normal_force", w.peakNormalForce}});
+  nlohmann::json drives = nlohmann::json::array();
+  for (const auto& d : r.drives)
+    drives.push_back({{"name", d.name},
+                      {"reaction", {d.reaction.x(), d.reaction.y(), d.reaction.z()}},
+                      {"peak_force", d.peakForce}});
   j["status"] = "ok";
   j["result"] = {{"zones", zones},
+                 {"fe_drives", drives},
+                 {"fe_nodes", r.feNodes},
+                 {"fe_elements", r.feElements},
+                 {"fe_contacts", r.feContacts},
+                 {"time_step_limited_by", r.timeStepLimit},
                  {"platens", platens},
                  {"broken_links", r.brokenLinks},
                  {"fragments", r.fragments},

@@ -56,13 +56,23 @@ FeContact::FeContact(const FeModel& fe, const Particles& p, FeContactParams para
     for (double r : p.radius) rmax = std::max(rmax, r);
     params_.skin = 0.2 * rmax;
   }
+  auto lightest = [&](const int* nodes, int count) {
+    double m = 1e300;
+    for (int c = 0; c < count; ++c) {
+      const int b = fe.nodes.body[nodes[c]];
+      m = std::min(m, b >= 0 ? fe.bodies[b].mass : fe.nodes.mass[nodes[c]]);
+    }
+    return m;
+  };
   for (std::size_t k = 0; k < fe.parts.size(); ++k) {
     const FePart& part = fe.parts[k];
     if (part.kind == FePart::Kind::Bar) {
-      for (int e = part.firstElement; e < part.firstElement + part.elementCount; ++e)
-        features_.push_back({int(k), 2, {fe.beams.nodes[e][0], fe.beams.nodes[e][1], -1}, part.radius});
+      for (int e = part.firstElement; e < part.firstElement + part.elementCount; ++e) {
+        const std::array<int, 3> n{fe.beams.nodes[e][0], fe.beams.nodes[e][1], -1};
+        features_.push_back({int(k), 2, n, part.radius, lightest(n.data(), 2)});
+      }
     } else {
-      for (const auto& f : part.faces) features_.push_back({int(k), 3, f, 0.0});
+      for (const auto& f : part.faces) features_.push_back({int(k), 3, f, 0.0, lightest(f.data(), 3)});
     }
   }
   update(p, fe, true);
@@ -141,6 +151,7 @@ void FeContact::rebuild(const Particles& p, const FeModel& fe) {
   force_.assign(n, Vec3::Zero());
   torque_.assign(n, Vec3::Zero());
   overlap_.assign(n, 0.0);
+  stiffness_.assign(n, 0.0);
   feature_.assign(n, -1);
   weight_.assign(n, {0, 0, 0});
   arm_.assign(n, Vec3::Zero());
@@ -182,13 +193,11 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
         const Vec3 outward = (b - a).cross(cc - a).normalized();
         const Vec3 d = x - q;
         const double dist = d.norm();
-        if (d.dot(outward) <= 0 || dist < 1e-12 * R) {  // centre behind the face: push out along its normal
-          t.normal = outward;
-          t.overlap = R + dist;
-        } else {
-          t.normal = d / dist;
-          t.overlap = R - dist;
-        }
+        // One-sided: a face acts only on spheres whose centre is in front of
+        // it (the far faces of a thin part must not pull a sphere through).
+        if (d.dot(outward) <= 1e-12 * R) continue;
+        t.normal = d / dist;
+        t.overlap = R - dist;
       }
       if (t.overlap > best.overlap) best = t, bestFeature = candidates_[c];
     }
@@ -210,7 +219,8 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
     vFe += wFe.cross(best.arm);
     const Vec3 vrel = vFe - (p.velocity[i] + p.angularVelocity[i].cross(-R * nrm));
     const Vec3 vt = vrel - vrel.dot(nrm) * nrm;
-    const double k = params_.stiffness[i], fn = k * best.overlap;
+    const double k = std::min(params_.stiffness[i], 0.25 * std::min(p.mass[i], f.mass) / (dt * dt));
+    const double fn = k * best.overlap;
     Vec3& s = shear_[g];
     s -= s.dot(nrm) * nrm;
     s += params_.shearRatio * k * dt * vt;
@@ -219,6 +229,7 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
     force_[g] = fn * nrm + s;
     torque_[g] = (-R * nrm).cross(force_[g]);
     overlap_[g] = best.overlap;
+    stiffness_[g] = k;
     feature_[g] = bestFeature;
     weight_[g] = best.weight;
     arm_[g] = best.arm;
@@ -250,7 +261,7 @@ double FeContact::energy() const {
   double e = 0;
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     if (feature_[g] < 0) continue;
-    const double k = params_.stiffness[groups_[g].de];
+    const double k = stiffness_[g];
     e += 0.5 * k * overlap_[g] * overlap_[g];
     if (params_.shearRatio > 0) e += 0.5 * shear_[g].squaredNorm() / (params_.shearRatio * k);
   }

@@ -4,12 +4,21 @@
 // bars (a cylinder of the bar's radius around each element). Penalty
 // normal force k overlap, incremental tangential force capped by Coulomb.
 //
+// Faces are one-sided: a face acts on a sphere whose centre lies in front
+// of it. A sphere pushed through a part thinner than its radius would be
+// lost; the penalty keeps overlaps far below that.
+//
 // One contact per DE and FE part: the deepest of the part's features that
 // the sphere overlaps (a sphere on an edge of a convex part would
 // otherwise count twice). Its friction history lives with that pair.
 // The forces go to the FE nodes by the barycentric weights of the contact
 // point, which keeps force and moment balance; bars also take the moment of
 // the force about their axis.
+//
+// The penalty K is the DE's own (Eq. (1) with D = R, as for platens),
+// capped at m / (4 dt^2) with m the lighter of the DE and the feature's
+// lightest node: a light FE node on a stiff spring would otherwise set the
+// time step (the cap keeps omega dt <= 1/2 for that spring alone).
 //
 // Candidates come from a cell grid over the FE features, with a skin: the
 // list is rebuilt only when DEs and FE nodes together moved more than it.
@@ -56,6 +65,7 @@ class FeContact {
     int count;                 // 2: bar segment, 3: triangle
     std::array<int, 3> nodes;
     double radius;             // bars
+    double mass;               // the lightest node (a rigid body's mass for its nodes) [kg]
   };
   struct Group {
     int de, part, first, count;  // candidate features: features_[first, first + count)
@@ -70,6 +80,7 @@ class FeContact {
   std::vector<Vec3> shear_;          // per group: tangential force history
   std::vector<Vec3> force_, torque_; // per group: on the DE
   std::vector<double> overlap_;      // per group (0: apart)
+  std::vector<double> stiffness_;    // per group: the penalty that acted
   std::vector<int> feature_;         // per group: the acting feature
   std::vector<std::array<double, 3>> weight_;  // barycentric weights of the contact point
   std::vector<Vec3> arm_;            // bars: from the axis to the contact point

@@ -276,7 +276,10 @@ void FeModel::integrate(double t, double dt) {
     }
   }
   // Work of the drives (minus the reaction they hold) and of gravity.
-  for (std::size_t d = 0; d < drives.size(); ++d) work_ -= drives[d].reaction.dot(imposed[d]) * dt;
+  for (std::size_t d = 0; d < drives.size(); ++d) {
+    work_ -= drives[d].reaction.dot(imposed[d]) * dt;
+    drives[d].peakForce = std::max(drives[d].peakForce, drives[d].reaction.norm());
+  }
   for (std::size_t i = 0; i < nodes.size(); ++i)
     if (nodes.body[i] < 0) work_ += nodes.mass[i] * gravity.dot(nodes.velocity[i]) * dt;
   for (const RigidBody& b : bodies) work_ += b.mass * gravity.dot(b.velocity) * dt;

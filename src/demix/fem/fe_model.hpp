@@ -52,6 +52,7 @@ struct NodeDrive {
   std::array<bool, 3> axes{true, true, true};
   bool fixRotation = false;
   Vec3 reaction{Vec3::Zero()};  ///< [N], force of the drive on the model
+  double peakForce = 0;         ///< largest |reaction| so far [N]
 };
 
 struct FeEnergies {

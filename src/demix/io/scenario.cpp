@@ -106,6 +106,41 @@ class Reader {
     return true;
   }
 
+  /// Calls f(reader, table node) for each table of the array [[key]],
+  /// each reader prefixed "key[n]." for messages.
+  template <class F>
+  void forEachTable(const std::string& key, F&& f) {
+    const toml::node* n = take(key);
+    if (!n) return;
+    const toml::array* arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables()) fail(n, key, "expected [[" + key + "]] tables");
+    int k = 0;
+    for (const auto& el : *arr) {
+      Reader sub(*el.as_table(), file_, prefix_ + key + "[" + std::to_string(++k) + "].");
+      f(sub, el);
+      sub.rejectUnknown();
+    }
+  }
+
+  /// A list of points [[x, y, z], ...] [m].
+  std::vector<Vec3> points(const std::string& key) {
+    const toml::node* n = take(key);
+    std::vector<Vec3> out;
+    const toml::array* a = n ? n->as_array() : nullptr;
+    if (!a) fail(n, key, "expected a list of points [[x, y, z], ...] [m]");
+    for (const auto& el : *a) {
+      const toml::array* p = el.as_array();
+      Vec3 v;
+      for (int k = 0; k < 3; ++k) {
+        auto x = p && p->size() == 3 ? (*p)[k].value<double>() : std::nullopt;
+        if (!x) fail(&el, key, "expected each point as three numbers [x, y, z] [m]");
+        v[k] = *x;
+      }
+      out.push_back(v);
+    }
+    return out;
+  }
+
   /// Mark a key as read (for arrays handled by the caller).
   void markUsed(const std::string& key) { used_.insert(key); }
 
@@ -211,7 +246,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   Scenario s;
   s.path = path;
   s.title = r.string("title", "");
-  for (const char* sec : {"geometry", "packing", "material", "dem", "loading", "calibration", "output"})
+  for (const char* sec : {"geometry", "packing", "material", "dem", "loading", "fem", "calibration", "output"})
     r.markSection(sec);
 
   // [geometry]
@@ -431,15 +466,118 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     }
   }
   if (L.test == "zones") {
-    if (L.zones.empty() && L.platens.empty())
+    if (L.zones.empty() && L.platens.empty() && !root.at_path("fem").node())
       r.fail(root.at_path("loading.test").node(), "loading.zone",
-             "test = \"zones\" needs at least one [[loading.zone]] or [[loading.platen]]");
+             "test = \"zones\" needs at least one [[loading.zone]], [[loading.platen]] or FE part");
     if (!(L.duration > 0))
       r.fail(root.at_path("loading.test").node(), "loading.duration", "test = \"zones\" needs the run's duration [s]");
   } else if (!L.zones.empty() || !L.platens.empty()) {
     const char* key = L.zones.empty() ? "loading.platen" : "loading.zone";
     r.fail(root.at_path(key).node(), key, "zones and platens are used with test = \"zones\"");
   }
+
+  L.gravity = r.vec3("loading.gravity", Vec3::Zero());
+
+  // [fem]
+  FemSection& fem = s.fem;
+  fem.damping = r.number("fem.damping", 0, 0, kInf);
+  if (r.has("fem.contact_friction_angle"))
+    fem.contactFrictionAngle = r.number("fem.contact_friction_angle", 0, 0, 90, false, true) * kDeg;
+  r.forEachTable("fem.material", [&](Reader& z, const toml::node& el) {
+    FeMaterial mat;
+    if (!z.has("name")) z.fail(&el, "name", "each FE material needs a name");
+    mat.name = z.string("name", "");
+    for (const char* key : {"density", "young_modulus", "poisson_ratio"})
+      if (!z.has(key)) z.fail(&el, key, "FE material '" + mat.name + "' needs density, young_modulus and poisson_ratio");
+    mat.density = z.number("density", 0, 0, kInf, true);
+    mat.young = z.number("young_modulus", 0, 0, kInf, true);
+    mat.poisson = z.number("poisson_ratio", 0, -1, 0.5, true, true);
+    mat.yield = z.number("yield_stress", 0, 0, kInf);
+    mat.tangent = z.number("tangent_modulus", 0, 0, mat.young, false, true);
+    mat.failureStrain = z.number("failure_strain", 0, 0, kInf);
+    if (mat.tangent > 0 && !(mat.yield > 0)) z.fail(&el, "yield_stress", "a tangent_modulus needs a yield_stress");
+    fem.materials.push_back(mat);
+  });
+  auto needName = [](Reader& z, const toml::node& el, const char* what) {
+    if (!z.has("name")) z.fail(&el, "name", std::string("each ") + what + " needs a name");
+    return z.string("name", "");
+  };
+  auto needMaterial = [&](Reader& z, const toml::node& el) {
+    const std::string m = z.string("material", "");
+    for (const FeMaterial& x : fem.materials)
+      if (x.name == m) return m;
+    z.fail(z.has("material") ? el.as_table()->get("material") : &el, "material",
+           "expected the name of a [[fem.material]]" + (m.empty() ? std::string() : ", got \"" + m + "\""));
+  };
+  r.forEachTable("fem.bar", [&](Reader& z, const toml::node& el) {
+    FeBarSpec b;
+    b.name = needName(z, el, "bar");
+    b.material = needMaterial(z, el);
+    b.points = z.points("points");
+    if (b.points.size() < 2) z.fail(el.as_table()->get("points"), "points", "a bar needs at least two points");
+    b.diameter = z.number("diameter", 0, 0, kInf, true);
+    if (!z.has("diameter")) z.fail(&el, "diameter", "a bar needs its diameter [m]");
+    b.elementSize = z.number("element_size", 0, 0, kInf, true);
+    if (!z.has("element_size")) z.fail(&el, "element_size", "a bar needs its element length [m]");
+    b.rings = int(z.integer("fibre_rings", 4, 1, 64));
+    b.sectors = int(z.integer("fibre_sectors", 8, 3, 256));
+    fem.bars.push_back(b);
+  });
+  r.forEachTable("fem.solid", [&](Reader& z, const toml::node& el) {
+    FeSolidSpec sp;
+    sp.name = needName(z, el, "FE solid");
+    sp.material = needMaterial(z, el);
+    sp.rigid = z.boolean("rigid", false);
+    const std::string shape = z.string("shape", "box", {"box", "cylinder", "mesh_file"});
+    if (shape == "mesh_file") {
+      if (!z.has("file")) z.fail(&el, "file", "shape = \"mesh_file\" needs file = \"path.msh\"");
+      fs::path f(z.string("file", ""));
+      if (f.is_relative()) f = fs::path(path).parent_path() / f;
+      sp.meshFile = f.lexically_normal().string();
+    } else {
+      sp.shape.kind = shape == "box" ? ShapeKind::Box : ShapeKind::Cylinder;
+      sp.shape.structured = true;
+      sp.origin = z.vec3("origin", Vec3::Zero());
+      if (shape == "box") {
+        if (!z.has("size")) z.fail(&el, "size", "a box needs its size [dx, dy, dz] [m]");
+        sp.shape.size = z.positiveVec3("size", Vec3::Ones());
+      } else {
+        sp.shape.diameter = z.number("diameter", 0, 0, kInf, true);
+        sp.shape.length = z.number("length", 0, 0, kInf, true);
+        if (!z.has("diameter") || !z.has("length")) z.fail(&el, "diameter", "a cylinder needs diameter and length [m]");
+      }
+      if (!z.has("element_size")) z.fail(&el, "element_size", "an FE solid needs its element size [m]");
+      sp.elementSize = z.number("element_size", 0, 0, kInf, true);
+    }
+    sp.velocity = z.vec3("velocity", Vec3::Zero());
+    if (z.has("touch")) {
+      const Vec3 d = z.vec3("touch", Vec3::Zero());
+      if (!(d.norm() > 0)) z.fail(el.as_table()->get("touch"), "touch", "expected a direction towards the sample");
+      sp.touch = d;
+    }
+    fem.solids.push_back(sp);
+  });
+  r.forEachTable("fem.drive", [&](Reader& z, const toml::node& el) {
+    FeDriveSpec d;
+    d.name = needName(z, el, "drive");
+    if (!z.has("part")) z.fail(&el, "part", "a drive needs the part it moves");
+    d.part = z.string("part", "");
+    bool known = false;
+    for (const auto& b : fem.bars) known = known || b.name == d.part;
+    for (const auto& b : fem.solids) known = known || b.name == d.part;
+    if (!known) z.fail(el.as_table()->get("part"), "part", "no [[fem.bar]] or [[fem.solid]] is named '" + d.part + "'");
+    d.nodes = z.string("nodes", "all");
+    d.velocity = z.vec3("velocity", Vec3::Zero());
+    d.ramp = z.number("ramp", 0, 0, kInf);
+    const std::string comps = z.string("components", "xyz");
+    if (comps.empty() || comps.find_first_not_of("xyz") != std::string::npos)
+      z.fail(el.as_table()->get("components"), "components", "expected letters among x, y, z, like \"y\" or \"xyz\"");
+    for (int a = 0; a < 3; ++a) d.axes[a] = comps.find(char('x' + a)) != std::string::npos;
+    d.fixRotation = z.boolean("fix_rotation", false);
+    fem.drives.push_back(d);
+  });
+  if (!fem.empty() && L.test != "zones")
+    r.fail(root.at_path("fem").node(), "fem", "FE parts are used with loading.test = \"zones\"");
 
   // [calibration]
   s.calibration.tolerance = r.number("calibration.tolerance", 0.005, 0, 0.5, true);

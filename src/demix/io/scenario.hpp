@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "demix/dem/laws/strain_rate.hpp"
+#include "demix/fem/fe_spec.hpp"
 #include "demix/loading/platen.hpp"
 #include "demix/loading/zones.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
@@ -54,6 +55,7 @@ struct LoadingSection {
   double zoneThickness = 0;     ///< loaded slabs [m]; 0: 2 Rmax
   std::vector<ZoneSpec> zones;  ///< [[loading.zone]], for test = "zones"
   std::vector<Platen> platens;  ///< [[loading.platen]], for test = "zones"
+  Vec3 gravity{Vec3::Zero()};   ///< on DEs and FE parts [m/s^2]
 };
 
 struct CalibrationSection {
@@ -83,6 +85,7 @@ struct Scenario {
   MaterialSection material;
   DemSection dem;
   LoadingSection loading;
+  FemSection fem;                 ///< [fem]: steel and other FE parts, for test = "zones"
   CalibrationSection calibration;
   OutputSection output;
 };

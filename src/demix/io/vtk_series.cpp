@@ -15,6 +15,7 @@
 
 #include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
+#include "demix/fem/fe_model.hpp"
 
 namespace demix {
 
@@ -114,17 +115,88 @@ void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string
   write(g, path);
 }
 
+void writeFeVtu(const FeModel& fe, const std::string& path) {
+  const FeNodes& n = fe.nodes;
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(vtkIdType(n.size()));
+  auto disp = vectorArray("displacement", n.size());
+  auto vel = vectorArray("velocity", n.size());
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    pts->SetPoint(vtkIdType(i), n.position[i].data());
+    const Vec3 u = n.position[i] - n.initialPosition[i];
+    disp->SetTuple(vtkIdType(i), u.data());
+    vel->SetTuple(vtkIdType(i), n.velocity[i].data());
+  }
+  std::size_t rigidFaces = 0;
+  for (const FePart& p : fe.parts)
+    if (p.kind == FePart::Kind::Rigid) rigidFaces += p.faces.size();
+  const std::size_t cells = fe.beams.size() + fe.solids.size() + rigidFaces;
+  auto part = namedArray<vtkIntArray>("part", cells);
+  auto axial = namedArray<vtkDoubleArray>("axial_force", cells);
+  auto torsion = namedArray<vtkDoubleArray>("torsion", cells);
+  auto moment = namedArray<vtkDoubleArray>("bending_moment", cells);
+  auto mises = namedArray<vtkDoubleArray>("von_mises", cells);
+  auto plastic = namedArray<vtkDoubleArray>("plastic_strain", cells);
+  auto broken = namedArray<vtkIntArray>("broken", cells);
+  vtkNew<vtkUnstructuredGrid> g;
+  g->SetPoints(pts);
+  g->Allocate(vtkIdType(cells));
+  vtkIdType c = 0;
+  auto values = [&](int prt, double N, double T, double M, double s, double ep, int b) {
+    part->SetValue(c, prt);
+    axial->SetValue(c, N);
+    torsion->SetValue(c, T);
+    moment->SetValue(c, M);
+    mises->SetValue(c, s);
+    plastic->SetValue(c, ep);
+    broken->SetValue(c, b);
+    ++c;
+  };
+  for (std::size_t k = 0; k < fe.beams.size(); ++k) {
+    const vtkIdType ids[2] = {fe.beams.nodes[k][0], fe.beams.nodes[k][1]};
+    g->InsertNextCell(VTK_LINE, 2, ids);
+    const auto& m = fe.beams.bendingMoment[k];
+    values(fe.beams.part[k], fe.beams.axialForce[k], fe.beams.torsion[k], std::max(m[0], m[1]), 0,
+           fe.beams.plasticStrain[k], fe.beams.broken[k]);
+  }
+  for (std::size_t k = 0; k < fe.solids.size(); ++k) {
+    const auto& t = fe.solids.nodes[k];
+    const vtkIdType ids[4] = {t[0], t[1], t[2], t[3]};
+    g->InsertNextCell(VTK_TETRA, 4, ids);
+    values(fe.solids.part[k], 0, 0, 0, vonMises(fe.solids.stress[k]), fe.solids.state[k].equivalentPlastic, 0);
+  }
+  for (std::size_t k = 0; k < fe.parts.size(); ++k) {
+    if (fe.parts[k].kind != FePart::Kind::Rigid) continue;
+    for (const auto& f : fe.parts[k].faces) {
+      const vtkIdType ids[3] = {f[0], f[1], f[2]};
+      g->InsertNextCell(VTK_TRIANGLE, 3, ids);
+      values(int(k), 0, 0, 0, 0, 0, 0);
+    }
+  }
+  g->GetPointData()->AddArray(disp);
+  g->GetPointData()->AddArray(vel);
+  for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{part, axial, torsion, moment, mises, plastic, broken})
+    g->GetCellData()->AddArray(a);
+  write(g, path);
+}
+
 PvdSeries::PvdSeries(std::filesystem::path dir, std::string name) : dir_(std::move(dir)), name_(std::move(name)) {
   std::filesystem::create_directories(dir_ / "frames");
 }
 
-void PvdSeries::writeFrame(double time, int frame, const Particles& p, const CohesiveLinks& l) {
+void PvdSeries::writeFrame(double time, int frame, const Particles& p, const CohesiveLinks& l, const FeModel* fe) {
   const std::string spheres = fmt::format("frames/spheres_{:05d}.vtu", frame);
   const std::string links = fmt::format("frames/links_{:05d}.vtu", frame);
   writeParticlesVtu(p, (dir_ / spheres).string(), &l);
   writeLinksVtu(p, l, (dir_ / links).string());
   entries_.push_back({time, 0, spheres});
   entries_.push_back({time, 1, links});
+  if (fe) {
+    const std::string steel = fmt::format("frames/fe_{:05d}.vtu", frame);
+    writeFeVtu(*fe, (dir_ / steel).string());
+    entries_.push_back({time, 2, steel});
+  }
   writeIndex();
 }
 

@@ -11,12 +11,15 @@
 
 namespace demix {
 
+class FeModel;
+
 class PvdSeries {
  public:
   /// Frames go to `dir`/frames/, the index to `dir`/`name`.pvd.
   PvdSeries(std::filesystem::path dir, std::string name);
-  /// Write the spheres and links at `time` as frame number `frame`.
-  void writeFrame(double time, int frame, const Particles& p, const CohesiveLinks& l);
+  /// Write the spheres and links (and the FE model, if any) at `time` as
+  /// frame number `frame`.
+  void writeFrame(double time, int frame, const Particles& p, const CohesiveLinks& l, const FeModel* fe = nullptr);
   /// Rewrite the index (after every frame, so it is valid if a run stops).
   void writeIndex() const;
   std::vector<std::string> files() const;
@@ -36,5 +39,10 @@ class PvdSeries {
 /// under fracture also damage (share of broken links) and fragment id.
 void writeParticlesVtu(const Particles& p, const std::string& path, const CohesiveLinks* links = nullptr);
 void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string& path);
+/// The FE model: bars as lines, solids as tets, rigid bodies as their
+/// surface triangles. Points: displacement, velocity. Cells: part id, axial
+/// force, torsion and the larger end bending moment (bars), von Mises
+/// stress (solids), equivalent plastic strain, broken (bars).
+void writeFeVtu(const FeModel& fe, const std::string& path);
 
 }  // namespace demix

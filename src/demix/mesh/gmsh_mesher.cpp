@@ -226,6 +226,19 @@ TetMesh meshShape(const ShapeSpec& s, double h) {
   gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
   gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", s.kind == ShapeKind::Cylinder ? 12 : 0);
   gmsh::option::setNumber("Mesh.Optimize", 1);
+  if (s.structured && s.kind == ShapeKind::Box) {
+    // Transfinite: every edge cut into pieces no longer than h.
+    gmsh::vectorpair curves;
+    gmsh::model::getEntities(curves, 1);
+    for (auto [dim, c] : curves) {
+      double x0, y0, z0, x1, y1, z1;
+      gmsh::model::getBoundingBox(1, c, x0, y0, z0, x1, y1, z1);
+      const double len = Vec3(x1 - x0, y1 - y0, z1 - z0).maxCoeff();
+      gmsh::model::mesh::setTransfiniteCurve(c, 1 + std::max(1, int(std::ceil(len / h - 1e-6))));
+    }
+    for (auto [dim, f] : faces) gmsh::model::mesh::setTransfiniteSurface(std::abs(f));
+    gmsh::model::mesh::setTransfiniteVolume(vol);
+  }
   try {
     gmsh::model::mesh::generate(3);
   } catch (...) {

@@ -20,6 +20,7 @@ struct ShapeSpec {
   double length = 0.32;             ///< cylinder [m]
   double width = 0.2, height = 0.2, thickness = 0.05;  ///< plate [m]
   double notchDepth = 0.025, notchWidth = 0.005;       ///< plate notches [m]
+  bool structured = false;  ///< box: a regular grid of hexes cut into tets (no slivers: FE parts)
 
   /// Smallest characteristic length: the reference for "tetrahedra per edge".
   double referenceLength() const;

@@ -2,6 +2,7 @@
 // Advancing a DemSolver over many steps with what every run needs: samples
 // for time series, ParaView frames, progress, and the instability check.
 #include <functional>
+#include <string>
 #include <optional>
 
 #include "demix/dem/time_step.hpp"
@@ -39,6 +40,7 @@ struct LoopHooks {
   std::function<void(const DemSolver&, int frame)> frame;         ///< `frames` times, last at the end
   std::function<void(long step, long total)> progress;
   std::function<bool()> stop;  ///< asked after every sample: true ends the run early
+  std::function<void(const std::string&)> note;  ///< a line for the user before the run (the time step, say)
 };
 
 /// Run `steps` steps (fewer if `hooks.stop` says so); returns the steps run. Every 1000 steps and at every sample the energies are

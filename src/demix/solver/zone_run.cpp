@@ -1,22 +1,36 @@
 #include "demix/solver/zone_run.hpp"
 
-#include <cmath>
-
 #include <algorithm>
+#include <cmath>
+#include <optional>
+#include <sstream>
 
 #include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
+#include "demix/coupling/fe_contact.hpp"
+#include "demix/coupling/fe_setup.hpp"
 
 namespace demix {
 
-ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material, const std::vector<ZoneSpec>& specs,
-                       const std::vector<Platen>& platens, double duration, const DemControls& c, const TetMesh* mesh,
-                       const LoopHooks& hooks) {
-  if (!(duration > 0)) throw InputError("loading.duration must be positive for zone loading");
+ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material, const ZoneLoading& L,
+                       const DemControls& c, const TetMesh* mesh, const LoopHooks& hooks) {
+  if (!(L.duration > 0)) throw InputError("loading.duration must be positive for zone loading");
   DemSetup setup = prepareDem(sample, material, c);
   std::vector<Zone> zones;
-  for (const auto& s : specs) zones.push_back(makeZone(s, setup.particles, mesh));
+  for (const auto& s : L.zones) zones.push_back(makeZone(s, setup.particles, mesh));
+  std::optional<FeModel> fe;
   ZoneRunResult r;
+  if (!L.fem.empty()) {
+    fe = buildFem(L.fem, setup.particles, L.gravity);
+    std::string limit;
+    const double feStep = c.timeStepSafety * fe->criticalTimeStep(&limit);
+    if (!(c.timeStep > 0) && feStep < setup.timeStep) {
+      setup.timeStep = feStep;
+      r.timeStepLimit = limit;
+    }
+    r.feNodes = fe->nodes.size();
+    r.feElements = fe->beams.size() + fe->solids.size();
+  }
   for (const auto& z : zones) {
     r.zoneNames.push_back(z.name);
     r.zoneSizes.push_back(z.members.size());
@@ -25,11 +39,23 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
   r.criticalTimeStep = setup.critical.critical;
   r.particles = setup.particles.size();
   r.links = setup.links.size();
-  r.steps = std::max(1L, long(std::ceil(duration / setup.timeStep)));
+  r.steps = std::max(1L, long(std::ceil(L.duration / setup.timeStep)));
+  if (hooks.note) {
+    std::ostringstream line;
+    line << "time step " << setup.timeStep << " s (" << (c.timeStep > 0 ? "given" : "limited by " + r.timeStepLimit)
+         << "), " << r.steps << " steps";
+    hooks.note(line.str());
+  }
   DemSolver solver(std::move(setup.particles), std::move(setup.links), std::move(zones), setup.timeStep);
   if (setup.contacts) solver.enableContacts(*setup.contacts);
-  for (const auto& w : platens) solver.addPlaten(w, material);
+  for (const auto& w : L.platens) solver.addPlaten(w, material);
+  solver.setGravity(L.gravity);
+  if (fe) solver.attachFem(std::move(*fe), material, std::tan(L.feFrictionAngle));
   runSteps(solver, r.steps, c.samples, c.frames, hooks);
+  if (const FeModel* m = solver.fem()) {
+    for (const NodeDrive& d : m->drives) r.drives.push_back({d.name, d.reaction, d.peakForce});
+    r.feContacts = solver.feContact()->active();
+  }
   for (const auto& z : solver.zones()) r.reactions.push_back(z.reaction);
   for (const auto& w : solver.platens()) {
     Platen light = w;  // without the per-DE arrays

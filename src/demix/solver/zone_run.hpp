@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "demix/fem/fe_spec.hpp"
 #include "demix/loading/zones.hpp"
 #include "demix/solver/time_loop.hpp"
 
@@ -20,11 +21,28 @@ struct ZoneRunResult {
   std::size_t particles = 0, links = 0;
   std::size_t brokenLinks = 0, fragments = 0;
   std::vector<std::size_t> largestFragments;  ///< DEs in the largest few fragments
+  std::string timeStepLimit = "DEM";          ///< what set the step
+  struct Drive {
+    std::string name;
+    Vec3 reaction{Vec3::Zero()};
+    double peakForce = 0;
+  };
+  std::vector<Drive> drives;                  ///< FE drives
+  std::size_t feNodes = 0, feElements = 0, feContacts = 0;  ///< contacts acting at the end
+};
+
+/// What a zone run loads the sample with.
+struct ZoneLoading {
+  std::vector<ZoneSpec> zones;
+  std::vector<Platen> platens;
+  FemSection fem;                ///< FE parts in contact with the DEs (may be empty)
+  double feFrictionAngle = 0;    ///< DE-FE Coulomb angle [rad]
+  Vec3 gravity{Vec3::Zero()};    ///< [m/s^2]
+  double duration = 0;           ///< [s]
 };
 
 /// `mesh` (may be null) resolves zones given by physical group.
-ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material, const std::vector<ZoneSpec>& zones,
-                       const std::vector<Platen>& platens, double duration, const DemControls& controls,
-                       const TetMesh* mesh, const LoopHooks& hooks);
+ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material, const ZoneLoading& loading,
+                       const DemControls& controls, const TetMesh* mesh, const LoopHooks& hooks);
 
 }  // namespace demix
