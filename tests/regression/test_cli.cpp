@@ -201,3 +201,30 @@ TEST_F(Cli, ZonesFromFacesAndMeshGroups) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("no physical group 'no_such_group'"), std::string::npos) << r.err;
 }
+
+TEST_F(Cli, BrazilianWithFeStripsRunsInOneLoop) {
+  // The bundled FE-strip Brazilian scenario at CI size, for its first 3 ms
+  // (the elastic rise): the held bottom strip and the pushed top strip both
+  // carry the load, the press does positive work, and one ParaView index
+  // holds spheres, links and FE parts.
+  const std::string scenario = DEMIX_SOURCE_DIR "/examples/08-brazilian-test/fe-strips.toml";
+  CommandResult r = demix("run '" + scenario +
+                          "' --set geometry.tets_per_edge=3 --set loading.duration=3e-3 --set output.frames=2 "
+                          "--set material.alpha=3.79 --set material.beta=2.77 --set material.gamma=2.77 -o out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("time step"), std::string::npos) << r.err;
+  auto j = nlohmann::json::parse(std::ifstream(dir_ / "out/summary.json"));
+  const auto& res = j["result"];
+  EXPECT_GT(res["fe_elements"].get<int>(), 100);
+  const auto& d = res["fe_drives"];
+  ASSERT_EQ(d.size(), 2u);
+  // [N]: 0.1 mm of press travel on a cylinder of about 1 GN/m already gives kN.
+  EXPECT_GT(d[0]["peak_force"].get<double>(), 500.0);
+  EXPECT_GT(d[1]["peak_force"].get<double>(), 500.0);
+  EXPECT_GT(res["work"].get<double>(), 0.0);
+  std::ifstream pvd(dir_ / "out/dem.pvd");
+  std::stringstream text;
+  text << pvd.rdbuf();
+  EXPECT_NE(text.str().find("frames/fe_00001.vtu"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir_ / "out/frames/fe_00001.vtu"));
+}

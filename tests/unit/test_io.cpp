@@ -207,3 +207,50 @@ TEST(Scenario, ZonesWithForceBoxAndStart) {
   EXPECT_NE(errorOf([&] { loadScenario(bad.string()); }).find("key 'loading.zone[1].within': expected a box"),
             std::string::npos);
 }
+
+TEST(Scenario, FemPartsAndTheirMistakes) {
+  const std::string head =
+      "[geometry]\nshape = \"box\"\n[material]\nyoung_modulus = 30e9\npoisson_ratio = 0.2\n"
+      "[loading]\ntest = \"zones\"\nduration = 1e-3\ngravity = [0, 0, -9.81]\n"
+      "[[fem.material]]\nname = \"steel\"\ndensity = 7800\nyoung_modulus = 210e9\npoisson_ratio = 0.3\n"
+      "yield_stress = 500e6\ntangent_modulus = 2e9\n";
+  auto p = writeScenario("fem.toml", head +
+                                         "[[fem.bar]]\nname = \"rebar\"\nmaterial = \"steel\"\ndiameter = 0.012\n"
+                                         "element_size = 0.02\npoints = [[0, 0, 0], [0.1, 0, 0], [0.1, 0.1, 0]]\n"
+                                         "[[fem.solid]]\nname = \"plate\"\nmaterial = \"steel\"\nshape = \"box\"\n"
+                                         "origin = [0, 0, -0.01]\nsize = [0.1, 0.1, 0.01]\nelement_size = 0.02\nrigid = true\n"
+                                         "[[fem.drive]]\nname = \"hold\"\npart = \"plate\"\n");
+  const Scenario s = loadScenario(p.string());
+  ASSERT_EQ(s.fem.bars.size(), 1u);
+  EXPECT_EQ(s.fem.bars[0].points.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.fem.materials[0].tangent, 2e9);
+  ASSERT_EQ(s.fem.solids.size(), 1u);
+  EXPECT_TRUE(s.fem.solids[0].rigid);
+  EXPECT_EQ(s.fem.drives[0].part, "plate");
+  EXPECT_DOUBLE_EQ(s.loading.gravity.z(), -9.81);
+
+  struct Case {
+    std::string text, expected;
+  };
+  const std::vector<Case> cases = {
+      {"[[fem.bar]]\nname = \"b\"\nmaterial = \"wood\"\ndiameter = 0.01\nelement_size = 0.01\npoints = [[0,0,0],[1,0,0]]\n",
+       "key 'fem.bar[1].material': expected the name of a [[fem.material]], got \"wood\""},
+      {"[[fem.bar]]\nname = \"b\"\nmaterial = \"steel\"\ndiameter = 0\nelement_size = 0.01\npoints = [[0,0,0],[1,0,0]]\n",
+       "key 'fem.bar[1].diameter': expected a value in (0, inf]"},
+      {"[[fem.bar]]\nname = \"b\"\nmaterial = \"steel\"\ndiameter = 0.01\nelement_size = 0.01\npoints = [[0,0],[1,0,0]]\n",
+       "key 'fem.bar[1].points': expected each point as three numbers"},
+      {"[[fem.solid]]\nname = \"s\"\nmaterial = \"steel\"\nshape = \"box\"\nelement_size = 0.01\n",
+       "key 'fem.solid[1].size': a box needs its size"},
+      {"[[fem.drive]]\nname = \"d\"\npart = \"nothing\"\n", "key 'fem.drive[1].part': no [[fem.bar]] or [[fem.solid]] is named 'nothing'"},
+      {"[[fem.solid]]\nname = \"s\"\nmaterial = \"steel\"\nsize = [1, 1, 1]\nelement_size = 0.5\nspeed = 3\n",
+       "key 'fem.solid[1].speed': unknown"},
+  };
+  for (const auto& c : cases) {
+    auto bad = writeScenario("fem_bad.toml", head + c.text);
+    const std::string e = errorOf([&] { loadScenario(bad.string()); });
+    EXPECT_NE(e.find(c.expected), std::string::npos) << c.text << " -> " << e;
+  }
+  // A material without its stiffness names the key.
+  auto bad = writeScenario("fem_mat.toml", "[loading]\ntest = \"zones\"\nduration = 1\n[[fem.material]]\nname = \"m\"\ndensity = 1\n");
+  EXPECT_NE(errorOf([&] { loadScenario(bad.string()); }).find("key 'fem.material[1].young_modulus'"), std::string::npos);
+}

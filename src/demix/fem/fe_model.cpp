@@ -275,9 +275,9 @@ void FeModel::integrate(double t, double dt) {
       nodes.velocity[p.firstNode + i] = b.velocity + b.angularVelocity.cross(r);
     }
   }
-  // Work of the drives (minus the reaction they hold) and of gravity.
+  // Work of the drives and of gravity.
   for (std::size_t d = 0; d < drives.size(); ++d) {
-    work_ -= drives[d].reaction.dot(imposed[d]) * dt;
+    work_ += drives[d].reaction.dot(imposed[d]) * dt;  // the drive pushes with its reaction
     drives[d].peakForce = std::max(drives[d].peakForce, drives[d].reaction.norm());
   }
   for (std::size_t i = 0; i < nodes.size(); ++i)
