@@ -10,6 +10,7 @@
 #include "common.hpp"
 #include "demix/core/error.hpp"
 #include "demix/core/progress.hpp"
+#include "demix/coupling/fe_setup.hpp"
 #include "demix/fem/fe_model.hpp"
 #include "demix/io/output_dir.hpp"
 #include "demix/io/summary.hpp"
@@ -115,8 +116,13 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
   for (const auto& w : s.loading.platens) csv.print(",{0}_fx,{0}_fy,{0}_fz", w.name);
   for (const auto& d : s.fem.drives) csv.print(",{0}_fx,{0}_fy,{0}_fz", d.name);
   if (!s.fem.empty()) csv.print(",fe_kinetic_energy,fe_strain_energy");
+  for (const auto& p : s.fem.probes) {
+    csv.print(",{0}_ux,{0}_uy,{0}_uz", p.name);
+    if (p.at) csv.print(",{0}_axial_force,{0}_bending_moment", p.name);
+  }
   csv.print("\n");
   LoopHooks hooks;
+  std::vector<FeProbe> probes;  // resolved on the first sample, once the FE model exists
   hooks.sample = [&](const DemSolver& solver, const Energies& e) {
     csv.print("{:.9g},{:.9g},{:.9g},{:.9g}", solver.time(), e.kinetic, e.elastic, e.work);
     for (const auto& z : solver.zones()) csv.print(",{:.9g},{:.9g},{:.9g}", z.reaction.x(), z.reaction.y(), z.reaction.z());
@@ -124,6 +130,15 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
     if (const FeModel* fe = solver.fem()) {
       for (const auto& d : fe->drives) csv.print(",{:.9g},{:.9g},{:.9g}", d.reaction.x(), d.reaction.y(), d.reaction.z());
       csv.print(",{:.9g},{:.9g}", e.feKinetic, e.feStrain);
+      if (probes.empty() && !s.fem.probes.empty()) probes = resolveProbes(*fe, s.fem.probes);
+      for (const FeProbe& p : probes) {
+        const Vec3 u = p.meanDisplacement(*fe);
+        csv.print(",{:.9g},{:.9g},{:.9g}", u.x(), u.y(), u.z());
+        if (p.element >= 0) {
+          const auto& m = fe->beams.bendingMoment[p.element];
+          csv.print(",{:.9g},{:.9g}", fe->beams.axialForce[p.element], std::max(m[0], m[1]));
+        }
+      }
     }
     csv.print("\n");
   };

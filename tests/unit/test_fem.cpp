@@ -367,3 +367,51 @@ TEST(RigidBody, FallsUnderGravityAsOneBody) {
   for (std::size_t i = 0; i < fe.nodes.size(); ++i)
     EXPECT_NEAR(fe.nodes.position[i].z() - fe.nodes.initialPosition[i].z(), -0.5 * 9.81 * 0.01, 1e-4 * 9.81);
 }
+
+TEST(Tie, BarWeldedToAHeldRigidBlockIsACantilever) {
+  // A bar welded at x = 0 to a rigid block held in place (translations and
+  // rotation): the tip deflects P L^3 / (3 E I) within 1 %, as if clamped.
+  ShapeSpec block;
+  block.kind = ShapeKind::Box;
+  block.size = Vec3(0.05, 0.05, 0.05);
+  block.structured = true;
+  TetMesh m = meshShape(block, 0.025);
+  for (Vec3& x : m.nodes) x += Vec3(-0.05, -0.025, -0.025);
+  FeModel fe;
+  const int mat = fe.addMaterial(steel(), "test");
+  const int b = fe.addSolid("block", m, mat, true);
+  const int bar = fe.addBar("bar", {Vec3(0, 0, 0), Vec3(1, 0, 0)}, 0.02, 0.1, mat);
+  fe.tie(fe.parts[bar].firstNode, fe.parts[b], 1e-6, "test");
+  NodeDrive hold;
+  hold.name = "hold";
+  hold.body = 0;
+  hold.fixRotation = true;
+  fe.drives.push_back(hold);
+  const int tip = fe.parts[bar].firstNode + fe.parts[bar].nodeCount - 1;
+  const double EI = 210e9 * pi * std::pow(0.02, 4) / 64, P = 10;
+  fe.damping = 1.8751 * 1.8751 * std::sqrt(EI / (7800 * pi * 1e-4));
+  const double dt = stableStep(fe);
+  for (long s = 0; s < long(0.4 / dt); ++s) {
+    fe.computeForces();
+    fe.nodes.force[tip].z() -= P;
+    fe.integrate(fe.time(), dt);
+  }
+  const double expected = P / (3 * EI);
+  EXPECT_NEAR(-fe.nodes.position[tip].z(), expected, 0.01 * expected);
+  EXPECT_NEAR(fe.drives[0].reaction.z(), P, 0.01 * P);  // the block holds the load
+  EXPECT_THROW(fe.tie(tip, fe.parts[b], 1e-3, "fem.tie 'bar'"), InputError);  // the tip is 1 m away
+}
+
+TEST(Mesh, HalfCylinderHasItsVolumeAndFlatFace) {
+  ShapeSpec s;
+  s.kind = ShapeKind::HalfCylinder;
+  s.diameter = 0.05;
+  s.length = 0.2;
+  const TetMesh m = meshShape(s, 0.01);
+  const double v = 0.5 * pi * 0.025 * 0.025 * 0.2;
+  EXPECT_NEAR(m.volume(), v, 0.03 * v);  // 3 %: chords of the curved side at 5 elements per radius
+  bool flat = false;
+  for (const PhysicalGroup& g : m.groups) flat = flat || g.name == "flat";
+  EXPECT_TRUE(flat);
+  EXPECT_GE(m.bounds().lo.y(), -1e-9);
+}

@@ -28,6 +28,34 @@ double touchDistance(const FeModel& fe, const FePart& part, const Vec3& d, const
   return t;
 }
 
+Vec3 FeProbe::meanDisplacement(const FeModel& fe) const {
+  Vec3 u = Vec3::Zero();
+  for (int i : nodes) u += fe.nodes.position[i] - fe.nodes.initialPosition[i];
+  return nodes.empty() ? u : Vec3(u / double(nodes.size()));
+}
+
+std::vector<FeProbe> resolveProbes(const FeModel& fe, const std::vector<FeProbeSpec>& specs) {
+  std::vector<FeProbe> out;
+  for (const FeProbeSpec& sp : specs) {
+    const std::string where = "fem.probe '" + sp.name + "'";
+    const FePart* part = fe.part(sp.part);
+    if (!part) throw InputError(where + ": key 'part': no FE part is named '" + sp.part + "'");
+    FeProbe p;
+    p.name = sp.name;
+    p.nodes = fe.nodesOf(*part, sp.nodes, where + ": key 'nodes'");
+    if (sp.at) {
+      if (part->kind != FePart::Kind::Bar) throw InputError(where + ": key 'at': element forces are probed on bars");
+      double best = 1e300;
+      for (int e = part->firstElement; e < part->firstElement + part->elementCount; ++e) {
+        const Vec3 mid = 0.5 * (fe.nodes.initialPosition[fe.beams.nodes[e][0]] + fe.nodes.initialPosition[fe.beams.nodes[e][1]]);
+        if ((mid - *sp.at).norm() < best) best = (mid - *sp.at).norm(), p.element = e;
+      }
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
 FeModel buildFem(const FemSection& s, const Particles& particles, const Vec3& gravity) {
   FeModel fe;
   fe.gravity = gravity;
@@ -48,7 +76,10 @@ FeModel buildFem(const FemSection& s, const Particles& particles, const Vec3& gr
     if (!sp.meshFile.empty()) mesh = readGmshFile(sp.meshFile);
     else {
       mesh = meshShape(sp.shape, sp.elementSize);
-      for (Vec3& x : mesh.nodes) x += sp.origin;
+      const Mat3 R = (Eigen::AngleAxisd(sp.rotation.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(sp.rotation.y(), Vec3::UnitY()) *
+                      Eigen::AngleAxisd(sp.rotation.x(), Vec3::UnitX()))
+                         .toRotationMatrix();
+      for (Vec3& x : mesh.nodes) x = R * x + sp.origin;
     }
     const int k = fe.addSolid(sp.name, mesh, mat, sp.rigid);
     FePart& part = fe.parts[k];
@@ -73,6 +104,7 @@ FeModel buildFem(const FemSection& s, const Particles& particles, const Vec3& gr
     NodeDrive drive;
     drive.name = d.name;
     drive.velocity = d.velocity;
+    drive.displacementMode = d.displacementMode;
     drive.ramp = d.ramp;
     drive.axes = d.axes;
     drive.fixRotation = d.fixRotation;
@@ -83,6 +115,16 @@ FeModel buildFem(const FemSection& s, const Particles& particles, const Vec3& gr
       drive.nodes = fe.nodesOf(*part, d.nodes, where + ": key 'nodes'");
     }
     fe.drives.push_back(std::move(drive));
+  }
+  for (const FeTieSpec& t : s.ties) {
+    const std::string where = "fem.tie '" + t.bar + "' -> '" + t.part + "'";
+    const FePart* bar = fe.part(t.bar);
+    const FePart* target = fe.part(t.part);
+    double tolerance = t.tolerance;
+    if (!(tolerance > 0))
+      for (const FeBarSpec& b : s.bars)
+        if (b.name == t.bar) tolerance = 0.5 * b.elementSize;
+    for (int node : fe.nodesOf(*bar, t.end, where)) fe.tie(node, *target, tolerance, where);
   }
   return fe;
 }

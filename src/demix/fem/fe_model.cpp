@@ -147,6 +147,23 @@ std::vector<int> FeModel::nodesOf(const FePart& p, const std::string& group, con
   return {picked.begin(), picked.end()};
 }
 
+void FeModel::tie(int node, const FePart& target, double tolerance, const std::string& where) {
+  int best = -1;
+  double d = 1e300;
+  for (int i = target.firstNode; i < target.firstNode + target.nodeCount; ++i) {
+    const double di = (nodes.initialPosition[i] - nodes.initialPosition[node]).norm();
+    if (di < d) d = di, best = i;
+  }
+  if (best < 0 || d > tolerance)
+    throw InputError(where + ": the bar end at [" + std::to_string(nodes.initialPosition[node].x()) + ", " +
+                     std::to_string(nodes.initialPosition[node].y()) + ", " + std::to_string(nodes.initialPosition[node].z()) +
+                     "] is " + std::to_string(d) + " m from the nearest node of '" + target.name + "' (tolerance " +
+                     std::to_string(tolerance) + " m)");
+  nodes.tie[node] = best;
+  nodes.position[node] = nodes.position[best];
+  if (nodes.body[best] < 0) nodes.mass[best] += nodes.mass[node];
+}
+
 double FeModel::criticalTimeStep(std::string* limitedBy) const {
   double dt = 1e300;
   int which = -1;
@@ -173,7 +190,7 @@ void FeModel::setVelocity(const FePart& p, const Vec3& v) {
 void FeModel::computeForces() {
   const std::size_t n = nodes.size();
   for (std::size_t i = 0; i < n; ++i) {
-    nodes.force[i] = nodes.body[i] < 0 ? Vec3(nodes.mass[i] * gravity) : Vec3::Zero();
+    nodes.force[i] = nodes.body[i] < 0 && nodes.tie[i] < 0 ? Vec3(nodes.mass[i] * gravity) : Vec3::Zero();
     nodes.moment[i].setZero();
   }
   if (beams.size()) {
@@ -199,7 +216,7 @@ void FeModel::integrateBodies(double dt) {
     for (int i = 0; i < p.nodeCount; ++i) {
       const int node = p.firstNode + i;
       b.force += nodes.force[node];
-      b.torque += (nodes.position[node] - b.centre).cross(nodes.force[node]);
+      b.torque += (nodes.position[node] - b.centre).cross(nodes.force[node]) + nodes.moment[node];
     }
     // Euler's equations in the world frame, explicitly.
     const Mat3 I = b.rotation * b.inertia * b.rotation.transpose();
@@ -222,12 +239,22 @@ void FeModel::integrate(double t, double dt) {
     for (std::size_t d = 0; d < drives.size(); ++d)
       for (int i : drives[d].nodes) driveOf_[i] = int(d);
   }
+  // Welded nodes hand their loads to the node they follow (in node order).
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if (const int t = nodes.tie[i]; t >= 0) {
+      nodes.force[t] += nodes.force[i];
+      if (nodes.body[t] >= 0 || nodes.rotaryInertia[t] > 0) {
+        nodes.moment[t] += nodes.moment[i];
+        nodes.moment[i].setZero();
+      }
+    }
   integrateBodies(dt);
   imposed_.resize(drives.size());
   auto& imposed = imposed_;
   for (std::size_t d = 0; d < drives.size(); ++d) {
     NodeDrive& dr = drives[d];
-    imposed[d] = dr.velocity * ((rampTravel(t + dt, dr.ramp) - rampTravel(t, dr.ramp)) / dt);
+    imposed[d] = dr.displacementMode ? Vec3(dr.velocity * ((rampShape(t + dt, dr.ramp) - rampShape(t, dr.ramp)) / dt))
+                                     : Vec3(dr.velocity * ((rampTravel(t + dt, dr.ramp) - rampTravel(t, dr.ramp)) / dt));
     dr.reaction.setZero();
     if (dr.body >= 0) {
       RigidBody& b = bodies[dr.body];
@@ -242,6 +269,14 @@ void FeModel::integrate(double t, double dt) {
   const double c = damping * dt * 0.5;
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     if (nodes.body[i] >= 0) continue;
+    if (const int t = nodes.tie[i]; t >= 0) {  // translations follow t below; a free rotation of its own
+      if (nodes.body[t] < 0 && nodes.rotaryInertia[t] == 0 && nodes.rotaryInertia[i] > 0) {
+        Vec3& w = nodes.angularVelocity[i];
+        w = ((1 - c) * w + dt / nodes.rotaryInertia[i] * nodes.moment[i]) / (1 + c);
+        nodes.rotation[i] = incrementalRotation(w, dt) * nodes.rotation[i];
+      }
+      continue;
+    }
     Vec3& v = nodes.velocity[i];
     v = ((1 - c) * v + dt / nodes.mass[i] * nodes.force[i]) / (1 + c);
     const std::uint8_t fix = nodes.fixed[i];
@@ -273,15 +308,26 @@ void FeModel::integrate(double t, double dt) {
       const Vec3 r = b.rotation * b.offset[i];
       nodes.position[p.firstNode + i] = b.centre + r;
       nodes.velocity[p.firstNode + i] = b.velocity + b.angularVelocity.cross(r);
+      nodes.rotation[p.firstNode + i] = b.rotation;
+      nodes.angularVelocity[p.firstNode + i] = b.angularVelocity;
     }
   }
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if (const int t = nodes.tie[i]; t >= 0) {
+      nodes.position[i] = nodes.position[t];
+      nodes.velocity[i] = nodes.velocity[t];
+      if (nodes.body[t] >= 0 || nodes.rotaryInertia[t] > 0) {
+        nodes.rotation[i] = nodes.rotation[t];
+        nodes.angularVelocity[i] = nodes.angularVelocity[t];
+      }
+    }
   // Work of the drives and of gravity.
   for (std::size_t d = 0; d < drives.size(); ++d) {
     work_ += drives[d].reaction.dot(imposed[d]) * dt;  // the drive pushes with its reaction
     drives[d].peakForce = std::max(drives[d].peakForce, drives[d].reaction.norm());
   }
   for (std::size_t i = 0; i < nodes.size(); ++i)
-    if (nodes.body[i] < 0) work_ += nodes.mass[i] * gravity.dot(nodes.velocity[i]) * dt;
+    if (nodes.body[i] < 0 && nodes.tie[i] < 0) work_ += nodes.mass[i] * gravity.dot(nodes.velocity[i]) * dt;
   for (const RigidBody& b : bodies) work_ += b.mass * gravity.dot(b.velocity) * dt;
   time_ = t + dt;
 }
@@ -289,7 +335,7 @@ void FeModel::integrate(double t, double dt) {
 FeEnergies FeModel::energies() const {
   FeEnergies e;
   for (std::size_t i = 0; i < nodes.size(); ++i)
-    if (nodes.body[i] < 0)
+    if (nodes.body[i] < 0 && nodes.tie[i] < 0)
       e.kinetic += 0.5 * nodes.mass[i] * nodes.velocity[i].squaredNorm() +
                    0.5 * nodes.rotaryInertia[i] * nodes.angularVelocity[i].squaredNorm();
   for (const RigidBody& b : bodies) {

@@ -47,7 +47,8 @@ struct NodeDrive {
   std::string name;
   std::vector<int> nodes;
   int body = -1;
-  Vec3 velocity{Vec3::Zero()};
+  Vec3 velocity{Vec3::Zero()};  ///< [m/s] after the ramp; or, in displacement mode, the displacement reached [m]
+  bool displacementMode = false;  ///< velocity holds a displacement, reached from rest to rest over the ramp
   double ramp = 0;
   std::array<bool, 3> axes{true, true, true};
   bool fixRotation = false;
@@ -80,6 +81,11 @@ class FeModel {
   /// A deformable solid or a rigid body from a tet mesh.
   int addSolid(const std::string& name, const TetMesh& mesh, int material, bool rigid);
   const FePart* part(const std::string& name) const;
+  /// Weld `node` to the nearest node of `target` (within `tolerance` [m]):
+  /// it then moves with it and hands it its forces; a rigid body also takes
+  /// its moments and turns it (a clamped weld), a solid's node leaves its
+  /// rotation free (a pin). Throws InputError naming `where` if too far.
+  void tie(int node, const FePart& target, double tolerance, const std::string& where);
   /// Nodes of a part, or of one of its mesh's surface groups ("" or "all": every node).
   /// Throws InputError naming `where` if the group does not exist.
   std::vector<int> nodesOf(const FePart& p, const std::string& group, const std::string& where) const;

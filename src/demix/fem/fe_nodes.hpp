@@ -23,6 +23,7 @@ struct FeNodes {
   std::vector<double> rotaryInertia;  ///< lumped, isotropic [kg m^2]
   std::vector<std::uint8_t> fixed;    ///< kFix* bits
   std::vector<int> body;              ///< rigid body moving the node, or -1
+  std::vector<int> tie;               ///< node this one is welded to (moves with it), or -1
 
   std::size_t size() const { return position.size(); }
   int add(const Vec3& x) {
@@ -37,6 +38,7 @@ struct FeNodes {
     rotaryInertia.push_back(0);
     fixed.push_back(0);
     body.push_back(-1);
+    tie.push_back(-1);
     return int(position.size()) - 1;
   }
 };

@@ -26,6 +26,7 @@ struct FeSolidSpec {
   Vec3 origin{Vec3::Zero()};      ///< [m]: the box's lowest corner, the cylinder's base centre
   std::string meshFile;           ///< instead of a shape (used as it is, in place)
   double elementSize = 0;         ///< [m]
+  Vec3 rotation{Vec3::Zero()};    ///< of the built-in shape about x, then y, then z, before `origin` [rad]
   Vec3 velocity{Vec3::Zero()};    ///< initial [m/s]
   std::optional<Vec3> touch;      ///< slide along this direction until the part touches the DEs
 };
@@ -33,10 +34,25 @@ struct FeSolidSpec {
 struct FeDriveSpec {
   std::string name, part;
   std::string nodes = "all";     ///< "all", a surface group of the part, or a bar's "first" / "last" / "ends"
-  Vec3 velocity{Vec3::Zero()};   ///< [m/s] after the ramp (zero: held fixed)
+  Vec3 velocity{Vec3::Zero()};   ///< [m/s] after the ramp (zero: held fixed); or the displacement [m]
+  bool displacementMode = false; ///< `displacement` given: reached from rest to rest over the ramp
   double ramp = 0;               ///< [s]
   std::array<bool, 3> axes{true, true, true};
   bool fixRotation = false;
+};
+
+/// A bar end welded to another part (docs/fem.md: clamped on a rigid body,
+/// pinned on a solid).
+struct FeTieSpec {
+  std::string bar, end = "ends", part;
+  double tolerance = 0;  ///< [m]; 0: half the bar's element size
+};
+
+/// A time series of a node set's mean displacement, and for a bar the
+/// forces of its element nearest to `at`.
+struct FeProbeSpec {
+  std::string name, part, nodes = "all";
+  std::optional<Vec3> at;
 };
 
 struct FemSection {
@@ -44,6 +60,8 @@ struct FemSection {
   std::vector<FeBarSpec> bars;
   std::vector<FeSolidSpec> solids;
   std::vector<FeDriveSpec> drives;
+  std::vector<FeTieSpec> ties;
+  std::vector<FeProbeSpec> probes;
   double damping = 0;                         ///< mass-proportional on FE nodes [1/s]
   std::optional<double> contactFrictionAngle;  ///< DE-FE [rad]; default: material.contact_friction_angle
   bool empty() const { return bars.empty() && solids.empty(); }

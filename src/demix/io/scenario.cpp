@@ -528,23 +528,25 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     sp.name = needName(z, el, "FE solid");
     sp.material = needMaterial(z, el);
     sp.rigid = z.boolean("rigid", false);
-    const std::string shape = z.string("shape", "box", {"box", "cylinder", "mesh_file"});
+    const std::string shape = z.string("shape", "box", {"box", "cylinder", "half_cylinder", "mesh_file"});
     if (shape == "mesh_file") {
       if (!z.has("file")) z.fail(&el, "file", "shape = \"mesh_file\" needs file = \"path.msh\"");
       fs::path f(z.string("file", ""));
       if (f.is_relative()) f = fs::path(path).parent_path() / f;
       sp.meshFile = f.lexically_normal().string();
     } else {
-      sp.shape.kind = shape == "box" ? ShapeKind::Box : ShapeKind::Cylinder;
+      sp.shape.kind = shape == "box" ? ShapeKind::Box : shape == "cylinder" ? ShapeKind::Cylinder : ShapeKind::HalfCylinder;
       sp.shape.structured = true;
       sp.origin = z.vec3("origin", Vec3::Zero());
+      sp.rotation = z.vec3("rotation", Vec3::Zero()) * kDeg;
       if (shape == "box") {
         if (!z.has("size")) z.fail(&el, "size", "a box needs its size [dx, dy, dz] [m]");
         sp.shape.size = z.positiveVec3("size", Vec3::Ones());
       } else {
         sp.shape.diameter = z.number("diameter", 0, 0, kInf, true);
         sp.shape.length = z.number("length", 0, 0, kInf, true);
-        if (!z.has("diameter") || !z.has("length")) z.fail(&el, "diameter", "a cylinder needs diameter and length [m]");
+        if (!z.has("diameter") || !z.has("length"))
+          z.fail(&el, "diameter", "a (half-)cylinder needs diameter and length [m]");
       }
       if (!z.has("element_size")) z.fail(&el, "element_size", "an FE solid needs its element size [m]");
       sp.elementSize = z.number("element_size", 0, 0, kInf, true);
@@ -567,7 +569,9 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     for (const auto& b : fem.solids) known = known || b.name == d.part;
     if (!known) z.fail(el.as_table()->get("part"), "part", "no [[fem.bar]] or [[fem.solid]] is named '" + d.part + "'");
     d.nodes = z.string("nodes", "all");
-    d.velocity = z.vec3("velocity", Vec3::Zero());
+    if (z.has("velocity") && z.has("displacement")) z.fail(&el, "displacement", "give velocity or displacement, not both");
+    d.displacementMode = z.has("displacement");
+    d.velocity = d.displacementMode ? z.vec3("displacement", Vec3::Zero()) : z.vec3("velocity", Vec3::Zero());
     d.ramp = z.number("ramp", 0, 0, kInf);
     const std::string comps = z.string("components", "xyz");
     if (comps.empty() || comps.find_first_not_of("xyz") != std::string::npos)
@@ -575,6 +579,33 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     for (int a = 0; a < 3; ++a) d.axes[a] = comps.find(char('x' + a)) != std::string::npos;
     d.fixRotation = z.boolean("fix_rotation", false);
     fem.drives.push_back(d);
+  });
+  auto needPart = [&](Reader& z, const toml::node& el, const char* key, bool barOnly) {
+    if (!z.has(key)) z.fail(&el, key, std::string("expected the name of ") + (barOnly ? "a [[fem.bar]]" : "an FE part"));
+    const std::string name = z.string(key, "");
+    for (const auto& b : fem.bars)
+      if (b.name == name) return name;
+    if (!barOnly)
+      for (const auto& b : fem.solids)
+        if (b.name == name) return name;
+    z.fail(el.as_table()->get(key), key,
+           std::string("no ") + (barOnly ? "[[fem.bar]]" : "[[fem.bar]] or [[fem.solid]]") + " is named '" + name + "'");
+  };
+  r.forEachTable("fem.tie", [&](Reader& z, const toml::node& el) {
+    FeTieSpec t;
+    t.bar = needPart(z, el, "bar", true);
+    t.end = z.string("end", "ends", {"first", "last", "ends"});
+    t.part = needPart(z, el, "part", false);
+    t.tolerance = z.number("tolerance", 0, 0, kInf);
+    fem.ties.push_back(t);
+  });
+  r.forEachTable("fem.probe", [&](Reader& z, const toml::node& el) {
+    FeProbeSpec p;
+    p.name = needName(z, el, "probe");
+    p.part = needPart(z, el, "part", false);
+    p.nodes = z.string("nodes", "all");
+    if (z.has("at")) p.at = z.vec3("at", Vec3::Zero());
+    fem.probes.push_back(p);
   });
   if (!fem.empty() && L.test != "zones")
     r.fail(root.at_path("fem").node(), "fem", "FE parts are used with loading.test = \"zones\"");

@@ -10,28 +10,17 @@
 namespace demix {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
 
 int faceAxis(const std::string& face) { return face[0] - 'x'; }
 bool faceIsMax(const std::string& face) { return face.substr(1) == "max"; }
 }  // namespace
 
 double Zone::forceProfile(double t) const {
-  t -= start;
-  if (t <= 0) return 0.0;
-  if (duration <= 0 || t >= duration) return 1.0;
-  const double x = t / duration;
-  return x - std::sin(2 * kPi * x) / (2 * kPi);
+  return rampShape(t - start, duration);
 }
 
 double Zone::profile(double t) const {
-  t -= start;
-  if (t <= 0) return 0.0;
-  const double T = duration;
-  if (velocityMode) return rampTravel(t, T);
-  if (T <= 0 || t >= T) return 1.0;
-  const double x = t / T;
-  return x - std::sin(2 * kPi * x) / (2 * kPi);
+  return velocityMode ? rampTravel(t - start, duration) : rampShape(t - start, duration);
 }
 
 Zone makeZone(const ZoneSpec& s, const Particles& p, const TetMesh* mesh) {

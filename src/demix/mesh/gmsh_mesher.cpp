@@ -149,6 +149,7 @@ double ShapeSpec::referenceLength() const {
   switch (kind) {
     case ShapeKind::Box: return size.minCoeff();
     case ShapeKind::Cylinder: return std::min(diameter, length);
+    case ShapeKind::HalfCylinder: return std::min(0.5 * diameter, length);
     case ShapeKind::NotchedPlate: return std::min({width, height, thickness});
   }
   return 0;
@@ -164,6 +165,13 @@ TetMesh meshShape(const ShapeSpec& s, double h) {
     vol = occ::addBox(0, 0, 0, s.size.x(), s.size.y(), s.size.z());
   } else if (s.kind == ShapeKind::Cylinder) {
     vol = occ::addCylinder(0, 0, 0, 0, 0, s.length, 0.5 * s.diameter);
+  } else if (s.kind == ShapeKind::HalfCylinder) {
+    const int whole = occ::addCylinder(0, 0, 0, 0, 0, s.length, 0.5 * s.diameter);
+    const int half = occ::addBox(-s.diameter, 0, -s.length, 2 * s.diameter, s.diameter, 3 * s.length);
+    gmsh::vectorpair out;
+    std::vector<gmsh::vectorpair> map;
+    occ::intersect({{3, whole}}, {{3, half}}, out, map);
+    vol = out.at(0).second;
   } else {
     if (!(s.notchDepth > 0 && 2 * s.notchDepth < s.width && s.notchWidth > 0 && s.notchWidth < s.height))
       throw InputError("notched plate: notches must be shallower than half the width and narrower than the height");
@@ -204,8 +212,9 @@ TetMesh meshShape(const ShapeSpec& s, double h) {
     double cx, cy, cz;
     occ::getCenterOfMass(2, f, cx, cy, cz);
     Vec3 c{cx, cy, cz};
-    if (s.kind == ShapeKind::Cylinder) {
-      add(std::abs(c.z() - box.lo.z()) < tol ? "bottom" : std::abs(c.z() - box.hi.z()) < tol ? "top" : "side", f);
+    if (s.kind == ShapeKind::Cylinder || s.kind == ShapeKind::HalfCylinder) {
+      const bool flat = s.kind == ShapeKind::HalfCylinder && std::abs(c.y()) < tol;
+      add(flat ? "flat" : std::abs(c.z() - box.lo.z()) < tol ? "bottom" : std::abs(c.z() - box.hi.z()) < tol ? "top" : "side", f);
       continue;
     }
     static const char* lo[3] = {"xmin", "ymin", "zmin"};
@@ -224,7 +233,8 @@ TetMesh meshShape(const ShapeSpec& s, double h) {
   // Gmsh's default size at geometry points (a tenth of the model size)
   // would cap coarse meshes; the element size alone decides.
   gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
-  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", s.kind == ShapeKind::Cylinder ? 12 : 0);
+  const bool round = s.kind == ShapeKind::Cylinder || s.kind == ShapeKind::HalfCylinder;
+  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", round ? 12 : 0);
   gmsh::option::setNumber("Mesh.Optimize", 1);
   if (s.structured && s.kind == ShapeKind::Box) {
     // Transfinite: every edge cut into pieces no longer than h.
@@ -234,7 +244,8 @@ TetMesh meshShape(const ShapeSpec& s, double h) {
       double x0, y0, z0, x1, y1, z1;
       gmsh::model::getBoundingBox(1, c, x0, y0, z0, x1, y1, z1);
       const double len = Vec3(x1 - x0, y1 - y0, z1 - z0).maxCoeff();
-      gmsh::model::mesh::setTransfiniteCurve(c, 1 + std::max(1, int(std::ceil(len / h - 1e-6))));
+      // (OCC pads the box by its tolerance, 1e-7 m: round loosely.)
+      gmsh::model::mesh::setTransfiniteCurve(c, 1 + std::max(1, int(std::ceil(len / h - 1e-3))));
     }
     for (auto [dim, f] : faces) gmsh::model::mesh::setTransfiniteSurface(std::abs(f));
     gmsh::model::mesh::setTransfiniteVolume(vol);

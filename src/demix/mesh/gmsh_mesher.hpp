@@ -7,10 +7,11 @@
 
 namespace demix {
 
-enum class ShapeKind { Box, Cylinder, NotchedPlate };
+enum class ShapeKind { Box, Cylinder, HalfCylinder, NotchedPlate };
 
 /// A built-in shape. Lengths [m]. Placement: the box spans [0, size]; the
-/// cylinder has its axis along z from z = 0; the plate spans
+/// cylinder has its axis along z from z = 0; the half-cylinder is its
+/// half y >= 0 (flat face on y = 0, group "flat"); the plate spans
 /// [0, width] x [0, height] x [0, thickness] with its notches cut from the
 /// faces x = 0 and x = width, centred at y = height / 2, through the thickness.
 struct ShapeSpec {
