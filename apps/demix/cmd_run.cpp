@@ -192,7 +192,9 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
                  {"particles", r.particles},
                  {"links", r.links}};
   j["files"] = out.files();
+  if (s.output.plots) j["files"].push_back("reactions.png");
   writeJson(j, out.dir.file("summary.json").string());
+  if (s.output.plots) runPlotScript("plot_zones.py", out.dir.file("").string());
   out.dir.commit();
   fmt::print(stderr, "demix: {} steps; results in {}/\n", r.steps, out.dir.finalPath().string());
   return 0;

@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""Tensile strength and split of a Brazilian run (`demix run` of
+examples/08-brazilian-test/fe-strips.toml or scenario.toml).
+
+sigma_t = 2 P / (pi d L), P the peak of the mean of the two loading forces
+(press drives or platens) sampled in series.csv; the kinetic-to-elastic
+energy ratio at that peak says how quasi-static the run was. The split: the
+fragments of the last frame (groups of DEs joined by intact links), first
+as they are, then without the DEs within `band` of the loading lines (the
+crushed contact rows, which keep the halves joined under the strips).
+
+usage: brazilian_split.py RUN_DIR [DIAMETER LENGTH BAND]   (defaults 0.16 0.32 0.01 m)
+writes RUN_DIR/brazilian.json and prints one line.
+"""
+import csv
+import glob
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
+
+
+def read(path):
+    r = vtk.vtkXMLUnstructuredGridReader()
+    r.SetFileName(path)
+    r.Update()
+    return r.GetOutput()
+
+
+def largest_fragments(n, ends, broken, keep, count=4):
+    parent = np.arange(n)
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for (i, j), b in zip(ends, broken):
+        if b or not (keep[i] and keep[j]):
+            continue
+        ri, rj = find(i), find(j)
+        if ri != rj:
+            parent[ri] = rj
+    roots = np.array([find(i) for i in range(n)])[keep]
+    return sorted(np.unique(roots, return_counts=True)[1].tolist(), reverse=True)[:count]
+
+
+def main(out: Path, d: float, length: float, band: float) -> None:
+    with open(out / "series.csv") as f:
+        rows = list(csv.DictReader(f))
+    forces = [k[:-3] for k in rows[0] if k.endswith("_fy")]
+    if len(forces) < 2:
+        raise SystemExit(f"{out}/series.csv: expected two loading forces along y")
+    mean = [0.5 * sum(abs(float(r[f"{n}_fy"])) for n in forces[:2]) for r in rows]
+    k = max(range(len(rows)), key=lambda i: mean[i])
+    elastic = float(rows[k]["elastic_energy"])
+    result = {
+        "peak_force": mean[k],
+        "peak_time": float(rows[k]["time"]),
+        "tensile_strength": 2 * mean[k] / (math.pi * d * length),
+        "kinetic_to_elastic_at_peak": float(rows[k]["kinetic_energy"]) / elastic if elastic > 0 else None,
+    }
+    frames = sorted(glob.glob(str(out / "frames" / "spheres_*.vtu")))
+    if frames:
+        s = read(frames[-1])
+        links = read(frames[-1].replace("spheres_", "links_"))
+        x0 = vtk_to_numpy(s.GetPoints().GetData()) - vtk_to_numpy(s.GetPointData().GetArray("displacement"))
+        ends = vtk_to_numpy(links.GetCells().GetData()).reshape(-1, 3)[:, 1:]
+        broken = vtk_to_numpy(links.GetCellData().GetArray("broken"))
+        n = len(x0)
+        result["fragments"] = largest_fragments(n, ends, broken, np.ones(n, bool))
+        inner = np.abs(x0[:, 1]) < 0.5 * d - band
+        result["fragments_without_contact_rows"] = largest_fragments(n, ends, broken, inner)
+        result["contact_band"] = band
+    (out / "brazilian.json").write_text(json.dumps(result, indent=2) + "\n")
+    print(f"sigma_t = {1e-6 * result['tensile_strength']:.2f} MPa (P = {1e-3 * mean[k]:.0f} kN at "
+          f"{1e3 * result['peak_time']:.1f} ms, kinetic/elastic {result['kinetic_to_elastic_at_peak']:.3f}); "
+          f"fragments {result.get('fragments')}, without the contact rows {result.get('fragments_without_contact_rows')}")
+
+
+if __name__ == "__main__":
+    args = sys.argv[1:]
+    main(Path(args[0]), *(float(a) for a in args[1:4])) if len(args) == 4 else main(Path(args[0]), 0.16, 0.32, 0.01)
