@@ -1,7 +1,7 @@
 // Throughput of one FE step (internal forces + integration) for the two
 // element kinds, on 1 and 2 threads:
 //   bars:   10,000 fibre beam elements (32 fibres x 3 Gauss points each);
-//   solids: a structured box of about 50,000 corotational tets.
+//   solids: a structured box of 192,000 corotational tets.
 //   ./build/bench/bench_fem_step
 // Counter: element updates per second.
 #include <benchmark/benchmark.h>
