@@ -1,0 +1,74 @@
+#!/usr/bin/env python3
+"""Crack paths of a Nooru-Mohamed run as numbers: each crack is followed
+from its notch tip towards the other side, through the thickness.
+
+In every 10 mm column of x, the crack's y is the damage-weighted mean y of
+the damaged DEs (damage >= THRESHOLD) within 15 mm of its y in the previous
+column. The left crack starts at the left notch tip, the right one at the
+right tip. Reported: both paths, and where each crosses the mid-line x = W/2.
+
+usage: crack_paths.py RESULT_DIR [WIDTH HEIGHT NOTCH_DEPTH THRESHOLD]
+       (defaults 0.2 0.2 0.025 0.3; lengths in m); writes RESULT_DIR/cracks.json
+"""
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+
+
+def follow(x, y, w, start_x, start_y, stop_x, step=0.01, reach=0.015):
+    path, yc = [], start_y
+    direction = 1 if stop_x > start_x else -1
+    xc = start_x + 0.5 * direction * step
+    while (stop_x - xc) * direction > 0:
+        m = (np.abs(x - xc) < 0.5 * step) & (np.abs(y - yc) < reach)
+        if w[m].sum() <= 0:
+            break
+        yc = float((w[m] * y[m]).sum() / w[m].sum())
+        path.append((float(xc), yc))
+        xc += direction * step
+    return path
+
+
+def crossing(path, x_mid):
+    for (xa, ya), (xb, yb) in zip(path, path[1:]):
+        if (xa - x_mid) * (xb - x_mid) <= 0 and xa != xb:
+            return ya + (yb - ya) * (x_mid - xa) / (xb - xa)
+    return None
+
+
+def main(result: Path, width: float, height: float, notch: float, threshold: float) -> None:
+    frames = sorted((result / "frames").glob("spheres_*.vtu"))
+    r = vtkXMLUnstructuredGridReader()
+    r.SetFileName(str(frames[-1]))
+    r.Update()
+    g = r.GetOutput()
+    pd = g.GetPointData()
+    x0 = vtk_to_numpy(g.GetPoints().GetData()) - vtk_to_numpy(pd.GetArray("displacement"))
+    damage = vtk_to_numpy(pd.GetArray("damage"))
+    w = np.where(damage >= threshold, damage, 0.0)
+    x, y = x0[:, 0], x0[:, 1]
+    left = follow(x, y, w, notch, 0.5 * height, width)
+    right = follow(x, y, w, width - notch, 0.5 * height, 0)
+    out = {
+        "frame": frames[-1].name,
+        "threshold": threshold,
+        "left_crack": left,
+        "right_crack": right,
+        "left_at_mid_line_y": crossing(left, 0.5 * width),
+        "right_at_mid_line_y": crossing(right, 0.5 * width),
+    }
+    (result / "cracks.json").write_text(json.dumps(out, indent=2) + "\n")
+    fmt = lambda v: "not reached" if v is None else f"y = {1e3 * v:.1f} mm"
+    reach = lambda p: f"{1e3 * p[-1][0]:.0f} mm" if p else "-"
+    print(f"left crack to x = {reach(left)}, at the mid-line {fmt(out['left_at_mid_line_y'])}; "
+          f"right crack to x = {reach(right)}, at the mid-line {fmt(out['right_at_mid_line_y'])}")
+
+
+if __name__ == "__main__":
+    a = sys.argv[1:]
+    vals = [float(v) for v in a[1:5]] if len(a) >= 5 else [0.2, 0.2, 0.025, 0.3]
+    main(Path(a[0]), *vals)
