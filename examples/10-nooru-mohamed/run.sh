@@ -15,3 +15,4 @@ sed -e 's/force = \[5e3, 0, 0\]/force = [27.5e3, 0, 0]/' -e 's/path 4a (Ps = 5 k
 "$root/build/demix" run "$here/scenario.toml" --set "$cal" -o "$out/4a"
 "$root/build/demix" run "$out/scenario-4c.toml" --set "$cal" -o "$out/4c"
 for p in 4a 4c; do "$py" "$root/scripts/plot_damage.py" "$out/$p" 0.025 "$out/$p/damage.png"; done
+"$py" "$root/scripts/crack_paths.py" "$out/4a"
