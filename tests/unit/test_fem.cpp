@@ -415,3 +415,22 @@ TEST(Mesh, HalfCylinderHasItsVolumeAndFlatFace) {
   EXPECT_TRUE(flat);
   EXPECT_GE(m.bounds().lo.y(), -1e-9);
 }
+
+TEST(Tie, WeldSnapsTheBarEndWithoutStrainAndRejectsItsOwnPart) {
+  // A bar ending 3 mm short of the block's corner: welded within 5 mm, it
+  // starts at rest with no force; welding it to itself is refused.
+  ShapeSpec block;
+  block.size = Vec3(0.05, 0.05, 0.05);
+  block.structured = true;
+  FeModel fe;
+  const int mat = fe.addMaterial(steel(), "test");
+  const int b = fe.addSolid("block", meshShape(block, 0.025), mat, false);
+  const int bar = fe.addBar("bar", {Vec3(-0.003, 0, 0), Vec3(-0.5, 0, 0)}, 0.01, 0.05, mat);
+  fe.tie(fe.parts[bar].firstNode, fe.parts[b], 0.005, "fem.tie 'bar'");
+  fe.computeForces();
+  for (std::size_t i = 0; i < fe.nodes.size(); ++i) EXPECT_LT(fe.nodes.force[i].norm(), 1e-6);
+  EXPECT_NEAR(fe.beams.length0[0], 0.497 / 10 + 0.003, 1e-12);
+  EXPECT_NE(test_support::errorOf([&] { fe.tie(fe.parts[bar].firstNode + 3, fe.parts[bar], 1, "fem.tie 'bar'"); })
+                .find("its own part"),
+            std::string::npos);
+}

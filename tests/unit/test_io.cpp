@@ -244,6 +244,12 @@ TEST(Scenario, FemPartsAndTheirMistakes) {
       {"[[fem.drive]]\nname = \"d\"\npart = \"nothing\"\n", "key 'fem.drive[1].part': no [[fem.bar]] or [[fem.solid]] is named 'nothing'"},
       {"[[fem.solid]]\nname = \"s\"\nmaterial = \"steel\"\nsize = [1, 1, 1]\nelement_size = 0.5\nspeed = 3\n",
        "key 'fem.solid[1].speed': unknown"},
+      {"[[fem.solid]]\nname = \"s\"\nmaterial = \"steel\"\nsize = [1, 1, 1]\nelement_size = 0.5\n"
+       "[[fem.solid]]\nname = \"s\"\nmaterial = \"steel\"\nsize = [1, 1, 1]\nelement_size = 0.5\n",
+       "key 'fem.solid[2].name': the name 's' is used twice"},
+      {"[[fem.solid]]\nname = \"s\"\nmaterial = \"steel\"\nsize = [1, 1, 1]\nelement_size = 0.5\n"
+       "[[fem.drive]]\nname = \"d\"\npart = \"s\"\ndisplacement = [0, 0, 1e-3]\n",
+       "key 'fem.drive[1].ramp': a displacement drive needs a ramp > 0"},
   };
   for (const auto& c : cases) {
     auto bad = writeScenario("fem_bad.toml", head + c.text);

@@ -56,11 +56,20 @@ FeContact::FeContact(const FeModel& fe, const Particles& p, FeContactParams para
     for (double r : p.radius) rmax = std::max(rmax, r);
     params_.skin = 0.2 * rmax;
   }
+  std::vector<int> sharing(fe.nodes.size(), 0);  // features around each node
+  for (const FePart& part : fe.parts) {
+    if (part.kind == FePart::Kind::Bar)
+      for (int e = part.firstElement; e < part.firstElement + part.elementCount; ++e)
+        for (int n : fe.beams.nodes[e]) ++sharing[n];
+    else
+      for (const auto& f : part.faces)
+        for (int n : f) ++sharing[n];
+  }
   auto lightest = [&](const int* nodes, int count) {
     double m = 1e300;
     for (int c = 0; c < count; ++c) {
       const int b = fe.nodes.body[nodes[c]];
-      m = std::min(m, b >= 0 ? fe.bodies[b].mass : fe.nodes.mass[nodes[c]]);
+      m = std::min(m, b >= 0 ? fe.bodies[b].mass : fe.nodes.mass[nodes[c]] / std::max(1, sharing[nodes[c]]));
     }
     return m;
   };
@@ -69,10 +78,10 @@ FeContact::FeContact(const FeModel& fe, const Particles& p, FeContactParams para
     if (part.kind == FePart::Kind::Bar) {
       for (int e = part.firstElement; e < part.firstElement + part.elementCount; ++e) {
         const std::array<int, 3> n{fe.beams.nodes[e][0], fe.beams.nodes[e][1], -1};
-        features_.push_back({int(k), 2, n, part.radius, lightest(n.data(), 2)});
+        features_.push_back({int(k), 2, n, part.radius, lightest(n.data(), 2), e});
       }
     } else {
-      for (const auto& f : part.faces) features_.push_back({int(k), 3, f, 0.0, lightest(f.data(), 3)});
+      for (const auto& f : part.faces) features_.push_back({int(k), 3, f, 0.0, lightest(f.data(), 3), -1});
     }
   }
   update(p, fe, true);
@@ -175,6 +184,7 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
     int bestFeature = -1;
     for (int c = grp.first; c < grp.first + grp.count; ++c) {
       const Feature& f = features_[candidates_[c]];
+      if (f.element >= 0 && fe.beams.broken[f.element]) continue;  // a snapped bar leaves no cylinder behind
       Touch t;
       if (f.count == 2) {
         const Vec3 a = xn[f.nodes[0]], ab = xn[f.nodes[1]] - a;

@@ -37,17 +37,33 @@ double CircularSection::secondMoment() const {
   return i;
 }
 
-void BeamElements::add(int a, int b, const FeNodes& n, int mat, int sec, int prt, std::size_t fibresPerPoint) {
-  const Vec3 e1 = (n.initialPosition[b] - n.initialPosition[a]).normalized();
+namespace {
+// Reference frame of a bar from a to b: e1 along it, e2 from the global
+// axis least along it.
+Mat3 referenceFrame(const Vec3& a, const Vec3& b) {
+  const Vec3 e1 = (b - a).normalized();
   int least = 0;
   for (int k = 1; k < 3; ++k)
     if (std::abs(e1[k]) < std::abs(e1[least])) least = k;
   const Vec3 e2 = (Vec3::Unit(least) - e1[least] * e1).normalized();
   Mat3 f;
   f << e1, e2, e1.cross(e2);
+  return f;
+}
+}  // namespace
+
+void BeamElements::resetReference(const FeNodes& n) {
+  for (std::size_t k = 0; k < size(); ++k) {
+    const Vec3 a = n.initialPosition[nodes[k][0]], b = n.initialPosition[nodes[k][1]];
+    length0[k] = (b - a).norm();
+    frame0[k] = referenceFrame(a, b);
+  }
+}
+
+void BeamElements::add(int a, int b, const FeNodes& n, int mat, int sec, int prt, std::size_t fibresPerPoint) {
   nodes.push_back({a, b});
   length0.push_back((n.initialPosition[b] - n.initialPosition[a]).norm());
-  frame0.push_back(f);
+  frame0.push_back(referenceFrame(n.initialPosition[a], n.initialPosition[b]));
   material.push_back(mat);
   section.push_back(sec);
   part.push_back(prt);

@@ -48,6 +48,8 @@ struct BeamElements {
   /// Add an element from node a to b (e2: the global axis least along the
   /// bar, made normal to it); sizes its fibre states from the section.
   void add(int a, int b, const FeNodes& n, int material, int section, int part, std::size_t fibresPerPoint);
+  /// Lengths and frames again from the nodes' initial positions (after a weld moved a node).
+  void resetReference(const FeNodes& n);
 };
 
 /// Internal forces of every element (parallel, each element its own

@@ -148,6 +148,8 @@ std::vector<int> FeModel::nodesOf(const FePart& p, const std::string& group, con
 }
 
 void FeModel::tie(int node, const FePart& target, double tolerance, const std::string& where) {
+  if (node >= target.firstNode && node < target.firstNode + target.nodeCount)
+    throw InputError(where + ": a bar end cannot be welded to its own part");
   int best = -1;
   double d = 1e300;
   for (int i = target.firstNode; i < target.firstNode + target.nodeCount; ++i) {
@@ -159,9 +161,14 @@ void FeModel::tie(int node, const FePart& target, double tolerance, const std::s
                      std::to_string(nodes.initialPosition[node].y()) + ", " + std::to_string(nodes.initialPosition[node].z()) +
                      "] is " + std::to_string(d) + " m from the nearest node of '" + target.name + "' (tolerance " +
                      std::to_string(tolerance) + " m)");
+  while (nodes.tie[best] >= 0) best = nodes.tie[best];  // weld to what that node is welded to
+  if (nodes.tie[node] >= 0) throw InputError(where + ": this bar end is welded already");
   nodes.tie[node] = best;
-  nodes.position[node] = nodes.position[best];
+  // The end moves onto the node at rest: the bar's reference follows, so the weld strains nothing.
+  nodes.position[node] = nodes.initialPosition[node] = nodes.initialPosition[best];
+  beams.resetReference(nodes);
   if (nodes.body[best] < 0) nodes.mass[best] += nodes.mass[node];
+  else bodies[nodes.body[best]].mass += nodes.mass[node];  // its inertia is left as it was: a small end mass
 }
 
 double FeModel::criticalTimeStep(std::string* limitedBy) const {
@@ -208,6 +215,19 @@ void FeModel::computeForces() {
   }
 }
 
+void FeModel::checkDrives() {
+  driveOf_.assign(nodes.size(), -1);
+  for (std::size_t d = 0; d < drives.size(); ++d)
+    for (int i : drives[d].nodes) {
+      if (driveOf_[i] >= 0)
+        throw InputError("fem.drive '" + drives[d].name + "': its nodes are driven by '" + drives[driveOf_[i]].name +
+                         "' already");
+      if (nodes.tie[i] >= 0)
+        throw InputError("fem.drive '" + drives[d].name + "': it drives a welded bar end; drive the part it is welded to");
+      driveOf_[i] = int(d);
+    }
+}
+
 void FeModel::integrateBodies(double dt) {
   for (RigidBody& b : bodies) {
     const FePart& p = parts[b.part];
@@ -234,11 +254,7 @@ Mat3 incrementalRotation(const Vec3& w, double dt) {
 }  // namespace
 
 void FeModel::integrate(double t, double dt) {
-  if (driveOf_.size() != nodes.size()) {
-    driveOf_.assign(nodes.size(), -1);
-    for (std::size_t d = 0; d < drives.size(); ++d)
-      for (int i : drives[d].nodes) driveOf_[i] = int(d);
-  }
+  if (driveOf_.size() != nodes.size()) checkDrives();
   // Welded nodes hand their loads to the node they follow (in node order).
   for (std::size_t i = 0; i < nodes.size(); ++i)
     if (const int t = nodes.tie[i]; t >= 0) {
@@ -258,9 +274,10 @@ void FeModel::integrate(double t, double dt) {
     dr.reaction.setZero();
     if (dr.body >= 0) {
       RigidBody& b = bodies[dr.body];
+      // What holds the body on its path: m (v imposed - v free) / dt.
       for (int a = 0; a < 3; ++a)
         if (dr.axes[a]) {
-          dr.reaction[a] -= b.force[a];
+          dr.reaction[a] += b.mass * (imposed[d][a] - b.velocity[a]) / dt;
           b.velocity[a] = imposed[d][a];
         }
       if (dr.fixRotation) b.angularVelocity.setZero();
@@ -285,9 +302,9 @@ void FeModel::integrate(double t, double dt) {
     bool holdRotation = fix & kFixRotation;
     if (const int d = driveOf_[i]; d >= 0) {
       NodeDrive& dr = drives[d];
-      for (int a = 0; a < 3; ++a)
+      for (int a = 0; a < 3; ++a)  // what holds the node on its path, inertia and damping included
         if (dr.axes[a]) {
-          dr.reaction[a] -= nodes.force[i][a];
+          dr.reaction[a] += nodes.mass[i] * (1 + c) * (imposed[d][a] - v[a]) / dt;
           v[a] = imposed[d][a];
         }
       holdRotation = holdRotation || dr.fixRotation;

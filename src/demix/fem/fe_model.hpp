@@ -96,6 +96,8 @@ class FeModel {
   void setVelocity(const FePart& p, const Vec3& v);
   /// Internal forces and gravity at time t into nodes.force / nodes.moment.
   void computeForces();
+  /// Throws InputError for a node in two drives or a driven welded end.
+  void checkDrives();
   /// Advance every node and body from t to t + dt.
   void integrate(double t, double dt);
   FeEnergies energies() const;

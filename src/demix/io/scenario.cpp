@@ -498,9 +498,13 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     if (mat.tangent > 0 && !(mat.yield > 0)) z.fail(&el, "yield_stress", "a tangent_modulus needs a yield_stress");
     fem.materials.push_back(mat);
   });
-  auto needName = [](Reader& z, const toml::node& el, const char* what) {
+  std::set<std::string> names;  // of FE parts, drives and probes: each used once
+  auto needName = [&](Reader& z, const toml::node& el, const char* what) {
     if (!z.has("name")) z.fail(&el, "name", std::string("each ") + what + " needs a name");
-    return z.string("name", "");
+    const std::string name = z.string("name", "");
+    if (!names.insert(std::string(what == std::string("drive") || what == std::string("probe") ? what : "part") + ":" + name).second)
+      z.fail(el.as_table()->get("name"), "name", std::string("the name '") + name + "' is used twice");
+    return name;
   };
   auto needMaterial = [&](Reader& z, const toml::node& el) {
     const std::string m = z.string("material", "");
@@ -573,6 +577,8 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     d.displacementMode = z.has("displacement");
     d.velocity = d.displacementMode ? z.vec3("displacement", Vec3::Zero()) : z.vec3("velocity", Vec3::Zero());
     d.ramp = z.number("ramp", 0, 0, kInf);
+    if (d.displacementMode && !(d.ramp > 0))
+      z.fail(&el, "ramp", "a displacement drive needs a ramp > 0 [s] (reached at once, it would be an infinite velocity)");
     const std::string comps = z.string("components", "xyz");
     if (comps.empty() || comps.find_first_not_of("xyz") != std::string::npos)
       z.fail(el.as_table()->get("components"), "components", "expected letters among x, y, z, like \"y\" or \"xyz\"");

@@ -23,11 +23,17 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
   if (!L.fem.empty()) {
     fe = buildFem(L.fem, setup.particles, L.gravity);
     std::string limit;
-    const double feStep = c.timeStepSafety * fe->criticalTimeStep(&limit);
+    const double critical = fe->criticalTimeStep(&limit);
+    const double feStep = c.timeStepSafety * critical;
+    if (c.timeStep > critical)
+      throw InputError("dem.time_step = " + std::to_string(c.timeStep) + " s is above the critical step of " + limit +
+                       ", " + std::to_string(critical) + " s");
     if (!(c.timeStep > 0) && feStep < setup.timeStep) {
       setup.timeStep = feStep;
       r.timeStepLimit = limit;
     }
+    fe->checkDrives();
+    resolveProbes(*fe, L.fem.probes);  // bad probes fail now, not at the first sample
     r.feNodes = fe->nodes.size();
     r.feElements = fe->beams.size() + fe->solids.size();
   }
@@ -51,7 +57,8 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
   for (const auto& w : L.platens) solver.addPlaten(w, material);
   solver.setGravity(L.gravity);
   if (fe) solver.attachFem(std::move(*fe), material, std::tan(L.feFrictionAngle));
-  runSteps(solver, r.steps, c.samples, c.frames, hooks);
+  const Energies start = solver.energies();  // moving FE parts (an impactor) bring energy of their own
+  runSteps(solver, r.steps, c.samples, c.frames, hooks, start.kinetic + start.elastic);
   if (const FeModel* m = solver.fem()) {
     for (const NodeDrive& d : m->drives) r.drives.push_back({d.name, d.reaction, d.peakForce});
     r.feContacts = solver.feContact()->active();
