@@ -56,20 +56,11 @@ FeContact::FeContact(const FeModel& fe, const Particles& p, FeContactParams para
     for (double r : p.radius) rmax = std::max(rmax, r);
     params_.skin = 0.2 * rmax;
   }
-  std::vector<int> sharing(fe.nodes.size(), 0);  // features around each node
-  for (const FePart& part : fe.parts) {
-    if (part.kind == FePart::Kind::Bar)
-      for (int e = part.firstElement; e < part.firstElement + part.elementCount; ++e)
-        for (int n : fe.beams.nodes[e]) ++sharing[n];
-    else
-      for (const auto& f : part.faces)
-        for (int n : f) ++sharing[n];
-  }
   auto lightest = [&](const int* nodes, int count) {
     double m = 1e300;
     for (int c = 0; c < count; ++c) {
       const int b = fe.nodes.body[nodes[c]];
-      m = std::min(m, b >= 0 ? fe.bodies[b].mass : fe.nodes.mass[nodes[c]] / std::max(1, sharing[nodes[c]]));
+      m = std::min(m, b >= 0 ? fe.bodies[b].mass : fe.nodes.mass[nodes[c]]);
     }
     return m;
   };

@@ -17,9 +17,9 @@
 //
 // The penalty K is the DE's own (Eq. (1) with D = R, as for platens),
 // capped at m / (4 dt^2) with m the lighter of the DE and the feature's
-// lightest node, each node's mass shared among the features around it: a
-// light FE node on stiff springs would otherwise set the time step (the cap
-// keeps omega dt <= 1/2 for a node pressed through all its features at once).
+// lightest node: a light FE node on a stiff spring would otherwise set the
+// time step. The cap keeps omega dt <= sqrt(n) / 2 for a node under n full
+// contacts at once: stable up to about 16; a node carries a few.
 //
 // Candidates come from a cell grid over the FE features, with a skin: the
 // list is rebuilt only when DEs and FE nodes together moved more than it.
@@ -66,7 +66,7 @@ class FeContact {
     int count;                 // 2: bar segment, 3: triangle
     std::array<int, 3> nodes;
     double radius;             // bars
-    double mass;               // lightest node over the faces sharing it (a rigid body's mass for its nodes) [kg]
+    double mass;               // the lightest node (a rigid body's mass for its nodes) [kg]
     int element;               // bars: the beam element (a broken one touches nothing), else -1
   };
   struct Group {

@@ -1,7 +1,6 @@
 #include "demix/fem/solid.hpp"
 
 #include <algorithm>
-#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
 #include "demix/core/error.hpp"
@@ -14,20 +13,11 @@ Mat3 edges(const Vec3& x0, const Vec3& x1, const Vec3& x2, const Vec3& x3) {
   d << x1 - x0, x2 - x0, x3 - x0;
   return d;
 }
-// Rotation of the polar decomposition (closest rotation to F): from the
-// closed-form eigen-decomposition of F^T F (U = sqrt(F^T F), R = F U^-1),
-// or by SVD for a flat or inverted element.
+// Rotation of the polar decomposition (closest rotation to F), by SVD: it
+// stays a rotation for crushed and inverted elements. (A closed-form
+// eigen-decomposition of F^T F was faster but lost accuracy there, and the
+// Brazilian strips gained energy.)
 Mat3 polarRotation(const Mat3& F) {
-  if (F.determinant() > 1e-6) {
-    Eigen::SelfAdjointEigenSolver<Mat3> eig;
-    eig.computeDirect(F.transpose() * F);
-    const Vec3 l = eig.eigenvalues();
-    if (l.minCoeff() > 1e-12) {
-      const Mat3& V = eig.eigenvectors();
-      const Mat3 inverseU = V * l.cwiseSqrt().cwiseInverse().asDiagonal() * V.transpose();
-      return F * inverseU;
-    }
-  }
   Eigen::JacobiSVD<Mat3> svd(F, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Mat3 U = svd.matrixU();
   const Mat3 V = svd.matrixV();
