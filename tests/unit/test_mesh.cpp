@@ -140,3 +140,17 @@ TEST(MshImport, ClearErrors) {
   fs::remove(tri);
   fs::remove(junk);
 }
+
+TEST(Mesh, BooleanShapesComeOutTheSameEveryTime) {
+  // The notched plate is cut by OCC booleans, whose numbering varies; the
+  // canonical order makes two meshings identical, node for node.
+  ShapeSpec s;
+  s.kind = ShapeKind::NotchedPlate;
+  const TetMesh a = meshShape(s, 0.04), b = meshShape(s, 0.04);
+  ASSERT_EQ(a.n_nodes(), b.n_nodes());
+  ASSERT_EQ(a.n_tets(), b.n_tets());
+  for (std::size_t i = 0; i < a.n_nodes(); ++i) ASSERT_EQ(a.nodes[i], b.nodes[i]) << "node " << i;
+  for (std::size_t t = 0; t < a.n_tets(); ++t) ASSERT_EQ(a.tets[t], b.tets[t]) << "tet " << t;
+  for (std::size_t i = 1; i < a.n_nodes(); ++i)  // sorted by x, then y, then z
+    ASSERT_LE(a.nodes[i - 1].x(), a.nodes[i].x());
+}

@@ -255,7 +255,11 @@ TetMesh meshShape(const ShapeSpec& s, double h) {
   } catch (...) {
     throw InputError("gmsh could not mesh the shape: " + session.lastError());
   }
-  return extractMesh("built-in shape");
+  TetMesh mesh = extractMesh("built-in shape");
+  // Shapes cut by OCC booleans come out numbered differently from run to
+  // run; the others repeat as they are (and keep their validated packings).
+  if (s.kind == ShapeKind::NotchedPlate || s.kind == ShapeKind::HalfCylinder) mesh.sortCanonically();
+  return mesh;
 }
 
 TetMesh readGmshFile(const std::string& path) {

@@ -1,6 +1,8 @@
 #include "demix/mesh/tet_mesh.hpp"
 
 #include <algorithm>
+#include <numeric>
+#include <tuple>
 #include <unordered_map>
 
 #include "demix/core/error.hpp"
@@ -56,6 +58,45 @@ void TetMesh::finalize(const std::string& source) {
   faceGroup.assign(boundaryFaces.size(), 0);
   for (std::size_t i = 0; i < boundaryFaces.size(); ++i)
     if (auto it = tagOf.find(faceKey(boundaryFaces[i])); it != tagOf.end()) faceGroup[i] = it->second;
+}
+
+void TetMesh::sortCanonically() {
+  std::vector<int> order(nodes.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const Vec3 &p = nodes[a], &q = nodes[b];
+    return std::tie(p.x(), p.y(), p.z()) < std::tie(q.x(), q.y(), q.z());
+  });
+  std::vector<int> newIndex(nodes.size());
+  std::vector<Vec3> sorted(nodes.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    newIndex[order[k]] = int(k);
+    sorted[k] = nodes[order[k]];
+  }
+  nodes = std::move(sorted);
+  // Cells keep their orientation (a cyclic shift of a face, an even one of a tet).
+  auto byNodes = [&](auto& cells, std::vector<int>& group) {
+    for (auto& c : cells)
+      for (int& n : c) n = newIndex[n];
+    std::vector<std::size_t> idx(cells.size());
+    std::iota(idx.begin(), idx.end(), std::size_t(0));
+    auto key = [&](std::size_t i) {
+      auto k = cells[i];
+      std::sort(k.begin(), k.end());
+      return k;
+    };
+    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
+    auto c2 = cells;
+    auto g2 = group;
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      c2[k] = cells[idx[k]];
+      g2[k] = group[idx[k]];
+    }
+    cells = std::move(c2);
+    group = std::move(g2);
+  };
+  byNodes(tets, tetGroup);
+  byNodes(boundaryFaces, faceGroup);
 }
 
 double TetMesh::tetVolume(std::size_t t) const {

@@ -32,6 +32,10 @@ struct TetMesh {
   /// Orient tets positively and extract the boundary. Throws InputError
   /// (naming `source`) if the mesh has no tets or a degenerate tet.
   void finalize(const std::string& source);
+  /// Number nodes by their coordinates and tets and faces by their nodes:
+  /// the same shape then gives the same mesh, whatever order the mesher
+  /// produced (OCC booleans vary it from run to run).
+  void sortCanonically();
 
   double tetVolume(std::size_t t) const;
   double volume() const;
