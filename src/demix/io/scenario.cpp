@@ -563,15 +563,21 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     }
     fem.solids.push_back(sp);
   });
+  auto needPart = [&](Reader& z, const toml::node& el, const char* key, bool barOnly) {
+    if (!z.has(key)) z.fail(&el, key, std::string("expected the name of ") + (barOnly ? "a [[fem.bar]]" : "an FE part"));
+    const std::string name = z.string(key, "");
+    for (const auto& b : fem.bars)
+      if (b.name == name) return name;
+    if (!barOnly)
+      for (const auto& b : fem.solids)
+        if (b.name == name) return name;
+    z.fail(el.as_table()->get(key), key,
+           std::string("no ") + (barOnly ? "[[fem.bar]]" : "[[fem.bar]] or [[fem.solid]]") + " is named '" + name + "'");
+  };
   r.forEachTable("fem.drive", [&](Reader& z, const toml::node& el) {
     FeDriveSpec d;
     d.name = needName(z, el, "drive");
-    if (!z.has("part")) z.fail(&el, "part", "a drive needs the part it moves");
-    d.part = z.string("part", "");
-    bool known = false;
-    for (const auto& b : fem.bars) known = known || b.name == d.part;
-    for (const auto& b : fem.solids) known = known || b.name == d.part;
-    if (!known) z.fail(el.as_table()->get("part"), "part", "no [[fem.bar]] or [[fem.solid]] is named '" + d.part + "'");
+    d.part = needPart(z, el, "part", false);
     d.nodes = z.string("nodes", "all");
     if (z.has("velocity") && z.has("displacement")) z.fail(&el, "displacement", "give velocity or displacement, not both");
     d.displacementMode = z.has("displacement");
@@ -586,17 +592,6 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     d.fixRotation = z.boolean("fix_rotation", false);
     fem.drives.push_back(d);
   });
-  auto needPart = [&](Reader& z, const toml::node& el, const char* key, bool barOnly) {
-    if (!z.has(key)) z.fail(&el, key, std::string("expected the name of ") + (barOnly ? "a [[fem.bar]]" : "an FE part"));
-    const std::string name = z.string(key, "");
-    for (const auto& b : fem.bars)
-      if (b.name == name) return name;
-    if (!barOnly)
-      for (const auto& b : fem.solids)
-        if (b.name == name) return name;
-    z.fail(el.as_table()->get(key), key,
-           std::string("no ") + (barOnly ? "[[fem.bar]]" : "[[fem.bar]] or [[fem.solid]]") + " is named '" + name + "'");
-  };
   r.forEachTable("fem.tie", [&](Reader& z, const toml::node& el) {
     FeTieSpec t;
     t.bar = needPart(z, el, "bar", true);
