@@ -4,6 +4,7 @@ add_library(demix
   demix/analysis/strain_fit.cpp
   demix/calibration/elastic_calibration.cpp
   demix/calibration/strength_calibration.cpp
+  demix/calibration/tensile_calibration.cpp
   demix/core/error.cpp
   demix/dem/cohesive_links.cpp
   demix/dem/contacts.cpp

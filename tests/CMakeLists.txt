@@ -12,7 +12,10 @@ function(demix_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE DEMIX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                             DEMIX_BINARY="$<TARGET_FILE:demix_cli>")
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  # ctest runs two tests at once on two cores: OpenMP threads that spin
+  # while they wait would then steal each other's cores.
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE"
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 
 demix_test(test_geometry unit/test_geometry.cpp)

@@ -1,7 +1,10 @@
-// demix calibrate: alpha, beta, gamma of Eq. (1) for the scenario's E and nu.
+// demix calibrate: alpha, beta, gamma of Eq. (1) for the scenario's E and nu,
+// then xi for a fracture energy and C0 for a compressive strength; or, on a
+// Brazilian test scenario, T for a splitting strength.
 #include <fmt/core.h>
 #include <fmt/os.h>
 
+#include <memory>
 #include <numbers>
 #include <optional>
 
@@ -9,14 +12,95 @@
 #include "common.hpp"
 #include "demix/calibration/elastic_calibration.hpp"
 #include "demix/calibration/strength_calibration.hpp"
+#include "demix/calibration/tensile_calibration.hpp"
+#include "demix/core/progress.hpp"
 #include "demix/core/error.hpp"
 #include "demix/io/output_dir.hpp"
 #include "demix/io/summary.hpp"
 
 namespace demix::cli {
 
+namespace {
+
+// The Brazilian stage: T (with C0 / T kept) for calibration.tensile_strength,
+// alpha, beta, gamma from material.calibration.
+int calibrateBrazilian(const Scenario& s, const CommonArgs& args) {
+  const MicroMacroParams material = materialParams(s);
+  DemControls controls = demControls(s);
+  controls.frames = 0;
+  BrazilianTest test{zoneLoading(s, controls), s.calibration.press, s.geometry.spec.diameter, s.geometry.spec.length};
+  OutputDir out(args.output.empty() ? s.output.directory : args.output);
+  TetMesh mesh;
+  nlohmann::json info;
+  Assembly a = obtainAssembly(s, mesh, info);
+
+  auto csv = fmt::output_file(out.file("calibration.csv").string());
+  csv.print("iteration,tensile_strength,cohesion,peak_force,splitting_strength,kinetic_to_elastic,steps\n");
+  nlohmann::json history = nlohmann::json::array();
+  std::unique_ptr<Progress> bar;
+  LoopHooks hooks;
+  hooks.progress = [&](long step, long total) {
+    if (!bar) bar = std::make_unique<Progress>("Brazilian test " + std::to_string(history.size() + 1), std::size_t(total));
+    bar->update(std::size_t(step));
+  };
+  auto onStep = [&](const TensileStep& st) {
+    if (bar) bar->finish();
+    bar.reset();
+    fmt::print(stderr, "demix: Brazilian test with T = {:.4g} Pa, C0 = {:.4g} Pa -> P = {:.4g} N, sigma_t = {:.4g} Pa "
+               "({} steps)\n", st.tensileStrength, st.cohesion, st.peakForce, st.splittingStrength, st.steps);
+    csv.print("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.3g},{}\n", history.size() + 1, st.tensileStrength, st.cohesion,
+              st.peakForce, st.splittingStrength, st.kineticToElastic, st.steps);
+    history.push_back({{"tensile_strength", st.tensileStrength}, {"cohesion", st.cohesion},
+                       {"peak_force", st.peakForce}, {"splitting_strength", st.splittingStrength}});
+  };
+  TensileCalibration t = calibrateTensileStrength(a, material, test, controls, s.calibration.tensileStrength,
+                                                  s.calibration.tensileTolerance, s.calibration.maxIterations,
+                                                  mesh.n_tets() ? &mesh : nullptr, onStep, hooks);
+  csv.close();
+  if (!t.converged)
+    throw InputError(fmt::format("{}: T did not reach sigma_t = {:.4g} Pa within {} in {} tests (last: T = {:.4g} Pa "
+                                 "gave {:.4g} Pa); no calibration written",
+                                 s.path, s.calibration.tensileStrength, s.calibration.tensileTolerance,
+                                 t.history.size(), t.tensileStrength, t.splittingStrength));
+  auto toml = fmt::output_file(out.file("calibration.toml").string());
+  toml.print("# demix calibration: alpha, beta, gamma from {}, and T identified in the\n"
+             "# Brazilian test below (C0 / T kept); use it with\n#   [material]\n#   calibration = \"calibration.toml\"\n"
+             "[material]\nalpha = {}\nbeta = {}\ngamma = {}\n"
+             "tensile_strength = {}  # identified: replaces the scenario's\n"
+             "cohesion = {}  # C0 / T of the scenario kept\n\n"
+             "[brazilian]\nscenario = \"{}\"\nsplitting_strength_target = {}\nsplitting_strength_measured = {}\n"
+             "press = \"{}\"\ndiameter = {}\nlength = {}\nparticles = {}\ntests = {}\n",
+             s.material.calibration, material.alpha, material.beta, material.gamma, t.tensileStrength, t.cohesion,
+             args.scenario, s.calibration.tensileStrength, t.splittingStrength, s.calibration.press, test.diameter,
+             test.length, a.size(), t.history.size());
+  toml.close();
+  nlohmann::json j = {{"command", "calibrate"},
+                      {"demix_version", DEMIX_VERSION},
+                      {"scenario", args.scenario},
+                      {"title", s.title},
+                      {"stage", "brazilian"},
+                      {"alpha", material.alpha},
+                      {"beta", material.beta},
+                      {"gamma", material.gamma},
+                      {"tensile_strength", t.tensileStrength},
+                      {"cohesion", t.cohesion},
+                      {"splitting_strength_target", s.calibration.tensileStrength},
+                      {"splitting_strength_measured", t.splittingStrength},
+                      {"tests", history},
+                      {"files", {"calibration.toml", "calibration.csv"}}};
+  j.update(info);
+  writeJson(j, out.file("summary.json").string());
+  out.commit();
+  fmt::print(stderr, "demix: T = {:.4g} Pa, C0 = {:.4g} Pa: sigma_t = {:.4g} Pa\ndemix: results in {}/\n",
+             t.tensileStrength, t.cohesion, t.splittingStrength, out.finalPath().string());
+  return 0;
+}
+
+}  // namespace
+
 int calibrate(const CommonArgs& args) {
   Scenario s = loadScenario(args.scenario, args.overrides);
+  if (s.calibration.tensileStrength > 0) return calibrateBrazilian(s, args);
   if (!s.material.youngModulus || !s.material.poissonRatio)
     throw InputError(s.path + ": keys 'material.young_modulus' and 'material.poisson_ratio' are the calibration targets");
   DemControls controls = demControls(s);
@@ -62,14 +146,39 @@ int calibrate(const CommonArgs& args) {
                                  "0.25 is out of reach of normal + shear links; a larger interaction_range helps",
                                  s.path, targets.youngModulus, targets.poissonRatio, targets.tolerance,
                                  c.history.size(), c.youngModulus, c.poissonRatio));
-  // Strength stage: C0 for the target compressive strength, xi as given.
+  // Softening stage: xi for the target fracture energy, in tension to separation.
+  DemControls strengthControls = withFracture;
+  std::optional<SofteningCalibration> softening;
+  if (s.calibration.fractureEnergy > 0) {
+    LabTestSpec tension = spec;
+    tension.strain = s.calibration.fractureStrain;
+    tension.transits = s.calibration.fractureTransits;
+    softening = calibrateSoftening(a, c.params, tension, strengthControls, s.calibration.fractureEnergy,
+                                   s.calibration.fractureTolerance, s.calibration.maxIterations,
+                                   [&](const SofteningStep& st) {
+                                     fmt::print(stderr, "demix: tension with xi = {:.4g} -> G_f = {:.4g} J/m^2 ({} steps)\n",
+                                                st.softening, st.fractureEnergy, st.steps);
+                                   });
+    if (softening->outOfReach)
+      throw InputError(fmt::format("{}: even xi = {} dissipates G_f = {:.4g} J/m^2, more than the target {:.4g}: the "
+                                   "links of this packing are too long for so small a fracture energy (smaller DEs "
+                                   "or a smaller material.tensile_strength reach it). No calibration written",
+                                   s.path, kSmallestSoftening, softening->fractureEnergy, s.calibration.fractureEnergy));
+    if (!softening->converged)
+      throw InputError(fmt::format("{}: xi did not reach G_f = {:.4g} J/m^2 within {} (last: xi = {:.4g} gave {:.4g}); "
+                                   "no calibration written",
+                                   s.path, s.calibration.fractureEnergy, s.calibration.fractureTolerance,
+                                   softening->softening, softening->fractureEnergy));
+    strengthControls.fracture->softening = softening->softening;
+  }
+  // Strength stage: C0 for the target compressive strength, with that xi.
   std::optional<StrengthCalibration> strength;
   if (s.calibration.compressiveStrength > 0) {
     LabTestSpec comp = spec;
     comp.strain = -s.calibration.strengthStrain;
     comp.transits = s.calibration.strengthTransits;
     comp.stopAfterPeak = 0.7;
-    strength = calibrateCohesion(a, c.params, comp, withFracture, s.calibration.compressiveStrength,
+    strength = calibrateCohesion(a, c.params, comp, strengthControls, s.calibration.compressiveStrength,
                                  s.calibration.strengthTolerance, s.calibration.maxIterations,
                                  [&](const StrengthStep& st) {
                                    fmt::print(stderr, "demix: compression with C0 = {:.4g} Pa -> sigma_c = {:.4g} Pa ({} steps)\n",
@@ -77,8 +186,9 @@ int calibrate(const CommonArgs& args) {
                                  });
     if (strength->saturated)
       throw InputError(fmt::format("{}: sigma_c stops at {:.4g} Pa whatever C0 (last {:.4g} Pa): the failure is governed by "
-                                   "the tensile strength; raise material.tensile_strength to reach {:.4g} Pa. No "
-                                   "calibration written",
+                                   "lateral tensile splitting, set by T and xi; raise material.tensile_strength, or "
+                                   "the softening (calibration.fracture_energy), to reach {:.4g} Pa. No calibration "
+                                   "written",
                                    s.path, strength->compressiveStrength, strength->cohesion,
                                    s.calibration.compressiveStrength));
     if (!strength->converged)
@@ -92,22 +202,29 @@ int calibrate(const CommonArgs& args) {
              "#   [material]\n#   calibration = \"calibration.toml\"\n"
              "# alpha, beta, gamma belong to the packing generator, its settings and\n"
              "# the interaction range; E and nu come from the scenario that uses them.\n"
-             "[material]\nalpha = {}\nbeta = {}\ngamma = {}\n{}\n"
+             "[material]\nalpha = {}\nbeta = {}\ngamma = {}\n{}{}\n"
              "[calibration]\nscenario = \"{}\"\nyoung_modulus_target = {}\npoisson_ratio_target = {}\n"
              "young_modulus_measured = {}\npoisson_ratio_measured = {}\ninteraction_range = {}\n"
              "particles = {}\nlinks = {}\ntests = {}\n",
              c.params.alpha, c.params.beta, c.params.gamma,
              strength ? fmt::format("cohesion = {}  # identified: replaces the scenario's\n", strength->cohesion) : "",
+             softening ? fmt::format("softening = {}  # identified: replaces the scenario's\n", softening->softening) : "",
              args.scenario, targets.youngModulus,
              targets.poissonRatio, c.youngModulus, c.poissonRatio, s.interactionRange, a.size(),
              c.history.back().test.links, c.history.size());
+  if (softening)
+    toml.print("\n# xi identified for the fracture energy below (with the scenario's T), in direct\n"
+               "# tension to separation; it replaces material.softening of the scenarios that use this file.\n"
+               "[fracture_energy]\ntarget = {}\nmeasured = {}\ntensile_strength = {}\ntests = {}\n",
+               s.calibration.fractureEnergy, softening->fractureEnergy, *s.material.tensileStrength,
+               softening->history.size());
   if (strength)
-    toml.print("\n# C0 identified for the compressive strength below (with T, Phi_i, xi of the scenario);\n"
+    toml.print("\n# C0 identified for the compressive strength below (with the T, Phi_i and xi listed);\n"
                "# it replaces material.cohesion of the scenarios that use this file.\n"
                "[strength]\ncompressive_strength_target = {}\ncompressive_strength_measured = {}\n"
                "tensile_strength = {}\nfriction_angle_deg = {}\nsoftening = {}\n",
                s.calibration.compressiveStrength, strength->compressiveStrength, *s.material.tensileStrength,
-               *s.material.frictionAngle * 180 / std::numbers::pi, *s.material.softening);
+               *s.material.frictionAngle * 180 / std::numbers::pi, strengthControls.fracture->softening);
   toml.close();
   nlohmann::json j = {{"command", "calibrate"},
                       {"demix_version", DEMIX_VERSION},
@@ -124,6 +241,9 @@ int calibrate(const CommonArgs& args) {
                       {"cohesion", strength ? nlohmann::json(strength->cohesion) : nlohmann::json(nullptr)},
                       {"compressive_strength_measured",
                        strength ? nlohmann::json(strength->compressiveStrength) : nlohmann::json(nullptr)},
+                      {"softening", softening ? nlohmann::json(softening->softening) : nlohmann::json(nullptr)},
+                      {"fracture_energy_measured",
+                       softening ? nlohmann::json(softening->fractureEnergy) : nlohmann::json(nullptr)},
                       {"files", {"calibration.toml", "calibration.csv"}}};
   j.update(info);
   writeJson(j, out.file("summary.json").string());

@@ -147,13 +147,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
   hooks.note = [](const std::string& line) { fmt::print(stderr, "demix: {}\n", line); };
   nlohmann::json j = summaryHead(s, args, material, controls);
   j.update(info);
-  ZoneLoading loading;
-  loading.zones = s.loading.zones;
-  loading.platens = s.loading.platens;
-  loading.fem = s.fem;
-  loading.feFrictionAngle = s.fem.contactFrictionAngle.value_or(controls.contactFrictionAngle);
-  loading.gravity = s.loading.gravity;
-  loading.duration = s.loading.duration;
+  const ZoneLoading loading = zoneLoading(s, controls);
   ZoneRunResult r;
   if (!guarded(out, j, [&] { r = runZones(a, material, loading, controls, mesh.n_tets() ? &mesh : nullptr, hooks); }))
     return 4;
@@ -242,7 +236,11 @@ int run(const CommonArgs& args) {
   writeJson(j, out.dir.file("summary.json").string());
   if (s.output.plots) runPlotScript("plot_run.py", out.dir.file("").string());
   out.dir.commit();
-  if (spec.kind == LabTestSpec::Kind::Uniaxial)
+  if (controls.fracture)  // E and nu at the end of a run to failure mean nothing
+    fmt::print(stderr, "demix: peak stress {:.4g} Pa at a strain of {:.3g}; {} broken links, {} fragment(s) ({} steps "
+               "of {:.3g} s, {:.1f} s)\n",
+               r.peakStress, r.strainAtPeak, r.brokenLinks, r.fragments, r.steps, r.timeStep, wall);
+  else if (spec.kind == LabTestSpec::Kind::Uniaxial)
     fmt::print(stderr, "demix: E = {:.4g} Pa, nu = {:.4f}, kinetic/elastic = {:.2e} ({} steps of {:.3g} s, {:.1f} s)\n",
                r.youngModulus, r.poissonRatio, r.kineticToElastic, r.steps, r.timeStep, wall);
   else

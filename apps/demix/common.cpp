@@ -123,6 +123,17 @@ LabTestSpec labTestSpec(const Scenario& s) {
   return t;
 }
 
+ZoneLoading zoneLoading(const Scenario& s, const DemControls& controls) {
+  ZoneLoading loading;
+  loading.zones = s.loading.zones;
+  loading.platens = s.loading.platens;
+  loading.fem = s.fem;
+  loading.feFrictionAngle = s.fem.contactFrictionAngle.value_or(controls.contactFrictionAngle);
+  loading.gravity = s.loading.gravity;
+  loading.duration = s.loading.duration;
+  return loading;
+}
+
 nlohmann::json toJson(const LabTestResult& r) {
   return {{"young_modulus", r.youngModulus},
           {"poisson_ratio", r.poissonRatio},
@@ -144,6 +155,7 @@ nlohmann::json toJson(const LabTestResult& r) {
           {"broken_links", r.brokenLinks},
           {"fragments", r.fragments},
           {"largest_fragment", r.largestFragment},
+          {"dissipated_energy", r.dissipated},
           {"strain_tensor",
            {{r.fit.strain(0, 0), r.fit.strain(0, 1), r.fit.strain(0, 2)},
             {r.fit.strain(1, 0), r.fit.strain(1, 1), r.fit.strain(1, 2)},

@@ -7,6 +7,7 @@
 #include "demix/mesh/tet_mesh.hpp"
 #include "demix/packing/assembly.hpp"
 #include "demix/solver/lab_test.hpp"
+#include "demix/solver/zone_run.hpp"
 
 namespace demix::cli {
 
@@ -20,6 +21,9 @@ MicroMacroParams materialParams(const Scenario& s);
 DemControls demControls(const Scenario& s);
 /// The virtual test of [loading]; InputError if loading.test is missing.
 LabTestSpec labTestSpec(const Scenario& s);
+
+/// The zones, platens, FE parts, gravity and duration of a zones run.
+ZoneLoading zoneLoading(const Scenario& s, const DemControls& controls);
 
 nlohmann::json toJson(const LabTestResult& r);
 

@@ -1,12 +1,14 @@
 // Identification of C0 for the seed's compressive strength, 33 MPa, on a
 // small sample, then the check the issue asks for: the identified value
-// reproduces sigma_c within 5 % in a test at another loading rate.
+// reproduces sigma_c within 5 % in a test at another loading rate. And the
+// identification of xi for a fracture energy, in tension to separation.
 #include <gtest/gtest.h>
 
 #include <numbers>
 
 #include "demix/calibration/elastic_calibration.hpp"
 #include "demix/calibration/strength_calibration.hpp"
+#include "demix/core/error.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
 #include "demix/packing/sphere_padder.hpp"
 
@@ -16,7 +18,7 @@ namespace {
 struct StrengthCase {
   Assembly sample;
   MicroMacroParams elastic;
-  LabTestSpec compression;
+  LabTestSpec compression, tension;
   DemControls controls;
 };
 const StrengthCase& setup() {
@@ -33,6 +35,8 @@ const StrengthCase& setup() {
     x.compression.strain = -5e-3;
     x.compression.transits = 30;
     x.compression.stopAfterPeak = 0.7;
+    x.tension.strain = 2e-3;  // twice the calibrate command's speed and travel
+    x.tension.transits = 200;
     const double deg = std::numbers::pi / 180;
     x.controls.fracture = ConcreteParams{6e6, 6e6, 15 * deg, 5};
     x.controls.contactFrictionAngle = 15 * deg;
@@ -66,4 +70,51 @@ TEST(Strength, TensileSplittingCapsTheCompressiveStrength) {
   EXPECT_FALSE(c.converged);
   EXPECT_TRUE(c.saturated);
   EXPECT_LT(c.compressiveStrength, 33e6);
+}
+
+TEST(Strength, FractureEnergyNeedsASeparatedSample) {
+  LabTestResult r;
+  r.peakStress = 3e6;
+  r.stress = 1e4;
+  r.dissipated = 2.0;
+  r.area = 0.01;
+  EXPECT_DOUBLE_EQ(fractureEnergy(r), 200.0);
+  r.stress = 0.5e6;  // still carrying a sixth of the peak
+  EXPECT_THROW(fractureEnergy(r), InputError);
+}
+
+TEST(Strength, SofteningForAFractureEnergy) {
+  const StrengthCase& s = setup();
+  // G_f of a link that breaks is (1 + xi) S_int T^2 / (2 K_N): more softening
+  // dissipates more, though less than in proportion, since links that break
+  // away from the crack, or in shear, add a part that does not scale.
+  auto measure = [&](double xi) {
+    DemControls c = s.controls;
+    c.fracture->softening = xi;
+    return fractureEnergy(runLabTest(s.sample, s.elastic, s.tension, c));
+  };
+  const double g2 = measure(2), g8 = measure(8);
+  EXPECT_GT(g8 / g2, 1.3);
+  EXPECT_LT(g8 / g2, 9.0 / 3.0);
+  // Of the order of normal concrete's 60-150 J/m^2 (REFERENCE.md sec. 9):
+  // a wrong area or energy would be off by orders of magnitude.
+  EXPECT_GT(g2, 20);
+  EXPECT_LT(g8, 500);
+  const double target = 0.5 * (g2 + g8);
+  SofteningCalibration c = calibrateSoftening(s.sample, s.elastic, s.tension, s.controls, target, 0.05, 10);
+  ASSERT_TRUE(c.converged);
+  EXPECT_NEAR(c.fractureEnergy, target, 0.05 * target);
+  EXPECT_GT(c.softening, 2);
+  EXPECT_LT(c.softening, 8);
+  EXPECT_LE(c.history.size(), 4u);
+}
+
+TEST(Strength, TooSmallAFractureEnergyIsOutOfReach) {
+  StrengthCase s = setup();
+  s.controls.fracture->softening = kSmallestSoftening;  // one test is enough to tell
+  SofteningCalibration c = calibrateSoftening(s.sample, s.elastic, s.tension, s.controls, 1.0, 0.05, 10);
+  EXPECT_EQ(c.history.size(), 1u);
+  EXPECT_FALSE(c.converged);
+  EXPECT_TRUE(c.outOfReach);
+  EXPECT_DOUBLE_EQ(c.softening, kSmallestSoftening);
 }

@@ -1,8 +1,9 @@
 #pragma once
-// Identification of the cohesion C0 from a target compressive strength
-// (the seed's order: alpha, beta, gamma first, then C0 and xi in
-// compression, then T in the Brazilian test). xi is kept as given: the
-// peak stress depends little on it, and the seed uses xi = 5 throughout.
+// Identification of the strength parameters after alpha, beta, gamma:
+// the softening factor xi from a target fracture energy G_f (direct tension
+// to separation), then the cohesion C0 from a target compressive strength.
+// The seed names sigma_c, sigma_t and G_f as the macroscopic targets; the
+// compressive peak depends little on xi, G_f almost only on T and xi.
 #include <functional>
 #include <vector>
 
@@ -30,5 +31,35 @@ StrengthCalibration calibrateCohesion(const Assembly& sample, const MicroMacroPa
                                       const LabTestSpec& test, const DemControls& controls, double target,
                                       double tolerance, int maxIterations,
                                       const std::function<void(const StrengthStep&)>& onStep = {});
+
+struct SofteningStep {
+  double softening;       ///< xi tried [-]
+  double fractureEnergy;  ///< G_f measured with it [J/m^2]
+  long steps;
+};
+
+struct SofteningCalibration {
+  double softening = 0;       ///< identified xi [-]
+  double fractureEnergy = 0;  ///< measured with it [J/m^2]
+  bool converged = false;
+  bool outOfReach = false;    ///< even the smallest xi tried dissipates more than the target
+  std::vector<SofteningStep> history;
+};
+
+/// The smallest xi the identification tries.
+inline constexpr double kSmallestSoftening = 0.1;
+
+/// G_f of a uniaxial tension test run to separation: the energy it
+/// dissipated over the cross-section. Throws InputError when the sample
+/// still carries load (the measure would miss what its links have left).
+double fractureEnergy(const LabTestResult& tension);
+
+/// Secant iterations on log(1 + xi) -- G_f of a link that breaks is
+/// proportional to 1 + xi -- until |G_f - target| <= tolerance target.
+/// `test` must be a tension test driven far enough to separate the sample.
+SofteningCalibration calibrateSoftening(const Assembly& sample, const MicroMacroParams& elastic,
+                                        const LabTestSpec& test, const DemControls& controls, double target,
+                                        double tolerance, int maxIterations,
+                                        const std::function<void(const SofteningStep&)>& onStep = {});
 
 }  // namespace demix

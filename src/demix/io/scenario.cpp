@@ -618,10 +618,33 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   s.calibration.strengthTolerance = r.number("calibration.strength_tolerance", 0.02, 0, 0.5, true);
   s.calibration.strengthStrain = r.number("calibration.strength_strain", 5e-3, 0, 0.1, true);
   s.calibration.strengthTransits = r.number("calibration.strength_transits", 60, 1, 1e5);
-  if (s.calibration.compressiveStrength > 0 && !m.tensileStrength)
-    r.fail(root.at_path("calibration.compressive_strength").node(), "calibration.compressive_strength",
-           "identifying C0 needs the concrete law: give material.tensile_strength, cohesion (first guess), "
-           "friction_angle, contact_friction_angle, softening");
+  s.calibration.fractureEnergy = r.number("calibration.fracture_energy", 0, 0, kInf);
+  s.calibration.fractureTolerance = r.number("calibration.fracture_energy_tolerance", 0.05, 0, 0.5, true);
+  s.calibration.fractureStrain = r.number("calibration.fracture_strain", 1e-3, 0, 0.1, true);
+  s.calibration.fractureTransits = r.number("calibration.fracture_transits", 200, 1, 1e5);
+  s.calibration.tensileStrength = r.number("calibration.tensile_strength", 0, 0, kInf);
+  s.calibration.tensileTolerance = r.number("calibration.tensile_tolerance", 0.03, 0, 0.5, true);
+  s.calibration.press = r.string("calibration.press", "");
+  if (s.calibration.tensileStrength > 0) {
+    const toml::node* n = root.at_path("calibration.tensile_strength").node();
+    if (L.test != "zones" || s.geometry.spec.kind != ShapeKind::Cylinder)
+      r.fail(n, "calibration.tensile_strength",
+             "T is identified in the Brazilian test: a cylinder (geometry.shape = \"cylinder\") loaded by zones, "
+             "platens or FE strips (loading.test = \"zones\")");
+    if (s.calibration.press.empty())
+      r.fail(n, "calibration.press", "name the FE drive or platen whose peak force P gives sigma_t = 2 P / (pi d L)");
+    if (m.calibration.empty())
+      r.fail(n, "material.calibration",
+             "the Brazilian stage takes alpha, beta, gamma from a calibration file (`demix calibrate` on a "
+             "uniaxial sample first)");
+  }
+  for (auto [key, target] : {std::pair{"calibration.compressive_strength", s.calibration.compressiveStrength},
+                             {"calibration.fracture_energy", s.calibration.fractureEnergy},
+                             {"calibration.tensile_strength", s.calibration.tensileStrength}})
+    if (target > 0 && !m.tensileStrength)
+      r.fail(root.at_path(key).node(), key,
+             "identifying C0 and xi needs the concrete law: give material.tensile_strength, cohesion, "
+             "friction_angle, contact_friction_angle, softening (first guesses of the identified ones)");
 
   // [output]
   s.output.directory = r.string("output.directory", s.output.directory);
@@ -651,6 +674,9 @@ void readCalibration(const std::string& path, MaterialSection& into) {
   }
   // An identified cohesion replaces the scenario's (its first guess).
   if (auto c0 = root.at_path("material.cohesion").value<double>(); c0 && into.tensileStrength) into.cohesion = *c0;
+  if (auto xi = root.at_path("material.softening").value<double>(); xi && into.tensileStrength) into.softening = *xi;
+  if (auto t = root.at_path("material.tensile_strength").value<double>(); t && into.tensileStrength)
+    into.tensileStrength = *t;
 }
 
 double targetElementSize(const Scenario& s) {

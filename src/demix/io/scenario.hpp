@@ -65,6 +65,13 @@ struct CalibrationSection {
   double strengthTolerance = 0.02; ///< relative, on sigma_c [-]
   double strengthStrain = 5e-3;    ///< compression driven to this strain at most [-]
   double strengthTransits = 60;    ///< its ramp, in P-wave transits [-]
+  double fractureEnergy = 0;       ///< target G_f for xi [J/m^2]; 0: no softening stage
+  double fractureTolerance = 0.05; ///< relative, on G_f [-]
+  double fractureStrain = 1e-3;    ///< the tension test to separation goes to this strain [-]
+  double fractureTransits = 200;   ///< its ramp, in P-wave transits [-]
+  double tensileStrength = 0;      ///< target splitting strength for T (Brazilian test, a zones run) [Pa]; 0: none
+  double tensileTolerance = 0.03;  ///< relative, on sigma_t [-]
+  std::string press;               ///< the FE drive or platen whose peak force is P
 };
 
 struct OutputSection {

@@ -121,6 +121,9 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     for (int i : z.members) interior[i] = 0;
   r.fit = fitStrain(solver.particles(), interior);
   r.stress = stressNow(solver);
+  r.area = solver.zones()[1].area;
+  const Energies e = solver.energies();
+  r.dissipated = e.work - e.elastic - e.kinetic;
   if (solver.links().fracture.enabled) {
     r.brokenLinks = solver.links().fracture.n_broken();
     Fragments f = findFragments(solver.links(), solver.particles().mass);

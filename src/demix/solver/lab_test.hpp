@@ -45,6 +45,8 @@ struct LabTestResult {
   std::size_t brokenLinks = 0;    ///< at the end (with fracture)
   std::size_t fragments = 0;      ///< groups of DEs joined by intact links, at the end
   std::size_t largestFragment = 0;
+  double dissipated = 0;          ///< work of the zones minus elastic and kinetic energy, at the end [J]
+  double area = 0;                ///< of a loaded face (uniaxial: the cross-section) [m^2]
 };
 
 /// What an observer sees: the solver after a step, and the test's own figures.
