@@ -7,11 +7,17 @@ the damaged DEs (damage >= THRESHOLD) within 15 mm of its y in the previous
 column. The left crack starts at the left notch tip, the right one at the
 right tip. Reported: both paths, and where each crosses the mid-line x = W/2.
 
+The frame read is the last one in which the plate is still one piece (its
+largest fragment holds 95 % of the DEs or more): once it falls apart, the
+shear force, applied as a force, throws the loose part away, and the map
+shows where the pieces flew, not where the cracks ran.
+
 usage: crack_paths.py RESULT_DIR [WIDTH HEIGHT NOTCH_DEPTH THRESHOLD]
        (defaults 0.2 0.2 0.025 0.3; lengths in m); writes RESULT_DIR/cracks.json
 """
 import json
 import sys
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -42,11 +48,17 @@ def crossing(path, x_mid):
 
 def main(result: Path, width: float, height: float, notch: float, threshold: float) -> None:
     frames = sorted((result / "frames").glob("spheres_*.vtu"))
-    r = vtkXMLUnstructuredGridReader()
-    r.SetFileName(str(frames[-1]))
-    r.Update()
-    g = r.GetOutput()
-    pd = g.GetPointData()
+    times = {Path(d.get("file")).name: float(d.get("timestep"))
+             for d in ET.parse(result / "dem.pvd").getroot().iter("DataSet")}
+    for frame in reversed(frames):
+        r = vtkXMLUnstructuredGridReader()
+        r.SetFileName(str(frame))
+        r.Update()
+        g = r.GetOutput()
+        pd = g.GetPointData()
+        whole = float(np.mean(vtk_to_numpy(pd.GetArray("fragment")) == 0))
+        if whole >= 0.95:
+            break
     x0 = vtk_to_numpy(g.GetPoints().GetData()) - vtk_to_numpy(pd.GetArray("displacement"))
     damage = vtk_to_numpy(pd.GetArray("damage"))
     w = np.where(damage >= threshold, damage, 0.0)
@@ -54,7 +66,10 @@ def main(result: Path, width: float, height: float, notch: float, threshold: flo
     left = follow(x, y, w, notch, 0.5 * height, width)
     right = follow(x, y, w, width - notch, 0.5 * height, 0)
     out = {
-        "frame": frames[-1].name,
+        "frame": frame.name,
+        "time": times.get(frame.name),
+        "largest_fragment_share": whole,
+        "last_frame": frames[-1].name,
         "threshold": threshold,
         "left_crack": left,
         "right_crack": right,
@@ -64,7 +79,8 @@ def main(result: Path, width: float, height: float, notch: float, threshold: flo
     (result / "cracks.json").write_text(json.dumps(out, indent=2) + "\n")
     fmt = lambda v: "not reached" if v is None else f"y = {1e3 * v:.1f} mm"
     reach = lambda p: f"{1e3 * p[-1][0]:.0f} mm" if p else "-"
-    print(f"left crack to x = {reach(left)}, at the mid-line {fmt(out['left_at_mid_line_y'])}; "
+    print(f"{frame.name} (t = {1e3 * out['time']:.2f} ms, largest fragment {100 * whole:.0f} % of the DEs): "
+          f"left crack to x = {reach(left)}, at the mid-line {fmt(out['left_at_mid_line_y'])}; "
           f"right crack to x = {reach(right)}, at the mid-line {fmt(out['right_at_mid_line_y'])}")
 
 

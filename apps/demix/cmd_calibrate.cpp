@@ -153,12 +153,16 @@ int calibrate(const CommonArgs& args) {
     LabTestSpec tension = spec;
     tension.strain = s.calibration.fractureStrain;
     tension.transits = s.calibration.fractureTransits;
-    softening = calibrateSoftening(a, c.params, tension, strengthControls, s.calibration.fractureEnergy,
-                                   s.calibration.fractureTolerance, s.calibration.maxIterations,
-                                   [&](const SofteningStep& st) {
-                                     fmt::print(stderr, "demix: tension with xi = {:.4g} -> G_f = {:.4g} J/m^2 ({} steps)\n",
-                                                st.softening, st.fractureEnergy, st.steps);
-                                   });
+    try {
+      softening = calibrateSoftening(a, c.params, tension, strengthControls, s.calibration.fractureEnergy,
+                                     s.calibration.fractureTolerance, s.calibration.maxIterations,
+                                     [&](const SofteningStep& st) {
+                                       fmt::print(stderr, "demix: tension with xi = {:.4g} -> G_f = {:.4g} J/m^2 ({} steps)\n",
+                                                  st.softening, st.fractureEnergy, st.steps);
+                                     });
+    } catch (const InputError& e) {  // a test that did not separate: say which file to change
+      throw InputError(s.path + ": " + e.what());
+    }
     if (softening->outOfReach)
       throw InputError(fmt::format("{}: even xi = {} dissipates G_f = {:.4g} J/m^2, more than the target {:.4g}: the "
                                    "links of this packing are too long for so small a fracture energy (smaller DEs "

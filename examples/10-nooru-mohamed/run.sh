@@ -1,18 +1,49 @@
 #!/usr/bin/env bash
-# Calibrate alpha, beta, gamma on sample 4, run load paths 4a (Ps = 5 kN) and
-# 4c (Ps = 27.5 kN), and draw their damage maps at mid-thickness.
-# About two minutes on 2 cores. Writes results/10-nooru-mohamed/.
+# Calibrate alpha, beta, gamma on sample 4; search the largest shear force Ps
+# the plate holds (phase 1 alone, top held, Ps = 20 to 27.5 kN); run the load
+# paths 4a (Ps = 5 kN), 4b (10 kN) and 4c (the seed's 27.5 kN, or the largest
+# Ps held here if smaller) with 0.4 mm of top displacement; draw their damage
+# maps and report where the cracks cross the mid-line.
+# About ten minutes on 2 cores. Writes results/10-nooru-mohamed/.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 out="$root/results/10-nooru-mohamed"
 here="$root/examples/10-nooru-mohamed"
 py="${DEMIX_PYTHON:-/usr/bin/python3}"
-"$root/build/demix" calibrate "$root/examples/07-elastic-consistency/compression.toml" -o "$out/calibration"
-cal="material.calibration=\"$out/calibration/calibration.toml\""
+demix="$root/build/demix"
 mkdir -p "$out"
-sed -e 's/force = \[5e3, 0, 0\]/force = [27.5e3, 0, 0]/' -e 's/path 4a (Ps = 5 kN)/path 4c (Ps = 27.5 kN)/' \
-  "$here/scenario.toml" > "$out/scenario-4c.toml"
-"$root/build/demix" run "$here/scenario.toml" --set "$cal" -o "$out/4a"
-"$root/build/demix" run "$out/scenario-4c.toml" --set "$cal" -o "$out/4c"
-for p in 4a 4c; do "$py" "$root/scripts/plot_damage.py" "$out/$p" 0.025 "$out/$p/damage.png"; done
-"$py" "$root/scripts/crack_paths.py" "$out/4a"
+[[ -f "$out/calibration/calibration.toml" ]] ||
+  "$demix" calibrate "$root/examples/07-elastic-consistency/compression.toml" -o "$out/calibration"
+cal="material.calibration=\"$out/calibration/calibration.toml\""
+
+# A copy of the scenario with shear force $1 [N], label $2, top displacement $3 [m].
+variant() {
+  sed -e "s/force = \[5e3, 0, 0\]/force = [$1, 0, 0]/" -e "s/path 4a (Ps = 5 kN)/$2/" \
+    -e "s/displacement = \[0, 1.5e-4, 0\]/displacement = [0, $3, 0]/" \
+    -e 's/^ramp = 3e-3/ramp = 8e-3/' -e 's/^duration = 4.5e-3/duration = 9.5e-3/' "$here/scenario.toml"
+}
+
+# Phase 1 alone: Ps up to its value in 1.2 ms, held to 3 ms, the top held.
+held=0
+for ps in 20e3 22.5e3 25e3 27.5e3; do
+  variant "$ps" "phase 1, Ps = $ps N" 0 | sed -e 's/^duration = 9.5e-3/duration = 3e-3/' > "$out/phase1-$ps.toml"
+  "$demix" run "$out/phase1-$ps.toml" --set "$cal" --set output.frames=2 -o "$out/phase1-$ps"
+  fragments=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1]))['result']['fragments'])" \
+    "$out/phase1-$ps/summary.json")
+  largest=$("$py" -c "import json,sys; r=json.load(open(sys.argv[1]))['result']; print(r['largest_fragments'][0] / r['particles'])" \
+    "$out/phase1-$ps/summary.json")
+  echo "phase 1, Ps = $ps N: $fragments fragments, largest $largest of the DEs"
+  "$py" -c "import sys; sys.exit(0 if float(sys.argv[1]) > 0.95 else 1)" "$largest" || break
+  held=$ps
+done
+echo "largest Ps held: $held N"
+[[ "$held" != 0 ]] || { echo "the plate holds none of the forces tried" >&2; exit 1; }
+
+variant 5e3 "path 4a (Ps = 5 kN)" 4e-4 > "$out/scenario-4a.toml"
+variant 10e3 "path 4b (Ps = 10 kN)" 4e-4 > "$out/scenario-4b.toml"
+variant "$held" "path 4c (Ps = $held N, the largest held)" 4e-4 > "$out/scenario-4c.toml"
+for p in 4a 4b 4c; do
+  "$demix" run "$out/scenario-$p.toml" --set "$cal" --set output.frames=20 -o "$out/$p"
+  "$py" "$root/scripts/plot_damage.py" "$out/$p" 0.025 "$out/$p/damage.png"
+  "$py" "$root/scripts/crack_paths.py" "$out/$p"
+done

@@ -228,3 +228,69 @@ TEST_F(Cli, BrazilianWithFeStripsRunsInOneLoop) {
   EXPECT_NE(text.str().find("frames/fe_00001.vtu"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir_ / "out/frames/fe_00001.vtu"));
 }
+
+TEST_F(Cli, BrazilianStageIdentifiesT) {
+  // The Brazilian stage of `demix calibrate` on a coarse, short cylinder
+  // between rigid platens (about 500 DEs, 8 ms): from T = 2.3 MPa, secant
+  // steps on T reach the target sigma_t within the 3 % tolerance, C0 / T is
+  // kept, and a run with the written calibration finds the same P.
+  write("cal.toml", "[material]\nalpha = 3.79\nbeta = 2.77\ngamma = 2.77\n");
+  write("b.toml",
+        "[geometry]\nshape = \"cylinder\"\ndiameter = 0.16\nlength = 0.04\nelement_size = 0.08\n"
+        "[material]\ndensity = 2400\nyoung_modulus = 25e9\npoisson_ratio = 0.16\ncalibration = \"cal.toml\"\n"
+        "tensile_strength = 2.3e6\ncohesion = 4.5e6\nfriction_angle = 15\ncontact_friction_angle = 15\nsoftening = 5\n"
+        "[loading]\ntest = \"zones\"\nduration = 8e-3\n"
+        "[[loading.platen]]\nname = \"top\"\npoint = [0, 0.08, 0]\nnormal = [0, -1, 0]\nvelocity = [0, -0.1, 0]\n"
+        "ramp = 5e-4\n"
+        "[[loading.platen]]\nname = \"bottom\"\npoint = [0, -0.08, 0]\nnormal = [0, 1, 0]\nvelocity = [0, 0.1, 0]\n"
+        "ramp = 5e-4\n"
+        "[calibration]\ntensile_strength = 0.5e6\npress = \"top\"\n"
+        "[output]\ndirectory = \"t\"\nplots = false\nframes = 0\n");
+  CommandResult wrong = demix("calibrate b.toml --set 'calibration.press=\"middle\"'");
+  EXPECT_NE(wrong.status, 0);
+  EXPECT_NE(wrong.err.find("key 'calibration.press': no [[loading.platen]] or [[fem.drive]] is named \"middle\""),
+            std::string::npos)
+      << wrong.err;
+  CommandResult c = demix("calibrate b.toml");
+  ASSERT_EQ(c.status, 0) << c.err;
+  auto j = nlohmann::json::parse(std::ifstream(dir_ / "t/summary.json"));
+  const double t = j["tensile_strength"].get<double>(), c0 = j["cohesion"].get<double>();
+  EXPECT_NEAR(j["splitting_strength_measured"].get<double>(), 0.5e6, 0.03 * 0.5e6);
+  EXPECT_LT(t, 2.3e6);  // 2.3 MPa gives about 0.8 MPa here
+  EXPECT_NEAR(c0 / t, 4.5 / 2.3, 1e-9);
+  EXPECT_GE(j["tests"].size(), 2u);
+  CommandResult r = demix("run b.toml --set 'material.calibration=\"t/calibration.toml\"' -o run");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto run = nlohmann::json::parse(std::ifstream(dir_ / "run/summary.json"));
+  const double p = run["result"]["platens"][0]["peak_normal_force"].get<double>();
+  EXPECT_NEAR(2 * p / (3.141592653589793 * 0.16 * 0.04), j["splitting_strength_measured"].get<double>(), 1.0);
+}
+
+TEST_F(Cli, NooruMohamedCracksStartAtBothNotches) {
+  // Validation case 3 at CI size: the bundled path 4a (Ps = 5 kN, then the
+  // top pulled up 0.15 mm) on a coarse packing (Rmax 9 mm, about 2,700 DEs).
+  // The shear force is carried (the seed's plate holds up to 27.5 kN), and
+  // the damage grows from both notch tips (y = 100 mm, x = 25 and 175 mm),
+  // as in the seed's Figs. 14 and 16: scripts/crack_paths.py, following the
+  // damage from each tip, finds a band there before the plate falls apart.
+  const std::string scenario = DEMIX_SOURCE_DIR "/examples/10-nooru-mohamed/scenario.toml";
+  CommandResult r = demix("run '" + scenario +
+                          "' --set packing.rmin=0.003 --set packing.rmax=0.009 --set geometry.element_size=0.035 "
+                          "--set material.alpha=3.79 --set material.beta=2.77 --set material.gamma=2.77 "
+                          "--set output.frames=3 -o out");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(std::ifstream(dir_ / "out/summary.json"));
+  for (const auto& z : j["result"]["zones"])
+    if (z["name"] == "left_upper") EXPECT_NEAR(z["reaction"][0].get<double>(), 5e3, 0.05 * 5e3);
+  const std::string script = DEMIX_SOURCE_DIR "/scripts/crack_paths.py";
+  ASSERT_EQ(std::system(("cd '" + dir_.string() + "' && /usr/bin/python3 '" + script + "' out > cracks.txt").c_str()), 0);
+  auto c = nlohmann::json::parse(std::ifstream(dir_ / "out/cracks.json"));
+  EXPECT_GE(c["largest_fragment_share"].get<double>(), 0.95);
+  for (const char* side : {"left_crack", "right_crack"}) {
+    const auto& path = c[side];
+    ASSERT_GE(path.size(), 2u) << side << ": no damage band from the notch tip";
+    const double x = path[0][0].get<double>(), y = path[0][1].get<double>();
+    EXPECT_NEAR(x, side[0] == 'l' ? 0.03 : 0.17, 0.006) << side;  // the first 10 mm column past the tip
+    EXPECT_NEAR(y, 0.1, 0.015) << side;
+  }
+}

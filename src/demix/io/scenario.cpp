@@ -1,5 +1,6 @@
 #include "demix/io/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -633,10 +634,11 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
              "platens or FE strips (loading.test = \"zones\")");
     if (s.calibration.press.empty())
       r.fail(n, "calibration.press", "name the FE drive or platen whose peak force P gives sigma_t = 2 P / (pi d L)");
-    if (m.calibration.empty())
-      r.fail(n, "material.calibration",
-             "the Brazilian stage takes alpha, beta, gamma from a calibration file (`demix calibrate` on a "
-             "uniaxial sample first)");
+    const auto& press = s.calibration.press;
+    if (std::none_of(L.platens.begin(), L.platens.end(), [&](const auto& w) { return w.name == press; }) &&
+        std::none_of(s.fem.drives.begin(), s.fem.drives.end(), [&](const auto& d) { return d.name == press; }))
+      r.fail(root.at_path("calibration.press").node(), "calibration.press",
+             "no [[loading.platen]] or [[fem.drive]] is named \"" + press + "\"");
   }
   for (auto [key, target] : {std::pair{"calibration.compressive_strength", s.calibration.compressiveStrength},
                              {"calibration.fracture_energy", s.calibration.fractureEnergy},
