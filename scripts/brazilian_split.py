@@ -7,7 +7,8 @@ sigma_t = 2 P / (pi d L), P the peak of the mean of the two loading forces
 energy ratio at that peak says how quasi-static the run was. The split: the
 fragments of the last frame (groups of DEs joined by intact links), first
 as they are, then without the DEs within `band` of the loading lines (the
-crushed contact rows, which keep the halves joined under the strips); and
+crushed contact rows, which keep the halves joined under the strips), and
+without the DEs whose damage is 0.5 or more (the crack faces); and
 the opening of the vertical crack along the length: in slices of z, the
 mean x displacement of the DEs with x > 2 cm minus that of those with
 x < -2 cm. The opening says whether the halves came apart even where a few
@@ -82,6 +83,8 @@ def main(out: Path, d: float, length: float, band: float) -> None:
         inner = np.abs(x0[:, 1]) < 0.5 * d - band
         result["fragments_without_contact_rows"] = largest_fragments(n, ends, broken, inner)
         result["contact_band"] = band
+        damage = vtk_to_numpy(s.GetPointData().GetArray("damage"))
+        result["fragments_without_crack_faces"] = largest_fragments(n, ends, broken, damage < 0.5)
         ux = vtk_to_numpy(s.GetPointData().GetArray("displacement"))[:, 0]
         slices = np.linspace(0, length, 9)
         opening = []
@@ -94,7 +97,8 @@ def main(out: Path, d: float, length: float, band: float) -> None:
     (out / "brazilian.json").write_text(json.dumps(result, indent=2) + "\n")
     print(f"sigma_t = {1e-6 * result['tensile_strength']:.2f} MPa (P = {1e-3 * mean[k]:.0f} kN at "
           f"{1e3 * result['peak_time']:.1f} ms, kinetic/elastic {result['kinetic_to_elastic_at_peak']:.3f}); "
-          f"fragments {result.get('fragments')}, without the contact rows {result.get('fragments_without_contact_rows')}"
+          f"fragments {result.get('fragments')}, without the contact rows {result.get('fragments_without_contact_rows')}, "
+          f"without the crack faces {result.get('fragments_without_crack_faces')}"
           + (f"; crack opening along the length {1e3 * min(result['crack_opening_along_length']):.1f} to "
              f"{1e3 * max(result['crack_opening_along_length']):.1f} mm" if result.get("crack_opening_along_length") else ""))
 
