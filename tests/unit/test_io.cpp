@@ -192,7 +192,8 @@ TEST(Scenario, ZonesWithForceBoxAndStart) {
                          "[loading]\ntest = \"zones\"\nduration = 1e-3\n"
                          "[[loading.zone]]\nname = \"push\"\nface = \"xmin\"\nthickness = 0.01\n"
                          "within = [[-1, 0.1, -1], [1, 1, 1]]\ncomponents = \"x\"\nforce = [5e3, 0, 0]\nramp = 1e-4\n"
-                         "[[loading.zone]]\nname = \"pull\"\nface = \"ymax\"\nthickness = 0.01\n"
+                         "force_ramp = 2e-4\n"
+                         "[[loading.zone]]\nname = \"pull\"\nface = [\"ymax\", \"xmax\"]\nthickness = 0.01\n"
                          "displacement = [0, 1e-4, 0]\ncomponents = \"y\"\nstart = 5e-4\n");
   Scenario s = loadScenario(p.string());
   ASSERT_EQ(s.loading.zones.size(), 2u);
@@ -203,6 +204,15 @@ TEST(Scenario, ZonesWithForceBoxAndStart) {
   ASSERT_TRUE(push.within.has_value());
   EXPECT_DOUBLE_EQ(push.within->lo.y(), 0.1);
   EXPECT_DOUBLE_EQ(s.loading.zones[1].start, 5e-4);
+  EXPECT_DOUBLE_EQ(push.forceDuration, 2e-4);
+  EXPECT_LT(push.forceStart, 0);  // not given: the zone's start
+  EXPECT_EQ(s.loading.zones[1].face, "ymax+xmax");
+  auto twice = writeScenario("zones_twice.toml",
+                             "[loading]\ntest = \"zones\"\nduration = 1e-3\n"
+                             "[[loading.zone]]\nname = \"f\"\nface = [\"ymax\", \"ymax\"]\nthickness = 0.01\n");
+  EXPECT_NE(errorOf([&] { loadScenario(twice.string()); })
+                .find(":6: key 'loading.zone[1].face': expected an array of different faces"),
+            std::string::npos);
   auto bad = writeScenario("zones_bad.toml",
                            "[loading]\ntest = \"zones\"\nduration = 1e-3\n"
                            "[[loading.zone]]\nname = \"push\"\nface = \"xmin\"\nthickness = 0.01\nwithin = [1, 2]\n");

@@ -30,6 +30,40 @@ TEST(Zones, FaceSlabSelectsByDepth) {
   EXPECT_EQ(makeZone(s, p, nullptr).members, (std::vector<int>{0}));
 }
 
+TEST(Zones, SeveralFacesMakeOneFrame) {
+  // The column's top slab and its bottom slab, as one zone: an L- or
+  // U-shaped rigid frame (Nooru-Mohamed's loading frames).
+  Particles p = column();
+  ZoneSpec s;
+  s.name = "frame";
+  s.face = "zmax+zmin";
+  s.thickness = 0.011;
+  Zone z = makeZone(s, p, nullptr);
+  EXPECT_EQ(z.members, (std::vector<int>{0, 9}));
+  EXPECT_NEAR(z.area, 0.01 * 0.01, 1e-15);  // the first face's section
+}
+
+TEST(Zones, ForceRisesOnItsOwnRamp) {
+  ZoneSpec s;
+  s.name = "frame";
+  s.face = "zmax";
+  s.thickness = 0.011;
+  s.start = 1.5;     // the imposed components move late
+  s.duration = 8.0;
+  s.forceControlled = {true, false, false};
+  s.force = Vec3(5e3, 0, 0);
+  s.forceStart = 0;  // the force first
+  s.forceDuration = 1.2;
+  Zone z = makeZone(s, column(), nullptr);
+  EXPECT_DOUBLE_EQ(z.forceProfile(1.2), 1.0);
+  EXPECT_DOUBLE_EQ(z.profile(1.2), 0.0);
+  EXPECT_GT(z.forceProfile(0.6), 0.0);
+  s.forceStart = s.forceDuration = -1;  // not given: the zone's own ramp
+  Zone same = makeZone(s, column(), nullptr);
+  EXPECT_DOUBLE_EQ(same.forceProfile(1.2), 0.0);
+  EXPECT_DOUBLE_EQ(same.forceProfile(9.5), 1.0);
+}
+
 TEST(Zones, EmptyZoneIsAnError) {
   Particles p = column();
   ZoneSpec s;

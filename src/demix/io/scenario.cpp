@@ -394,7 +394,21 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
       spec.name = z.string("name", "");
       const bool face = z.has("face"), group = z.has("group");
       if (face == group) z.fail(&el, "face", "give either face = \"xmin\" ... \"zmax\" or group = \"<physical group>\"");
-      spec.face = z.string("face", "", {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"});
+      // One face, or several (an array): the union of their slabs moves as one.
+      if (const toml::node* fn = el.as_table()->get("face"); fn && fn->is_array()) {
+        z.markUsed("face");
+        std::set<std::string> seen;
+        for (const auto& f : *fn->as_array()) {
+          const auto name = f.value<std::string>();
+          if (!name || !std::set<std::string>{"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"}.count(*name) ||
+              !seen.insert(*name).second)
+            z.fail(fn, "face", "expected an array of different faces among \"xmin\" ... \"zmax\"");
+          spec.face += (spec.face.empty() ? "" : "+") + *name;
+        }
+        if (spec.face.empty()) z.fail(fn, "face", "expected at least one face");
+      } else {
+        spec.face = z.string("face", "", {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"});
+      }
       spec.group = z.string("group", "");
       spec.thickness = z.number("thickness", 0, 0, kInf, true);
       if (!z.has("thickness") && face) z.fail(&el, "thickness", "a face zone needs its thickness [m]");
@@ -417,6 +431,9 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
         if (fc.empty() || fc.find_first_not_of("xyz") != std::string::npos)
           z.fail(&el, "force_components", "expected letters among x, y, z: the components driven by the force");
         for (int a = 0; a < 3; ++a) spec.forceControlled[a] = fc.find(char('x' + a)) != std::string::npos;
+        // The force may rise on its own schedule while other components are imposed later.
+        spec.forceDuration = z.number("force_ramp", -1, 0, kInf);
+        spec.forceStart = z.number("force_start", -1, 0, kInf);
       }
       if (const toml::node* wn = el.as_table()->get("within")) {
         z.markUsed("within");

@@ -1,5 +1,6 @@
 #include "demix/loading/zones.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -16,7 +17,7 @@ bool faceIsMax(const std::string& face) { return face.substr(1) == "max"; }
 }  // namespace
 
 double Zone::forceProfile(double t) const {
-  return rampShape(t - start, duration);
+  return rampShape(t - forceStart, forceDuration);
 }
 
 double Zone::profile(double t) const {
@@ -34,6 +35,8 @@ Zone makeZone(const ZoneSpec& s, const Particles& p, const TetMesh* mesh) {
   z.start = s.start;
   z.forceControlled = s.forceControlled;
   z.force = s.force;
+  z.forceDuration = s.forceDuration >= 0 ? s.forceDuration : s.duration;
+  z.forceStart = s.forceStart >= 0 ? s.forceStart : s.start;
   z.duration = s.duration;
   Box3 box;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -42,14 +45,24 @@ Zone makeZone(const ZoneSpec& s, const Particles& p, const TetMesh* mesh) {
   }
   std::string what;
   if (!s.face.empty()) {
-    const int a = faceAxis(s.face);
-    const bool hi = faceIsMax(s.face);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      double depth = hi ? box.hi[a] - p.position[i][a] : p.position[i][a] - box.lo[a];
-      if (depth < s.thickness) z.members.push_back(int(i));
+    std::vector<char> in(p.size(), 0);
+    for (std::size_t from = 0; from < s.face.size();) {
+      const std::size_t to = std::min(s.face.find('+', from), s.face.size());
+      const std::string f = s.face.substr(from, to - from);
+      const int a = faceAxis(f);
+      const bool hi = faceIsMax(f);
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const double depth = hi ? box.hi[a] - p.position[i][a] : p.position[i][a] - box.lo[a];
+        if (depth < s.thickness) in[i] = 1;
+      }
+      if (from == 0) {  // stresses refer to the first face's section
+        const Vec3 size = box.size();
+        z.area = size[(a + 1) % 3] * size[(a + 2) % 3];
+      }
+      from = to + 1;
     }
-    Vec3 size = box.size();
-    z.area = size[(a + 1) % 3] * size[(a + 2) % 3];
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (in[i]) z.members.push_back(int(i));
     what = "face " + s.face + ", thickness " + std::to_string(s.thickness) + " m";
   } else {
     if (!mesh) throw InputError(s.source + ": zone '" + s.name + "' names a mesh group but no mesh is at hand");

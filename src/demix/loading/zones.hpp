@@ -16,7 +16,8 @@ namespace demix {
 
 struct ZoneSpec {
   std::string name;
-  std::string face;              ///< "xmin" ... "zmax": a slab of the sample's bounding box
+  std::string face;              ///< "xmin" ... "zmax": a slab of the sample's bounding box; or several
+                                 ///< joined by '+' ("ymax+xmin"): the union of their slabs, one rigid frame
   std::string group;             ///< or a mesh physical group (surface: within thickness of it; volume: inside)
   double thickness = 0;          ///< slab / surface layer thickness [m]
   Vec3 displacement{Vec3::Zero()};  ///< uniform part of the motion [m] (velocity mode: [m/s])
@@ -32,6 +33,7 @@ struct ZoneSpec {
   /// plus the sample's reaction; imposed components are ignored for them.
   std::array<bool, 3> forceControlled{false, false, false};
   Vec3 force{Vec3::Zero()};         ///< [N]
+  double forceDuration = -1, forceStart = -1;  ///< the force's own ramp [s]; < 0: the zone's
   std::string source;            ///< where it was defined, for messages
 };
 
@@ -50,6 +52,7 @@ struct Zone {
   double start = 0;
   std::array<bool, 3> forceControlled{false, false, false};
   Vec3 force{Vec3::Zero()};
+  double forceDuration = 0, forceStart = 0;
   double mass = 0;                      ///< of its DEs, for force control [kg]
   Vec3 rigidVelocity{Vec3::Zero()};     ///< force-controlled components, at t - dt/2 [m/s]
   Vec3 reaction{Vec3::Zero()};          ///< force the zone applies to the rest of the sample [N]
