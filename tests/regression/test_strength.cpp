@@ -94,7 +94,7 @@ TEST(Strength, SofteningForAFractureEnergy) {
     return fractureEnergy(runLabTest(s.sample, s.elastic, s.tension, c));
   };
   const double g2 = measure(2), g8 = measure(8);
-  EXPECT_GT(g8 / g2, 1.3);
+  EXPECT_GT(g8 / g2, 1.3);  // sample 3 of examples/09 gave 1.47 from xi = 1.84 to 5 (1 + xi: 2.11)
   EXPECT_LT(g8 / g2, 9.0 / 3.0);
   // Of the order of normal concrete's 60-150 J/m^2 (REFERENCE.md sec. 9):
   // a wrong area or energy would be off by orders of magnitude.

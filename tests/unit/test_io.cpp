@@ -137,7 +137,7 @@ TEST(Scenario, MistakesNameFileLineAndKey) {
       {"[loading]\nvelocity = 1.0\n", ":2: key 'loading.velocity': unknown key in [loading]"},
       {"[output]\nvtk = 1\n", ":2: key 'output.vtk': expected true or false"},
       {"packing = 3\n", ":1: key 'packing': expected a section [packing]"},
-      {"[calibration]\nfracture_energy = 100\n", ":2: key 'calibration.fracture_energy': identifying C0 and xi needs"},
+      {"[calibration]\nfracture_energy = 100\n", ":2: key 'calibration.fracture_energy': identifying T, C0 or xi needs"},
       {"[calibration]\nfracture_strain = 0\n", ":2: key 'calibration.fracture_strain': expected a value in (0, 0.1]"},
       {"[geometry\n", ":1: not valid TOML"},
   };

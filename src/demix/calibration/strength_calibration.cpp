@@ -42,8 +42,6 @@ StrengthCalibration calibrateCohesion(const Assembly& sample, const MicroMacroPa
     }
     secant.step(std::log(f));
   }
-  out.cohesion = out.history.back().cohesion;
-  out.compressiveStrength = out.history.back().peakStress;
   return out;
 }
 

@@ -2,8 +2,9 @@
 // Identification of the strength parameters after alpha, beta, gamma:
 // the softening factor xi from a target fracture energy G_f (direct tension
 // to separation), then the cohesion C0 from a target compressive strength.
-// The seed names sigma_c, sigma_t and G_f as the macroscopic targets; the
-// compressive peak depends little on xi, G_f almost only on T and xi.
+// The seed names sigma_c, sigma_t and G_f as the macroscopic targets. G_f
+// depends almost only on T and xi; in our packings sigma_c depends on C0
+// and, once lateral splitting governs, on T and xi (docs/calibration.md).
 #include <functional>
 #include <vector>
 

@@ -26,11 +26,10 @@ TensileCalibration calibrateTensileStrength(const Assembly& cylinder, const Micr
   if (!(target > 0)) throw InputError("calibration.tensile_strength must be positive");
   if (!(test.diameter > 0 && test.length > 0)) throw InputError("the Brazilian test needs a cylinder (geometry.shape)");
   // Fail before the first run, not after it, on a wrong press name.
-  const bool known = std::any_of(test.loading.fem.drives.begin(), test.loading.fem.drives.end(),
-                                 [&](const auto& d) { return d.name == test.press; }) ||
-                     std::any_of(test.loading.platens.begin(), test.loading.platens.end(),
-                                 [&](const auto& w) { return w.name == test.press; });
-  if (!known) pressPeakForce({}, test.press);
+  const auto named = [&](const auto& part) { return part.name == test.press; };
+  if (std::none_of(test.loading.fem.drives.begin(), test.loading.fem.drives.end(), named) &&
+      std::none_of(test.loading.platens.begin(), test.loading.platens.end(), named))
+    throw InputError("calibration.press: no FE drive or platen is named '" + test.press + "'");
 
   TensileCalibration out;
   const double ratio = controls.fracture->cohesion / controls.fracture->tensileStrength;

@@ -662,7 +662,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
                              {"calibration.tensile_strength", s.calibration.tensileStrength}})
     if (target > 0 && !m.tensileStrength)
       r.fail(root.at_path(key).node(), key,
-             "identifying C0 and xi needs the concrete law: give material.tensile_strength, cohesion, "
+             "identifying T, C0 or xi needs the concrete law: give material.tensile_strength, cohesion, "
              "friction_angle, contact_friction_angle, softening (first guesses of the identified ones)");
 
   // [output]
@@ -691,7 +691,7 @@ void readCalibration(const std::string& path, MaterialSection& into) {
     if (!v) throw InputError::at(path, 0, std::string("material.") + key, "missing in the calibration file");
     *field = *v;
   }
-  // An identified cohesion replaces the scenario's (its first guess).
+  // Identified strengths replace the scenario's (its first guesses).
   if (auto c0 = root.at_path("material.cohesion").value<double>(); c0 && into.tensileStrength) into.cohesion = *c0;
   if (auto xi = root.at_path("material.softening").value<double>(); xi && into.tensileStrength) into.softening = *xi;
   if (auto t = root.at_path("material.tensile_strength").value<double>(); t && into.tensileStrength)
