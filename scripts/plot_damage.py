@@ -1,6 +1,9 @@
 #!/usr/bin/env python3
-"""Damage map of a `demix run` frame: DEs near the mid-plane z = Z, coloured
-by damage (share of broken links), in the x-y plane.
+"""Damage map and vertical displacement of a `demix run` frame, as the
+seed's Fig. 16 draws them: DEs near the mid-plane z = Z in the x-y plane,
+coloured (a) by damage (share of broken links) and (b) by u_y. Damage
+alone cannot tell a band of broken links from an open crack; a jump of u_y
+across a band can.
 
 usage: plot_damage.py RESULT_DIR Z OUT.png [FRAME]   (last frame by default; lengths in m)
 """
@@ -11,6 +14,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader  # noqa: E402
 
@@ -22,19 +26,26 @@ def main(result: Path, z0: float, out: Path, frame: str | None) -> None:
     r.SetFileName(str(path))
     r.Update()
     g = r.GetOutput()
-    x = vtk_to_numpy(g.GetPoints().GetData())
     pd = g.GetPointData()
     radius = vtk_to_numpy(pd.GetArray("radius"))
     damage = vtk_to_numpy(pd.GetArray("damage"))
-    near = abs(x[:, 2] - z0) < radius
-    fig, ax = plt.subplots(figsize=(6, 6))
-    sc = ax.scatter(1e3 * x[near, 0], 1e3 * x[near, 1], s=(2e3 * radius[near]) ** 2 * 0.8, c=damage[near],
-                    cmap="inferno_r", vmin=0, vmax=1, edgecolors="none")
-    fig.colorbar(sc, ax=ax, label="damage (share of broken links)")
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [mm]")
-    ax.set_ylabel("y [mm]")
-    ax.set_title(f"{path.name}: DEs cut by z = {1e3 * z0:g} mm")
+    u = vtk_to_numpy(pd.GetArray("displacement"))
+    x0 = vtk_to_numpy(g.GetPoints().GetData()) - u  # drawn where they started: loose pieces stay in view
+    near = abs(x0[:, 2] - z0) < radius
+    size = (2e3 * radius[near]) ** 2 * 0.5
+    uy = 1e3 * u[near, 1]
+    lo, hi = np.percentile(uy, [2, 98])  # a flying piece would wash the colours out
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5))
+    for ax, values, cmap, label, (vmin, vmax) in (
+            (axes[0], damage[near], "inferno_r", "damage (share of broken links)", (0, 1)),
+            (axes[1], uy, "coolwarm", "vertical displacement u_y [mm]", (lo, hi))):
+        sc = ax.scatter(1e3 * x0[near, 0], 1e3 * x0[near, 1], s=size, c=values, cmap=cmap, vmin=vmin, vmax=vmax,
+                        edgecolors="none")
+        fig.colorbar(sc, ax=ax, label=label)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [mm]")
+        ax.set_ylabel("y [mm]")
+    fig.suptitle(f"{result.name}, {path.name}: DEs cut by z = {1e3 * z0:g} mm, at their initial positions")
     fig.tight_layout()
     fig.savefig(out, dpi=90)
 

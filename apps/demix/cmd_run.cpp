@@ -155,7 +155,8 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
   for (std::size_t z = 0; z < r.zoneNames.size(); ++z)
     zones.push_back({{"name", r.zoneNames[z]},
                      {"particles", r.zoneSizes[z]},
-                     {"reaction", {r.reactions[z].x(), r.reactions[z].y(), r.reactions[z].z()}}});
+                     {"reaction", {r.reactions[z].x(), r.reactions[z].y(), r.reactions[z].z()}},
+                     {"force_travel", {r.travels[z].x(), r.travels[z].y(), r.travels[z].z()}}});
   nlohmann::json platens = nlohmann::json::array();
   for (const auto& w : r.platens)
     platens.push_back({{"name", w.name},

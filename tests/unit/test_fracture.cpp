@@ -312,3 +312,37 @@ TEST(ForceControl, AColumnCarriesTheForceItWasGiven) {
   const double expected = 9 * 1.0 / kn;  // nine links in series
   EXPECT_NEAR(sum / n, expected, 0.02 * expected);
 }
+
+TEST(ForceControl, AnEndStopHoldsTheZoneAtItsStroke) {
+  // The column above, its head pulled by 1 N, but end stops at half the
+  // travel 1 N needs: the head stops at the stroke and stays there, and the
+  // column carries what that stretch gives, kn stroke / 9 (0.5 N), not 1 N.
+  Assembly a;
+  for (int k = 0; k < 10; ++k) a.add(Vec3(0, 0, 2e-3 * k), 1e-3, 1);
+  Particles p = Particles::fromAssembly(a, 2400);
+  CohesiveLinks l = createLinks(p, 1.01, {30e9, 0.2, 4.0, 1.0, 1.0});
+  const double kn = l.state[0].kn;
+  ZoneSpec base, head;
+  base.name = "base";
+  base.face = "zmin";
+  base.thickness = 1.5e-3;
+  head.name = "head";
+  head.face = "zmax";
+  head.thickness = 1.5e-3;
+  head.forceControlled = {false, false, true};
+  head.imposed = {true, true, false};
+  head.force = Vec3(0, 0, 1.0);
+  head.duration = 5e-4;
+  head.stroke = 0.5 * 9 * 1.0 / kn;
+  std::vector<Zone> zones{makeZone(base, p, nullptr), makeZone(head, p, nullptr)};
+  const double dt = 0.2 * std::sqrt(p.mass[0] / kn);
+  DemSolver s(std::move(p), std::move(l), std::move(zones), dt);
+  double most = 0;
+  while (s.time() < 2e-3) {
+    s.step();
+    most = std::max(most, s.particles().position[9].z() - s.particles().initialPosition[9].z());
+  }
+  EXPECT_NEAR(most, head.stroke, 1e-6 * head.stroke);  // never past the stop (to the rounding of positions)
+  EXPECT_NEAR(s.zones()[1].travel.z(), head.stroke, 1e-9 * head.stroke);
+  EXPECT_NEAR(s.zones()[1].reaction.z(), 0.5, 0.02 * 0.5);  // force on the sample
+}

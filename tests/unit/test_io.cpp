@@ -192,7 +192,7 @@ TEST(Scenario, ZonesWithForceBoxAndStart) {
                          "[loading]\ntest = \"zones\"\nduration = 1e-3\n"
                          "[[loading.zone]]\nname = \"push\"\nface = \"xmin\"\nthickness = 0.01\n"
                          "within = [[-1, 0.1, -1], [1, 1, 1]]\ncomponents = \"x\"\nforce = [5e3, 0, 0]\nramp = 1e-4\n"
-                         "force_ramp = 2e-4\n"
+                         "force_ramp = 2e-4\nstroke = 5e-4\n"
                          "[[loading.zone]]\nname = \"pull\"\nface = [\"ymax\", \"xmax\"]\nthickness = 0.01\n"
                          "displacement = [0, 1e-4, 0]\ncomponents = \"y\"\nstart = 5e-4\n");
   Scenario s = loadScenario(p.string());
@@ -206,6 +206,8 @@ TEST(Scenario, ZonesWithForceBoxAndStart) {
   EXPECT_DOUBLE_EQ(s.loading.zones[1].start, 5e-4);
   EXPECT_DOUBLE_EQ(push.forceDuration, 2e-4);
   EXPECT_LT(push.forceStart, 0);  // not given: the zone's start
+  EXPECT_DOUBLE_EQ(push.stroke, 5e-4);
+  EXPECT_DOUBLE_EQ(s.loading.zones[1].stroke, 0);  // no end stops
   EXPECT_EQ(s.loading.zones[1].face, "ymax+xmax");
   auto twice = writeScenario("zones_twice.toml",
                              "[loading]\ntest = \"zones\"\nduration = 1e-3\n"
@@ -217,6 +219,12 @@ TEST(Scenario, ZonesWithForceBoxAndStart) {
                            "[loading]\ntest = \"zones\"\nduration = 1e-3\n"
                            "[[loading.zone]]\nname = \"push\"\nface = \"xmin\"\nthickness = 0.01\nwithin = [1, 2]\n");
   EXPECT_NE(errorOf([&] { loadScenario(bad.string()); }).find("key 'loading.zone[1].within': expected a box"),
+            std::string::npos);
+  auto stops = writeScenario("zones_stops.toml",
+                             "[loading]\ntest = \"zones\"\nduration = 1e-3\n"
+                             "[[loading.zone]]\nname = \"pull\"\nface = \"ymax\"\nthickness = 0.01\nstroke = 1e-3\n");
+  EXPECT_NE(errorOf([&] { loadScenario(stops.string()); })
+                .find("key 'loading.zone[1].stroke': end stops limit a force-driven zone"),
             std::string::npos);
 }
 

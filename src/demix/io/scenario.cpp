@@ -434,7 +434,10 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
         // The force may rise on its own schedule while other components are imposed later.
         spec.forceDuration = z.number("force_ramp", -1, 0, kInf);
         spec.forceStart = z.number("force_start", -1, 0, kInf);
+        spec.stroke = z.number("stroke", 0, 0, kInf);
       }
+      if (!z.has("force") && z.has("stroke"))
+        z.fail(el.as_table()->get("stroke"), "stroke", "end stops limit a force-driven zone: give its force too");
       if (const toml::node* wn = el.as_table()->get("within")) {
         z.markUsed("within");
         const toml::array* w = wn->as_array();

@@ -38,6 +38,7 @@ Zone makeZone(const ZoneSpec& s, const Particles& p, const TetMesh* mesh) {
   z.forceDuration = s.forceDuration >= 0 ? s.forceDuration : s.duration;
   z.forceStart = s.forceStart >= 0 ? s.forceStart : s.start;
   z.duration = s.duration;
+  z.stroke = s.stroke;
   Box3 box;
   for (std::size_t i = 0; i < p.size(); ++i) {
     box.extend(p.position[i] - Vec3::Constant(p.radius[i]));

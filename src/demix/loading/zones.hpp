@@ -34,6 +34,7 @@ struct ZoneSpec {
   std::array<bool, 3> forceControlled{false, false, false};
   Vec3 force{Vec3::Zero()};         ///< [N]
   double forceDuration = -1, forceStart = -1;  ///< the force's own ramp [s]; < 0: the zone's
+  double stroke = 0;             ///< end stops at +- stroke of travel for force-driven components [m]; 0: none
   std::string source;            ///< where it was defined, for messages
 };
 
@@ -53,8 +54,10 @@ struct Zone {
   std::array<bool, 3> forceControlled{false, false, false};
   Vec3 force{Vec3::Zero()};
   double forceDuration = 0, forceStart = 0;
+  double stroke = 0;                    ///< end stops of the force-driven travel [m]; 0: none
   double mass = 0;                      ///< of its DEs, for force control [kg]
   Vec3 rigidVelocity{Vec3::Zero()};     ///< force-controlled components, at t - dt/2 [m/s]
+  Vec3 travel{Vec3::Zero()};            ///< force-controlled components, from the start [m]
   Vec3 reaction{Vec3::Zero()};          ///< force the zone applies to the rest of the sample [N]
   double area = 0;                      ///< loaded section, for stresses [m^2]
 

@@ -212,8 +212,15 @@ void DemSolver::prepareZones() {
         loadOn(i, F, T);
         r += F;
       }
-    for (int a = 0; a < 3; ++a)
-      if (zone.forceControlled[a]) zone.rigidVelocity[a] += dt_ * (zone.force[a] * zone.forceProfile(time_) + r[a]) / zone.mass;
+    for (int a = 0; a < 3; ++a) {
+      if (!zone.forceControlled[a]) continue;
+      double& v = zone.rigidVelocity[a];
+      v += dt_ * (zone.force[a] * zone.forceProfile(time_) + r[a]) / zone.mass;
+      // An actuator's end stop: the travel stays within +- stroke, and the
+      // zone stops dead there (an inelastic stop) until the load turns back.
+      if (zone.stroke > 0) v = (std::clamp(zone.travel[a] + dt_ * v, -zone.stroke, zone.stroke) - zone.travel[a]) / dt_;
+      zone.travel[a] += dt_ * v;
+    }
   }
 }
 

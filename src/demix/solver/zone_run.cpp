@@ -63,7 +63,10 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
     for (const NodeDrive& d : m->drives) r.drives.push_back({d.name, d.reaction, d.peakForce});
     r.feContacts = solver.feContact()->active();
   }
-  for (const auto& z : solver.zones()) r.reactions.push_back(z.reaction);
+  for (const auto& z : solver.zones()) {
+    r.reactions.push_back(z.reaction);
+    r.travels.push_back(z.travel);
+  }
   for (const auto& w : solver.platens()) {
     Platen light = w;  // without the per-DE arrays
     light.stiffness.clear();
