@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Calibrate alpha, beta, gamma on sample 4; search the largest shear force Ps
-# the plate holds (phase 1 alone, top held, Ps = 20 to 27.5 kN); run the load
-# paths 4a (Ps = 5 kN), 4b (10 kN) and 4c (the seed's 27.5 kN, or the largest
-# Ps held here if smaller) with 0.4 mm of top displacement; draw their damage
-# maps and report where the cracks cross the mid-line.
-# About ten minutes on 2 cores. Writes results/10-nooru-mohamed/.
+# Identify alpha, beta, gamma and xi for the plate's packing (identify.toml);
+# search the largest shear force Ps the plate holds (phase 1 alone, top
+# held, Ps = 20 to 27.5 kN); run the load paths 4a (Ps = 5 kN), 4b (10 kN)
+# and 4c (the seed's 27.5 kN, or the largest Ps held here if smaller) with
+# 0.4 mm of top displacement; draw their damage and u_y maps and report
+# where the cracks cross the mid-line.
+# About half an hour on 2 cores. Writes results/10-nooru-mohamed/.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 out="$root/results/10-nooru-mohamed"
@@ -12,9 +13,9 @@ here="$root/examples/10-nooru-mohamed"
 py="${DEMIX_PYTHON:-/usr/bin/python3}"
 demix="$root/build/demix"
 mkdir -p "$out"
-[[ -f "$out/calibration/calibration.toml" ]] ||
-  "$demix" calibrate "$root/examples/07-elastic-consistency/compression.toml" -o "$out/calibration"
-cal="material.calibration=\"$out/calibration/calibration.toml\""
+[[ "$out/identification/calibration.toml" -nt "$here/identify.toml" ]] ||
+  "$demix" calibrate "$here/identify.toml" -o "$out/identification"
+cal="material.calibration=\"$out/identification/calibration.toml\""
 
 # A copy of the scenario with shear force $1 [N], label $2, top displacement $3 [m].
 variant() {
@@ -25,7 +26,7 @@ variant() {
 
 # Phase 1 alone: Ps up to its value in 1.2 ms, held to 3 ms, the top held.
 held=0
-for ps in 20e3 22.5e3 25e3 27.5e3; do
+for ps in 20e3 22.5e3 25e3 26.25e3 27.5e3; do
   variant "$ps" "phase 1, Ps = $ps N" 0 | sed -e 's/^duration = 9.5e-3/duration = 3e-3/' > "$out/phase1-$ps.toml"
   "$demix" run "$out/phase1-$ps.toml" --set "$cal" --set output.frames=2 -o "$out/phase1-$ps"
   fragments=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1]))['result']['fragments'])" \
