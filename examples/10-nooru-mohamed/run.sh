@@ -24,10 +24,12 @@ variant() {
     -e 's/^ramp = 3e-3/ramp = 8e-3/' -e 's/^duration = 4.5e-3/duration = 9.5e-3/' "$here/scenario.toml"
 }
 
-# Phase 1 alone: Ps up to its value in 1.2 ms, held to 3 ms, the top held.
+# Phase 1 alone: Ps up to its value in 1.2 ms, held to 3 ms, the top free in y
+# (zero normal force) throughout.
 held=0
 for ps in 20e3 22.5e3 25e3 26.25e3 27.5e3; do
-  variant "$ps" "phase 1, Ps = $ps N" 0 | sed -e 's/^duration = 9.5e-3/duration = 3e-3/' > "$out/phase1-$ps.toml"
+  variant "$ps" "phase 1, Ps = $ps N" 0 | sed -e 's/^duration = 9.5e-3/duration = 3e-3/' -e 's/^force_until = 1.5e-3/force_until = 3e-3/' \
+    > "$out/phase1-$ps.toml"
   "$demix" run "$out/phase1-$ps.toml" --set "$cal" --set output.frames=2 -o "$out/phase1-$ps"
   fragments=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1]))['result']['fragments'])" \
     "$out/phase1-$ps/summary.json")

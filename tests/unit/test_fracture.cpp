@@ -346,3 +346,51 @@ TEST(ForceControl, AnEndStopHoldsTheZoneAtItsStroke) {
   EXPECT_NEAR(s.zones()[1].travel.z(), head.stroke, 1e-9 * head.stroke);
   EXPECT_NEAR(s.zones()[1].reaction.z(), 0.5, 0.02 * 0.5);  // force on the sample
 }
+
+TEST(ForceControl, AfterForceUntilTheZoneFollowsItsImposedMotion) {
+  // The column above, its head pulled by 1 N until 2 ms, then imposed: a
+  // further 1e-8 m along z from 2 ms on. The head keeps the travel the force
+  // gave it and adds the imposed one; the column then carries
+  // kn (travel + 1e-8) / 9.
+  Assembly a;
+  for (int k = 0; k < 10; ++k) a.add(Vec3(0, 0, 2e-3 * k), 1e-3, 1);
+  Particles p = Particles::fromAssembly(a, 2400);
+  CohesiveLinks l = createLinks(p, 1.01, {30e9, 0.2, 4.0, 1.0, 1.0});
+  const double kn = l.state[0].kn;
+  ZoneSpec base, head;
+  base.name = "base";
+  base.face = "zmin";
+  base.thickness = 1.5e-3;
+  head.name = "head";
+  head.face = "zmax";
+  head.thickness = 1.5e-3;
+  head.forceControlled = {false, false, true};
+  head.imposed = {true, true, true};
+  head.force = Vec3(0, 0, 1.0);
+  head.forceStart = 0;
+  head.forceDuration = 5e-4;
+  head.forceUntil = 2e-3;
+  head.displacement = Vec3(0, 0, 1e-8);
+  head.start = 2e-3;
+  head.duration = 5e-4;
+  std::vector<Zone> zones{makeZone(base, p, nullptr), makeZone(head, p, nullptr)};
+  const double dt = 0.2 * std::sqrt(p.mass[0] / kn);
+  DemSolver s(std::move(p), std::move(l), std::move(zones), dt);
+  while (s.time() < 2e-3) s.step();
+  const double travel = s.zones()[1].travel.z();
+  EXPECT_NEAR(travel, 9 / kn, 0.1 * 9 / kn);  // about where 1 N holds it
+  double sum = 0;
+  int n = 0;
+  while (s.time() < 4e-3) {
+    s.step();
+    if (s.time() > 3e-3) {
+      sum += s.zones()[1].reaction.z();
+      ++n;
+    }
+  }
+  const double end = s.particles().position[9].z() - s.particles().initialPosition[9].z();
+  EXPECT_NEAR(end, travel + 1e-8, 1e-6 * (travel + 1e-8));
+  EXPECT_DOUBLE_EQ(s.zones()[1].travel.z(), travel);  // no force-driven travel after the switch
+  const double expected = kn * (travel + 1e-8) / 9;
+  EXPECT_NEAR(sum / n, expected, 0.02 * expected);
+}

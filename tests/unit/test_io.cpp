@@ -226,6 +226,22 @@ TEST(Scenario, ZonesWithForceBoxAndStart) {
   EXPECT_NE(errorOf([&] { loadScenario(stops.string()); })
                 .find("key 'loading.zone[1].stroke': end stops limit a force-driven zone"),
             std::string::npos);
+  auto until = writeScenario("zones_until.toml",
+                             "[loading]\ntest = \"zones\"\nduration = 1e-3\n"
+                             "[[loading.zone]]\nname = \"top\"\nface = \"ymax\"\nthickness = 0.01\ncomponents = \"x\"\n"
+                             "force = [0, 0, 0]\nforce_components = \"y\"\nforce_until = 5e-4\n");
+  EXPECT_NE(errorOf([&] { loadScenario(until.string()); })
+                .find("key 'loading.zone[1].force_until': force_until hands a component from the force"),
+            std::string::npos);
+  auto freeTop = writeScenario("zones_free_top.toml",
+                               "[loading]\ntest = \"zones\"\nduration = 1e-3\n"
+                               "[[loading.zone]]\nname = \"top\"\nface = \"ymax\"\nthickness = 0.01\ncomponents = \"y\"\n"
+                               "displacement = [0, 1e-4, 0]\nstart = 5e-4\n"
+                               "force = [0, 0, 0]\nforce_components = \"y\"\nforce_until = 5e-4\n");
+  const ZoneSpec top = loadScenario(freeTop.string()).loading.zones[0];
+  EXPECT_TRUE(top.forceControlled[1]);
+  EXPECT_TRUE(top.imposed[1]);
+  EXPECT_DOUBLE_EQ(top.forceUntil, 5e-4);
 }
 
 TEST(Scenario, FemPartsAndTheirMistakes) {

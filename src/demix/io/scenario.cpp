@@ -435,7 +435,18 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
         spec.forceDuration = z.number("force_ramp", -1, 0, kInf);
         spec.forceStart = z.number("force_start", -1, 0, kInf);
         spec.stroke = z.number("stroke", 0, 0, kInf);
+        // Force first, then imposed motion: Nooru-Mohamed's top frame is free
+        // (zero normal force) while the shear rises, then pulled.
+        spec.forceUntil = z.number("force_until", -1, 0, kInf);
+        bool handed = false;
+        for (int a = 0; a < 3; ++a) handed = handed || (spec.forceControlled[a] && spec.imposed[a]);
+        if (spec.forceUntil >= 0 && !handed)
+          z.fail(el.as_table()->get("force_until"), "force_until",
+                 "force_until hands a component from the force to the imposed motion: list it in both "
+                 "force_components and components");
       }
+      if (!z.has("force") && z.has("force_until"))
+        z.fail(el.as_table()->get("force_until"), "force_until", "force_until ends a zone's force control: give its force too");
       if (!z.has("force") && z.has("stroke"))
         z.fail(el.as_table()->get("stroke"), "stroke", "end stops limit a force-driven zone: give its force too");
       if (const toml::node* wn = el.as_table()->get("within")) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "demix/core/error.hpp"
@@ -39,6 +40,7 @@ Zone makeZone(const ZoneSpec& s, const Particles& p, const TetMesh* mesh) {
   z.forceStart = s.forceStart >= 0 ? s.forceStart : s.start;
   z.duration = s.duration;
   z.stroke = s.stroke;
+  z.forceUntil = s.forceUntil >= 0 ? s.forceUntil : std::numeric_limits<double>::infinity();
   Box3 box;
   for (std::size_t i = 0; i < p.size(); ++i) {
     box.extend(p.position[i] - Vec3::Constant(p.radius[i]));

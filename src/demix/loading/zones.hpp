@@ -30,11 +30,14 @@ struct ZoneSpec {
   std::optional<Box3> within;    ///< keep only DEs whose centre lies in this box
   /// Force control: these components move the zone as one rigid body
   /// driven by `force` s(t) (the ramp of displacement mode, held after it)
-  /// plus the sample's reaction; imposed components are ignored for them.
+  /// plus the sample's reaction; a component also imposed is imposed only
+  /// from forceUntil on.
   std::array<bool, 3> forceControlled{false, false, false};
   Vec3 force{Vec3::Zero()};         ///< [N]
   double forceDuration = -1, forceStart = -1;  ///< the force's own ramp [s]; < 0: the zone's
   double stroke = 0;             ///< end stops at +- stroke of travel for force-driven components [m]; 0: none
+  double forceUntil = -1;        ///< from this time on [s], components both force-driven and imposed follow
+                                 ///< the imposed motion, from where they are; < 0: never
   std::string source;            ///< where it was defined, for messages
 };
 
@@ -55,6 +58,8 @@ struct Zone {
   Vec3 force{Vec3::Zero()};
   double forceDuration = 0, forceStart = 0;
   double stroke = 0;                    ///< end stops of the force-driven travel [m]; 0: none
+  double forceUntil = 0;                ///< force control ends then [s] (infinity: never)
+  std::array<bool, 3> driven{false, false, false};  ///< force-driven in the current step
   double mass = 0;                      ///< of its DEs, for force control [kg]
   Vec3 rigidVelocity{Vec3::Zero()};     ///< force-controlled components, at t - dt/2 [m/s]
   Vec3 travel{Vec3::Zero()};            ///< force-controlled components, from the start [m]

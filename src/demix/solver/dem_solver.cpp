@@ -203,7 +203,9 @@ void DemSolver::prepareZones() {
   for (std::size_t z = 0; z < zones_.size(); ++z) {
     Zone& zone = zones_[z];
     zoneRate_[z] = (zone.profile(time_ + dt_) - zone.profile(time_)) / dt_;
-    if (!zone.anyForceControlled() || !(zone.mass > 0)) continue;
+    for (int a = 0; a < 3; ++a)
+      zone.driven[a] = zone.forceControlled[a] && (!zone.imposed[a] || time_ < zone.forceUntil);
+    if (!(zone.driven[0] || zone.driven[1] || zone.driven[2]) || !(zone.mass > 0)) continue;
     // Force control: the zone as one rigid body, v(t + dt/2) = v(t - dt/2) +
     // dt (load + forces of the sample on it at t) / mass.
     Vec3 r = Vec3::Zero(), F, T;
@@ -213,7 +215,7 @@ void DemSolver::prepareZones() {
         r += F;
       }
     for (int a = 0; a < 3; ++a) {
-      if (!zone.forceControlled[a]) continue;
+      if (!zone.driven[a]) continue;
       double& v = zone.rigidVelocity[a];
       v += dt_ * (zone.force[a] * zone.forceProfile(time_) + r[a]) / zone.mass;
       // An actuator's end stop: the travel stays within +- stroke, and the
@@ -241,7 +243,7 @@ void DemSolver::gatherAndIntegrate() {
       const Zone& zone = zones_[z];
       const Vec3 imposed = zone.motionOf(p_.initialPosition[i]) * zoneRate_[z];
       for (int a = 0; a < 3; ++a) {
-        if (zone.forceControlled[a]) v[a] = zone.rigidVelocity[a];
+        if (zone.driven[a]) v[a] = zone.rigidVelocity[a];
         else if (zone.imposed[a]) v[a] = imposed[a];
       }
     }
@@ -262,11 +264,11 @@ void DemSolver::updateReactions() {
       r += p_.force[i];
       const Vec3 v = zone.motionOf(p_.initialPosition[i]) * zoneRate_[z];
       for (int a = 0; a < 3; ++a)
-        if (!zone.forceControlled[a] && zone.imposed[a]) work_ -= p_.force[i][a] * v[a] * dt_;
+        if (!zone.driven[a] && zone.imposed[a]) work_ -= p_.force[i][a] * v[a] * dt_;
     }
     zone.reaction = -r;
     for (int a = 0; a < 3; ++a)
-      if (zone.forceControlled[a]) work_ += zone.force[a] * zone.forceProfile(time_) * rigid[a] * dt_;
+      if (zone.driven[a]) work_ += zone.force[a] * zone.forceProfile(time_) * rigid[a] * dt_;
   }
 }
 
