@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Identify alpha, beta, gamma and xi for the plate's packing (identify.toml);
 # search the largest shear force Ps the plate holds (phase 1 alone, top
-# held, Ps = 20 to 27.5 kN); run the load paths 4a (Ps = 5 kN), 4b (10 kN)
+# free, Ps = 10 to 27.5 kN); run the load paths 4a (Ps = 5 kN), 4b (10 kN)
 # and 4c (the seed's 27.5 kN, or the largest Ps held here if smaller) with
 # 0.4 mm of top displacement; draw their damage and u_y maps and report
 # where the cracks cross the mid-line.
@@ -25,18 +25,23 @@ variant() {
 }
 
 # Phase 1 alone: Ps up to its value in 1.2 ms, held to 3 ms, the top free in y
-# (zero normal force) throughout.
+# (zero normal force) throughout. Held: the plate is one piece and the shear
+# zone stayed short of its end stops (0.25 mm).
 held=0
-for ps in 20e3 22.5e3 25e3 26.25e3 27.5e3; do
+for ps in 10e3 12.5e3 15e3 17.5e3 20e3 22.5e3 25e3 27.5e3; do
   variant "$ps" "phase 1, Ps = $ps N" 0 | sed -e 's/^duration = 9.5e-3/duration = 3e-3/' -e 's/^force_until = 1.5e-3/force_until = 3e-3/' \
     > "$out/phase1-$ps.toml"
   "$demix" run "$out/phase1-$ps.toml" --set "$cal" --set output.frames=2 -o "$out/phase1-$ps"
-  fragments=$("$py" -c "import json,sys; print(json.load(open(sys.argv[1]))['result']['fragments'])" \
-    "$out/phase1-$ps/summary.json")
-  largest=$("$py" -c "import json,sys; r=json.load(open(sys.argv[1]))['result']; print(r['largest_fragments'][0] / r['particles'])" \
-    "$out/phase1-$ps/summary.json")
-  echo "phase 1, Ps = $ps N: $fragments fragments, largest $largest of the DEs"
-  "$py" -c "import sys; sys.exit(0 if float(sys.argv[1]) > 0.95 else 1)" "$largest" || break
+  "$py" - "$out/phase1-$ps/summary.json" "$ps" <<'EOF' || break
+import json, sys
+r = json.load(open(sys.argv[1]))["result"]
+share = r["largest_fragments"][0] / r["particles"]
+travel = next(abs(z["force_travel"][0]) for z in r["zones"] if z["name"] == "left_upper")
+held = share >= 0.95 and travel < 2e-4
+print(f"phase 1, Ps = {sys.argv[2]} N: {r['fragments']} fragments, the largest {share:.3f} of the DEs; "
+      f"shear travel {1e3 * travel:.3f} mm: {'held' if held else 'failed'}")
+sys.exit(0 if held else 1)
+EOF
   held=$ps
 done
 echo "largest Ps held: $held N"
