@@ -270,19 +270,43 @@ TEST_F(Cli, BrazilianStageIdentifiesT) {
 TEST_F(Cli, NooruMohamedCracksStartAtBothNotches) {
   // Validation case 3 at CI size: the bundled path 4a (Ps = 5 kN, then the
   // top pulled up 0.15 mm) on a coarse packing (Rmax 9 mm, about 2,700 DEs).
-  // The shear force is carried (the seed's plate holds up to 27.5 kN), and
-  // the damage grows from both notch tips (y = 100 mm, x = 25 and 175 mm),
-  // as in the seed's Figs. 14 and 16: scripts/crack_paths.py, following the
-  // damage from each tip, finds a band there before the plate falls apart.
+  // The shear force is carried through phase 1 (the seed's plate holds up
+  // to 27.5 kN) with the top free, and the damage grows from both notch tips
+  // (y = 100 mm, x = 25 and 175 mm), as in the seed's Figs. 14 and 16:
+  // scripts/crack_paths.py, following the damage from each tip, finds a band
+  // there before the plate falls apart. Once it does, the shear zone stops at
+  // its end stops (0.25 mm) instead of flying off.
   const std::string scenario = DEMIX_SOURCE_DIR "/examples/10-nooru-mohamed/scenario.toml";
   CommandResult r = demix("run '" + scenario +
                           "' --set packing.rmin=0.003 --set packing.rmax=0.009 --set geometry.element_size=0.035 "
                           "--set material.alpha=3.79 --set material.beta=2.77 --set material.gamma=2.77 "
                           "--set output.frames=3 -o out");
   ASSERT_EQ(r.status, 0) << r.err;
+  // Ps and the normal force at the end of phase 1 (1.3 to 1.5 ms), from series.csv.
+  std::ifstream csv(dir_ / "out/series.csv");
+  std::string line, name;
+  std::getline(csv, line);
+  std::istringstream head(line);
+  int shear = -1, normal = -1;
+  for (int k = 0; std::getline(head, name, ','); ++k) {
+    if (name == "left_upper_fx") shear = k;
+    if (name == "top_fy") normal = k;
+  }
+  ASSERT_TRUE(shear >= 0 && normal >= 0) << "series.csv lacks left_upper_fx or top_fy";
+  double ps = 0, pt = 0;
+  int n = 0;
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::istringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+    if (v[0] >= 1.3e-3 && v[0] <= 1.5e-3) ps += v[shear], pt += v[normal], ++n;
+  }
+  ASSERT_GT(n, 0);
+  EXPECT_NEAR(ps / n, 5e3, 0.02 * 5e3);
+  EXPECT_NEAR(pt / n, 0.0, 0.02 * 5e3);  // the top is free in phase 1: no normal force
   auto j = nlohmann::json::parse(std::ifstream(dir_ / "out/summary.json"));
   for (const auto& z : j["result"]["zones"])
-    if (z["name"] == "left_upper") EXPECT_NEAR(z["reaction"][0].get<double>(), 5e3, 0.05 * 5e3);
+    if (z["name"] == "left_upper") EXPECT_LE(std::abs(z["force_travel"][0].get<double>()), 2.5e-4 * (1 + 1e-9));
   const std::string script = DEMIX_SOURCE_DIR "/scripts/crack_paths.py";
   ASSERT_EQ(std::system(("cd '" + dir_.string() + "' && /usr/bin/python3 '" + script + "' out > cracks.txt").c_str()), 0);
   auto c = nlohmann::json::parse(std::ifstream(dir_ / "out/cracks.json"));
