@@ -73,7 +73,6 @@ struct Zone {
   double profile(double t) const;
   /// s(t) of displacement mode, for the force of force-controlled components.
   double forceProfile(double t) const;
-  bool anyForceControlled() const { return forceControlled[0] || forceControlled[1] || forceControlled[2]; }
 };
 
 /// Select the DEs of a zone. Throws InputError naming the zone if it selects none.
