@@ -5,7 +5,7 @@
 # and 4c (the seed's 27.5 kN, or the largest Ps held here if smaller) with
 # 0.4 mm of top displacement; draw their damage and u_y maps and report
 # where the cracks cross the mid-line.
-# About half an hour on 2 cores. Writes results/10-nooru-mohamed/.
+# About 20 minutes on 2 cores. Writes results/10-nooru-mohamed/.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 out="$root/results/10-nooru-mohamed"
