@@ -1,6 +1,8 @@
 // The concrete link law, branch by branch, and the fragment detector.
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <memory>
 #include <numbers>
 
 #include "demix/analysis/fragments.hpp"
@@ -277,108 +279,97 @@ TEST(StrainRate, AFastPullBreaksAtAHigherForce) {
   EXPECT_NEAR(peakAt(1e-3, true), ft, 0.01 * ft);  // 0.5 /s: below the threshold
 }
 
-TEST(ForceControl, AColumnCarriesTheForceItWasGiven) {
-  // A linked column of 10 spheres, base held; the head zone is pulled by
-  // 1 N along z, force-controlled, after a smooth ramp: the head settles
-  // where the links carry 1 N (the static solution), within 2 %.
+namespace {
+
+// A linked column of 10 spheres along z (R = 1 mm, 2 mm apart: nine links of
+// stiffness kn in series), the base zone held, the head zone pulled by 1 N
+// along z, force-controlled after a smooth 0.5 ms ramp. `adjust` changes the
+// head zone before the solver is built.
+struct PulledColumn {
+  double kn = 0;
+  ZoneSpec head;
+  std::unique_ptr<DemSolver> solver;
+  double headRise() const { return solver->particles().position[9].z() - solver->particles().initialPosition[9].z(); }
+};
+
+PulledColumn pulledColumn(const std::function<void(ZoneSpec& head, double kn)>& adjust = {}) {
   Assembly a;
   for (int k = 0; k < 10; ++k) a.add(Vec3(0, 0, 2e-3 * k), 1e-3, 1);
   Particles p = Particles::fromAssembly(a, 2400);
   CohesiveLinks l = createLinks(p, 1.01, {30e9, 0.2, 4.0, 1.0, 1.0});
-  const double kn = l.state[0].kn;
-  ZoneSpec base, head;
+  PulledColumn c;
+  c.kn = l.state[0].kn;
+  ZoneSpec base;
   base.name = "base";
   base.face = "zmin";
   base.thickness = 1.5e-3;
-  head.name = "head";
-  head.face = "zmax";
-  head.thickness = 1.5e-3;
-  head.forceControlled = {false, false, true};
-  head.imposed = {true, true, false};
-  head.force = Vec3(0, 0, 1.0);  // pulls
-  head.duration = 5e-4;
-  std::vector<Zone> zones{makeZone(base, p, nullptr), makeZone(head, p, nullptr)};
-  const double dt = 0.2 * std::sqrt(p.mass[0] / kn);
-  DemSolver s(std::move(p), std::move(l), std::move(zones), dt);
+  c.head.name = "head";
+  c.head.face = "zmax";
+  c.head.thickness = 1.5e-3;
+  c.head.forceControlled = {false, false, true};
+  c.head.imposed = {true, true, false};
+  c.head.force = Vec3(0, 0, 1.0);  // pulls
+  c.head.duration = 5e-4;
+  if (adjust) adjust(c.head, c.kn);
+  std::vector<Zone> zones{makeZone(base, p, nullptr), makeZone(c.head, p, nullptr)};
+  const double dt = 0.2 * std::sqrt(p.mass[0] / c.kn);
+  c.solver = std::make_unique<DemSolver>(std::move(p), std::move(l), std::move(zones), dt);
+  return c;
+}
+
+}  // namespace
+
+TEST(ForceControl, AColumnCarriesTheForceItWasGiven) {
+  // The head settles where the links carry 1 N (the static solution),
+  // within 2 %.
+  PulledColumn c = pulledColumn();
+  DemSolver& s = *c.solver;
   double sum = 0;
   int n = 0;
   while (s.time() < 2e-3) {
     s.step();
     if (s.time() > 1e-3) {  // average the small oscillation left by the ramp
-      sum += s.particles().position[9].z() - s.particles().initialPosition[9].z();
+      sum += c.headRise();
       ++n;
     }
   }
-  const double expected = 9 * 1.0 / kn;  // nine links in series
+  const double expected = 9 * 1.0 / c.kn;  // nine links in series
   EXPECT_NEAR(sum / n, expected, 0.02 * expected);
 }
 
 TEST(ForceControl, AnEndStopHoldsTheZoneAtItsStroke) {
-  // The column above, its head pulled by 1 N, but end stops at half the
-  // travel 1 N needs: the head stops at the stroke and stays there, and the
-  // column carries what that stretch gives, kn stroke / 9 (0.5 N), not 1 N.
-  Assembly a;
-  for (int k = 0; k < 10; ++k) a.add(Vec3(0, 0, 2e-3 * k), 1e-3, 1);
-  Particles p = Particles::fromAssembly(a, 2400);
-  CohesiveLinks l = createLinks(p, 1.01, {30e9, 0.2, 4.0, 1.0, 1.0});
-  const double kn = l.state[0].kn;
-  ZoneSpec base, head;
-  base.name = "base";
-  base.face = "zmin";
-  base.thickness = 1.5e-3;
-  head.name = "head";
-  head.face = "zmax";
-  head.thickness = 1.5e-3;
-  head.forceControlled = {false, false, true};
-  head.imposed = {true, true, false};
-  head.force = Vec3(0, 0, 1.0);
-  head.duration = 5e-4;
-  head.stroke = 0.5 * 9 * 1.0 / kn;
-  std::vector<Zone> zones{makeZone(base, p, nullptr), makeZone(head, p, nullptr)};
-  const double dt = 0.2 * std::sqrt(p.mass[0] / kn);
-  DemSolver s(std::move(p), std::move(l), std::move(zones), dt);
+  // End stops at half the travel 1 N needs: the head stops at the stroke and
+  // stays there, and the column carries what that stretch gives,
+  // kn stroke / 9 (0.5 N), not 1 N.
+  PulledColumn c = pulledColumn([](ZoneSpec& head, double kn) { head.stroke = 0.5 * 9 * 1.0 / kn; });
+  DemSolver& s = *c.solver;
   double most = 0;
   while (s.time() < 2e-3) {
     s.step();
-    most = std::max(most, s.particles().position[9].z() - s.particles().initialPosition[9].z());
+    most = std::max(most, c.headRise());
   }
-  EXPECT_NEAR(most, head.stroke, 1e-6 * head.stroke);  // never past the stop (to the rounding of positions)
-  EXPECT_NEAR(s.zones()[1].travel.z(), head.stroke, 1e-9 * head.stroke);
+  EXPECT_NEAR(most, c.head.stroke, 1e-6 * c.head.stroke);  // never past the stop (to the rounding of positions)
+  EXPECT_NEAR(s.zones()[1].travel.z(), c.head.stroke, 1e-9 * c.head.stroke);
   EXPECT_NEAR(s.zones()[1].reaction.z(), 0.5, 0.02 * 0.5);  // force on the sample
 }
 
 TEST(ForceControl, AfterForceUntilTheZoneFollowsItsImposedMotion) {
-  // The column above, its head pulled by 1 N until 2 ms, then imposed: a
-  // further 1e-8 m along z from 2 ms on. The head keeps the travel the force
-  // gave it and adds the imposed one; the column then carries
-  // kn (travel + 1e-8) / 9.
-  Assembly a;
-  for (int k = 0; k < 10; ++k) a.add(Vec3(0, 0, 2e-3 * k), 1e-3, 1);
-  Particles p = Particles::fromAssembly(a, 2400);
-  CohesiveLinks l = createLinks(p, 1.01, {30e9, 0.2, 4.0, 1.0, 1.0});
-  const double kn = l.state[0].kn;
-  ZoneSpec base, head;
-  base.name = "base";
-  base.face = "zmin";
-  base.thickness = 1.5e-3;
-  head.name = "head";
-  head.face = "zmax";
-  head.thickness = 1.5e-3;
-  head.forceControlled = {false, false, true};
-  head.imposed = {true, true, true};
-  head.force = Vec3(0, 0, 1.0);
-  head.forceStart = 0;
-  head.forceDuration = 5e-4;
-  head.forceUntil = 2e-3;
-  head.displacement = Vec3(0, 0, 1e-8);
-  head.start = 2e-3;
-  head.duration = 5e-4;
-  std::vector<Zone> zones{makeZone(base, p, nullptr), makeZone(head, p, nullptr)};
-  const double dt = 0.2 * std::sqrt(p.mass[0] / kn);
-  DemSolver s(std::move(p), std::move(l), std::move(zones), dt);
+  // The head pulled by 1 N until 2 ms, then imposed: a further 1e-8 m along
+  // z from 2 ms on. The head keeps the travel the force gave it and adds the
+  // imposed one; the column then carries kn (travel + 1e-8) / 9.
+  PulledColumn c = pulledColumn([](ZoneSpec& head, double) {
+    head.imposed = {true, true, true};
+    head.forceStart = 0;
+    head.forceDuration = 5e-4;
+    head.forceUntil = 2e-3;
+    head.displacement = Vec3(0, 0, 1e-8);
+    head.start = 2e-3;
+  });
+  DemSolver& s = *c.solver;
   while (s.time() < 2e-3) s.step();
   const double travel = s.zones()[1].travel.z();
-  EXPECT_NEAR(travel, 9 / kn, 0.1 * 9 / kn);  // about where 1 N holds it
+  // About where 1 N holds it: 9 / kn, give or take the ramp's oscillation.
+  EXPECT_NEAR(travel, 9 / c.kn, 0.1 * 9 / c.kn);
   double sum = 0;
   int n = 0;
   while (s.time() < 4e-3) {
@@ -388,9 +379,8 @@ TEST(ForceControl, AfterForceUntilTheZoneFollowsItsImposedMotion) {
       ++n;
     }
   }
-  const double end = s.particles().position[9].z() - s.particles().initialPosition[9].z();
-  EXPECT_NEAR(end, travel + 1e-8, 1e-6 * (travel + 1e-8));
+  EXPECT_NEAR(c.headRise(), travel + 1e-8, 1e-6 * (travel + 1e-8));
   EXPECT_DOUBLE_EQ(s.zones()[1].travel.z(), travel);  // no force-driven travel after the switch
-  const double expected = kn * (travel + 1e-8) / 9;
+  const double expected = c.kn * (travel + 1e-8) / 9;
   EXPECT_NEAR(sum / n, expected, 0.02 * expected);
 }

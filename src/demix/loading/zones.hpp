@@ -2,6 +2,7 @@
 // Imposed motion on named zones of discrete elements: a slab along a face
 // of the sample, or a mesh physical group. Components not imposed stay free.
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,7 +59,7 @@ struct Zone {
   Vec3 force{Vec3::Zero()};
   double forceDuration = 0, forceStart = 0;
   double stroke = 0;                    ///< end stops of the force-driven travel [m]; 0: none
-  double forceUntil = 0;                ///< force control ends then [s] (infinity: never)
+  double forceUntil = std::numeric_limits<double>::infinity();  ///< force control of imposed components ends then [s]
   std::array<bool, 3> driven{false, false, false};  ///< force-driven in the current step
   double mass = 0;                      ///< of its DEs, for force control [kg]
   Vec3 rigidVelocity{Vec3::Zero()};     ///< force-controlled components, at t - dt/2 [m/s]
