@@ -5,12 +5,16 @@ from its notch tip towards the other side, through the thickness.
 In every 10 mm column of x, the crack's y is the damage-weighted mean y of
 the damaged DEs (damage >= THRESHOLD) within 15 mm of its y in the previous
 column. The left crack starts at the left notch tip, the right one at the
-right tip. Reported: both paths, and where each crosses the mid-line x = W/2.
+right tip. Reported: both paths, where each ends and how steeply it runs
+from its tip to there, and where each crosses the mid-line x = W/2.
 
-The frame read is the last one in which the plate is still one piece (its
-largest fragment holds 95 % of the DEs or more): once it falls apart, the
-shear force, applied as a force, throws the loose part away, and the map
-shows where the pieces flew, not where the cracks ran.
+The frame read is the last one in which the plate still holds the shear
+force: it is one piece (its largest fragment holds 95 % of the DEs or
+more) and its loaded side (x < NOTCH_DEPTH / 2, y > HEIGHT / 2) has moved
+less than 0.2 mm in x, short of its end stops, as examples/10's run.sh
+asks of phase 1. Past that the plate no longer carries Ps: the loaded part
+slides, or flies off, and the map shows how it came apart, not the crack
+paths of the load path.
 
 usage: crack_paths.py RESULT_DIR [WIDTH HEIGHT NOTCH_DEPTH THRESHOLD]
        (defaults 0.2 0.2 0.025 0.3; lengths in m); writes RESULT_DIR/cracks.json
@@ -46,6 +50,17 @@ def crossing(path, x_mid):
     return None
 
 
+SLID = 2e-4  # [m] travel of the loaded side past which the plate has let Ps go
+
+
+def inclination(path, start_x, start_y):
+    """Angle [deg] of the chord from the notch tip to the crack's end; > 0 upwards."""
+    if not path:
+        return None
+    dx, dy = abs(path[-1][0] - start_x), path[-1][1] - start_y
+    return float(np.degrees(np.arctan2(dy, dx)))
+
+
 def main(result: Path, width: float, height: float, notch: float, threshold: float) -> None:
     frames = sorted((result / "frames").glob("spheres_*.vtu"))
     times = {Path(d.get("file")).name: float(d.get("timestep"))
@@ -56,10 +71,13 @@ def main(result: Path, width: float, height: float, notch: float, threshold: flo
         r.Update()
         g = r.GetOutput()
         pd = g.GetPointData()
+        u = vtk_to_numpy(pd.GetArray("displacement"))
+        x0 = vtk_to_numpy(g.GetPoints().GetData()) - u
+        side = (x0[:, 0] < 0.5 * notch) & (x0[:, 1] > 0.5 * height)
+        slid = float(np.abs(u[side, 0]).mean())
         whole = float(np.mean(vtk_to_numpy(pd.GetArray("fragment")) == 0))
-        if whole >= 0.95:
+        if whole >= 0.95 and slid < SLID:
             break
-    x0 = vtk_to_numpy(g.GetPoints().GetData()) - vtk_to_numpy(pd.GetArray("displacement"))
     damage = vtk_to_numpy(pd.GetArray("damage"))
     w = np.where(damage >= threshold, damage, 0.0)
     x, y = x0[:, 0], x0[:, 1]
@@ -69,19 +87,24 @@ def main(result: Path, width: float, height: float, notch: float, threshold: flo
         "frame": frame.name,
         "time": times.get(frame.name),
         "largest_fragment_share": whole,
+        "loaded_side_travel": slid,
         "last_frame": frames[-1].name,
         "threshold": threshold,
         "left_crack": left,
         "right_crack": right,
         "left_at_mid_line_y": crossing(left, 0.5 * width),
         "right_at_mid_line_y": crossing(right, 0.5 * width),
+        "left_inclination_deg": inclination(left, notch, 0.5 * height),
+        "right_inclination_deg": inclination(right, width - notch, 0.5 * height),
     }
     (result / "cracks.json").write_text(json.dumps(out, indent=2) + "\n")
     fmt = lambda v: "not reached" if v is None else f"y = {1e3 * v:.1f} mm"
-    reach = lambda p: f"{1e3 * p[-1][0]:.0f} mm" if p else "-"
-    print(f"{frame.name} (t = {1e3 * out['time']:.2f} ms, largest fragment {100 * whole:.0f} % of the DEs): "
-          f"left crack to x = {reach(left)}, at the mid-line {fmt(out['left_at_mid_line_y'])}; "
-          f"right crack to x = {reach(right)}, at the mid-line {fmt(out['right_at_mid_line_y'])}")
+    def end(p, angle):
+        return f"to ({1e3 * p[-1][0]:.0f}, {1e3 * p[-1][1]:.0f}) mm, {angle:+.0f} deg" if p else "none"
+    print(f"{frame.name} (t = {1e3 * out['time']:.2f} ms, largest fragment {100 * whole:.0f} % of the DEs, "
+          f"loaded side moved {1e3 * slid:.3f} mm): "
+          f"left crack {end(left, out['left_inclination_deg'])}, at the mid-line {fmt(out['left_at_mid_line_y'])}; "
+          f"right crack {end(right, out['right_inclination_deg'])}, at the mid-line {fmt(out['right_at_mid_line_y'])}")
 
 
 if __name__ == "__main__":

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Identify alpha, beta, gamma and xi for the plate's packing (identify.toml);
 # search the largest shear force Ps the plate holds (phase 1 alone, top
-# free, Ps = 10 to 27.5 kN); run the load paths 4a (Ps = 5 kN), 4b (10 kN)
-# and 4c (the seed's 27.5 kN, or the largest Ps held here if smaller) with
-# 0.4 mm of top displacement; draw their damage and u_y maps and report
-# where the cracks cross the mid-line.
-# About 20 minutes on 2 cores. Writes results/10-nooru-mohamed/.
+# free, Ps = 10 to 27.5 kN, to 0.625 kN); run the load paths 4a (Ps = 5 kN),
+# 4b (10 kN) and 4c (the seed's 27.5 kN, or the largest Ps held here if
+# smaller) with 0.4 mm of top displacement; report where the cracks run
+# (scripts/crack_paths.py) and draw their damage and u_y maps, both in the
+# last frame in which the plate still holds Ps.
+# About 21 minutes on 2 cores. Writes results/10-nooru-mohamed/.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 out="$root/results/10-nooru-mohamed"
@@ -24,15 +25,14 @@ variant() {
     -e 's/^ramp = 3e-3/ramp = 8e-3/' -e 's/^duration = 4.5e-3/duration = 9.5e-3/' "$here/scenario.toml"
 }
 
-# Phase 1 alone: Ps up to its value in 1.2 ms, held to 3 ms, the top free in y
+# Phase 1 alone: Ps up to $1 [N] in 1.2 ms, held to 3 ms, the top free in y
 # (zero normal force) throughout. Held: the plate is one piece and the shear
 # zone stayed short of its end stops (0.25 mm).
-held=0
-for ps in 10e3 12.5e3 15e3 17.5e3 20e3 22.5e3 25e3 27.5e3; do
-  variant "$ps" "phase 1, Ps = $ps N" 0 | sed -e 's/^duration = 9.5e-3/duration = 3e-3/' -e 's/^force_until = 1.5e-3/force_until = 3e-3/' \
-    > "$out/phase1-$ps.toml"
-  "$demix" run "$out/phase1-$ps.toml" --set "$cal" --set output.frames=2 -o "$out/phase1-$ps"
-  "$py" - "$out/phase1-$ps/summary.json" "$ps" <<'EOF' || break
+phase1() {
+  variant "$1" "phase 1, Ps = $1 N" 0 | sed -e 's/^duration = 9.5e-3/duration = 3e-3/' -e 's/^force_until = 1.5e-3/force_until = 3e-3/' \
+    > "$out/phase1-$1.toml"
+  "$demix" run "$out/phase1-$1.toml" --set "$cal" --set output.frames=2 -o "$out/phase1-$1"
+  "$py" - "$out/phase1-$1/summary.json" "$1" <<'EOF'
 import json, sys
 r = json.load(open(sys.argv[1]))["result"]
 share = r["largest_fragments"][0] / r["particles"]
@@ -42,16 +42,33 @@ print(f"phase 1, Ps = {sys.argv[2]} N: {r['fragments']} fragments, the largest {
       f"shear travel {1e3 * travel:.3f} mm: {'held' if held else 'failed'}")
 sys.exit(0 if held else 1)
 EOF
+}
+
+# The largest Ps held: steps of 2.5 kN up to the seed's 27.5 kN, then two
+# halvings of the step between the last force held and the first that failed.
+held=0 failed=0
+for ps in 10000 12500 15000 17500 20000 22500 25000 27500; do
+  phase1 "$ps" || { failed=$ps; break; }
   held=$ps
 done
-echo "largest Ps held: $held N"
 [[ "$held" != 0 ]] || { echo "the plate holds none of the forces tried" >&2; exit 1; }
+if [[ "$failed" != 0 ]]; then
+  for _ in 1 2; do
+    mid=$(( (held + failed) / 2 ))
+    if phase1 "$mid"; then held=$mid; else failed=$mid; fi
+  done
+  echo "largest Ps held: $held N (fails at $failed N)"
+else
+  echo "largest Ps held: $held N (all forces tried held)"
+fi
 
 variant 5e3 "path 4a (Ps = 5 kN)" 4e-4 > "$out/scenario-4a.toml"
 variant 10e3 "path 4b (Ps = 10 kN)" 4e-4 > "$out/scenario-4b.toml"
 variant "$held" "path 4c (Ps = $held N, the largest held)" 4e-4 > "$out/scenario-4c.toml"
 for p in 4a 4b 4c; do
   "$demix" run "$out/scenario-$p.toml" --set "$cal" --set output.frames=20 -o "$out/$p"
-  "$py" "$root/scripts/plot_damage.py" "$out/$p" 0.025 "$out/$p/damage.png"
   "$py" "$root/scripts/crack_paths.py" "$out/$p"
+  # Drawn at the frame the crack paths were read from: the last that still holds Ps.
+  frame=$("$py" -c 'import json, sys; print(int(json.load(open(sys.argv[1]))["frame"][8:13]))' "$out/$p/cracks.json")
+  "$py" "$root/scripts/plot_damage.py" "$out/$p" 0.025 "$out/$p/damage.png" "$frame"
 done
