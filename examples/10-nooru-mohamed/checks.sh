@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# What sets the largest Ps (docs/fracture.md, case 3): phase-1 variants of
+# scenario.toml with the identification of run.sh (run it first).
+#  1. the shear side's displacement imposed (0.12 mm over 4 ms): the peak Ps;
+#  2. Ps = 20 kN raised in 3.6 ms instead of 1.2 ms;
+#  3. Ps = 20 kN through the L-shaped frames (frames.toml);
+#  4. Ps = 20 kN with C0 = 11.3 MPa;
+#  5. the top held in y (the seed's zones with imposed displacement):
+#     Ps = 26.25 and 27.5 kN, then path 4c at 26.25 kN;
+#  6. the compressive strength of a cube of the plate's packing at
+#     C0 = 6, 11.3 and 20 MPa.
+# About 16 minutes on 2 cores. Writes results/10-nooru-mohamed/checks/.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+here="$root/examples/10-nooru-mohamed"
+out="$root/results/10-nooru-mohamed/checks"
+py="${DEMIX_PYTHON:-/usr/bin/python3}"
+demix="$root/build/demix"
+calfile="$root/results/10-nooru-mohamed/identification/calibration.toml"
+[[ -f "$calfile" ]] || { echo "$calfile is missing: run examples/10-nooru-mohamed/run.sh first" >&2; exit 1; }
+cal="material.calibration=\"$calfile\""
+mkdir -p "$out"
+
+# Phase 1 alone (3 ms, the top free) at shear force $1 [N], from scenario.toml.
+phase1() {
+  sed -e "s/force = \[5e3, 0, 0\]/force = [$1, 0, 0]/" -e 's/^duration = 4.5e-3/duration = 3e-3/' \
+    -e 's/^force_until = 1.5e-3/force_until = 3e-3/' -e 's/^start = 1.5e-3/start = 3e-3/' "$here/scenario.toml"
+}
+# The result of run $1: fragments, the shear side's travel, the top's lift, the peak Ps.
+report() {
+  "$py" - "$out/$1" <<'EOF'
+import csv, json, sys
+d = sys.argv[1]
+name = d.rsplit("/", 1)[1]
+r = json.load(open(d + "/summary.json"))["result"]
+if "peak_stress" in r:
+    print(f"{name}: compressive strength {-r['peak_stress'] / 1e6:.1f} MPa")
+    sys.exit(0)
+z = {z["name"]: z["force_travel"] for z in r["zones"]}
+rows = list(csv.DictReader(open(d + "/series.csv")))
+key = "left_upper_fx" if "left_upper" in z else "upper_frame_fx"
+side = z["left_upper"] if "left_upper" in z else z["upper_frame"]
+lift = (z["top"] if "top" in z else side)[1]
+line = (f"{name}: {r['fragments']} fragments, the largest {r['largest_fragments'][0] / r['particles']:.3f} of the DEs; "
+        f"peak Ps {max(float(x[key]) for x in rows) / 1e3:.2f} kN; shear travel {1e3 * abs(side[0]):.3f} mm; "
+        f"top lift {1e3 * lift:.3f} mm")
+print(line)
+EOF
+}
+run() { "$demix" run "$2" --set "$cal" --set output.frames="${3:-2}" -o "$out/$1" > "$out/$1.log"; report "$1"; }
+
+# 1. Displacement-controlled shear.
+phase1 5e3 | sed -e 's/^duration = 3e-3/duration = 4e-3/' -e 's/^force_until = 3e-3/force_until = 4e-3/' \
+  -e 's/^start = 3e-3/start = 4e-3/' -e 's/^force = \[5e3, 0, 0\]/displacement = [1.2e-4, 0, 0]/' \
+  -e 's/^ramp = 1.2e-3/ramp = 4e-3/' -e '/^stroke = /d' > "$out/displacement.toml"
+run displacement "$out/displacement.toml" 8
+# 2. A three times slower rise of Ps.
+phase1 20e3 | sed -e 's/^ramp = 1.2e-3/ramp = 3.6e-3/' -e 's/^duration = 3e-3/duration = 5e-3/' \
+  -e 's/^force_until = 3e-3/force_until = 5e-3/' -e 's/^start = 3e-3/start = 5e-3/' > "$out/slow-20kN.toml"
+run slow-20kN "$out/slow-20kN.toml"
+# 3. The L-shaped frames.
+sed -e "s/force = \[5e3, 0, 0\]/force = [20e3, 0, 0]/" -e 's/^duration = 9.5e-3/duration = 3e-3/' \
+  -e 's/^force_until = 1.5e-3/force_until = 3e-3/' -e 's/^start = 1.5e-3/start = 3e-3/' "$here/frames.toml" > "$out/frames-20kN.toml"
+run frames-20kN "$out/frames-20kN.toml"
+# 4. A larger cohesion.
+phase1 20e3 | sed -e 's/^cohesion = 6e6/cohesion = 11.3e6/' > "$out/c0-11.3-20kN.toml"
+run c0-11.3-20kN "$out/c0-11.3-20kN.toml"
+# 5. The top held in y while Ps rises; then path 4c from there.
+held_top() { sed -e '/^force = \[0, 0, 0\]/d' -e '/^force_components = "y"/d' -e '/^force_until/d'; }
+for ps in 26.25e3 27.5e3; do
+  phase1 "$ps" | held_top > "$out/held-top-$ps.toml"
+  run "held-top-$ps" "$out/held-top-$ps.toml"
+done
+sed -e "s/force = \[5e3, 0, 0\]/force = [26.25e3, 0, 0]/" -e 's/displacement = \[0, 1.5e-4, 0\]/displacement = [0, 4e-4, 0]/' \
+  -e 's/^ramp = 3e-3/ramp = 8e-3/' -e 's/^duration = 4.5e-3/duration = 9.5e-3/' "$here/scenario.toml" | held_top > "$out/held-top-4c.toml"
+run held-top-4c "$out/held-top-4c.toml" 20
+"$py" "$root/scripts/crack_paths.py" "$out/held-top-4c"
+# 6. Compressive strength of the plate's concrete (identify.toml's cube, to failure).
+sed -e 's/^strain = 1e-4/strain = 4e-3/' -e 's/^transits = 20/transits = 60/' -e '/^\[calibration\]/,/^fracture_strain/d' \
+  "$here/identify.toml" > "$out/compression.toml"
+for c0 in 6e6 11.3e6 20e6; do
+  "$demix" run "$out/compression.toml" --set "$cal" --set material.cohesion="$c0" --set output.frames=2 \
+    -o "$out/compression-C0-$c0" > "$out/compression-C0-$c0.log"
+  report "compression-C0-$c0"
+done
