@@ -5,8 +5,9 @@ from its notch tip towards the other side, through the thickness.
 In every 10 mm column of x, the crack's y is the damage-weighted mean y of
 the damaged DEs (damage >= THRESHOLD) within 15 mm of its y in the previous
 column. The left crack starts at the left notch tip, the right one at the
-right tip. Reported: both paths, where each ends and how steeply it runs
-from its tip to there, and where each crosses the mid-line x = W/2.
+right tip. Reported: both paths, how steeply each leaves its tip (a line
+fitted over its first 60 mm), where the band followed ends, and where each
+crosses the mid-line x = W/2.
 
 The frame read is the last one in which the plate still holds the shear
 force: it is one piece (its largest fragment holds 95 % of the DEs or
@@ -53,12 +54,13 @@ def crossing(path, x_mid):
 SLID = 2e-4  # [m] travel of the loaded side past which the plate has let Ps go
 
 
-def inclination(path, start_x, start_y):
-    """Angle [deg] of the chord from the notch tip to the crack's end; > 0 upwards."""
-    if not path:
+def inclination(path, start_x, reach=0.06):
+    """How steeply a crack leaves its notch [deg, > 0 upwards]: the slope of a
+    straight line fitted to its points within REACH of the tip in x."""
+    near = [(abs(px - start_x), py) for px, py in path if abs(px - start_x) <= reach]
+    if len(near) < 2:
         return None
-    dx, dy = abs(path[-1][0] - start_x), path[-1][1] - start_y
-    return float(np.degrees(np.arctan2(dy, dx)))
+    return float(np.degrees(np.arctan(np.polyfit(*zip(*near), 1)[0])))
 
 
 def main(result: Path, width: float, height: float, notch: float, threshold: float) -> None:
@@ -94,13 +96,14 @@ def main(result: Path, width: float, height: float, notch: float, threshold: flo
         "right_crack": right,
         "left_at_mid_line_y": crossing(left, 0.5 * width),
         "right_at_mid_line_y": crossing(right, 0.5 * width),
-        "left_inclination_deg": inclination(left, notch, 0.5 * height),
-        "right_inclination_deg": inclination(right, width - notch, 0.5 * height),
+        "left_inclination_deg": inclination(left, notch),
+        "right_inclination_deg": inclination(right, width - notch),
     }
     (result / "cracks.json").write_text(json.dumps(out, indent=2) + "\n")
     fmt = lambda v: "not reached" if v is None else f"y = {1e3 * v:.1f} mm"
     def end(p, angle):
-        return f"to ({1e3 * p[-1][0]:.0f}, {1e3 * p[-1][1]:.0f}) mm, {angle:+.0f} deg" if p else "none"
+        slope = "" if angle is None else f"leaves the tip at {angle:+.0f} deg, "
+        return f"{slope}followed to ({1e3 * p[-1][0]:.0f}, {1e3 * p[-1][1]:.0f}) mm" if p else "none"
     print(f"{frame.name} (t = {1e3 * out['time']:.2f} ms, largest fragment {100 * whole:.0f} % of the DEs, "
           f"loaded side moved {1e3 * slid:.3f} mm): "
           f"left crack {end(left, out['left_inclination_deg'])}, at the mid-line {fmt(out['left_at_mid_line_y'])}; "
