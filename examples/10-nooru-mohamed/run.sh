@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# Identify alpha, beta, gamma and xi for the plate's packing (identify.toml);
+# Identify alpha, beta, gamma and xi for the plate's packing (identify.toml),
+# then xi again on the notched plate in pure tension (tension.toml);
 # search the largest shear force Ps the plate holds (phase 1 alone, top
-# free, Ps = 10 to 27.5 kN, to 0.625 kN); run the load paths 4a (Ps = 5 kN),
+# free, Ps = 10 to 35 kN, to 0.625 kN); run the load paths 4a (Ps = 5 kN),
 # 4b (10 kN) and 4c (the seed's 27.5 kN, or the largest Ps held here if
 # smaller) with 0.4 mm of top displacement; report where the cracks run
 # (scripts/crack_paths.py) and draw their damage and u_y maps, both in the
 # last frame in which the plate still holds Ps.
-# About 21 minutes on 2 cores. Writes results/10-nooru-mohamed/.
+# About 30 minutes on 2 cores. Writes results/10-nooru-mohamed/.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 out="$root/results/10-nooru-mohamed"
@@ -16,7 +17,49 @@ demix="$root/build/demix"
 mkdir -p "$out"
 [[ "$out/identification/calibration.toml" -nt "$here/identify.toml" ]] ||
   "$demix" calibrate "$here/identify.toml" -o "$out/identification"
-cal="material.calibration=\"$out/identification/calibration.toml\""
+
+# xi again, on the notched plate in pure tension (tension.toml): the cube's
+# xi dissipates the target G_F only by cracking diffusely before one crack
+# forms; through the plate's ligament it gives much less (docs/fracture.md).
+notched="$out/identification/calibration-notched.toml"
+[[ "$notched" -nt "$out/identification/calibration.toml" && "$notched" -nt "$here/tension.toml" ]] ||
+  "$py" - "$demix" "$here/tension.toml" "$out/identification" <<'EOF'
+import csv, math, re, subprocess, sys
+demix, scenario, ident = sys.argv[1:4]
+TARGET, TOLERANCE, LIGAMENT = 110.0, 0.05, 0.150 * 0.050  # J/m^2 as identify.toml, -, m^2
+cube = open(f"{ident}/calibration.toml").read()
+softening = re.compile(r"^softening = .*$", re.M)
+
+def with_xi(xi, note=""):
+    return softening.sub(f"softening = {xi!r}{note}", cube)
+
+def fracture_energy(xi):
+    cal, run = f"{ident}/notched-test.toml", f"{ident}/notched-tension"
+    open(cal, "w").write(with_xi(xi))
+    subprocess.run([demix, "run", scenario, "--set", f'material.calibration="{cal}"', "-o", run], check=True)
+    rows = list(csv.DictReader(open(f"{run}/series.csv")))
+    peak, end = max(float(r["top_fy"]) for r in rows), rows[-1]
+    if abs(float(end["top_fy"])) > 0.05 * peak:
+        sys.exit(f"{scenario}: the plate did not come apart (force at the end {float(end['top_fy']):.0f} N, "
+                 f"peak {peak:.0f} N): pull it further")
+    g = (float(end["work"]) - float(end["elastic_energy"]) - float(end["kinetic_energy"])) / LIGAMENT
+    print(f"notched plate in tension, xi = {xi:.4g}: peak {peak / 1e3:.2f} kN, G_F = {g:.1f} J/m^2", flush=True)
+    return g
+
+xs, fs = [float(softening.search(cube).group(0).split()[2])], []
+for _ in range(4):
+    fs.append(math.log(fracture_energy(xs[-1])))
+    if abs(math.exp(fs[-1]) - TARGET) <= TOLERANCE * TARGET:
+        break
+    # G_F grows about as xi: a proportional first step, then secant steps in logs.
+    slope = 1.0 if len(xs) < 2 else (fs[-1] - fs[-2]) / (math.log(xs[-1]) - math.log(xs[-2]))
+    xs.append(xs[-1] * math.exp((math.log(TARGET) - fs[-1]) / slope))
+else:
+    sys.exit(f"xi did not reach G_F = {TARGET} J/m^2 on the notched plate in {len(fs)} tests")
+note = f"  # identified on the notched plate in tension: G_F = {math.exp(fs[-1]):.1f} J/m^2"
+open(f"{ident}/calibration-notched.toml", "w").write(with_xi(xs[len(fs) - 1], note))
+EOF
+cal="material.calibration=\"$notched\""
 
 # A copy of the scenario with shear force $1 [N], label $2, top displacement $3 [m].
 variant() {
@@ -44,10 +87,11 @@ sys.exit(0 if held else 1)
 EOF
 }
 
-# The largest Ps held: steps of 2.5 kN up to the seed's 27.5 kN, then two
-# halvings of the step between the last force held and the first that failed.
+# The largest Ps held: the seed's 27.5 kN among steps of 5 and 2.5 kN up to
+# 35 kN, then two halvings of the step between the last force held and the
+# first that failed.
 held=0 failed=0
-for ps in 10000 12500 15000 17500 20000 22500 25000 27500; do
+for ps in 10000 15000 20000 25000 27500 30000 32500 35000; do
   phase1 "$ps" || { failed=$ps; break; }
   held=$ps
 done
@@ -64,7 +108,8 @@ fi
 
 variant 5e3 "path 4a (Ps = 5 kN)" 4e-4 > "$out/scenario-4a.toml"
 variant 10e3 "path 4b (Ps = 10 kN)" 4e-4 > "$out/scenario-4b.toml"
-variant "$held" "path 4c (Ps = $held N, the largest held)" 4e-4 > "$out/scenario-4c.toml"
+ps4c=$(( held < 27500 ? held : 27500 ))  # the seed's 27.5 kN if the plate holds it
+variant "$ps4c" "path 4c (Ps = $ps4c N)" 4e-4 > "$out/scenario-4c.toml"
 for p in 4a 4b 4c; do
   "$demix" run "$out/scenario-$p.toml" --set "$cal" --set output.frames=20 -o "$out/$p"
   "$py" "$root/scripts/crack_paths.py" "$out/$p"
