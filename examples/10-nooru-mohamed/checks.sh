@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# What sets the largest Ps (docs/fracture.md, case 3): phase-1 variants of
-# scenario.toml with the identification of run.sh (run it first).
+# What does not set the largest Ps (docs/fracture.md, case 3): phase-1
+# variants of scenario.toml with the cube's xi (identify.toml, through
+# run.sh: run it first), with which the plate held 18.75 kN.
 #  1. the shear side's displacement imposed (0.12 mm over 4 ms): the peak Ps;
 #  2. Ps = 20 kN raised in 3.6 ms instead of 1.2 ms;
 #  3. Ps = 20 kN through the L-shaped frames (frames.toml);
