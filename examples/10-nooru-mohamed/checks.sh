@@ -5,12 +5,13 @@
 #  1. the shear side's displacement imposed (0.12 mm over 4 ms): the peak Ps;
 #  2. Ps = 20 kN raised in 3.6 ms instead of 1.2 ms;
 #  3. Ps = 20 kN through the L-shaped frames (frames.toml);
-#  4. Ps = 20 kN with C0 = 11.3 MPa;
+#  4. Ps = 20 kN with C0 = 11.3 MPa, and with Phi_i = 30, Phi_c = 35 deg;
 #  5. the top held in y (the seed's zones with imposed displacement):
 #     Ps = 26.25 and 27.5 kN, then path 4c at 26.25 kN;
 #  6. the compressive strength of a cube of the plate's packing at
-#     C0 = 6, 11.3 and 20 MPa.
-# About 16 minutes on 2 cores. Writes results/10-nooru-mohamed/checks/.
+#     C0 = 6, 11.3 and 20 MPa;
+#  7. Ps = 22.5 kN with xi = 20: the lead to the fracture energy.
+# About 19 minutes on 2 cores. Writes results/10-nooru-mohamed/checks/.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/10-nooru-mohamed"
@@ -66,6 +67,9 @@ run frames-20kN "$out/frames-20kN.toml"
 # 4. A larger cohesion.
 phase1 20e3 | sed -e 's/^cohesion = 6e6/cohesion = 11.3e6/' > "$out/c0-11.3-20kN.toml"
 run c0-11.3-20kN "$out/c0-11.3-20kN.toml"
+"$demix" run "$out/c0-11.3-20kN.toml" --set "$cal" --set material.cohesion=6e6 --set material.friction_angle=30 \
+  --set material.contact_friction_angle=35 --set output.frames=2 -o "$out/friction-30-35-20kN" > "$out/friction-30-35-20kN.log"
+report friction-30-35-20kN
 # 5. The top held in y while Ps rises; then path 4c from there.
 held_top() { sed -e '/^force = \[0, 0, 0\]/d' -e '/^force_components = "y"/d' -e '/^force_until/d'; }
 for ps in 26.25e3 27.5e3; do
@@ -84,3 +88,9 @@ for c0 in 6e6 11.3e6 20e6; do
     -o "$out/compression-C0-$c0" > "$out/compression-C0-$c0.log"
   report "compression-C0-$c0"
 done
+# 7. A longer softening.
+sed -e 's/^softening = .*/softening = 20/' "$calfile" > "$out/calibration-xi-20.toml"
+phase1 22.5e3 > "$out/xi-20-22.5kN.toml"
+"$demix" run "$out/xi-20-22.5kN.toml" --set "material.calibration=\"$out/calibration-xi-20.toml\"" --set output.frames=2 \
+  -o "$out/xi-20-22.5kN" > "$out/xi-20-22.5kN.log"
+report xi-20-22.5kN
