@@ -18,17 +18,19 @@ mkdir -p "$out"
 [[ "$out/identification/calibration.toml" -nt "$here/identify.toml" ]] ||
   "$demix" calibrate "$here/identify.toml" -o "$out/identification"
 
-# xi again, on the notched plate in pure tension (tension.toml): the cube's
-# xi dissipates the target G_F only by cracking diffusely before one crack
-# forms; through the plate's ligament it gives much less (docs/fracture.md).
+# xi again, on the notched plate in pure tension (tension.toml), for
+# identify.toml's target G_F: the cube reaches it with a smaller xi because
+# its whole section softens before one crack runs; through the plate's
+# ligament that xi gives much less (docs/fracture.md).
 notched="$out/identification/calibration-notched.toml"
 [[ "$notched" -nt "$out/identification/calibration.toml" && "$notched" -nt "$here/tension.toml" ]] ||
-  "$py" - "$demix" "$here/tension.toml" "$out/identification" <<'EOF'
-import csv, math, re, subprocess, sys
-demix, scenario, ident = sys.argv[1:4]
-TARGET, TOLERANCE, LIGAMENT = 110.0, 0.05, 0.150 * 0.050  # J/m^2 as identify.toml, -, m^2
+  "$py" - "$demix" "$here/tension.toml" "$out/identification" "$here/identify.toml" <<'EOF'
+import csv, math, re, subprocess, sys, tomllib
+demix, scenario, ident, identify = sys.argv[1:5]
+TARGET = tomllib.load(open(identify, "rb"))["calibration"]["fracture_energy"]  # [J/m^2]
+TOLERANCE, LIGAMENT = 0.05, 0.150 * 0.050  # -, m^2
 cube = open(f"{ident}/calibration.toml").read()
-softening = re.compile(r"^softening = .*$", re.M)
+softening = re.compile(r"^softening = (\S+).*$", re.M)
 
 def with_xi(xi, note=""):
     return softening.sub(f"softening = {xi!r}{note}", cube)
@@ -46,7 +48,7 @@ def fracture_energy(xi):
     print(f"notched plate in tension, xi = {xi:.4g}: peak {peak / 1e3:.2f} kN, G_F = {g:.1f} J/m^2", flush=True)
     return g
 
-xs, fs = [float(softening.search(cube).group(0).split()[2])], []
+xs, fs = [float(softening.search(cube).group(1))], []
 for _ in range(4):
     fs.append(math.log(fracture_energy(xs[-1])))
     if abs(math.exp(fs[-1]) - TARGET) <= TOLERANCE * TARGET:
@@ -57,7 +59,7 @@ for _ in range(4):
 else:
     sys.exit(f"xi did not reach G_F = {TARGET} J/m^2 on the notched plate in {len(fs)} tests")
 note = f"  # identified on the notched plate in tension: G_F = {math.exp(fs[-1]):.1f} J/m^2"
-open(f"{ident}/calibration-notched.toml", "w").write(with_xi(xs[len(fs) - 1], note))
+open(f"{ident}/calibration-notched.toml", "w").write(with_xi(xs[-1], note))
 EOF
 cal="material.calibration=\"$notched\""
 
