@@ -1,6 +1,7 @@
 // demix calibrate: alpha, beta, gamma of Eq. (1) for the scenario's E and nu,
 // then xi for a fracture energy and C0 for a compressive strength; or, on a
-// Brazilian test scenario, T for a splitting strength.
+// zones scenario, xi for a fracture energy on a notched sample, or T for a
+// splitting strength in the Brazilian test.
 #include <fmt/core.h>
 #include <fmt/os.h>
 
@@ -22,57 +23,77 @@ namespace demix::cli {
 
 namespace {
 
+// What the two zones stages share: the scenario's material and controls, the
+// sample, the results folder, the CSV of tests and a progress bar per test.
+struct ZoneStage {
+  MicroMacroParams material;
+  DemControls controls;
+  OutputDir out;
+  TetMesh mesh;
+  nlohmann::json info;
+  Assembly sample;
+  fmt::ostream csv;
+  nlohmann::json history = nlohmann::json::array();  ///< one entry per test
+  std::unique_ptr<Progress> bar;
+  LoopHooks hooks;
+
+  ZoneStage(const Scenario& s, const CommonArgs& args, const std::string& test, const char* csvHeader)
+      : material(materialParams(s)),
+        controls(demControls(s)),
+        out(args.output.empty() ? s.output.directory : args.output),
+        sample(obtainAssembly(s, mesh, info)),
+        csv(fmt::output_file(out.file("calibration.csv").string())) {
+    controls.frames = 0;
+    csv.print("{}\n", csvHeader);
+    hooks.progress = [this, test](long step, long total) {
+      if (!bar) bar = std::make_unique<Progress>(test + " " + std::to_string(history.size() + 1), std::size_t(total));
+      bar->update(std::size_t(step));
+    };
+  }
+  const TetMesh* meshOrNull() const { return mesh.n_tets() ? &mesh : nullptr; }
+  void testDone() {
+    if (bar) bar->finish();
+    bar.reset();
+  }
+};
+
 // The Brazilian stage: T (with C0 / T kept) for calibration.tensile_strength,
 // alpha, beta, gamma from material.calibration.
 int calibrateBrazilian(const Scenario& s, const CommonArgs& args) {
-  const MicroMacroParams material = materialParams(s);
-  DemControls controls = demControls(s);
-  controls.frames = 0;
-  BrazilianTest test{zoneLoading(s, controls), s.calibration.press, s.geometry.spec.diameter, s.geometry.spec.length};
-  OutputDir out(args.output.empty() ? s.output.directory : args.output);
-  TetMesh mesh;
-  nlohmann::json info;
-  Assembly a = obtainAssembly(s, mesh, info);
-
-  auto csv = fmt::output_file(out.file("calibration.csv").string());
-  csv.print("iteration,tensile_strength,cohesion,peak_force,splitting_strength,kinetic_to_elastic,steps\n");
-  nlohmann::json history = nlohmann::json::array();
-  std::unique_ptr<Progress> bar;
-  LoopHooks hooks;
-  hooks.progress = [&](long step, long total) {
-    if (!bar) bar = std::make_unique<Progress>("Brazilian test " + std::to_string(history.size() + 1), std::size_t(total));
-    bar->update(std::size_t(step));
-  };
+  ZoneStage z(s, args, "Brazilian test",
+              "iteration,tensile_strength,cohesion,peak_force,splitting_strength,kinetic_to_elastic,steps");
+  const MicroMacroParams& material = z.material;
+  BrazilianTest test{zoneLoading(s, z.controls), s.calibration.press, s.geometry.spec.diameter, s.geometry.spec.length};
   auto onStep = [&](const TensileStep& st) {
-    if (bar) bar->finish();
-    bar.reset();
+    z.testDone();
     fmt::print(stderr, "demix: Brazilian test with T = {:.4g} Pa, C0 = {:.4g} Pa -> P = {:.4g} N, sigma_t = {:.4g} Pa "
                "({} steps)\n", st.tensileStrength, st.cohesion, st.peakForce, st.splittingStrength, st.steps);
-    csv.print("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.3g},{}\n", history.size() + 1, st.tensileStrength, st.cohesion,
-              st.peakForce, st.splittingStrength, st.kineticToElastic, st.steps);
-    history.push_back({{"tensile_strength", st.tensileStrength}, {"cohesion", st.cohesion},
-                       {"peak_force", st.peakForce}, {"splitting_strength", st.splittingStrength}});
+    z.csv.print("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.3g},{}\n", z.history.size() + 1, st.tensileStrength, st.cohesion,
+                st.peakForce, st.splittingStrength, st.kineticToElastic, st.steps);
+    z.history.push_back({{"tensile_strength", st.tensileStrength}, {"cohesion", st.cohesion},
+                         {"peak_force", st.peakForce}, {"splitting_strength", st.splittingStrength}});
   };
-  TensileCalibration t = calibrateTensileStrength(a, material, test, controls, s.calibration.tensileStrength,
+  TensileCalibration t = calibrateTensileStrength(z.sample, material, test, z.controls, s.calibration.tensileStrength,
                                                   s.calibration.tensileTolerance, s.calibration.maxIterations,
-                                                  mesh.n_tets() ? &mesh : nullptr, onStep, hooks);
-  csv.close();
+                                                  z.meshOrNull(), onStep, z.hooks);
+  z.csv.close();
   if (!t.converged)
     throw InputError(fmt::format("{}: T did not reach sigma_t = {:.4g} Pa within {} in {} tests (last: T = {:.4g} Pa "
                                  "gave {:.4g} Pa); no calibration written",
                                  s.path, s.calibration.tensileStrength, s.calibration.tensileTolerance,
                                  t.history.size(), t.tensileStrength, t.splittingStrength));
-  auto toml = fmt::output_file(out.file("calibration.toml").string());
+  auto toml = fmt::output_file(z.out.file("calibration.toml").string());
   toml.print("# demix calibration: alpha, beta, gamma from {}, and T identified in the\n"
              "# Brazilian test below (C0 / T kept); use it with\n#   [material]\n#   calibration = \"calibration.toml\"\n"
              "[material]\nalpha = {}\nbeta = {}\ngamma = {}\n"
              "tensile_strength = {}  # identified: replaces the scenario's\n"
-             "cohesion = {}  # C0 / T of the scenario kept\n\n"
+             "cohesion = {}  # C0 / T of the scenario kept\n"
+             "softening = {}  # the xi T was identified with: they belong together\n\n"
              "[brazilian]\nscenario = \"{}\"\nsplitting_strength_target = {}\nsplitting_strength_measured = {}\n"
              "press = \"{}\"\ndiameter = {}\nlength = {}\nparticles = {}\ntests = {}\n",
              s.material.calibration, material.alpha, material.beta, material.gamma, t.tensileStrength, t.cohesion,
-             args.scenario, s.calibration.tensileStrength, t.splittingStrength, s.calibration.press, test.diameter,
-             test.length, a.size(), t.history.size());
+             z.controls.fracture->softening, args.scenario, s.calibration.tensileStrength, t.splittingStrength, s.calibration.press, test.diameter,
+             test.length, z.sample.size(), t.history.size());
   toml.close();
   nlohmann::json j = {{"command", "calibrate"},
                       {"demix_version", DEMIX_VERSION},
@@ -86,13 +107,79 @@ int calibrateBrazilian(const Scenario& s, const CommonArgs& args) {
                       {"cohesion", t.cohesion},
                       {"splitting_strength_target", s.calibration.tensileStrength},
                       {"splitting_strength_measured", t.splittingStrength},
-                      {"tests", history},
+                      {"tests", z.history},
                       {"files", {"calibration.toml", "calibration.csv"}}};
-  j.update(info);
-  writeJson(j, out.file("summary.json").string());
-  out.commit();
+  j.update(z.info);
+  writeJson(j, z.out.file("summary.json").string());
+  z.out.commit();
   fmt::print(stderr, "demix: T = {:.4g} Pa, C0 = {:.4g} Pa: sigma_t = {:.4g} Pa\ndemix: results in {}/\n",
-             t.tensileStrength, t.cohesion, t.splittingStrength, out.finalPath().string());
+             t.tensileStrength, t.cohesion, t.splittingStrength, z.out.finalPath().string());
+  return 0;
+}
+
+// The notched stage: xi for calibration.fracture_energy on a notched sample
+// pulled apart by zones, alpha, beta, gamma from material.calibration.
+int calibrateNotched(const Scenario& s, const CommonArgs& args) {
+  ZoneStage z(s, args, "notched test", "iteration,softening,fracture_energy,steps");
+  const MicroMacroParams& material = z.material;
+  NotchedTension test{zoneLoading(s, z.controls), s.calibration.pull, s.calibration.crackArea};
+  auto onStep = [&](const SofteningStep& st) {
+    z.testDone();
+    fmt::print(stderr, "demix: notched sample with xi = {:.4g} -> G_f = {:.4g} J/m^2 ({} steps)\n", st.softening,
+               st.fractureEnergy, st.steps);
+    z.csv.print("{},{:.9g},{:.9g},{}\n", z.history.size() + 1, st.softening, st.fractureEnergy, st.steps);
+    z.history.push_back({{"softening", st.softening}, {"fracture_energy", st.fractureEnergy}});
+  };
+  SofteningCalibration x;
+  try {
+    x = calibrateSoftening(z.sample, material, test, z.controls, s.calibration.fractureEnergy, s.calibration.fractureTolerance,
+                           s.calibration.maxIterations, z.meshOrNull(), onStep, z.hooks);
+  } catch (const InputError& e) {  // a sample that did not come apart: say which file to change
+    throw InputError(s.path + ": " + e.what());
+  }
+  z.csv.close();
+  if (x.outOfReach)
+    throw InputError(fmt::format("{}: even xi = {} dissipates G_f = {:.4g} J/m^2, more than the target {:.4g}; no "
+                                 "calibration written",
+                                 s.path, kSmallestSoftening, x.fractureEnergy, s.calibration.fractureEnergy));
+  if (!x.converged)
+    throw InputError(fmt::format("{}: xi did not reach G_f = {:.4g} J/m^2 within {} in {} tests (last: xi = {:.4g} gave "
+                                 "{:.4g}); no calibration written",
+                                 s.path, s.calibration.fractureEnergy, s.calibration.fractureTolerance,
+                                 x.history.size(), x.softening, x.fractureEnergy));
+  const double t = z.controls.fracture->tensileStrength;
+  auto toml = fmt::output_file(z.out.file("calibration.toml").string());
+  toml.print("# demix calibration: alpha, beta, gamma from {}, and xi identified on the\n"
+             "# notched sample below; use it with\n#   [material]\n#   calibration = \"calibration.toml\"\n"
+             "[material]\nalpha = {}\nbeta = {}\ngamma = {}\n"
+             "tensile_strength = {}  # the T xi was identified with: G_f grows as xi T^2\n"
+             "cohesion = {}  # and its C0\n"
+             "softening = {}  # identified: replaces the scenario's\n\n"
+             "[fracture_energy]\nscenario = \"{}\"\ntarget = {}\nmeasured = {}\ncrack_area = {}\npull = \"{}\"\n"
+             "particles = {}\ntests = {}\n",
+             s.material.calibration, material.alpha, material.beta, material.gamma, t, z.controls.fracture->cohesion,
+             x.softening, args.scenario,
+             s.calibration.fractureEnergy, x.fractureEnergy, test.crackArea, test.pull, z.sample.size(), x.history.size());
+  toml.close();
+  nlohmann::json j = {{"command", "calibrate"},
+                      {"demix_version", DEMIX_VERSION},
+                      {"scenario", args.scenario},
+                      {"title", s.title},
+                      {"stage", "notched"},
+                      {"alpha", material.alpha},
+                      {"beta", material.beta},
+                      {"gamma", material.gamma},
+                      {"tensile_strength", t},
+                      {"softening", x.softening},
+                      {"fracture_energy_target", s.calibration.fractureEnergy},
+                      {"fracture_energy_measured", x.fractureEnergy},
+                      {"tests", z.history},
+                      {"files", {"calibration.toml", "calibration.csv"}}};
+  j.update(z.info);
+  writeJson(j, z.out.file("summary.json").string());
+  z.out.commit();
+  fmt::print(stderr, "demix: xi = {:.4g} (T = {:.4g} Pa): G_f = {:.4g} J/m^2\ndemix: results in {}/\n", x.softening, t,
+             x.fractureEnergy, z.out.finalPath().string());
   return 0;
 }
 
@@ -101,6 +188,7 @@ int calibrateBrazilian(const Scenario& s, const CommonArgs& args) {
 int calibrate(const CommonArgs& args) {
   Scenario s = loadScenario(args.scenario, args.overrides);
   if (s.calibration.tensileStrength > 0) return calibrateBrazilian(s, args);
+  if (s.loading.test == "zones" && s.calibration.fractureEnergy > 0) return calibrateNotched(s, args);
   if (!s.material.youngModulus || !s.material.poissonRatio)
     throw InputError(s.path + ": keys 'material.young_modulus' and 'material.poisson_ratio' are the calibration targets");
   DemControls controls = demControls(s);

@@ -156,6 +156,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
     zones.push_back({{"name", r.zoneNames[z]},
                      {"particles", r.zoneSizes[z]},
                      {"reaction", {r.reactions[z].x(), r.reactions[z].y(), r.reactions[z].z()}},
+                     {"peak_reaction", r.peakReactions[z]},
                      {"force_travel", {r.travels[z].x(), r.travels[z].y(), r.travels[z].z()}}});
   nlohmann::json platens = nlohmann::json::array();
   for (const auto& w : r.platens)

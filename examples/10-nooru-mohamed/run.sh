@@ -18,49 +18,14 @@ mkdir -p "$out"
 [[ "$out/identification/calibration.toml" -nt "$here/identify.toml" ]] ||
   "$demix" calibrate "$here/identify.toml" -o "$out/identification"
 
-# xi again, on the notched plate in pure tension (tension.toml), for
-# identify.toml's target G_F: the cube reaches it with a smaller xi because
-# its whole section softens before one crack runs; through the plate's
-# ligament that xi gives much less (docs/fracture.md).
-notched="$out/identification/calibration-notched.toml"
+# xi again, on the notched plate in pure tension (tension.toml), for the
+# same G_F: the cube reaches it with a smaller xi because its whole section
+# softens before one crack runs; through the plate's ligament that xi gives
+# much less (docs/fracture.md).
+notched="$out/identification/notched/calibration.toml"
 [[ "$notched" -nt "$out/identification/calibration.toml" && "$notched" -nt "$here/tension.toml" ]] ||
-  "$py" - "$demix" "$here/tension.toml" "$out/identification" "$here/identify.toml" <<'EOF'
-import csv, math, re, subprocess, sys, tomllib
-demix, scenario, ident, identify = sys.argv[1:5]
-TARGET = tomllib.load(open(identify, "rb"))["calibration"]["fracture_energy"]  # [J/m^2]
-TOLERANCE, LIGAMENT = 0.05, 0.150 * 0.050  # -, m^2
-cube = open(f"{ident}/calibration.toml").read()
-softening = re.compile(r"^softening = (\S+).*$", re.M)
-
-def with_xi(xi, note=""):
-    return softening.sub(f"softening = {xi!r}{note}", cube)
-
-def fracture_energy(xi):
-    cal, run = f"{ident}/notched-test.toml", f"{ident}/notched-tension"
-    open(cal, "w").write(with_xi(xi))
-    subprocess.run([demix, "run", scenario, "--set", f'material.calibration="{cal}"', "-o", run], check=True)
-    rows = list(csv.DictReader(open(f"{run}/series.csv")))
-    peak, end = max(float(r["top_fy"]) for r in rows), rows[-1]
-    if abs(float(end["top_fy"])) > 0.05 * peak:
-        sys.exit(f"{scenario}: the plate did not come apart (force at the end {float(end['top_fy']):.0f} N, "
-                 f"peak {peak:.0f} N): pull it further")
-    g = (float(end["work"]) - float(end["elastic_energy"]) - float(end["kinetic_energy"])) / LIGAMENT
-    print(f"notched plate in tension, xi = {xi:.4g}: peak {peak / 1e3:.2f} kN, G_F = {g:.1f} J/m^2", flush=True)
-    return g
-
-xs, fs = [float(softening.search(cube).group(1))], []
-for _ in range(4):
-    fs.append(math.log(fracture_energy(xs[-1])))
-    if abs(math.exp(fs[-1]) - TARGET) <= TOLERANCE * TARGET:
-        break
-    # G_F grows about as xi: a proportional first step, then secant steps in logs.
-    slope = 1.0 if len(xs) < 2 else (fs[-1] - fs[-2]) / (math.log(xs[-1]) - math.log(xs[-2]))
-    xs.append(xs[-1] * math.exp((math.log(TARGET) - fs[-1]) / slope))
-else:
-    sys.exit(f"xi did not reach G_F = {TARGET} J/m^2 on the notched plate in {len(fs)} tests")
-note = f"  # identified on the notched plate in tension: G_F = {math.exp(fs[-1]):.1f} J/m^2"
-open(f"{ident}/calibration-notched.toml", "w").write(with_xi(xs[-1], note))
-EOF
+  "$demix" calibrate "$here/tension.toml" \
+    --set "material.calibration=\"$out/identification/calibration.toml\"" -o "$out/identification/notched"
 cal="material.calibration=\"$notched\""
 
 # A copy of the scenario with shear force $1 [N], label $2, top displacement $3 [m].

@@ -267,6 +267,48 @@ TEST_F(Cli, BrazilianStageIdentifiesT) {
   EXPECT_NEAR(2 * p / (3.141592653589793 * 0.16 * 0.04), j["splitting_strength_measured"].get<double>(), 1.0);
 }
 
+TEST_F(Cli, NotchedStageIdentifiesXi) {
+  // The notched stage of `demix calibrate`: a coarse Nooru-Mohamed plate
+  // (Rmax 9 mm, about 2,700 DEs) pulled apart in pure tension, xi adjusted
+  // from the seed's 5 until G_F over the ligament is within 5 % of the
+  // target; a run with the written calibration dissipates the same energy.
+  // (The target is half the plate concrete's 110 J/m^2, which needs an xi
+  // whose cracks open further than this short pull.)
+  write("cal.toml", "[material]\nalpha = 3.79\nbeta = 2.77\ngamma = 2.77\n");
+  write("n.toml",
+        "[geometry]\nshape = \"notched_plate\"\nelement_size = 0.035\n[packing]\nrmin = 0.003\nrmax = 0.009\n"
+        "[material]\ndensity = 2400\nyoung_modulus = 29e9\npoisson_ratio = 0.2\ncalibration = \"cal.toml\"\n"
+        "tensile_strength = 3e6\ncohesion = 6e6\nfriction_angle = 15\ncontact_friction_angle = 15\nsoftening = 5\n"
+        "[loading]\ntest = \"zones\"\nduration = 8e-3\n"
+        "[[loading.zone]]\nname = \"bottom\"\nface = \"ymin\"\nthickness = 0.018\n"
+        "[[loading.zone]]\nname = \"top\"\nface = \"ymax\"\nthickness = 0.018\ndisplacement = [0, 8e-4, 0]\n"
+        "components = \"y\"\nramp = 8e-3\n"
+        "[calibration]\nfracture_energy = 55\ncrack_area = 7.5e-3\npull = \"top\"\n"
+        "[output]\ndirectory = \"t\"\nplots = false\nframes = 0\n");
+  CommandResult c = demix("calibrate n.toml");
+  ASSERT_EQ(c.status, 0) << c.err;
+  auto j = nlohmann::json::parse(std::ifstream(dir_ / "t/summary.json"));
+  EXPECT_EQ(j["stage"], "notched");
+  EXPECT_NEAR(j["fracture_energy_measured"].get<double>(), 55, 0.05 * 55);
+  EXPECT_GT(j["softening"].get<double>(), 5);  // xi = 5 gives about 30 J/m^2 here
+  EXPECT_GE(j["tests"].size(), 2u);
+  CommandResult r = demix("run n.toml --set 'material.calibration=\"t/calibration.toml\"' -o run");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto run = nlohmann::json::parse(std::ifstream(dir_ / "run/summary.json"));
+  double top = 0, peak = 0;
+  for (const auto& z : run["result"]["zones"])
+    if (z["name"] == "top") top = std::abs(z["reaction"][1].get<double>()), peak = z["peak_reaction"].get<double>();
+  EXPECT_LT(top, 0.05 * peak);  // apart
+  const auto& e = run["result"];
+  const double g = (e["work"].get<double>() - e["elastic_energy"].get<double>() - e["kinetic_energy"].get<double>()) / 7.5e-3;
+  EXPECT_NEAR(g, j["fracture_energy_measured"].get<double>(), 1e-6 * g);  // the same deterministic run
+  // An unloading the run cannot reach: the message says what to change.
+  CommandResult shortPull = demix("calibrate n.toml --set loading.duration=1e-3 -o s");
+  EXPECT_NE(shortPull.status, 0);
+  EXPECT_NE(shortPull.err.find("n.toml: the notched sample did not come apart"), std::string::npos) << shortPull.err;
+  EXPECT_FALSE(fs::exists(dir_ / "s"));
+}
+
 TEST_F(Cli, NooruMohamedCracksStartAtBothNotches) {
   // Validation case 3 at CI size: the bundled path 4a (Ps = 5 kN, then the
   // top pulled up 0.15 mm) on a coarse packing (Rmax 9 mm, about 2,700 DEs).

@@ -83,6 +83,21 @@ TEST(Strength, FractureEnergyNeedsASeparatedSample) {
   EXPECT_THROW(fractureEnergy(r), InputError);
 }
 
+TEST(Strength, FractureEnergyOfANotchedSample) {
+  // (work - elastic - kinetic) / ligament, once the pulling zone is unloaded.
+  ZoneRunResult r;
+  r.zoneNames = {"bottom", "top"};
+  r.reactions = {Vec3(0, -40, 0), Vec3(0, 30, 40)};  // |top| = 50 N
+  r.peakReactions = {2e4, 2e4};
+  r.energies.work = 5.0;
+  r.energies.elastic = 0.5;
+  r.energies.kinetic = 1.5;
+  EXPECT_DOUBLE_EQ(fractureEnergy(r, "top", 0.02), 150.0);
+  r.reactions[1] = Vec3(0, 3e3, 0);  // 15 % of the peak: still holding
+  EXPECT_THROW(fractureEnergy(r, "top", 0.02), InputError);
+  EXPECT_THROW(fractureEnergy(r, "middle", 0.02), InputError);
+}
+
 TEST(Strength, SofteningForAFractureEnergy) {
   const StrengthCase& s = setup();
   // G_f of a link that breaks is (1 + xi) S_int T^2 / (2 K_N): more softening

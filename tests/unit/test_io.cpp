@@ -123,7 +123,15 @@ TEST(Scenario, MistakesNameFileLineAndKey) {
   struct Case {
     std::string text, expected;
   };
+  const std::string notched =
+      "[material]\ntensile_strength = 3e6\ncohesion = 6e6\nfriction_angle = 15\ncontact_friction_angle = 15\n"
+      "softening = 5\n[loading]\ntest = \"zones\"\nduration = 1e-3\n[[loading.zone]]\nname = \"top\"\nface = \"ymax\"\nthickness = 0.01\n"
+      "[calibration]\nfracture_energy = 100\n";
   const std::vector<Case> cases = {
+      {notched + "pull = \"top\"\n", "key 'calibration.crack_area': a zones run measures G_f over the area"},
+      {notched + "crack_area = 0.01\n", "key 'calibration.pull': name the [[loading.zone]] that pulls"},
+      {notched + "crack_area = 0.01\npull = \"side\"\n", "key 'calibration.pull': no [[loading.zone]] is named \"side\""},
+      {"[calibration]\ncrack_area = 0.01\n", ":2: key 'calibration.crack_area': belongs to xi on a notched sample"},
       {"[geometry]\nshape = \"box\"\nsizes = [1, 1, 1]\n", ":3: key 'geometry.sizes': unknown key in [geometry]"},
       {"[geometry]\nshape = \"sphere\"\n", ":2: key 'geometry.shape': expected one of \"box\""},
       {"[packing]\nrmin = \"small\"\nrmax = 0.01\n", ":2: key 'packing.rmin': expected a number"},

@@ -57,42 +57,83 @@ double fractureEnergy(const LabTestResult& r) {
   return r.dissipated / r.area;
 }
 
-SofteningCalibration calibrateSoftening(const Assembly& sample, const MicroMacroParams& elastic,
-                                        const LabTestSpec& test, const DemControls& controls, double target,
-                                        double tolerance, int maxIterations,
-                                        const std::function<void(const SofteningStep&)>& onStep) {
+namespace {
+
+// Secant iterations on log(1 + xi) -- G_f of a link that breaks is
+// proportional to 1 + xi -- until |G_f - target| <= tolerance target;
+// `measure(xi)` runs one test to separation and returns its G_f.
+SofteningCalibration identifySoftening(const DemControls& controls, double target, double tolerance, int maxIterations,
+                                       const std::function<SofteningStep(const DemControls&)>& measure,
+                                       const std::function<void(const SofteningStep&)>& onStep) {
   if (!controls.fracture) throw InputError("the softening calibration needs the concrete law: material.tensile_strength ...");
   if (!(target > 0)) throw InputError("calibration.fracture_energy must be positive");
-  if (!(test.strain > 0)) throw InputError("the fracture energy is measured in tension: the test's strain must be positive");
   SofteningCalibration out;
-  auto run = [&](double xi) {
-    DemControls c = controls;
-    c.fracture->softening = xi;
-    LabTestResult r = runLabTest(sample, elastic, test, c);
-    SofteningStep st{xi, fractureEnergy(r), r.steps};
-    out.history.push_back(st);
-    if (onStep) onStep(st);
-    return st.fractureEnergy;
-  };
   const double lowest = std::log1p(kSmallestSoftening);
   LogSecant secant(std::log1p(std::max(controls.fracture->softening, kSmallestSoftening)), std::log(target), 0.1);
   for (int it = 0; it < maxIterations; ++it) {
     const double x = secant.x();
-    const double g = run(std::expm1(x));
-    out.softening = std::expm1(x);
-    out.fractureEnergy = g;
-    if (std::abs(g - target) <= tolerance * target) {
+    DemControls c = controls;
+    c.fracture->softening = std::expm1(x);
+    const SofteningStep st = measure(c);
+    out.history.push_back(st);
+    if (onStep) onStep(st);
+    out.softening = st.softening;
+    out.fractureEnergy = st.fractureEnergy;
+    if (std::abs(st.fractureEnergy - target) <= tolerance * target) {
       out.converged = true;
       return out;
     }
-    if (x <= lowest && g > target) {
+    if (x <= lowest && st.fractureEnergy > target) {
       out.outOfReach = true;
       return out;
     }
-    secant.step(std::log(g));
+    secant.step(std::log(st.fractureEnergy));
     secant.floor(lowest);
   }
   return out;
+}
+
+}  // namespace
+
+SofteningCalibration calibrateSoftening(const Assembly& sample, const MicroMacroParams& elastic,
+                                        const LabTestSpec& test, const DemControls& controls, double target,
+                                        double tolerance, int maxIterations,
+                                        const std::function<void(const SofteningStep&)>& onStep) {
+  if (!(test.strain > 0)) throw InputError("the fracture energy is measured in tension: the test's strain must be positive");
+  auto measure = [&](const DemControls& c) {
+    LabTestResult r = runLabTest(sample, elastic, test, c);
+    return SofteningStep{c.fracture->softening, fractureEnergy(r), r.steps};
+  };
+  return identifySoftening(controls, target, tolerance, maxIterations, measure, onStep);
+}
+
+double fractureEnergy(const ZoneRunResult& r, const std::string& pull, double crackArea) {
+  const auto z = std::find(r.zoneNames.begin(), r.zoneNames.end(), pull);
+  if (z == r.zoneNames.end()) throw InputError("calibration.pull: no [[loading.zone]] is named '" + pull + "'");
+  const std::size_t k = std::size_t(z - r.zoneNames.begin());
+  const double end = r.reactions[k].norm(), peak = r.peakReactions[k];
+  if (end > 0.05 * peak)  // as in the lab test: the link graph may stay connected through pin-jointed DEs
+    throw InputError(fmt::format("the notched sample did not come apart (force of zone '{}' at the end {:.0f} N, "
+                                 "{:.0f} % of its peak {:.0f} N): pull it further (its displacement, or "
+                                 "loading.duration)",
+                                 pull, end, 100 * end / std::max(peak, 1e-30), peak));
+  return (r.energies.work - r.energies.elastic - r.energies.kinetic) / crackArea;
+}
+
+SofteningCalibration calibrateSoftening(const Assembly& sample, const MicroMacroParams& elastic,
+                                        const NotchedTension& test, const DemControls& controls, double target,
+                                        double tolerance, int maxIterations, const TetMesh* mesh,
+                                        const std::function<void(const SofteningStep&)>& onStep,
+                                        const LoopHooks& hooks) {
+  if (!(test.crackArea > 0)) throw InputError("calibration.crack_area must be positive");
+  if (std::none_of(test.loading.zones.begin(), test.loading.zones.end(),
+                   [&](const ZoneSpec& z) { return z.name == test.pull; }))
+    throw InputError("calibration.pull: no [[loading.zone]] is named '" + test.pull + "'");
+  auto measure = [&](const DemControls& c) {
+    const ZoneRunResult r = runZones(sample, elastic, test.loading, c, mesh, hooks);
+    return SofteningStep{c.fracture->softening, fractureEnergy(r, test.pull, test.crackArea), r.steps};
+  };
+  return identifySoftening(controls, target, tolerance, maxIterations, measure, onStep);
 }
 
 }  // namespace demix

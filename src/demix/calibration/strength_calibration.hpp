@@ -3,12 +3,15 @@
 // the softening factor xi from a target fracture energy G_f (direct tension
 // to separation), then the cohesion C0 from a target compressive strength.
 // The seed names sigma_c, sigma_t and G_f as the macroscopic targets. G_f
+// is measured either in an unnotched lab test or, better for a crack that
+// runs, on a notched sample pulled apart by zones (docs/fracture.md). G_f
 // depends almost only on T and xi; in our packings sigma_c depends on C0
 // and, once lateral splitting governs, on T and xi (docs/calibration.md).
 #include <functional>
 #include <vector>
 
 #include "demix/solver/lab_test.hpp"
+#include "demix/solver/zone_run.hpp"
 
 namespace demix {
 
@@ -62,5 +65,26 @@ SofteningCalibration calibrateSoftening(const Assembly& sample, const MicroMacro
                                         const LabTestSpec& test, const DemControls& controls, double target,
                                         double tolerance, int maxIterations,
                                         const std::function<void(const SofteningStep&)>& onStep = {});
+
+/// A notched sample pulled apart by zones: one crack runs through the
+/// ligament, so the energy the run dissipated over that area is G_f.
+struct NotchedTension {
+  ZoneLoading loading;
+  std::string pull;       ///< the zone that pulls; its force shows the separation
+  double crackArea = 0;   ///< the ligament [m^2]
+};
+
+/// G_f of a notched tension run: (work - elastic - kinetic energy at the
+/// end) / crack area. Throws InputError while the pulling zone still
+/// carries 5 % of its peak force, or if no zone has that name.
+double fractureEnergy(const ZoneRunResult& run, const std::string& pull, double crackArea);
+
+/// The same identification on a notched sample (`mesh`, may be null,
+/// resolves zones given by physical group; `hooks` go to every run).
+SofteningCalibration calibrateSoftening(const Assembly& sample, const MicroMacroParams& elastic,
+                                        const NotchedTension& test, const DemControls& controls, double target,
+                                        double tolerance, int maxIterations, const TetMesh* mesh,
+                                        const std::function<void(const SofteningStep&)>& onStep = {},
+                                        const LoopHooks& hooks = {});
 
 }  // namespace demix

@@ -657,6 +657,27 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   s.calibration.tensileStrength = r.number("calibration.tensile_strength", 0, 0, kInf);
   s.calibration.tensileTolerance = r.number("calibration.tensile_tolerance", 0.03, 0, 0.5, true);
   s.calibration.press = r.string("calibration.press", "");
+  s.calibration.crackArea = r.number("calibration.crack_area", 0, 0, kInf, true);
+  s.calibration.pull = r.string("calibration.pull", "");
+  if (L.test == "zones" && s.calibration.fractureEnergy > 0) {
+    // xi on a notched sample: G_f = dissipated energy / the ligament's area.
+    const toml::node* n = root.at_path("calibration.fracture_energy").node();
+    if (!(s.calibration.crackArea > 0))
+      r.fail(n, "calibration.crack_area",
+             "a zones run measures G_f over the area the crack runs through: give the ligament's area [m^2]");
+    const auto& pull = s.calibration.pull;
+    if (pull.empty()) r.fail(n, "calibration.pull", "name the [[loading.zone]] that pulls the sample apart");
+    if (std::none_of(L.zones.begin(), L.zones.end(), [&](const auto& z) { return z.name == pull; }))
+      r.fail(root.at_path("calibration.pull").node(), "calibration.pull",
+             "no [[loading.zone]] is named \"" + pull + "\"");
+    if (s.calibration.tensileStrength > 0)
+      r.fail(n, "calibration.fracture_energy",
+             "identify xi (a notched sample) and T (the Brazilian test) in two scenarios, not one");
+  } else if (s.calibration.crackArea > 0 || !s.calibration.pull.empty()) {
+    const char* key = s.calibration.crackArea > 0 ? "calibration.crack_area" : "calibration.pull";
+    r.fail(root.at_path(key).node(), key,
+           "belongs to xi on a notched sample: loading.test = \"zones\" and calibration.fracture_energy");
+  }
   if (s.calibration.tensileStrength > 0) {
     const toml::node* n = root.at_path("calibration.tensile_strength").node();
     if (L.test != "zones" || s.geometry.spec.kind != ShapeKind::Cylinder)

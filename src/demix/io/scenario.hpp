@@ -72,6 +72,8 @@ struct CalibrationSection {
   double tensileStrength = 0;      ///< target splitting strength for T (Brazilian test, a zones run) [Pa]; 0: none
   double tensileTolerance = 0.03;  ///< relative, on sigma_t [-]
   std::string press;               ///< the FE drive or platen whose peak force is P
+  double crackArea = 0;            ///< a zones run: xi on a notched sample, G_f over this ligament [m^2]
+  std::string pull;                ///< ... and the zone that pulls it apart
 };
 
 struct OutputSection {

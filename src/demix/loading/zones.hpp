@@ -65,6 +65,7 @@ struct Zone {
   Vec3 rigidVelocity{Vec3::Zero()};     ///< force-controlled components, at t - dt/2 [m/s]
   Vec3 travel{Vec3::Zero()};            ///< force-controlled components, from the start [m]
   Vec3 reaction{Vec3::Zero()};          ///< force the zone applies to the rest of the sample [N]
+  double peakReaction = 0;              ///< largest |reaction| so far [N]
   double area = 0;                      ///< loaded section, for stresses [m^2]
 
   Vec3 motionOf(const Vec3& x0) const { return displacement + gradient * (x0 - centre); }

@@ -267,6 +267,7 @@ void DemSolver::updateReactions() {
         if (!zone.driven[a] && zone.imposed[a]) work_ -= p_.force[i][a] * v[a] * dt_;
     }
     zone.reaction = -r;
+    zone.peakReaction = std::max(zone.peakReaction, r.norm());
     for (int a = 0; a < 3; ++a)
       if (zone.driven[a]) work_ += zone.force[a] * zone.forceProfile(time_) * rigid[a] * dt_;
   }

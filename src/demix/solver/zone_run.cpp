@@ -65,6 +65,7 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
   }
   for (const auto& z : solver.zones()) {
     r.reactions.push_back(z.reaction);
+    r.peakReactions.push_back(z.peakReaction);
     r.travels.push_back(z.travel);
   }
   for (const auto& w : solver.platens()) {
