@@ -92,8 +92,8 @@ int calibrateBrazilian(const Scenario& s, const CommonArgs& args) {
              "[brazilian]\nscenario = \"{}\"\nsplitting_strength_target = {}\nsplitting_strength_measured = {}\n"
              "press = \"{}\"\ndiameter = {}\nlength = {}\nparticles = {}\ntests = {}\n",
              s.material.calibration, material.alpha, material.beta, material.gamma, t.tensileStrength, t.cohesion,
-             z.controls.fracture->softening, args.scenario, s.calibration.tensileStrength, t.splittingStrength, s.calibration.press, test.diameter,
-             test.length, z.sample.size(), t.history.size());
+             z.controls.fracture->softening, args.scenario, s.calibration.tensileStrength, t.splittingStrength,
+             s.calibration.press, test.diameter, test.length, z.sample.size(), t.history.size());
   toml.close();
   nlohmann::json j = {{"command", "calibrate"},
                       {"demix_version", DEMIX_VERSION},

@@ -2,6 +2,8 @@
 // its files, and bad input that must fail cleanly without leaving results.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -261,10 +263,23 @@ TEST_F(Cli, BrazilianStageIdentifiesT) {
   EXPECT_GE(j["tests"].size(), 2u);
   CommandResult r = demix("run b.toml --set 'material.calibration=\"t/calibration.toml\"' -o run");
   ASSERT_EQ(r.status, 0) << r.err;
-  auto run = nlohmann::json::parse(std::ifstream(dir_ / "run/summary.json"));
-  const double p = run["result"]["platens"][0]["peak_normal_force"].get<double>();
-  // The same deterministic run: the same P, to rounding (1 Pa of sigma_t).
-  EXPECT_NEAR(2 * p / (3.141592653589793 * 0.16 * 0.04), j["splitting_strength_measured"].get<double>(), 1.0);
+  // P: the peak over the samples of the mean force on the two platens, as
+  // series.csv has them. The same deterministic run: the same P, to the
+  // CSV's 9 digits.
+  std::ifstream csv(dir_ / "run/series.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "time,kinetic_energy,elastic_energy,work,top_fx,top_fy,top_fz,bottom_fx,bottom_fy,bottom_fz");
+  double p = 0;
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::istringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 10u);
+    p = std::max(p, 0.5 * (std::hypot(v[4], v[5], v[6]) + std::hypot(v[7], v[8], v[9])));
+  }
+  const double measured = j["splitting_strength_measured"].get<double>();
+  EXPECT_NEAR(2 * p / (3.141592653589793 * 0.16 * 0.04), measured, 1e-7 * measured);
 }
 
 TEST_F(Cli, NotchedStageIdentifiesXi) {

@@ -6,15 +6,29 @@
 
 #include "demix/calibration/log_secant.hpp"
 #include "demix/core/error.hpp"
+#include "demix/fem/fe_model.hpp"
 
 namespace demix {
 
-double pressPeakForce(const ZoneRunResult& r, const std::string& press) {
-  for (const auto& d : r.drives)
-    if (d.name == press) return d.peakForce;
-  for (const auto& w : r.platens)
-    if (w.name == press) return w.peakNormalForce;
-  throw InputError("calibration.press: no FE drive or platen is named '" + press + "'");
+double bearingForce(const DemSolver& solver, const std::string& press) {
+  // The press's kind (FE drives or platens): the mean over the two bearings,
+  // or the press alone if there are more or fewer of its kind.
+  std::vector<double> forces;
+  double own = -1;
+  if (const FeModel* fe = solver.fem())
+    for (const NodeDrive& d : fe->drives) {
+      forces.push_back(d.reaction.norm());
+      if (d.name == press) own = forces.back();
+    }
+  if (own < 0) {
+    forces.clear();
+    for (const Platen& w : solver.platens()) {
+      forces.push_back(w.reaction.norm());
+      if (w.name == press) own = forces.back();
+    }
+  }
+  if (own < 0) throw InputError("calibration.press: no FE drive or platen is named '" + press + "'");
+  return forces.size() == 2 ? 0.5 * (forces[0] + forces[1]) : own;
 }
 
 TensileCalibration calibrateTensileStrength(const Assembly& cylinder, const MicroMacroParams& elastic,
@@ -32,13 +46,20 @@ TensileCalibration calibrateTensileStrength(const Assembly& cylinder, const Micr
     throw InputError("calibration.press: no FE drive or platen is named '" + test.press + "'");
 
   TensileCalibration out;
+  double peak = 0;
+  LoopHooks sampled = hooks;
+  sampled.sample = [&](const DemSolver& solver, const Energies& e) {
+    peak = std::max(peak, bearingForce(solver, test.press));
+    if (hooks.sample) hooks.sample(solver, e);
+  };
   const double ratio = controls.fracture->cohesion / controls.fracture->tensileStrength;
   auto run = [&](double t) {
     DemControls c = controls;
     c.fracture->tensileStrength = t;
     c.fracture->cohesion = ratio * t;
-    const ZoneRunResult r = runZones(cylinder, elastic, test.loading, c, mesh, hooks);
-    const double p = pressPeakForce(r, test.press);
+    peak = 0;
+    const ZoneRunResult r = runZones(cylinder, elastic, test.loading, c, mesh, sampled);
+    const double p = peak;
     TensileStep st{t, ratio * t, p, 2 * p / (std::numbers::pi * test.diameter * test.length),
                    r.energies.kinetic / std::max(r.energies.elastic, 1e-30), r.steps};
     out.history.push_back(st);

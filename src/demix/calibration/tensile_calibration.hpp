@@ -1,7 +1,8 @@
 #pragma once
 // Identification of the local tensile strength T from a target splitting
 // strength (seed: "Brazilian Test Simulation", which identifies T this
-// way): sigma_t = 2 P / (pi d L), P the peak force of the press. C0 follows
+// way): sigma_t = 2 P / (pi d L), P the peak of the bearing force (below)
+// over the run's samples. C0 follows
 // T (C0 / T kept): the cylinder splits in tension, but the DEs under the
 // bearing strips crush, and with both scaled sigma_t is nearly proportional
 // to T. Secant iterations on log T.
@@ -36,9 +37,13 @@ struct TensileCalibration {
   std::vector<TensileStep> history;
 };
 
-/// The peak force of the drive or platen named `press`; InputError if the
-/// run has none of that name.
-double pressPeakForce(const ZoneRunResult& run, const std::string& press);
+/// The force on the bearings now: the mean of the press's and the support's
+/// (the two FE drives, or the two platens, the press's kind has), or the
+/// press's alone if its kind has not two. Not the press's peak over every
+/// step: the pushed strip rings, and that peak catches the ringing (16 %
+/// above the mean at the validation resolution). InputError if no drive or
+/// platen is named `press`.
+double bearingForce(const DemSolver& solver, const std::string& press);
 
 /// `mesh` (may be null) resolves zones given by physical group; `hooks`
 /// (progress, notes) are passed to every run.
