@@ -16,7 +16,10 @@ DEs on the crack faces, their links turning like pin joints, still join
 them in the link graph.
 
 usage: brazilian_split.py RUN_DIR [DIAMETER LENGTH BAND]   (defaults 0.16 0.32 0.01 m)
-writes RUN_DIR/brazilian.json and prints one line.
+writes RUN_DIR/brazilian.json and RUN_DIR/split.png (the DEs of the last
+frame where they are, coloured by fragment: the two largest in colour, the
+rest grey; a slice at mid-length and a view along the press) and prints
+one line.
 """
 import csv
 import glob
@@ -25,8 +28,12 @@ import math
 import sys
 from pathlib import Path
 
-import numpy as np
-import vtk
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import vtk  # noqa: E402
 from vtk.util.numpy_support import vtk_to_numpy
 
 
@@ -54,6 +61,34 @@ def largest_fragments(n, ends, broken, keep, count=4):
             parent[ri] = rj
     roots = np.array([find(i) for i in range(n)])[keep]
     return sorted(np.unique(roots, return_counts=True)[1].tolist(), reverse=True)[:count]
+
+
+def draw_split(s, length: float, png: Path) -> None:
+    """The two largest fragments (the demix fragment ids of the frame) in colour."""
+    pd = s.GetPointData()
+    x = vtk_to_numpy(s.GetPoints().GetData())
+    radius = vtk_to_numpy(pd.GetArray("radius"))
+    ids = vtk_to_numpy(pd.GetArray("fragment"))
+    labels, counts = np.unique(ids, return_counts=True)
+    first, second = labels[np.argsort(counts)[::-1][:2]]
+    colour = np.where(ids == first, 0, np.where(ids == second, 1, 2))
+    palette = np.array([[0.12, 0.47, 0.71], [1.0, 0.5, 0.05], [0.7, 0.7, 0.7]])
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5), gridspec_kw={"width_ratios": [1, 1.6]})
+    mid = np.abs(x[:, 2] - 0.5 * length) < radius
+    for ax, m, (a, b), title in ((axes[0], mid, (0, 1), "slice at mid-length"),
+                                 (axes[1], np.ones(len(x), bool), (2, 0), "all DEs, seen along the press")):
+        order = np.argsort(x[m, 1]) if a == 2 else slice(None)  # the top of the cylinder drawn last
+        ax.scatter(1e3 * x[m, a][order], 1e3 * x[m, b][order], s=(2e3 * radius[m][order]) ** 2 * 0.25,
+                   c=palette[colour[m][order]], linewidths=0)
+        ax.set_aspect("equal")
+        ax.set_xlabel(f"{'xyz'[a]} [mm]")
+        ax.set_ylabel(f"{'xyz'[b]} [mm]")
+        ax.set_title(title)
+    fig.suptitle(f"fragments of the last frame: {counts.max()} and {np.sort(counts)[-2]} DEs in colour, "
+                 f"{int((colour == 2).sum())} others grey")
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
 
 
 def main(out: Path, d: float, length: float, band: float) -> None:
@@ -94,6 +129,7 @@ def main(out: Path, d: float, length: float, band: float) -> None:
             if right.any() and left.any():
                 opening.append(float(ux[right].mean() - ux[left].mean()))
         result["crack_opening_along_length"] = opening
+        draw_split(s, length, out / "split.png")
     (out / "brazilian.json").write_text(json.dumps(result, indent=2) + "\n")
     print(f"sigma_t = {1e-6 * result['tensile_strength']:.2f} MPa (P = {1e-3 * mean[k]:.0f} kN at "
           f"{1e3 * result['peak_time']:.1f} ms, kinetic/elastic {result['kinetic_to_elastic_at_peak']:.3f}); "

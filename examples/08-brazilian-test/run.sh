@@ -1,18 +1,31 @@
 #!/usr/bin/env bash
-# Calibrate alpha, beta, gamma on sample 4, run the Brazilian test with rigid
-# platens (about one minute), identify T for sigma_t = 3.3 MPa with the FE
-# bearing strips from the seed's T = 2.3 MPa (three or four tests of about
-# five minutes on 2 cores), then run that test with the identified T and
-# report sigma_t and the split.
+# Calibrate alpha, beta, gamma on sample 4; run the Brazilian test with rigid
+# platens (about one minute); identify xi and T for the FE-strip cylinder's
+# packing: xi on a notched prism in tension for the concrete's G_F
+# (notched.toml, tests of about a minute) with fe-strips.toml's T, then T
+# for sigma_t = 3.3 MPa with the FE bearing strips and that xi (tests of
+# about 11 minutes), then xi again with that T and, if it moved, T again;
+# run the test with the result and report sigma_t and the split. About 30
+# minutes on 2 cores.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+here="$root/examples/08-brazilian-test"
 out="$root/results/08-brazilian-test"
-"$root/build/demix" calibrate "$root/examples/07-elastic-consistency/compression.toml" -o "$out/calibration"
-"$root/build/demix" run "$root/examples/08-brazilian-test/scenario.toml" \
-  --set "material.calibration=\"$out/calibration/calibration.toml\"" -o "$out/run"
-"$root/build/demix" calibrate "$root/examples/08-brazilian-test/fe-strips.toml" \
-  --set "material.calibration=\"$out/calibration/calibration.toml\"" \
-  --set material.tensile_strength=2.3e6 --set material.cohesion=4.5e6 -o "$out/identify-T"
-"$root/build/demix" run "$root/examples/08-brazilian-test/fe-strips.toml" \
-  --set "material.calibration=\"$out/identify-T/calibration.toml\"" -o "$out/fe-strips"
-"${DEMIX_PYTHON:-/usr/bin/python3}" "$root/scripts/brazilian_split.py" "$out/fe-strips"
+demix="$root/build/demix"
+py="${DEMIX_PYTHON:-/usr/bin/python3}"
+cal() { printf 'material.calibration="%s"' "$1/calibration.toml"; }
+tests() { "$py" -c 'import json, sys; print(len(json.load(open(sys.argv[1]))["tests"]))' "$1/summary.json"; }
+"$demix" calibrate "$root/examples/07-elastic-consistency/compression.toml" -o "$out/calibration"
+"$demix" run "$here/scenario.toml" --set "$(cal "$out/calibration")" -o "$out/run"
+# G_F grows as xi T^2, and sigma_t with T and a little with xi.
+"$demix" calibrate "$here/notched.toml" --set "$(cal "$out/calibration")" -o "$out/xi-1"
+"$demix" calibrate "$here/fe-strips.toml" --set "$(cal "$out/xi-1")" -o "$out/T-1"
+"$demix" calibrate "$here/notched.toml" --set "$(cal "$out/T-1")" -o "$out/xi-2"
+final="$out/T-1"
+if [[ "$(tests "$out/xi-2")" != 1 ]]; then  # the new T moved G_F out of its tolerance
+  "$demix" calibrate "$here/fe-strips.toml" --set "$(cal "$out/xi-2")" -o "$out/T-2"
+  final="$out/T-2"
+fi
+echo "identified: $final/calibration.toml"
+"$demix" run "$here/fe-strips.toml" --set "$(cal "$final")" -o "$out/fe-strips"
+"$py" "$root/scripts/brazilian_split.py" "$out/fe-strips"
