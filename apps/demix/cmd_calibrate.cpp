@@ -55,6 +55,23 @@ struct ZoneStage {
     if (bar) bar->finish();
     bar.reset();
   }
+  /// summary.json (what every stage reports, then `result`), and the folder committed.
+  void commit(const Scenario& s, const CommonArgs& args, const char* stage, const nlohmann::json& result) {
+    nlohmann::json j = {{"command", "calibrate"},
+                        {"demix_version", DEMIX_VERSION},
+                        {"scenario", args.scenario},
+                        {"title", s.title},
+                        {"stage", stage},
+                        {"alpha", material.alpha},
+                        {"beta", material.beta},
+                        {"gamma", material.gamma},
+                        {"tests", history},
+                        {"files", {"calibration.toml", "calibration.csv"}}};
+    j.update(result);
+    j.update(info);
+    writeJson(j, out.file("summary.json").string());
+    out.commit();
+  }
 };
 
 // The Brazilian stage: T (with C0 / T kept) for calibration.tensile_strength,
@@ -95,23 +112,11 @@ int calibrateBrazilian(const Scenario& s, const CommonArgs& args) {
              z.controls.fracture->softening, args.scenario, s.calibration.tensileStrength, t.splittingStrength,
              s.calibration.press, test.diameter, test.length, z.sample.size(), t.history.size());
   toml.close();
-  nlohmann::json j = {{"command", "calibrate"},
-                      {"demix_version", DEMIX_VERSION},
-                      {"scenario", args.scenario},
-                      {"title", s.title},
-                      {"stage", "brazilian"},
-                      {"alpha", material.alpha},
-                      {"beta", material.beta},
-                      {"gamma", material.gamma},
-                      {"tensile_strength", t.tensileStrength},
-                      {"cohesion", t.cohesion},
-                      {"splitting_strength_target", s.calibration.tensileStrength},
-                      {"splitting_strength_measured", t.splittingStrength},
-                      {"tests", z.history},
-                      {"files", {"calibration.toml", "calibration.csv"}}};
-  j.update(z.info);
-  writeJson(j, z.out.file("summary.json").string());
-  z.out.commit();
+  z.commit(s, args, "brazilian",
+           {{"tensile_strength", t.tensileStrength},
+            {"cohesion", t.cohesion},
+            {"splitting_strength_target", s.calibration.tensileStrength},
+            {"splitting_strength_measured", t.splittingStrength}});
   fmt::print(stderr, "demix: T = {:.4g} Pa, C0 = {:.4g} Pa: sigma_t = {:.4g} Pa\ndemix: results in {}/\n",
              t.tensileStrength, t.cohesion, t.splittingStrength, z.out.finalPath().string());
   return 0;
@@ -161,23 +166,11 @@ int calibrateNotched(const Scenario& s, const CommonArgs& args) {
              x.softening, args.scenario,
              s.calibration.fractureEnergy, x.fractureEnergy, test.crackArea, test.pull, z.sample.size(), x.history.size());
   toml.close();
-  nlohmann::json j = {{"command", "calibrate"},
-                      {"demix_version", DEMIX_VERSION},
-                      {"scenario", args.scenario},
-                      {"title", s.title},
-                      {"stage", "notched"},
-                      {"alpha", material.alpha},
-                      {"beta", material.beta},
-                      {"gamma", material.gamma},
-                      {"tensile_strength", t},
-                      {"softening", x.softening},
-                      {"fracture_energy_target", s.calibration.fractureEnergy},
-                      {"fracture_energy_measured", x.fractureEnergy},
-                      {"tests", z.history},
-                      {"files", {"calibration.toml", "calibration.csv"}}};
-  j.update(z.info);
-  writeJson(j, z.out.file("summary.json").string());
-  z.out.commit();
+  z.commit(s, args, "notched",
+           {{"tensile_strength", t},
+            {"softening", x.softening},
+            {"fracture_energy_target", s.calibration.fractureEnergy},
+            {"fracture_energy_measured", x.fractureEnergy}});
   fmt::print(stderr, "demix: xi = {:.4g} (T = {:.4g} Pa): G_f = {:.4g} J/m^2\ndemix: results in {}/\n", x.softening, t,
              x.fractureEnergy, z.out.finalPath().string());
   return 0;
