@@ -185,6 +185,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
                  {"time_step", r.timeStep},
                  {"critical_time_step", r.criticalTimeStep},
                  {"steps", r.steps},
+                 {"stopped_after_peak", r.stoppedAfterPeak},
                  {"particles", r.particles},
                  {"links", r.links}};
   j["files"] = out.files();
@@ -192,7 +193,9 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
   writeJson(j, out.dir.file("summary.json").string());
   if (s.output.plots) runPlotScript("plot_zones.py", out.dir.file("").string());
   out.dir.commit();
-  fmt::print(stderr, "demix: {} steps; results in {}/\n", r.steps, out.dir.finalPath().string());
+  fmt::print(stderr, "demix: {} steps{}; results in {}/\n", r.steps,
+             r.stoppedAfterPeak ? " (" + s.loading.stopForce + " fell below loading.stop_after_peak of its peak)" : "",
+             out.dir.finalPath().string());
   return 0;
 }
 

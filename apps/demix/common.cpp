@@ -131,6 +131,8 @@ ZoneLoading zoneLoading(const Scenario& s, const DemControls& controls) {
   loading.feFrictionAngle = s.fem.contactFrictionAngle.value_or(controls.contactFrictionAngle);
   loading.gravity = s.loading.gravity;
   loading.duration = s.loading.duration;
+  loading.stopForce = s.loading.stopForce;
+  loading.stopAfterPeak = s.loading.stopAfterPeak;
   return loading;
 }
 

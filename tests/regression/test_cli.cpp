@@ -280,6 +280,23 @@ TEST_F(Cli, BrazilianStageIdentifiesT) {
   }
   const double measured = j["splitting_strength_measured"].get<double>();
   EXPECT_NEAR(2 * p / (3.141592653589793 * 0.16 * 0.04), measured, 1e-7 * measured);
+
+  // The press stops at failure: the same run ends once the top platen's
+  // force stayed below 10 % of its peak, with the same P, in fewer steps.
+  CommandResult s = demix("run b.toml --set 'material.calibration=\"t/calibration.toml\"' -o stop "
+                          "--set loading.stop_after_peak=0.1 --set 'loading.stop_force=\"top\"'");
+  ASSERT_EQ(s.status, 0) << s.err;
+  EXPECT_NE(s.err.find("top fell below loading.stop_after_peak of its peak"), std::string::npos) << s.err;
+  auto full = nlohmann::json::parse(std::ifstream(dir_ / "run/summary.json"))["result"];
+  auto stop = nlohmann::json::parse(std::ifstream(dir_ / "stop/summary.json"))["result"];
+  EXPECT_FALSE(full["stopped_after_peak"].get<bool>());
+  EXPECT_TRUE(stop["stopped_after_peak"].get<bool>());
+  EXPECT_LT(stop["steps"].get<long>(), full["steps"].get<long>());
+  EXPECT_DOUBLE_EQ(stop["platens"][0]["peak_normal_force"].get<double>(),
+                   full["platens"][0]["peak_normal_force"].get<double>());
+  const auto end = stop["platens"][0]["reaction"];
+  EXPECT_LT(std::hypot(end[0].get<double>(), end[1].get<double>(), end[2].get<double>()),
+            0.1 * stop["platens"][0]["peak_normal_force"].get<double>());
 }
 
 TEST_F(Cli, NotchedStageIdentifiesXi) {

@@ -127,7 +127,14 @@ TEST(Scenario, MistakesNameFileLineAndKey) {
       "[material]\ntensile_strength = 3e6\ncohesion = 6e6\nfriction_angle = 15\ncontact_friction_angle = 15\n"
       "softening = 5\n[loading]\ntest = \"zones\"\nduration = 1e-3\n[[loading.zone]]\nname = \"top\"\nface = \"ymax\"\nthickness = 0.01\n"
       "[calibration]\nfracture_energy = 100\n";
+  const std::string stopping = "[loading]\ntest = \"zones\"\nduration = 1e-3\nstop_after_peak = 0.1\n";
+  const std::string zone = "[[loading.zone]]\nname = \"top\"\nface = \"ymax\"\nthickness = 0.01\n";
   const std::vector<Case> cases = {
+      {stopping + zone, "key 'loading.stop_force': name the FE drive, zone or platen whose force is watched"},
+      {stopping + "stop_force = \"press\"\n" + zone,
+       ":5: key 'loading.stop_force': no [[fem.drive]], [[loading.zone]] or [[loading.platen]] is named \"press\""},
+      {"[loading]\nstop_after_peak = 0.1\n", ":2: key 'loading.stop_after_peak': ends a run with test = \"zones\" early"},
+      {"[loading]\nstop_after_peak = 1\n", ":2: key 'loading.stop_after_peak': expected a value in (0, 1)"},
       {notched + "pull = \"top\"\n", "key 'calibration.crack_area': a zones run measures G_f over the area"},
       {notched + "crack_area = 0.01\n", "key 'calibration.pull': name the [[loading.zone]] that pulls"},
       {notched + "crack_area = 0.01\npull = \"side\"\n", "key 'calibration.pull': no [[loading.zone]] is named \"side\""},

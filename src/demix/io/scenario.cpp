@@ -643,6 +643,25 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   if (!fem.empty() && L.test != "zones")
     r.fail(root.at_path("fem").node(), "fem", "FE parts are used with loading.test = \"zones\"");
 
+  // A press stops at failure: [loading] stop_after_peak, watching stop_force.
+  L.stopAfterPeak = r.number("loading.stop_after_peak", 0, 0, 1, true, true);
+  L.stopForce = r.string("loading.stop_force", "");
+  if (L.stopAfterPeak > 0 || !L.stopForce.empty()) {
+    const char* key = L.stopAfterPeak > 0 ? "loading.stop_after_peak" : "loading.stop_force";
+    if (L.test != "zones") r.fail(root.at_path(key).node(), key, "ends a run with test = \"zones\" early");
+    if (L.stopForce.empty())
+      r.fail(root.at_path(key).node(), "loading.stop_force", "name the FE drive, zone or platen whose force is watched");
+    if (!(L.stopAfterPeak > 0))
+      r.fail(root.at_path(key).node(), "loading.stop_after_peak",
+             "give the fraction of its peak the force falls below when the run ends, in (0, 1)");
+    const auto& w = L.stopForce;
+    if (std::none_of(L.zones.begin(), L.zones.end(), [&](const auto& z) { return z.name == w; }) &&
+        std::none_of(L.platens.begin(), L.platens.end(), [&](const auto& p) { return p.name == w; }) &&
+        std::none_of(fem.drives.begin(), fem.drives.end(), [&](const auto& d) { return d.name == w; }))
+      r.fail(root.at_path("loading.stop_force").node(), "loading.stop_force",
+             "no [[fem.drive]], [[loading.zone]] or [[loading.platen]] is named \"" + w + "\"");
+  }
+
   // [calibration]
   s.calibration.tolerance = r.number("calibration.tolerance", 0.005, 0, 0.5, true);
   s.calibration.maxIterations = int(r.integer("calibration.max_iterations", 12, 1, 100));

@@ -56,6 +56,8 @@ struct LoadingSection {
   std::vector<ZoneSpec> zones;  ///< [[loading.zone]], for test = "zones"
   std::vector<Platen> platens;  ///< [[loading.platen]], for test = "zones"
   Vec3 gravity{Vec3::Zero()};   ///< on DEs and FE parts [m/s^2]
+  std::string stopForce;        ///< test = "zones": the FE drive, zone or platen watched by stop_after_peak
+  double stopAfterPeak = 0;     ///< end once its force fell below this fraction of its peak (0: never) [-]
 };
 
 struct CalibrationSection {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <sstream>
 
@@ -11,6 +12,20 @@
 #include "demix/coupling/fe_setup.hpp"
 
 namespace demix {
+
+namespace {
+// |force| of the FE drive, zone or platen called `name`, read at each call.
+std::function<double()> watchedForce(const DemSolver& solver, const std::string& name) {
+  if (const FeModel* fe = solver.fem())
+    for (std::size_t k = 0; k < fe->drives.size(); ++k)
+      if (fe->drives[k].name == name) return [fe, k] { return fe->drives[k].reaction.norm(); };
+  for (std::size_t k = 0; k < solver.zones().size(); ++k)
+    if (solver.zones()[k].name == name) return [&solver, k] { return solver.zones()[k].reaction.norm(); };
+  for (std::size_t k = 0; k < solver.platens().size(); ++k)
+    if (solver.platens()[k].name == name) return [&solver, k] { return solver.platens()[k].reaction.norm(); };
+  throw InputError("loading.stop_force: no FE drive, zone or platen is named \"" + name + "\"");
+}
+}  // namespace
 
 ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material, const ZoneLoading& L,
                        const DemControls& c, const TetMesh* mesh, const LoopHooks& hooks) {
@@ -58,7 +73,19 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
   solver.setGravity(L.gravity);
   if (fe) solver.attachFem(std::move(*fe), material, std::tan(L.feFrictionAngle));
   const Energies start = solver.energies();  // moving FE parts (an impactor) bring energy of their own
-  runSteps(solver, r.steps, c.samples, c.frames, hooks, start.kinetic + start.elastic);
+  LoopHooks h = hooks;
+  if (L.stopAfterPeak > 0) {
+    const auto force = watchedForce(solver, L.stopForce);
+    const int hold = std::max(3, c.samples / 50);
+    h.stop = [&, force, hold, peak = 0.0, below = 0]() mutable {
+      const double f = force();
+      peak = std::max(peak, f);
+      below = f < L.stopAfterPeak * peak ? below + 1 : 0;
+      r.stoppedAfterPeak = below >= hold;
+      return r.stoppedAfterPeak || (hooks.stop && hooks.stop());
+    };
+  }
+  r.steps = runSteps(solver, r.steps, c.samples, c.frames, h, start.kinetic + start.elastic);
   if (const FeModel* m = solver.fem()) {
     for (const NodeDrive& d : m->drives) r.drives.push_back({d.name, d.reaction, d.peakForce});
     r.feContacts = solver.feContact()->active();

@@ -19,7 +19,8 @@ struct ZoneRunResult {
   std::vector<Platen> platens;          ///< with their final and peak reactions
   Energies energies;                    ///< at the end
   double timeStep = 0, criticalTimeStep = 0;
-  long steps = 0;
+  long steps = 0;                       ///< steps run
+  bool stoppedAfterPeak = false;        ///< ended early by stopAfterPeak
   std::size_t particles = 0, links = 0;
   std::size_t brokenLinks = 0, fragments = 0;
   std::vector<std::size_t> largestFragments;  ///< DEs in the largest few fragments
@@ -41,6 +42,10 @@ struct ZoneLoading {
   double feFrictionAngle = 0;    ///< DE-FE Coulomb angle [rad]
   Vec3 gravity{Vec3::Zero()};    ///< [m/s^2]
   double duration = 0;           ///< [s]
+  /// End early, as a press stops at failure: once the force of `stopForce` (an FE drive, zone or platen)
+  /// has stayed below `stopAfterPeak` times its largest sampled value for a fiftieth of the run. 0: never.
+  std::string stopForce;
+  double stopAfterPeak = 0;
 };
 
 /// `mesh` (may be null) resolves zones given by physical group.
