@@ -8,8 +8,8 @@ energy ratio at that peak says how quasi-static the run was. The split: the
 fragments of the last frame (groups of DEs joined by intact links), first
 as they are, then without the DEs within `band` of the loading lines (the
 crushed contact rows, which keep the halves joined under the strips), and
-without the DEs whose damage is 0.5 or more (the crack faces); and
-the opening of the vertical crack along the length: in slices of z, the
+without the DEs whose damage is 0.5 or more (the crack faces), with the
+side and the extent along z of each of those pieces; and the opening of the vertical crack along the length: in slices of z, the
 mean x displacement of the DEs with x > 2 cm minus that of those with
 x < -2 cm. The opening says whether the halves came apart even where a few
 DEs on the crack faces, their links turning like pin joints, still join
@@ -44,7 +44,8 @@ def read(path):
     return r.GetOutput()
 
 
-def largest_fragments(n, ends, broken, keep, count=4):
+def components(n, ends, broken, keep):
+    """Root of each DE's group of DEs joined by intact links among the kept DEs."""
     parent = np.arange(n)
 
     def find(i):
@@ -59,8 +60,24 @@ def largest_fragments(n, ends, broken, keep, count=4):
         ri, rj = find(i), find(j)
         if ri != rj:
             parent[ri] = rj
-    roots = np.array([find(i) for i in range(n)])[keep]
+    return np.array([find(i) for i in range(n)])
+
+
+def largest_fragments(n, ends, broken, keep, count=4):
+    roots = components(n, ends, broken, keep)[keep]
     return sorted(np.unique(roots, return_counts=True)[1].tolist(), reverse=True)[:count]
+
+
+def largest_pieces(n, ends, broken, keep, x0, count=4):
+    """The largest groups with where they lie: the side of the split (mean x) and their extent along z."""
+    roots = components(n, ends, broken, keep)
+    ids, sizes = np.unique(roots[keep], return_counts=True)
+    pieces = []
+    for r in ids[np.argsort(-sizes, kind="stable")][:count]:
+        m = keep & (roots == r)
+        pieces.append({"particles": int(m.sum()), "side": "x > 0" if x0[m, 0].mean() > 0 else "x < 0",
+                       "z_range": [float(x0[m, 2].min()), float(x0[m, 2].max())]})
+    return pieces
 
 
 def draw_split(s, length: float, png: Path) -> None:
@@ -120,6 +137,8 @@ def main(out: Path, d: float, length: float, band: float) -> None:
         result["contact_band"] = band
         damage = vtk_to_numpy(s.GetPointData().GetArray("damage"))
         result["fragments_without_crack_faces"] = largest_fragments(n, ends, broken, damage < 0.5)
+        # Where each piece lies says whether a half broke across, and where along its length.
+        result["pieces_without_crack_faces"] = largest_pieces(n, ends, broken, damage < 0.5, x0)
         ux = vtk_to_numpy(s.GetPointData().GetArray("displacement"))[:, 0]
         slices = np.linspace(0, length, 9)
         opening = []

@@ -10,8 +10,11 @@
 #     Ps = 26.25 and 27.5 kN, then path 4c at 26.25 kN;
 #  6. the compressive strength of a cube of the plate's packing at
 #     C0 = 6, 11.3 and 20 MPa;
-#  7. Ps = 22.5 kN with xi = 20: the lead to the fracture energy.
-# About 19 minutes on 2 cores. Writes results/10-nooru-mohamed/checks/.
+#  7. Ps = 22.5 kN with xi = 20: the lead to the fracture energy;
+#  8. with the notched plate's xi, path 4c two other ways: Ps = 25 kN, and
+#     the largest Ps with the shear side held where it is from 1.5 ms (as
+#     the seed's zones of imposed displacement would hold it).
+# About 27 minutes on 2 cores. Writes results/10-nooru-mohamed/checks/.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/10-nooru-mohamed"
@@ -94,3 +97,15 @@ phase1 22.5e3 > "$out/xi-20-22.5kN.toml"
 "$demix" run "$out/xi-20-22.5kN.toml" --set "material.calibration=\"$out/calibration-xi-20.toml\"" --set output.frames=2 \
   -o "$out/xi-20-22.5kN" > "$out/xi-20-22.5kN.log"
 report xi-20-22.5kN
+# 8. Path 4c below the largest Ps, and with the shear side held from 1.5 ms.
+notched="$root/results/10-nooru-mohamed/identification/notched/calibration.toml"
+path4c="$root/results/10-nooru-mohamed/scenario-4c.toml"
+sed -e 's/^force = \[[1-9][0-9.e]*, 0, 0\]/force = [25e3, 0, 0]/' "$path4c" > "$out/4c-25kN.toml"
+sed -e 's/^stroke = 2.5e-4.*/&\nforce_until = 1.5e-3/' "$path4c" > "$out/4c-shear-held.toml"
+for p in 4c-25kN 4c-shear-held; do
+  "$demix" run "$out/$p.toml" --set "material.calibration=\"$notched\"" --set output.frames=20 -o "$out/$p" > "$out/$p.log"
+  report "$p"
+  "$py" "$root/scripts/crack_paths.py" "$out/$p"
+  frame=$("$py" -c 'import json, sys; print(int(json.load(open(sys.argv[1]))["frame"][8:13]))' "$out/$p/cracks.json")
+  "$py" "$root/scripts/plot_damage.py" "$out/$p" 0.025 "$out/$p/damage.png" "$frame"
+done
