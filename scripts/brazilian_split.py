@@ -9,7 +9,10 @@ fragments of the last frame (groups of DEs joined by intact links), first
 as they are, then without the DEs within `band` of the loading lines (the
 crushed contact rows, which keep the halves joined under the strips), and
 without the DEs whose damage is 0.5 or more (the crack faces), with the
-side and the extent along z of each of those pieces; and the opening of the vertical crack along the length: in slices of z, the
+side and the extent along z of each of those pieces; the fragments of the
+three-link core (DEs with at least three intact links among themselves,
+the fewest that hold a sphere in place: what is left once the chains of
+DEs that turn like pin joints are taken away); and the opening of the vertical crack along the length: in slices of z, the
 mean x displacement of the DEs with x > 2 cm minus that of those with
 x < -2 cm. The opening says whether the halves came apart even where a few
 DEs on the crack faces, their links turning like pin joints, still join
@@ -66,6 +69,21 @@ def components(n, ends, broken, keep):
 def largest_fragments(n, ends, broken, keep, count=4):
     roots = components(n, ends, broken, keep)[keep]
     return sorted(np.unique(roots, return_counts=True)[1].tolist(), reverse=True)[:count]
+
+
+def three_link_core(n, ends, broken):
+    """DEs left after removing, again and again, those with fewer than three intact links among the rest: three
+    bars are the fewest that hold a point in place, so a chain of DEs joined by one or two links each, turning
+    like pin joints, does not join what it touches."""
+    e = ends[broken == 0]
+    keep = np.ones(n, bool)
+    while True:
+        m = keep[e[:, 0]] & keep[e[:, 1]]
+        degree = np.bincount(e[m, 0], minlength=n) + np.bincount(e[m, 1], minlength=n)
+        drop = keep & (degree < 3)
+        if not drop.any():
+            return keep
+        keep &= ~drop
 
 
 def largest_pieces(n, ends, broken, keep, x0, count=4):
@@ -137,6 +155,7 @@ def main(out: Path, d: float, length: float, band: float) -> None:
         result["contact_band"] = band
         damage = vtk_to_numpy(s.GetPointData().GetArray("damage"))
         result["fragments_without_crack_faces"] = largest_fragments(n, ends, broken, damage < 0.5)
+        result["fragments_of_three_link_core"] = largest_fragments(n, ends, broken, three_link_core(n, ends, broken))
         # Where each piece lies says whether a half broke across, and where along its length.
         result["pieces_without_crack_faces"] = largest_pieces(n, ends, broken, damage < 0.5, x0)
         ux = vtk_to_numpy(s.GetPointData().GetArray("displacement"))[:, 0]
@@ -153,7 +172,8 @@ def main(out: Path, d: float, length: float, band: float) -> None:
     print(f"sigma_t = {1e-6 * result['tensile_strength']:.2f} MPa (P = {1e-3 * mean[k]:.0f} kN at "
           f"{1e3 * result['peak_time']:.1f} ms, kinetic/elastic {result['kinetic_to_elastic_at_peak']:.3f}); "
           f"fragments {result.get('fragments')}, without the contact rows {result.get('fragments_without_contact_rows')}, "
-          f"without the crack faces {result.get('fragments_without_crack_faces')}"
+          f"without the crack faces {result.get('fragments_without_crack_faces')}, "
+          f"of the three-link core {result.get('fragments_of_three_link_core')}"
           + (f"; crack opening along the length {1e3 * min(result['crack_opening_along_length']):.1f} to "
              f"{1e3 * max(result['crack_opening_along_length']):.1f} mm" if result.get("crack_opening_along_length") else ""))
 
