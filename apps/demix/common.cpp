@@ -133,6 +133,7 @@ ZoneLoading zoneLoading(const Scenario& s, const DemControls& controls) {
   loading.duration = s.loading.duration;
   loading.stopForce = s.loading.stopForce;
   loading.stopAfterPeak = s.loading.stopAfterPeak;
+  loading.stopAbove = s.loading.stopAbove;
   return loading;
 }
 

@@ -297,6 +297,13 @@ TEST_F(Cli, BrazilianStageIdentifiesT) {
   const auto end = stop["platens"][0]["reaction"];
   EXPECT_LT(std::hypot(end[0].get<double>(), end[1].get<double>(), end[2].get<double>()),
             0.1 * stop["platens"][0]["peak_normal_force"].get<double>());
+  // Not armed: a force that never passes stop_above never stops the run.
+  CommandResult n = demix("run b.toml --set 'material.calibration=\"t/calibration.toml\"' -o never --set output.frames=0 "
+                          "--set loading.stop_after_peak=0.1 --set 'loading.stop_force=\"top\"' --set loading.stop_above=1e9");
+  ASSERT_EQ(n.status, 0) << n.err;
+  auto never = nlohmann::json::parse(std::ifstream(dir_ / "never/summary.json"))["result"];
+  EXPECT_FALSE(never["stopped_after_peak"].get<bool>());
+  EXPECT_EQ(never["steps"].get<long>(), full["steps"].get<long>());
 }
 
 TEST_F(Cli, NotchedStageIdentifiesXi) {

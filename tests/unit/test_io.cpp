@@ -135,6 +135,8 @@ TEST(Scenario, MistakesNameFileLineAndKey) {
        ":5: key 'loading.stop_force': no [[fem.drive]], [[loading.zone]] or [[loading.platen]] is named \"press\""},
       {"[loading]\nstop_after_peak = 0.1\n", ":2: key 'loading.stop_after_peak': ends a run with test = \"zones\" early"},
       {"[loading]\nstop_after_peak = 1\n", ":2: key 'loading.stop_after_peak': expected a value in (0, 1)"},
+      {"[loading]\ntest = \"zones\"\nduration = 1e-3\nstop_above = 1e3\nstop_force = \"top\"\n" + zone,
+       ":4: key 'loading.stop_after_peak': give the fraction of its peak"},
       {notched + "pull = \"top\"\n", "key 'calibration.crack_area': a zones run measures G_f over the area"},
       {notched + "crack_area = 0.01\n", "key 'calibration.pull': name the [[loading.zone]] that pulls"},
       {notched + "crack_area = 0.01\npull = \"side\"\n", "key 'calibration.pull': no [[loading.zone]] is named \"side\""},

@@ -646,8 +646,11 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   // A press stops at failure: [loading] stop_after_peak, watching stop_force.
   L.stopAfterPeak = r.number("loading.stop_after_peak", 0, 0, 1, true, true);
   L.stopForce = r.string("loading.stop_force", "");
-  if (L.stopAfterPeak > 0 || !L.stopForce.empty()) {
-    const char* key = L.stopAfterPeak > 0 ? "loading.stop_after_peak" : "loading.stop_force";
+  L.stopAbove = r.number("loading.stop_above", 0, 0, kInf);
+  if (L.stopAfterPeak > 0 || !L.stopForce.empty() || L.stopAbove > 0) {
+    const char* key = L.stopAfterPeak > 0 ? "loading.stop_after_peak"
+                      : L.stopAbove > 0   ? "loading.stop_above"
+                                          : "loading.stop_force";
     if (L.test != "zones") r.fail(root.at_path(key).node(), key, "ends a run with test = \"zones\" early");
     if (L.stopForce.empty())
       r.fail(root.at_path(key).node(), "loading.stop_force", "name the FE drive, zone or platen whose force is watched");

@@ -58,6 +58,7 @@ struct LoadingSection {
   Vec3 gravity{Vec3::Zero()};   ///< on DEs and FE parts [m/s^2]
   std::string stopForce;        ///< test = "zones": the FE drive, zone or platen watched by stop_after_peak
   double stopAfterPeak = 0;     ///< end once its force fell below this fraction of its peak (0: never) [-]
+  double stopAbove = 0;         ///< ... once that force has exceeded this [N]
 };
 
 struct CalibrationSection {

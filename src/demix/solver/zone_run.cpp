@@ -80,7 +80,7 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
     h.stop = [&, force, hold, peak = 0.0, below = 0]() mutable {
       const double f = force();
       peak = std::max(peak, f);
-      below = f < L.stopAfterPeak * peak ? below + 1 : 0;
+      below = peak > L.stopAbove && f < L.stopAfterPeak * peak ? below + 1 : 0;
       r.stoppedAfterPeak = below >= hold;
       return r.stoppedAfterPeak || (hooks.stop && hooks.stop());
     };

@@ -44,8 +44,11 @@ struct ZoneLoading {
   double duration = 0;           ///< [s]
   /// End early, as a press stops at failure: once the force of `stopForce` (an FE drive, zone or platen)
   /// has stayed below `stopAfterPeak` times its largest sampled value for a fiftieth of the run. 0: never.
+  /// The stop acts only once that force has exceeded `stopAbove`: a contact that lets go before the
+  /// sample is loaded (a strip bouncing on a few DEs) is not a failure.
   std::string stopForce;
   double stopAfterPeak = 0;
+  double stopAbove = 0;  ///< [N]
 };
 
 /// `mesh` (may be null) resolves zones given by physical group.
