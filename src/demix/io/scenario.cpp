@@ -643,6 +643,11 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   if (!fem.empty() && L.test != "zones")
     r.fail(root.at_path("fem").node(), "fem", "FE parts are used with loading.test = \"zones\"");
 
+  // Whether a zone, platen or FE drive list has one called `name`.
+  auto named = [](const auto& list, const std::string& name) {
+    return std::any_of(list.begin(), list.end(), [&](const auto& x) { return x.name == name; });
+  };
+
   // A press stops at failure: [loading] stop_after_peak, watching stop_force.
   L.stopAfterPeak = r.number("loading.stop_after_peak", 0, 0, 1, true, true);
   L.stopForce = r.string("loading.stop_force", "");
@@ -658,9 +663,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
       r.fail(root.at_path(key).node(), "loading.stop_after_peak",
              "give the fraction of its peak the force falls below when the run ends, in (0, 1)");
     const auto& w = L.stopForce;
-    if (std::none_of(L.zones.begin(), L.zones.end(), [&](const auto& z) { return z.name == w; }) &&
-        std::none_of(L.platens.begin(), L.platens.end(), [&](const auto& p) { return p.name == w; }) &&
-        std::none_of(fem.drives.begin(), fem.drives.end(), [&](const auto& d) { return d.name == w; }))
+    if (!named(L.zones, w) && !named(L.platens, w) && !named(fem.drives, w))
       r.fail(root.at_path("loading.stop_force").node(), "loading.stop_force",
              "no [[fem.drive]], [[loading.zone]] or [[loading.platen]] is named \"" + w + "\"");
   }
@@ -689,7 +692,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
              "a zones run measures G_f over the area the crack runs through: give the ligament's area [m^2]");
     const auto& pull = s.calibration.pull;
     if (pull.empty()) r.fail(n, "calibration.pull", "name the [[loading.zone]] that pulls the sample apart");
-    if (std::none_of(L.zones.begin(), L.zones.end(), [&](const auto& z) { return z.name == pull; }))
+    if (!named(L.zones, pull))
       r.fail(root.at_path("calibration.pull").node(), "calibration.pull",
              "no [[loading.zone]] is named \"" + pull + "\"");
     if (s.calibration.tensileStrength > 0)
@@ -709,8 +712,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     if (s.calibration.press.empty())
       r.fail(n, "calibration.press", "name the FE drive or platen whose peak force P gives sigma_t = 2 P / (pi d L)");
     const auto& press = s.calibration.press;
-    if (std::none_of(L.platens.begin(), L.platens.end(), [&](const auto& w) { return w.name == press; }) &&
-        std::none_of(s.fem.drives.begin(), s.fem.drives.end(), [&](const auto& d) { return d.name == press; }))
+    if (!named(L.platens, press) && !named(s.fem.drives, press))
       r.fail(root.at_path("calibration.press").node(), "calibration.press",
              "no [[loading.platen]] or [[fem.drive]] is named \"" + press + "\"");
   }
