@@ -53,8 +53,20 @@ class RunOutputs {
     if (progress_) progress_->finish();
     csv.close();
   }
+  // The fragment tables at the end of a run with fracture, and their figures for summary.json.
+  nlohmann::json fragmentTables(const Fragments& seed, const Fragments& core) {
+    writeFragmentsCsv(seed, dir.file("fragments.csv").string());
+    writeFragmentsCsv(core, dir.file("core_fragments.csv").string());
+    tables_ = true;
+    const auto& s = core.size;
+    return {{"core_links", kCoreLinks},
+            {"core_fragments", core.n_fragments()},
+            {"largest_core_fragments", std::vector<std::size_t>(s.begin(), s.begin() + std::min<std::size_t>(5, s.size()))},
+            {"peeled_off_core", core.peeled}};
+  }
   nlohmann::json files() const {
     nlohmann::json f = {"series.csv"};
+    if (tables_) f.push_back("fragments.csv"), f.push_back("core_fragments.csv");
     if (series_)
       for (const auto& name : series_->files()) f.push_back(name);
     return f;
@@ -65,6 +77,7 @@ class RunOutputs {
 
  private:
   std::string stage_;
+  bool tables_ = false;
   std::unique_ptr<PvdSeries> series_;
   std::unique_ptr<Progress> progress_;
 };
@@ -188,6 +201,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
                  {"stopped_after_peak", r.stoppedAfterPeak},
                  {"particles", r.particles},
                  {"links", r.links}};
+  if (controls.fracture) j["result"].update(out.fragmentTables(r.fragmentTable, r.coreTable));
   j["files"] = out.files();
   if (s.output.plots) j["files"].push_back("reactions.png");
   writeJson(j, out.dir.file("summary.json").string());
@@ -232,6 +246,7 @@ int run(const CommonArgs& args) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   j["status"] = "ok";
   j["result"] = toJson(r);
+  if (controls.fracture) j["result"].update(out.fragmentTables(r.fragmentTable, r.coreTable));
   if (spec.kind == LabTestSpec::Kind::Uniaxial)
     j["result"]["shear_modulus_from_e_nu"] = r.youngModulus / (2 * (1 + r.poissonRatio));
   j["timing"]["run_seconds"] = wall;

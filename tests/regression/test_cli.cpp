@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -280,6 +281,26 @@ TEST_F(Cli, BrazilianStageIdentifiesT) {
   }
   const double measured = j["splitting_strength_measured"].get<double>();
   EXPECT_NEAR(2 * p / (3.141592653589793 * 0.16 * 0.04), measured, 1e-7 * measured);
+
+  // The fragment tables: every DE in one fragment of fragments.csv, and in
+  // core_fragments.csv or peeled off the core; the largest rows first.
+  auto runSummary = nlohmann::json::parse(std::ifstream(dir_ / "run/summary.json"))["result"];
+  for (const char* table : {"fragments.csv", "core_fragments.csv"}) {
+    std::ifstream f(dir_ / "run" / table);
+    ASSERT_TRUE(std::getline(f, line)) << table;
+    EXPECT_EQ(line, "fragment,particles,mass,x,y,z");
+    std::size_t des = 0, rows = 0, previous = SIZE_MAX;
+    while (std::getline(f, line)) {
+      const std::size_t size = std::stoul(line.substr(line.find(',') + 1));
+      EXPECT_LE(size, previous);
+      previous = size, des += size, ++rows;
+    }
+    const bool core = std::string(table) == "core_fragments.csv";
+    EXPECT_EQ(rows, runSummary[core ? "core_fragments" : "fragments"].get<std::size_t>()) << table;
+    EXPECT_EQ(des + (core ? runSummary["peeled_off_core"].get<std::size_t>() : 0),
+              runSummary["particles"].get<std::size_t>())
+        << table;
+  }
 
   // The press stops at failure: the same run ends once the top platen's
   // force stayed below 10 % of its peak, with the same P, in fewer steps.

@@ -154,6 +154,46 @@ TEST(Fragments, HandMadeGraphs) {
   EXPECT_DOUBLE_EQ(d[7], 0.0);
 }
 
+TEST(Fragments, ThreeLinkCorePeelsPinJointedChains) {
+  // Two tetrahedra of DEs (0-3 and 4-7, three links each) joined through
+  // DE 8; DE 9 hangs on DE 0, and DE 10 on 0, 8 and 9. Every intact link
+  // joins, so the seed's definition sees one piece. Peeling DEs with fewer
+  // than three links: 9 (two), then 10 (left with two), then 8 (left with
+  // two): two fragments of four.
+  CohesiveLinks l;
+  l.ends = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}, {4, 5}, {4, 6}, {4, 7},
+            {5, 6}, {5, 7}, {6, 7}, {3, 8}, {4, 8}, {0, 9}, {0, 10}, {8, 10}, {9, 10}};
+  const int n = 11;
+  l.adjacencyStart.assign(n + 1, 0);
+  for (const auto& e : l.ends) ++l.adjacencyStart[e[0] + 1], ++l.adjacencyStart[e[1] + 1];
+  for (int i = 0; i < n; ++i) l.adjacencyStart[i + 1] += l.adjacencyStart[i];
+  l.adjacency.resize(2 * l.ends.size());
+  std::vector<int> fill(l.adjacencyStart.begin(), l.adjacencyStart.end() - 1);
+  for (std::size_t k = 0; k < l.ends.size(); ++k)
+    for (int side = 0; side < 2; ++side) l.adjacency[fill[l.ends[k][side]]++] = int(2 * k + side);
+  l.fracture.enabled = true;
+  l.fracture.broken.assign(l.ends.size(), 0);
+  std::vector<double> mass(n, 1.0);
+  EXPECT_EQ(findFragments(l, mass).size, (std::vector<std::size_t>{11}));
+  Fragments core = findFragments(l, mass, kCoreLinks);
+  EXPECT_EQ(core.size, (std::vector<std::size_t>{4, 4}));
+  EXPECT_EQ(core.id, (std::vector<int>{0, 0, 0, 0, 1, 1, 1, 1, -1, -1, -1}));
+  EXPECT_EQ(core.peeled, 3u);
+  // A broken link counts as none: 0-1 broken leaves DEs 0 and 1 with two
+  // links each in their tetrahedron, and the whole first one falls apart.
+  l.fracture.broken[0] = 1;
+  core = findFragments(l, mass, kCoreLinks);
+  EXPECT_EQ(core.size, (std::vector<std::size_t>{4}));
+  EXPECT_EQ(core.peeled, 7u);
+  // Mass centres, from the positions.
+  Particles p;
+  p.mass = mass;
+  for (int i = 0; i < n; ++i) p.position.push_back(Vec3(i, 0, 0)), p.radius.push_back(0.5);
+  core = findFragments(l, p, kCoreLinks);
+  ASSERT_EQ(core.centre.size(), 1u);
+  EXPECT_DOUBLE_EQ(core.centre[0].x(), 5.5);  // DEs 4-7
+}
+
 namespace {
 DemSolver collidingPair(double v, double tanPhi, bool linkedAndBroken) {
   Assembly a;

@@ -18,8 +18,37 @@ std::vector<double> damagePerParticle(const CohesiveLinks& l, std::size_t n) {
   return d;
 }
 
-Fragments findFragments(const CohesiveLinks& l, const std::vector<double>& mass) {
+namespace {
+
+// The k-core: DEs peeled off, one after another, while they keep fewer than
+// k intact links to DEs still in; what is left does not depend on the order.
+std::vector<char> coreMembers(const CohesiveLinks& l, std::size_t n, int k) {
+  std::vector<char> in(n, 1);
+  if (k <= 1) return in;
+  auto intact = [&](int link) { return !(l.fracture.enabled && l.fracture.broken[link]); };
+  std::vector<int> degree(n, 0), queue;
+  for (std::size_t m = 0; m < l.size(); ++m)
+    if (intact(int(m))) ++degree[l.ends[m][0]], ++degree[l.ends[m][1]];
+  for (std::size_t i = 0; i < n; ++i)
+    if (degree[i] < k) in[i] = 0, queue.push_back(int(i));
+  while (!queue.empty()) {
+    const int i = queue.back();
+    queue.pop_back();
+    for (int e = l.adjacencyStart[i]; e < l.adjacencyStart[i + 1]; ++e) {
+      const int link = l.adjacency[e] >> 1;
+      if (!intact(link)) continue;
+      const int j = l.ends[link][0] == i ? l.ends[link][1] : l.ends[link][0];
+      if (in[j] && --degree[j] < k) in[j] = 0, queue.push_back(j);
+    }
+  }
+  return in;
+}
+
+}  // namespace
+
+Fragments findFragments(const CohesiveLinks& l, const std::vector<double>& mass, int minLinks) {
   const std::size_t n = mass.size();
+  const std::vector<char> in = coreMembers(l, n, minLinks);
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
   auto root = [&](int x) {
@@ -28,6 +57,7 @@ Fragments findFragments(const CohesiveLinks& l, const std::vector<double>& mass)
   };
   for (std::size_t k = 0; k < l.size(); ++k) {
     if (l.fracture.enabled && l.fracture.broken[k]) continue;
+    if (!in[l.ends[k][0]] || !in[l.ends[k][1]]) continue;
     int a = root(l.ends[k][0]), b = root(l.ends[k][1]);
     if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the root is the smallest index
   }
@@ -35,8 +65,13 @@ Fragments findFragments(const CohesiveLinks& l, const std::vector<double>& mass)
   std::vector<std::size_t> sizes;
   std::vector<double> masses;
   std::vector<int> firstMember;
-  std::vector<int> provisional(n);
+  std::vector<int> provisional(n, -1);
+  Fragments f;
   for (std::size_t i = 0; i < n; ++i) {
+    if (!in[i]) {
+      ++f.peeled;
+      continue;
+    }
     const int r = root(int(i));
     if (rootIndex[r] < 0) {
       rootIndex[r] = int(sizes.size());
@@ -54,14 +89,23 @@ Fragments findFragments(const CohesiveLinks& l, const std::vector<double>& mass)
     return sizes[a] != sizes[b] ? sizes[a] > sizes[b] : firstMember[a] < firstMember[b];
   });
   std::vector<int> rank(order.size());
-  Fragments f;
   for (std::size_t k = 0; k < order.size(); ++k) {
     rank[order[k]] = int(k);
     f.size.push_back(sizes[order[k]]);
     f.mass.push_back(masses[order[k]]);
   }
   f.id.resize(n);
-  for (std::size_t i = 0; i < n; ++i) f.id[i] = rank[provisional[i]];
+  for (std::size_t i = 0; i < n; ++i) f.id[i] = provisional[i] < 0 ? -1 : rank[provisional[i]];
+  return f;
+}
+
+Fragments findFragments(const CohesiveLinks& l, const Particles& p, int minLinks) {
+  Fragments f = findFragments(l, p.mass, minLinks);
+  f.centre.assign(f.n_fragments(), Vec3::Zero());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (f.id[i] >= 0) f.centre[f.id[i]] += p.mass[i] * p.position[i];
+  for (std::size_t k = 0; k < f.n_fragments(); ++k)
+    if (f.mass[k] > 0) f.centre[k] /= f.mass[k];
   return f;
 }
 

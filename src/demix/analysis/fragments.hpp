@@ -12,14 +12,26 @@ namespace demix {
 std::vector<double> damagePerParticle(const CohesiveLinks& links, std::size_t nParticles);
 
 struct Fragments {
-  std::vector<int> id;             ///< per DE: fragment index, 0 = the largest
+  std::vector<int> id;             ///< per DE: fragment index, 0 = the largest; -1 = peeled off the core
   std::vector<std::size_t> size;   ///< DEs per fragment, decreasing
   std::vector<double> mass;        ///< [kg] per fragment
+  std::vector<Vec3> centre;        ///< mass centre per fragment [m] (empty when no positions were given)
+  std::size_t peeled = 0;          ///< DEs outside the core (minLinks > 1)
   std::size_t n_fragments() const { return size.size(); }
 };
 
-/// Connected components of the graph of intact links (union-find). Ties in
-/// size are ordered by their smallest DE index, so ids are deterministic.
-Fragments findFragments(const CohesiveLinks& links, const std::vector<double>& mass);
+/// Fewest intact links that hold a sphere in place among its neighbours:
+/// with one or two, it can still turn about them, pin-jointed, so a chain of
+/// such DEs on a crack face joins two pieces that have come apart.
+constexpr int kCoreLinks = 3;
+
+/// Connected components of the graph of intact links (union-find): the
+/// seed's fragments. With minLinks = k > 1, the fragments of the graph's
+/// k-core instead: DEs with fewer than k intact links to the rest are peeled
+/// off, again and again, and get id -1. Ties in size are ordered by their
+/// smallest DE index, so ids are deterministic.
+Fragments findFragments(const CohesiveLinks& links, const std::vector<double>& mass, int minLinks = 1);
+/// The same, with the mass centre of each fragment.
+Fragments findFragments(const CohesiveLinks& links, const Particles& particles, int minLinks = 1);
 
 }  // namespace demix

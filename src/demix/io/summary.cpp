@@ -1,8 +1,11 @@
 #include "demix/io/summary.hpp"
 
+#include <fmt/os.h>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
 #include "demix/mesh/tet_mesh.hpp"
 #include "demix/packing/metrics.hpp"
@@ -57,6 +60,15 @@ nlohmann::json readJson(const std::string& path) {
     return nlohmann::json::parse(in);
   } catch (const std::exception& e) {
     throw InputError(path + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
+void writeFragmentsCsv(const Fragments& f, const std::string& path) {
+  auto out = fmt::output_file(path);
+  out.print("fragment,particles,mass,x,y,z\n");
+  for (std::size_t k = 0; k < f.n_fragments(); ++k) {
+    const Vec3 c = k < f.centre.size() ? f.centre[k] : Vec3::Zero();
+    out.print("{},{},{:.9g},{:.9g},{:.9g},{:.9g}\n", k, f.size[k], f.mass[k], c.x(), c.y(), c.z());
   }
 }
 

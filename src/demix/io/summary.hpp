@@ -9,6 +9,7 @@ namespace demix {
 struct PackingMetrics;
 struct EdgeStats;
 struct PaddingReport;
+struct Fragments;
 
 nlohmann::json toJson(const PackingMetrics& m);
 nlohmann::json toJson(const EdgeStats& e);
@@ -16,5 +17,9 @@ nlohmann::json toJson(const PaddingReport& r);
 
 void writeJson(const nlohmann::json& j, const std::string& path);
 nlohmann::json readJson(const std::string& path);
+
+/// The fragment table, largest first: fragment,particles,mass,x,y,z (SI),
+/// the centre being the fragment's mass centre.
+void writeFragmentsCsv(const Fragments& f, const std::string& path);
 
 }  // namespace demix

@@ -74,15 +74,18 @@ void writeParticlesVtu(const Particles& p, const std::string& path, const Cohesi
   g->SetCells(VTK_VERTEX, cells);
   if (links && links->fracture.enabled) {
     const std::vector<double> d = damagePerParticle(*links, n);
-    const Fragments f = findFragments(*links, p.mass);
+    const Fragments f = findFragments(*links, p.mass), core = findFragments(*links, p.mass, kCoreLinks);
     auto damage = namedArray<vtkDoubleArray>("damage", n);
     auto fragment = namedArray<vtkIntArray>("fragment", n);
+    auto coreFragment = namedArray<vtkIntArray>("core_fragment", n);
     for (std::size_t i = 0; i < n; ++i) {
       damage->SetValue(vtkIdType(i), d[i]);
       fragment->SetValue(vtkIdType(i), f.id[i]);
+      coreFragment->SetValue(vtkIdType(i), core.id[i]);
     }
     g->GetPointData()->AddArray(damage);
     g->GetPointData()->AddArray(fragment);
+    g->GetPointData()->AddArray(coreFragment);
   }
   for (vtkDataArray* a : {static_cast<vtkDataArray*>(disp), static_cast<vtkDataArray*>(vel),
                           static_cast<vtkDataArray*>(force), static_cast<vtkDataArray*>(radius),

@@ -126,9 +126,12 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
   r.dissipated = e.work - e.elastic - e.kinetic;
   if (solver.links().fracture.enabled) {
     r.brokenLinks = solver.links().fracture.n_broken();
-    Fragments f = findFragments(solver.links(), solver.particles().mass);
-    r.fragments = f.n_fragments();
-    r.largestFragment = f.size.empty() ? 0 : f.size[0];
+    r.fragmentTable = findFragments(solver.links(), solver.particles());
+    r.coreTable = findFragments(solver.links(), solver.particles(), kCoreLinks);
+    r.fragmentTable.id.clear();
+    r.coreTable.id.clear();
+    r.fragments = r.fragmentTable.n_fragments();
+    r.largestFragment = r.fragmentTable.size.empty() ? 0 : r.fragmentTable.size[0];
   }
   r.steps = ran;
   r.duration = solver.time();

@@ -7,6 +7,7 @@
 // calibration.
 #include <functional>
 
+#include "demix/analysis/fragments.hpp"
 #include "demix/analysis/strain_fit.hpp"
 #include "demix/dem/laws/elastic_link.hpp"
 #include "demix/packing/assembly.hpp"
@@ -45,6 +46,7 @@ struct LabTestResult {
   std::size_t brokenLinks = 0;    ///< at the end (with fracture)
   std::size_t fragments = 0;      ///< groups of DEs joined by intact links, at the end
   std::size_t largestFragment = 0;
+  Fragments fragmentTable, coreTable;  ///< at the end: the seed's and the kCoreLinks-core's, without per-DE ids
   double dissipated = 0;          ///< work of the zones minus elastic and kinetic energy, at the end [J]
   double area = 0;                ///< of a loaded face (uniaxial: the cross-section) [m^2]
 };

@@ -105,9 +105,13 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
   r.energies = solver.energies();
   if (solver.links().fracture.enabled) {
     r.brokenLinks = solver.links().fracture.n_broken();
-    Fragments f = findFragments(solver.links(), solver.particles().mass);
-    r.fragments = f.n_fragments();
-    for (std::size_t k = 0; k < std::min<std::size_t>(5, f.size.size()); ++k) r.largestFragments.push_back(f.size[k]);
+    r.fragmentTable = findFragments(solver.links(), solver.particles());
+    r.coreTable = findFragments(solver.links(), solver.particles(), kCoreLinks);
+    r.fragmentTable.id.clear();
+    r.coreTable.id.clear();
+    r.fragments = r.fragmentTable.n_fragments();
+    const auto& s = r.fragmentTable.size;
+    r.largestFragments.assign(s.begin(), s.begin() + std::min<std::size_t>(5, s.size()));
   }
   return r;
 }

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "demix/analysis/fragments.hpp"
 #include "demix/fem/fe_spec.hpp"
 #include "demix/loading/zones.hpp"
 #include "demix/solver/time_loop.hpp"
@@ -24,6 +25,7 @@ struct ZoneRunResult {
   std::size_t particles = 0, links = 0;
   std::size_t brokenLinks = 0, fragments = 0;
   std::vector<std::size_t> largestFragments;  ///< DEs in the largest few fragments
+  Fragments fragmentTable, coreTable;  ///< at the end: the seed's and the kCoreLinks-core's, without per-DE ids
   std::string timeStepLimit = "DEM";          ///< what set the step
   struct Drive {
     std::string name;
