@@ -9,10 +9,11 @@ fragments of the last frame (groups of DEs joined by intact links), first
 as they are, then without the DEs within `band` of the loading lines (the
 crushed contact rows, which keep the halves joined under the strips), and
 without the DEs whose damage is 0.5 or more (the crack faces), with the
-side and the extent along z of each of those pieces; the fragments of the
-three-link core (DEs with at least three intact links among themselves,
-the fewest that hold a sphere in place: what is left once the chains of
-DEs that turn like pin joints are taken away); and the opening of the vertical crack along the length: in slices of z, the
+side and the extent along z of each of those pieces; the core fragments
+demix finds (`core_fragment`: the fragments of the 3-core, left once the
+chains of DEs that turn like pin joints on one or two links are peeled
+off, docs/fracture.md), with where each lies; and the opening of the
+vertical crack along the length: in slices of z, the
 mean x displacement of the DEs with x > 2 cm minus that of those with
 x < -2 cm. The opening says whether the halves came apart even where a few
 DEs on the crack faces, their links turning like pin joints, still join
@@ -20,8 +21,8 @@ them in the link graph.
 
 usage: brazilian_split.py RUN_DIR [DIAMETER LENGTH BAND]   (defaults 0.16 0.32 0.01 m)
 writes RUN_DIR/brazilian.json and RUN_DIR/split.png (the DEs of the last
-frame where they are, coloured by fragment: the two largest in colour, the
-rest grey; a slice at mid-length and a view along the press) and prints
+frame where they are, coloured by core fragment: the two largest in colour,
+the rest grey; a slice at mid-length and a view along the press) and prints
 one line.
 """
 import csv
@@ -71,42 +72,25 @@ def largest_fragments(n, ends, broken, keep, count=4):
     return sorted(np.unique(roots, return_counts=True)[1].tolist(), reverse=True)[:count]
 
 
-def three_link_core(n, ends, broken):
-    """DEs left after removing, again and again, those with fewer than three intact links among the rest: three
-    bars are the fewest that hold a point in place, so a chain of DEs joined by one or two links each, turning
-    like pin joints, does not join what it touches."""
-    e = ends[broken == 0]
-    keep = np.ones(n, bool)
-    while True:
-        m = keep[e[:, 0]] & keep[e[:, 1]]
-        degree = np.bincount(e[m, 0], minlength=n) + np.bincount(e[m, 1], minlength=n)
-        drop = keep & (degree < 3)
-        if not drop.any():
-            return keep
-        keep &= ~drop
-
-
-def largest_pieces(n, ends, broken, keep, x0, count=4):
+def pieces(roots, keep, x0, count=4):
     """The largest groups with where they lie: the side of the split (mean x) and their extent along z."""
-    roots = components(n, ends, broken, keep)
     ids, sizes = np.unique(roots[keep], return_counts=True)
-    pieces = []
+    found = []
     for r in ids[np.argsort(-sizes, kind="stable")][:count]:
         m = keep & (roots == r)
-        pieces.append({"particles": int(m.sum()), "side": "x > 0" if x0[m, 0].mean() > 0 else "x < 0",
-                       "z_range": [float(x0[m, 2].min()), float(x0[m, 2].max())]})
-    return pieces
+        found.append({"particles": int(m.sum()), "side": "x > 0" if x0[m, 0].mean() > 0 else "x < 0",
+                      "z_range": [float(x0[m, 2].min()), float(x0[m, 2].max())]})
+    return found
 
 
 def draw_split(s, length: float, png: Path) -> None:
-    """The two largest fragments (the demix fragment ids of the frame) in colour."""
+    """The two largest core fragments (demix's ids, 0 and 1) in colour."""
     pd = s.GetPointData()
     x = vtk_to_numpy(s.GetPoints().GetData())
     radius = vtk_to_numpy(pd.GetArray("radius"))
-    ids = vtk_to_numpy(pd.GetArray("fragment"))
-    labels, counts = np.unique(ids, return_counts=True)
-    first, second = labels[np.argsort(counts)[::-1][:2]]
-    colour = np.where(ids == first, 0, np.where(ids == second, 1, 2))
+    ids = vtk_to_numpy(pd.GetArray("core_fragment"))
+    counts = np.bincount(ids[ids >= 0], minlength=2)
+    colour = np.where(ids == 0, 0, np.where(ids == 1, 1, 2))
     palette = np.array([[0.12, 0.47, 0.71], [1.0, 0.5, 0.05], [0.7, 0.7, 0.7]])
     fig, axes = plt.subplots(1, 2, figsize=(11, 5), gridspec_kw={"width_ratios": [1, 1.6]})
     mid = np.abs(x[:, 2] - 0.5 * length) < radius
@@ -119,7 +103,7 @@ def draw_split(s, length: float, png: Path) -> None:
         ax.set_xlabel(f"{'xyz'[a]} [mm]")
         ax.set_ylabel(f"{'xyz'[b]} [mm]")
         ax.set_title(title)
-    fig.suptitle(f"fragments of the last frame: {counts.max()} and {np.sort(counts)[-2]} DEs in colour, "
+    fig.suptitle(f"core fragments of the last frame: {counts[0]} and {counts[1]} DEs in colour, "
                  f"{int((colour == 2).sum())} others grey")
     fig.tight_layout()
     fig.savefig(png, dpi=110)
@@ -155,9 +139,11 @@ def main(out: Path, d: float, length: float, band: float) -> None:
         result["contact_band"] = band
         damage = vtk_to_numpy(s.GetPointData().GetArray("damage"))
         result["fragments_without_crack_faces"] = largest_fragments(n, ends, broken, damage < 0.5)
-        result["fragments_of_three_link_core"] = largest_fragments(n, ends, broken, three_link_core(n, ends, broken))
+        core = vtk_to_numpy(s.GetPointData().GetArray("core_fragment"))
+        result["core_fragments"] = np.bincount(core[core >= 0]).tolist()[:4]
         # Where each piece lies says whether a half broke across, and where along its length.
-        result["pieces_without_crack_faces"] = largest_pieces(n, ends, broken, damage < 0.5, x0)
+        result["core_pieces"] = pieces(core, core >= 0, x0)
+        result["pieces_without_crack_faces"] = pieces(components(n, ends, broken, damage < 0.5), damage < 0.5, x0)
         ux = vtk_to_numpy(s.GetPointData().GetArray("displacement"))[:, 0]
         slices = np.linspace(0, length, 9)
         opening = []
@@ -173,7 +159,7 @@ def main(out: Path, d: float, length: float, band: float) -> None:
           f"{1e3 * result['peak_time']:.1f} ms, kinetic/elastic {result['kinetic_to_elastic_at_peak']:.3f}); "
           f"fragments {result.get('fragments')}, without the contact rows {result.get('fragments_without_contact_rows')}, "
           f"without the crack faces {result.get('fragments_without_crack_faces')}, "
-          f"of the three-link core {result.get('fragments_of_three_link_core')}"
+          f"core fragments {result.get('core_fragments')}"
           + (f"; crack opening along the length {1e3 * min(result['crack_opening_along_length']):.1f} to "
              f"{1e3 * max(result['crack_opening_along_length']):.1f} mm" if result.get("crack_opening_along_length") else ""))
 

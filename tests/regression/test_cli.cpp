@@ -209,10 +209,13 @@ TEST_F(Cli, BrazilianWithFeStripsRunsInOneLoop) {
   // The bundled FE-strip Brazilian scenario at CI size, for its first 3 ms
   // (the elastic rise): the held bottom strip and the pushed top strip both
   // carry the load, the press does positive work, and one ParaView index
-  // holds spheres, links and FE parts.
+  // holds spheres, links and FE parts. The DEs of tets_per_edge = 3 (about
+  // 3,000): on a mesh of 0.05 m the top strip bounces off a ridge of the
+  // packing and the bottom one carries nothing until 4 ms.
   const std::string scenario = DEMIX_SOURCE_DIR "/examples/08-brazilian-test/fe-strips.toml";
   CommandResult r = demix("run '" + scenario +
-                          "' --set geometry.tets_per_edge=3 --set loading.duration=3e-3 --set output.frames=2 "
+                          "' --set geometry.element_size=0.04 --set packing.rmin=0.004044 --set packing.rmax=0.01213 "
+                          "--set loading.duration=3e-3 --set output.frames=2 "
                           "--set material.alpha=3.79 --set material.beta=2.77 --set material.gamma=2.77 -o out");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("time step"), std::string::npos) << r.err;
