@@ -4,7 +4,7 @@
 # packing: xi on a notched prism in tension for the concrete's G_F
 # (notched.toml, tests of about a minute) with fe-strips.toml's T, then T
 # for sigma_t = 3.3 MPa with the FE bearing strips and that xi (tests of
-# about 7 minutes), then xi again with that T and, if it moved, T again;
+# about 5 minutes), then xi again with that T and, if it moved, T again;
 # run the test with the result and report sigma_t and the split. About 20
 # minutes on 2 cores.
 set -euo pipefail
