@@ -54,15 +54,14 @@ class RunOutputs {
     csv.close();
   }
   // The fragment tables at the end of a run with fracture, and their figures for summary.json.
-  nlohmann::json fragmentTables(const Fragments& seed, const Fragments& core) {
-    writeFragmentsCsv(seed, dir.file("fragments.csv").string());
-    writeFragmentsCsv(core, dir.file("core_fragments.csv").string());
+  nlohmann::json fragmentTables(const FragmentTables& t) {
+    writeFragmentsCsv(t.seed, dir.file("fragments.csv").string());
+    writeFragmentsCsv(t.core, dir.file("core_fragments.csv").string());
     tables_ = true;
-    const auto& s = core.size;
     return {{"core_links", kCoreLinks},
-            {"core_fragments", core.n_fragments()},
-            {"largest_core_fragments", std::vector<std::size_t>(s.begin(), s.begin() + std::min<std::size_t>(5, s.size()))},
-            {"peeled_off_core", core.peeled}};
+            {"core_fragments", t.core.n_fragments()},
+            {"largest_core_fragments", t.core.largest(5)},
+            {"peeled_off_core", t.core.peeled}};
   }
   nlohmann::json files() const {
     nlohmann::json f = {"series.csv"};
@@ -190,8 +189,8 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
                  {"time_step_limited_by", r.timeStepLimit},
                  {"platens", platens},
                  {"broken_links", r.brokenLinks},
-                 {"fragments", r.fragments},
-                 {"largest_fragments", r.largestFragments},
+                 {"fragments", r.fragments.seed.n_fragments()},
+                 {"largest_fragments", r.fragments.seed.largest(5)},
                  {"kinetic_energy", r.energies.kinetic},
                  {"elastic_energy", r.energies.elastic},
                  {"work", r.energies.work},
@@ -201,7 +200,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
                  {"stopped_after_peak", r.stoppedAfterPeak},
                  {"particles", r.particles},
                  {"links", r.links}};
-  if (controls.fracture) j["result"].update(out.fragmentTables(r.fragmentTable, r.coreTable));
+  if (controls.fracture) j["result"].update(out.fragmentTables(r.fragments));
   j["files"] = out.files();
   if (s.output.plots) j["files"].push_back("reactions.png");
   writeJson(j, out.dir.file("summary.json").string());
@@ -246,7 +245,7 @@ int run(const CommonArgs& args) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   j["status"] = "ok";
   j["result"] = toJson(r);
-  if (controls.fracture) j["result"].update(out.fragmentTables(r.fragmentTable, r.coreTable));
+  if (controls.fracture) j["result"].update(out.fragmentTables(r.fragments));
   if (spec.kind == LabTestSpec::Kind::Uniaxial)
     j["result"]["shear_modulus_from_e_nu"] = r.youngModulus / (2 * (1 + r.poissonRatio));
   j["timing"]["run_seconds"] = wall;
@@ -259,7 +258,7 @@ int run(const CommonArgs& args) {
   if (controls.fracture)  // E and nu at the end of a run to failure mean nothing
     fmt::print(stderr, "demix: peak stress {:.4g} Pa at a strain of {:.3g}; {} broken links, {} fragment(s) ({} steps "
                "of {:.3g} s, {:.1f} s)\n",
-               r.peakStress, r.strainAtPeak, r.brokenLinks, r.fragments, r.steps, r.timeStep, wall);
+               r.peakStress, r.strainAtPeak, r.brokenLinks, r.fragments.seed.n_fragments(), r.steps, r.timeStep, wall);
   else if (spec.kind == LabTestSpec::Kind::Uniaxial)
     fmt::print(stderr, "demix: E = {:.4g} Pa, nu = {:.4f}, kinetic/elastic = {:.2e} ({} steps of {:.3g} s, {:.1f} s)\n",
                r.youngModulus, r.poissonRatio, r.kineticToElastic, r.steps, r.timeStep, wall);

@@ -109,4 +109,11 @@ Fragments findFragments(const CohesiveLinks& l, const Particles& p, int minLinks
   return f;
 }
 
+FragmentTables fragmentTables(const CohesiveLinks& l, const Particles& p) {
+  FragmentTables t{findFragments(l, p), findFragments(l, p, kCoreLinks)};
+  t.seed.id.clear();
+  t.core.id.clear();
+  return t;
+}
+
 }  // namespace demix

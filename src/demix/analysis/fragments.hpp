@@ -1,6 +1,7 @@
 #pragma once
 // Damage per DE and fragments: groups of DEs still joined by intact
 // cohesive links, with no intact link left between groups (seed Fig. 28).
+#include <algorithm>
 #include <vector>
 
 #include "demix/dem/cohesive_links.hpp"
@@ -18,6 +19,10 @@ struct Fragments {
   std::vector<Vec3> centre;        ///< mass centre per fragment [m] (empty when no positions were given)
   std::size_t peeled = 0;          ///< DEs outside the core (minLinks > 1)
   std::size_t n_fragments() const { return size.size(); }
+  /// Sizes of the `count` largest (fewer if there are fewer).
+  std::vector<std::size_t> largest(std::size_t count) const {
+    return {size.begin(), size.begin() + std::min(count, size.size())};
+  }
 };
 
 /// Fewest intact links that hold a sphere in place among its neighbours:
@@ -33,5 +38,12 @@ constexpr int kCoreLinks = 3;
 Fragments findFragments(const CohesiveLinks& links, const std::vector<double>& mass, int minLinks = 1);
 /// The same, with the mass centre of each fragment.
 Fragments findFragments(const CohesiveLinks& links, const Particles& particles, int minLinks = 1);
+
+/// What a run reports at its end: the seed's fragments and the
+/// kCoreLinks-core's, with mass centres, without per-DE ids.
+struct FragmentTables {
+  Fragments seed, core;
+};
+FragmentTables fragmentTables(const CohesiveLinks& links, const Particles& particles);
 
 }  // namespace demix

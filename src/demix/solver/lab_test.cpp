@@ -126,12 +126,7 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
   r.dissipated = e.work - e.elastic - e.kinetic;
   if (solver.links().fracture.enabled) {
     r.brokenLinks = solver.links().fracture.n_broken();
-    r.fragmentTable = findFragments(solver.links(), solver.particles());
-    r.coreTable = findFragments(solver.links(), solver.particles(), kCoreLinks);
-    r.fragmentTable.id.clear();
-    r.coreTable.id.clear();
-    r.fragments = r.fragmentTable.n_fragments();
-    r.largestFragment = r.fragmentTable.size.empty() ? 0 : r.fragmentTable.size[0];
+    r.fragments = fragmentTables(solver.links(), solver.particles());
   }
   r.steps = ran;
   r.duration = solver.time();

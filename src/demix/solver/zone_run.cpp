@@ -105,13 +105,7 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
   r.energies = solver.energies();
   if (solver.links().fracture.enabled) {
     r.brokenLinks = solver.links().fracture.n_broken();
-    r.fragmentTable = findFragments(solver.links(), solver.particles());
-    r.coreTable = findFragments(solver.links(), solver.particles(), kCoreLinks);
-    r.fragmentTable.id.clear();
-    r.coreTable.id.clear();
-    r.fragments = r.fragmentTable.n_fragments();
-    const auto& s = r.fragmentTable.size;
-    r.largestFragments.assign(s.begin(), s.begin() + std::min<std::size_t>(5, s.size()));
+    r.fragments = fragmentTables(solver.links(), solver.particles());
   }
   return r;
 }

@@ -23,9 +23,8 @@ struct ZoneRunResult {
   long steps = 0;                       ///< steps run
   bool stoppedAfterPeak = false;        ///< ended early by stopAfterPeak
   std::size_t particles = 0, links = 0;
-  std::size_t brokenLinks = 0, fragments = 0;
-  std::vector<std::size_t> largestFragments;  ///< DEs in the largest few fragments
-  Fragments fragmentTable, coreTable;  ///< at the end: the seed's and the kCoreLinks-core's, without per-DE ids
+  std::size_t brokenLinks = 0;
+  FragmentTables fragments;                   ///< at the end (empty without fracture)
   std::string timeStepLimit = "DEM";          ///< what set the step
   struct Drive {
     std::string name;
