@@ -5,7 +5,9 @@ add_library(demix
   demix/calibration/elastic_calibration.cpp
   demix/calibration/strength_calibration.cpp
   demix/calibration/tensile_calibration.cpp
+  demix/core/child_process.cpp
   demix/core/error.cpp
+  demix/core/interrupt.cpp
   demix/dem/cohesive_links.cpp
   demix/dem/contacts.cpp
   demix/dem/laws/concrete_link.cpp
@@ -44,6 +46,7 @@ add_library(demix
 target_include_directories(demix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(demix PRIVATE ${GMSH_INCLUDE_DIR})
 target_compile_options(demix PRIVATE -Wall -Wextra)
+target_compile_definitions(demix PRIVATE DEMIX_VERSION="${PROJECT_VERSION}")
 target_link_libraries(demix
   PUBLIC Eigen3::Eigen
   PRIVATE fmt::fmt PkgConfig::TOMLPP nlohmann_json::nlohmann_json ${GMSH_LIBRARY}

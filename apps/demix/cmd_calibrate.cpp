@@ -40,7 +40,7 @@ struct ZoneStage {
   ZoneStage(const Scenario& s, const CommonArgs& args, const std::string& test, const char* csvHeader)
       : material(materialParams(s)),
         controls(demControls(s)),
-        out(args.output.empty() ? s.output.directory : args.output),
+        out(outputDirectory(s, args), "calibrate", args.scenario),
         sample(obtainAssembly(s, mesh, info)),
         csv(fmt::output_file(out.file("calibration.csv").string())) {
     controls.frames = 0;
@@ -210,7 +210,7 @@ int calibrate(const CommonArgs& args) {
   targets.tolerance = s.calibration.tolerance;
   targets.maxIterations = s.calibration.maxIterations;
 
-  OutputDir out(args.output.empty() ? s.output.directory : args.output);
+  OutputDir out(outputDirectory(s, args), "calibrate", args.scenario);
   TetMesh mesh;
   nlohmann::json info;
   Assembly a = obtainAssembly(s, mesh, info);

@@ -14,7 +14,7 @@ namespace demix::cli {
 
 int pack(const CommonArgs& args) {
   Scenario s = loadScenario(args.scenario, args.overrides);
-  OutputDir out(args.output.empty() ? s.output.directory : args.output);
+  OutputDir out(outputDirectory(s, args), "pack", args.scenario);
   TetMesh mesh;
   nlohmann::json info;
   Assembly a = obtainAssembly(s, mesh, info);

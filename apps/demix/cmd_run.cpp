@@ -43,7 +43,7 @@ nlohmann::json materialJson(const MicroMacroParams& m, const DemControls& c) {
 class RunOutputs {
  public:
   RunOutputs(const Scenario& s, const CommonArgs& args, const DemControls& controls, std::string stage)
-      : dir(args.output.empty() ? s.output.directory : args.output),
+      : dir(outputDirectory(s, args), "run", args.scenario),
         csv(fmt::output_file(dir.file("series.csv").string())),
         stage_(std::move(stage)) {
     if (s.output.vtk && controls.frames > 0) series_ = std::make_unique<PvdSeries>(dir.file(""), "dem");

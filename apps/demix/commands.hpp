@@ -8,6 +8,7 @@ namespace demix::cli {
 struct CommonArgs {
   std::string scenario, output;
   std::vector<std::string> overrides;
+  double maxMemoryGiB = 8;  ///< --max-memory: the size guard's limit
 };
 
 int pack(const CommonArgs& a);

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "demix/core/child_process.hpp"
 #include "demix/core/error.hpp"
 #include "demix/io/assembly_file.hpp"
 #include "demix/io/summary.hpp"
@@ -167,13 +168,19 @@ nlohmann::json toJson(const LabTestResult& r) {
 }
 
 void runPlotScript(const std::string& script, const std::string& dir) {
-  std::string scripts = std::getenv("DEMIX_SCRIPTS_DIR") ? std::getenv("DEMIX_SCRIPTS_DIR") : DEMIX_SCRIPTS_DIR;
-  std::string python = std::getenv("DEMIX_PYTHON")            ? std::getenv("DEMIX_PYTHON")
-                       : fs::exists("/usr/bin/python3") ? "/usr/bin/python3"
-                                                        : "python3";
-  std::string cmd = fmt::format("'{}' '{}/{}' '{}'", python, scripts, script, dir);
-  if (std::system(cmd.c_str()) != 0)
-    throw InputError(fmt::format("plotting failed ({}); install python3-matplotlib or set output.plots = false", cmd));
+  const char* scriptsEnv = std::getenv("DEMIX_SCRIPTS_DIR");
+  const char* pythonEnv = std::getenv("DEMIX_PYTHON");
+  const std::string scripts = scriptsEnv ? scriptsEnv : DEMIX_SCRIPTS_DIR;
+  const std::string python = pythonEnv ? pythonEnv : fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::vector<std::string> argv = {python, scripts + "/" + script, dir};
+  if (int status = runChild(argv); status != 0)
+    fmt::print(stderr, "demix: warning: plotting failed ({} {} {} exited with {}); the results are complete "
+               "without the figure (install python3-matplotlib, or set output.plots = false)\n",
+               argv[0], argv[1], argv[2], status);
+}
+
+std::string outputDirectory(const Scenario& s, const CommonArgs& args) {
+  return args.output.empty() ? s.output.directory : args.output;
 }
 
 }  // namespace demix::cli

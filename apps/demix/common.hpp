@@ -8,8 +8,13 @@
 #include "demix/packing/assembly.hpp"
 #include "demix/solver/lab_test.hpp"
 #include "demix/solver/zone_run.hpp"
+#include "commands.hpp"
 
 namespace demix::cli {
+
+/// -o if given (relative to the working directory), else output.directory
+/// (relative to the scenario file, like every path in it).
+std::string outputDirectory(const Scenario& s, const CommonArgs& args);
 
 /// The scenario's assembly: packing.assembly if given, else mesh + pad.
 /// Fills `info` with what was done (mesh, padding, timings).
@@ -27,7 +32,8 @@ ZoneLoading zoneLoading(const Scenario& s, const DemControls& controls);
 
 nlohmann::json toJson(const LabTestResult& r);
 
-/// Run scripts/<script> DIR with Debian's python3 (DEMIX_PYTHON overrides).
+/// Run scripts/<script> DIR with Debian's python3 (DEMIX_PYTHON overrides),
+/// from an argument vector; a failure is a warning, the results stand.
 void runPlotScript(const std::string& script, const std::string& dir);
 
 }  // namespace demix::cli

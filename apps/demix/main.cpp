@@ -14,8 +14,13 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "commands.hpp"
 #include "demix/core/error.hpp"
+#include "demix/core/interrupt.hpp"
 #include "demix/core/progress.hpp"
 
 int main(int argc, char** argv) {
@@ -24,12 +29,20 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("demix ") + DEMIX_VERSION);
   app.require_subcommand(1);
   bool progress = false, quiet = false;
+  int threads = 0;
+  cli::CommonArgs args;
+  // Global flags: accepted before or after the subcommand (fallthrough).
   app.add_flag("--progress", progress, "Show progress lines even when stderr is not a terminal");
   app.add_flag("--quiet", quiet, "Never show progress lines");
+  app.add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS, else every core)")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--max-memory", args.maxMemoryGiB,
+                 "Refuse meshing and padding estimated to need more than this [GiB] (default 8)")
+      ->check(CLI::Range(0.01, 1e6));
 
-  cli::CommonArgs args;
   auto scenarioCommand = [&](const char* name, const char* help) {
     auto* c = app.add_subcommand(name, help);
+    c->fallthrough();
     c->add_option("scenario", args.scenario, "Scenario file (TOML)")->required();
     c->add_option("-o,--output", args.output, "Output directory (default: [output] directory)");
     c->add_option("--set", args.overrides, "Override a scenario key: --set geometry.tets_per_edge=5");
@@ -42,17 +55,31 @@ int main(int argc, char** argv) {
   std::string assembly, meshFile;
   double range = 1.2;
   auto* metrics = app.add_subcommand("metrics", "Packing metrics of a saved assembly (JSON on stdout)");
+  metrics->fallthrough();
   metrics->add_option("assembly", assembly, "Assembly file (.dea)")->required();
   metrics->add_option("--mesh", meshFile, "Gmsh mesh of the domain (for volume and solid fraction)");
   metrics->add_option("--range", range, "Interaction-range factor on R_I + R_J")->check(CLI::Range(1.0, 3.0));
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int status = app.exit(e);  // prints help, the version, or the mistake
+    return status == 0 ? 0 : 2;      // every usage error exits 2
+  }
   Progress::setMode(quiet ? 0 : progress ? 1 : -1);
+#ifdef _OPENMP
+  if (threads > 0) omp_set_num_threads(threads);
+#endif
+  installInterruptHandlers();
   try {
     if (*pack) return cli::pack(args);
     if (*run) return cli::run(args);
     if (*calibrate) return cli::calibrate(args);
     if (*metrics) return cli::metrics(assembly, meshFile, range);
+  } catch (const Interrupted& e) {
+    // Unwinding removed the staging folder; an earlier result is as it was.
+    fmt::print(stderr, "\ndemix: {}; stopped, no results written\n", e.what());
+    return 128 + e.signal();
   } catch (const InputError& e) {
     fmt::print(stderr, "demix: error: {}\n", e.what());
     return 2;

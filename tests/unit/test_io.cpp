@@ -8,7 +8,9 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <iterator>
 #include <fstream>
 
 #include "demix/core/error.hpp"
@@ -180,28 +182,118 @@ TEST(Scenario, MeshFileIsResolvedBesideTheScenario) {
   EXPECT_EQ(s.geometry.meshFile, (p.parent_path() / "parts/beam.msh").string());
 }
 
+namespace {
+// A fresh, empty test folder; the output targets go inside it.
+fs::path outputTestRoot(const std::string& name) {
+  fs::path root = tmp("outdir_" + name);
+  fs::remove_all(root);
+  fs::create_directories(root);
+  return root;
+}
+std::vector<std::string> entriesOf(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+std::string contentOf(const fs::path& f) {
+  std::ifstream in(f);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+}  // namespace
+
 TEST(OutputDir, NothingIsLeftUnlessCommitted) {
-  fs::path dir = tmp("out");
-  fs::remove_all(dir);
+  const fs::path root = outputTestRoot("uncommitted");
   {
-    OutputDir out(dir);
+    OutputDir out(root / "run", "test");
     std::ofstream(out.file("summary.json")) << "{}";
   }
-  EXPECT_FALSE(fs::exists(dir));
-  EXPECT_FALSE(fs::exists(dir.string() + ".partial"));
+  EXPECT_TRUE(entriesOf(root).empty());  // neither the result nor its staging folder
   {
-    OutputDir out(dir);
+    OutputDir out(root / "run", "test");
     std::ofstream(out.file("summary.json")) << "{}";
     out.commit();
   }
-  EXPECT_TRUE(fs::exists(dir / "summary.json"));
-  { OutputDir again(dir); }  // an earlier result may be replaced
-  fs::path foreign = tmp("foreign");
-  fs::create_directories(foreign);
-  std::ofstream(foreign / "thesis.tex") << "x";
-  EXPECT_THROW(OutputDir{foreign}, InputError);
-  fs::remove_all(dir);
-  fs::remove_all(foreign);
+  EXPECT_EQ(entriesOf(root), std::vector<std::string>{"run"});
+  EXPECT_EQ(entriesOf(root / "run"), (std::vector<std::string>{kResultMarker, "summary.json"}));
+  std::vector<std::string> listed;
+  ASSERT_TRUE(readResultMarker(root / "run", listed));
+  EXPECT_EQ(listed, std::vector<std::string>{"summary.json"});
+}
+
+TEST(OutputDir, OnlyAFolderWithTheMarkerCountsAsAnEarlierResult) {
+  const fs::path root = outputTestRoot("marker");
+  fs::create_directories(root / "mine");
+  std::ofstream(root / "mine" / "summary.json") << "{\"user\": true}";  // looks like a result, is not one
+  const std::string e = errorOf([&] { OutputDir out(root / "mine", "test"); });
+  EXPECT_NE(e.find("demix did not write"), std::string::npos) << e;
+  EXPECT_EQ(contentOf(root / "mine" / "summary.json"), "{\"user\": true}");
+  fs::create_directories(root / "empty");
+  { OutputDir out(root / "empty", "test"); out.commit(); }  // an empty folder may be filled
+  EXPECT_TRUE(fs::exists(root / "empty" / kResultMarker));
+}
+
+TEST(OutputDir, ReplacesAnEarlierResultButNeverAUsersFile) {
+  const fs::path root = outputTestRoot("replace");
+  for (const char* v : {"first", "second"}) {
+    OutputDir out(root / "run", "test");
+    std::ofstream(out.file("series.csv")) << v;
+    if (std::string(v) == "first") std::ofstream(out.file("first-only.csv")) << v;
+    out.commit();
+  }
+  EXPECT_EQ(contentOf(root / "run" / "series.csv"), "second");
+  EXPECT_FALSE(fs::exists(root / "run" / "first-only.csv"));  // the earlier result went whole
+  EXPECT_EQ(entriesOf(root), std::vector<std::string>{"run"});  // nothing moved aside is left
+  std::ofstream(root / "run" / "notes.txt") << "my notes";
+  const std::string e = errorOf([&] { OutputDir out(root / "run", "test"); });
+  EXPECT_NE(e.find("notes.txt"), std::string::npos) << e;
+  EXPECT_EQ(contentOf(root / "run" / "notes.txt"), "my notes");
+  EXPECT_EQ(entriesOf(root), std::vector<std::string>{"run"});
+}
+
+TEST(OutputDir, TrailingSlashNamesTheSameFolder) {
+  const fs::path root = outputTestRoot("slash");
+  { OutputDir out(root / "run", "test"); std::ofstream(out.file("a.csv")) << "1"; out.commit(); }
+  {
+    OutputDir out(fs::path((root / "run").string() + "/"), "test");
+    EXPECT_EQ(out.finalPath(), root / "run");
+    std::ofstream(out.file("a.csv")) << "2";
+    out.commit();
+  }
+  EXPECT_EQ(contentOf(root / "run" / "a.csv"), "2");
+  EXPECT_EQ(entriesOf(root), std::vector<std::string>{"run"});
+}
+
+TEST(OutputDir, RefusesTheWorkingDirectoryItsParentsAndTheScenariosFolder) {
+  const fs::path root = outputTestRoot("refuse");
+  fs::create_directories(root / "work" / "case");
+  const fs::path before = fs::current_path();
+  fs::current_path(root / "work");
+  EXPECT_THROW(OutputDir::normalise(".", {}), InputError);
+  EXPECT_THROW(OutputDir::normalise("./", {}), InputError);
+  EXPECT_THROW(OutputDir::normalise("..", {}), InputError);
+  EXPECT_THROW(OutputDir::normalise("/", {}), InputError);
+  EXPECT_THROW(OutputDir::normalise("case", "case/scenario.toml"), InputError);
+  EXPECT_EQ(OutputDir::normalise("case/out/", "case/scenario.toml"), fs::canonical(root) / "work" / "case" / "out");
+  fs::current_path(before);
+}
+
+TEST(OutputDir, ASecondRunOnTheSameTargetIsRefusedAndStaleStagingIsCleaned) {
+  const fs::path root = outputTestRoot("lock");
+  {
+    OutputDir first(root / "run", "test");
+    const std::string e = errorOf([&] { OutputDir second(root / "run", "test"); });
+    EXPECT_NE(e.find("another demix run"), std::string::npos) << e;
+    EXPECT_EQ(entriesOf(root).size(), 1u);  // the first's staging folder, untouched
+    std::ofstream(first.file("a.csv")) << "1";
+    first.commit();
+  }
+  // A run that died (SIGKILL) leaves its staging folder with its marker and no lock.
+  fs::create_directories(root / "run.demix-staging-dead");
+  std::ofstream(root / "run.demix-staging-dead" / kResultMarker) << "{\"format\": \"demix-result\", \"files\": []}";
+  fs::create_directories(root / "run.partial");  // a user's folder of that name is not demix's
+  { OutputDir out(root / "run", "test"); out.commit(); }
+  EXPECT_EQ(entriesOf(root), (std::vector<std::string>{"run", "run.partial"}));
 }
 
 TEST(Scenario, ZonesWithForceBoxAndStart) {
@@ -291,7 +383,7 @@ TEST(Scenario, FemPartsAndTheirMistakes) {
       {"[[fem.bar]]\nname = \"b\"\nmaterial = \"steel\"\ndiameter = 0\nelement_size = 0.01\npoints = [[0,0,0],[1,0,0]]\n",
        "key 'fem.bar[1].diameter': expected a value in (0, inf]"},
       {"[[fem.bar]]\nname = \"b\"\nmaterial = \"steel\"\ndiameter = 0.01\nelement_size = 0.01\npoints = [[0,0],[1,0,0]]\n",
-       "key 'fem.bar[1].points': expected each point as three numbers"},
+       "key 'fem.bar[1].points': expected each point as three finite numbers"},
       {"[[fem.solid]]\nname = \"s\"\nmaterial = \"steel\"\nshape = \"box\"\nelement_size = 0.01\n",
        "key 'fem.solid[1].size': a box needs its size"},
       {"[[fem.drive]]\nname = \"d\"\npart = \"nothing\"\n", "key 'fem.drive[1].part': no [[fem.bar]] or [[fem.solid]] is named 'nothing'"},

@@ -1,29 +1,57 @@
 #pragma once
-// Results are written into "<dir>.partial" and moved to "<dir>" only when
-// complete, so an interrupted or failed command leaves nothing that looks
-// like a result.
+// A result folder, written safely (docs/reliability.md):
+//  - results go into a staging folder beside the target, "<dir>.demix-staging-<run id>",
+//    held under flock for the whole run: a second run on the same target is
+//    refused at once, and staging folders of runs that died are found (their
+//    lock is free) and removed;
+//  - a result carries demix's marker ".demix-result" (format version, run id,
+//    the files it wrote); only a folder with that marker, or an empty one,
+//    may be replaced, and only when it holds nothing demix did not write;
+//  - commit() moves the earlier result aside, moves the new one into place,
+//    then deletes the earlier one's own files: at no moment is neither there;
+//  - without commit(), the staging folder is removed.
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace demix {
 
+/// The marker file's name inside a result folder.
+inline constexpr const char* kResultMarker = ".demix-result";
+
 class OutputDir {
  public:
-  /// Throws InputError if `dir` exists and is not an earlier demix result
-  /// (a folder holding summary.json) or an empty folder.
-  explicit OutputDir(std::filesystem::path dir);
-  ~OutputDir();  ///< removes the staging folder unless committed
+  /// `dir` as the user gave it (relative to the working directory);
+  /// `command` is recorded in the marker; `scenario` (may be empty) is the
+  /// input file, whose own folder may not be the output. Throws InputError
+  /// for a target that is not safe to write.
+  OutputDir(const std::filesystem::path& dir, const std::string& command, const std::filesystem::path& scenario = {});
+  ~OutputDir();
   OutputDir(const OutputDir&) = delete;
   OutputDir& operator=(const OutputDir&) = delete;
 
   /// Path of a file inside the staging folder.
   std::filesystem::path file(const std::string& name) const { return staging_ / name; }
-  /// Replace `dir` by the staging folder.
+  /// Replace the target by the staging folder (see above).
   void commit();
   const std::filesystem::path& finalPath() const { return final_; }
+  const std::string& runId() const { return runId_; }
+
+  /// The target as demix will use it: absolute, normal, no trailing '/'.
+  /// Throws InputError for the root, the working directory or a folder
+  /// above it, and the scenario's folder or one above it.
+  static std::filesystem::path normalise(const std::filesystem::path& dir, const std::filesystem::path& scenario);
 
  private:
+  void removeStaleSiblings();
   std::filesystem::path final_, staging_;
+  std::string command_, runId_;
+  int lockFd_ = -1;
   bool committed_ = false;
 };
+
+/// The entries a result folder's marker lists, if `dir` holds a valid
+/// marker; nullopt-like empty + false otherwise.
+bool readResultMarker(const std::filesystem::path& dir, std::vector<std::string>& files);
 
 }  // namespace demix

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <numbers>
 #include <optional>
+#include <map>
 #include <set>
 #include <toml++/toml.h>
 
@@ -18,8 +19,11 @@ namespace {
 // rejects the rest at the end: one message per mistake, with its line.
 class Reader {
  public:
-  Reader(const toml::table& root, std::string file, std::string prefix = "")
-      : root_(root), file_(std::move(file)), prefix_(std::move(prefix)) {}
+  /// `overrides`: key -> "--set key=value" for the keys given on the command
+  /// line, so that their mistakes are blamed on --set, not on the file.
+  Reader(const toml::table& root, std::string file, std::string prefix = "",
+         const std::map<std::string, std::string>* overrides = nullptr)
+      : root_(root), file_(std::move(file)), prefix_(std::move(prefix)), overrides_(overrides) {}
 
   bool has(const std::string& key) const { return bool(root_.at_path(key).node()); }
 
@@ -86,6 +90,7 @@ class Reader {
   void rejectUnknown() const { walk(root_, ""); }
 
   [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& what) const {
+    if (const std::string* o = override(prefix_ + key)) throw InputError::at(*o, 0, prefix_ + key, what);
     std::string file = file_;
     long line = 0;
     if (n) {
@@ -117,7 +122,7 @@ class Reader {
     if (!arr || !arr->is_array_of_tables()) fail(n, key, "expected [[" + key + "]] tables");
     int k = 0;
     for (const auto& el : *arr) {
-      Reader sub(*el.as_table(), file_, prefix_ + key + "[" + std::to_string(++k) + "].");
+      Reader sub(*el.as_table(), file_, prefix_ + key + "[" + std::to_string(++k) + "].", overrides_);
       f(sub, el);
       sub.rejectUnknown();
     }
@@ -134,7 +139,7 @@ class Reader {
       Vec3 v;
       for (int k = 0; k < 3; ++k) {
         auto x = p && p->size() == 3 ? (*p)[k].value<double>() : std::nullopt;
-        if (!x) fail(&el, key, "expected each point as three numbers [x, y, z] [m]");
+        if (!x || !std::isfinite(*x)) fail(&el, key, "expected each point as three finite numbers [x, y, z] [m]");
         v[k] = *x;
       }
       out.push_back(v);
@@ -154,6 +159,8 @@ class Reader {
     for (int k = 0; k < 3; ++k) {
       auto x = (*a)[k].value<double>();
       if (!x) fail(n, key, "expected three numbers");
+      if (!std::isfinite(*x))
+        fail(n, key, "component " + std::to_string(k + 1) + " is " + toml_value(*x) + ": expected three finite numbers");
       v[k] = *x;
     }
     return v;
@@ -187,14 +194,23 @@ class Reader {
     return std::string(lo_open ? "(" : "[") + f(lo) + ", " + f(hi) + (hi_open ? ")" : "]");
   }
 
+  // "--set ..." if `key`, or a section above it, came from the command line.
+  const std::string* override(const std::string& key) const {
+    if (!overrides_) return nullptr;
+    for (const auto& [k, text] : *overrides_)
+      if (k == key || k.rfind(key + ".", 0) == 0 || key.rfind(k + ".", 0) == 0) return &text;
+    return nullptr;
+  }
+
   const toml::table& root_;
   std::string file_;
   std::string prefix_;
+  const std::map<std::string, std::string>* overrides_;
   std::set<std::string> used_;
 };
 
-// Apply "a.b.c=value" over the parsed table.
-void applyOverride(toml::table& root, const std::string& assignment) {
+// Apply "a.b.c=value" over the parsed table; returns the key.
+std::string applyOverride(toml::table& root, const std::string& assignment) {
   auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set " + assignment + ": expected KEY=VALUE, like geometry.tets_per_edge=5");
@@ -216,7 +232,7 @@ void applyOverride(toml::table& root, const std::string& assignment) {
     std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (dot == std::string::npos) {
       t->insert_or_assign(part, *parsed.get("v"));
-      return;
+      return key;
     }
     auto [it, fresh] = t->insert(part, toml::table{});
     t = it->second.as_table();
@@ -241,9 +257,18 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     throw InputError::at(path, long(e.source().begin.line), "", std::string("not valid TOML: ") +
                                                                      std::string(e.description()));
   }
-  for (const auto& o : overrides) applyOverride(root, o);
+  std::map<std::string, std::string> given;  // key -> "--set key=value"
+  for (const auto& o : overrides) given[applyOverride(root, o)] = "--set " + o;
 
-  Reader r(root, path);
+  Reader r(root, path, "", &given);
+  // Every path key resolves the same way: against the scenario file's
+  // folder when written in the file, against the working directory when
+  // given with --set (as the shell's other arguments are).
+  auto pathKey = [&](const std::string& key, const std::string& def = "") {
+    fs::path p(r.string(key, def));
+    if (p.is_relative() && !given.count(key)) p = fs::path(path).parent_path() / p;
+    return p.lexically_normal().string();
+  };
   Scenario s;
   s.path = path;
   s.title = r.string("title", "");
@@ -270,10 +295,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   } else {
     if (!r.has("geometry.file"))
       r.fail(root.at_path("geometry.shape").node(), "geometry.file", "shape = \"mesh_file\" needs the key file = \"path.msh\"");
-    std::string f = r.string("geometry.file", "");
-    fs::path p(f);
-    if (p.is_relative()) p = fs::path(path).parent_path() / p;
-    g.meshFile = p.lexically_normal().string();
+    g.meshFile = pathKey("geometry.file");
   }
   if (g.shape != "mesh_file") {
     if (r.has("geometry.element_size") && r.has("geometry.tets_per_edge"))
@@ -299,11 +321,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   p.seed = std::uint64_t(r.integer("packing.seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   p.maxFillPasses = int(r.integer("packing.max_fill_passes", 12, 1, 1000));
   s.interactionRange = r.number("packing.interaction_range", 1.2, 1.0, 3.0);
-  if (r.has("packing.assembly")) {
-    fs::path a(r.string("packing.assembly", ""));
-    if (a.is_relative()) a = fs::path(path).parent_path() / a;
-    s.assemblyFile = a.lexically_normal().string();
-  }
+  if (r.has("packing.assembly")) s.assemblyFile = pathKey("packing.assembly");
 
   // [material]: read now so that mistakes surface before any long work.
   auto& m = s.material;
@@ -316,9 +334,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     if (m.alpha || m.beta || m.gamma)
       r.fail(root.at_path("material.calibration").node(), "material.calibration",
              "give alpha, beta, gamma or a calibration file, not both");
-    fs::path c(r.string("material.calibration", ""));
-    if (c.is_relative()) c = fs::path(path).parent_path() / c;
-    m.calibration = c.lexically_normal().string();
+    m.calibration = pathKey("material.calibration");
   }
 
   if (r.allOrNone({"material.tensile_strength", "material.cohesion", "material.friction_angle",
@@ -380,6 +396,14 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   L.transits = r.number("loading.transits", 20, 1, 1e4);
   L.hold = r.number("loading.hold", 0, 0, 100);
   L.zoneThickness = r.number("loading.zone_thickness", 0, 0, kInf);
+  // Zones, platens and FE drives each name their series.csv columns: one name, one owner.
+  std::set<std::string> loadNames;
+  auto uniqueLoadName = [&](Reader& z, const toml::node& el, const std::string& name) {
+    if (!loadNames.insert(name).second)
+      z.fail(el.as_table()->get("name"), "name",
+             "the name '" + name + "' is already used by another zone, platen or FE drive (their series.csv columns "
+             "would clash)");
+  };
   if (const toml::node* zn = root.at_path("loading.zone").node()) {
     r.markUsed("loading.zone");
     const toml::array* arr = zn->as_array();
@@ -387,11 +411,12 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     int k = 0;
     for (const auto& el : *arr) {
       const std::string prefix = "loading.zone[" + std::to_string(++k) + "].";
-      Reader z(*el.as_table(), path, prefix);
+      Reader z(*el.as_table(), path, prefix, &given);
       ZoneSpec spec;
       spec.source = path;
       if (!z.has("name")) z.fail(&el, "name", "each zone needs a name");
       spec.name = z.string("name", "");
+      uniqueLoadName(z, el, spec.name);
       const bool face = z.has("face"), group = z.has("group");
       if (face == group) z.fail(&el, "face", "give either face = \"xmin\" ... \"zmax\" or group = \"<physical group>\"");
       // One face, or several (an array): the union of their slabs moves as one.
@@ -457,13 +482,13 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
           Vec3 v;
           for (int a = 0; a < 3; ++a) {
             auto x = (*(*w)[k].as_array())[a].value<double>();
-            if (!x) return std::nullopt;
+            if (!x || !std::isfinite(*x)) return std::nullopt;
             v[a] = *x;
           }
           return v;
         };
         auto lo = corner(0), hi = corner(1);
-        if (!lo || !hi) z.fail(wn, "within", "expected a box [[xmin, ymin, zmin], [xmax, ymax, zmax]] [m]");
+        if (!lo || !hi) z.fail(wn, "within", "expected a box [[xmin, ymin, zmin], [xmax, ymax, zmax]] of finite numbers [m]");
         Box3 b;
         b.lo = *lo;
         b.hi = *hi;
@@ -479,10 +504,11 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     if (!arr || !arr->is_array_of_tables()) r.fail(pn, "loading.platen", "expected [[loading.platen]] tables");
     int k = 0;
     for (const auto& el : *arr) {
-      Reader z(*el.as_table(), path, "loading.platen[" + std::to_string(++k) + "].");
+      Reader z(*el.as_table(), path, "loading.platen[" + std::to_string(++k) + "].", &given);
       Platen w;
       if (!z.has("name")) z.fail(&el, "name", "each platen needs a name");
       w.name = z.string("name", "");
+      uniqueLoadName(z, el, w.name);
       if (!z.has("point") || !z.has("normal")) z.fail(&el, "point", "a platen needs a point and a normal (towards the sample)");
       w.point = z.vec3("point", Vec3::Zero());
       w.normal = z.vec3("normal", Vec3::UnitZ());
@@ -609,6 +635,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   r.forEachTable("fem.drive", [&](Reader& z, const toml::node& el) {
     FeDriveSpec d;
     d.name = needName(z, el, "drive");
+    uniqueLoadName(z, el, d.name);
     d.part = needPart(z, el, "part", false);
     d.nodes = z.string("nodes", "all");
     if (z.has("velocity") && z.has("displacement")) z.fail(&el, "displacement", "give velocity or displacement, not both");
@@ -725,7 +752,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
              "friction_angle, contact_friction_angle, softening (first guesses of the identified ones)");
 
   // [output]
-  s.output.directory = r.string("output.directory", s.output.directory);
+  s.output.directory = pathKey("output.directory", s.output.directory);
   s.output.vtk = r.boolean("output.vtk", true);
   s.output.plots = r.boolean("output.plots", true);
   s.output.frames = int(r.integer("output.frames", 10, 0, 100000));
@@ -748,13 +775,24 @@ void readCalibration(const std::string& path, MaterialSection& into) {
   for (auto [key, field] : {std::pair{"alpha", &into.alpha}, {"beta", &into.beta}, {"gamma", &into.gamma}}) {
     auto v = root.at_path(std::string("material.") + key).value<double>();
     if (!v) throw InputError::at(path, 0, std::string("material.") + key, "missing in the calibration file");
+    if (!std::isfinite(*v))
+      throw InputError::at(path, long(root.at_path(std::string("material.") + key).node()->source().begin.line),
+                           std::string("material.") + key, "expected a finite number");
     *field = *v;
   }
   // Identified strengths replace the scenario's (its first guesses).
-  if (auto c0 = root.at_path("material.cohesion").value<double>(); c0 && into.tensileStrength) into.cohesion = *c0;
-  if (auto xi = root.at_path("material.softening").value<double>(); xi && into.tensileStrength) into.softening = *xi;
-  if (auto t = root.at_path("material.tensile_strength").value<double>(); t && into.tensileStrength)
-    into.tensileStrength = *t;
+  auto strength = [&](const char* key) -> std::optional<double> {
+    const toml::node* n = root.at_path(std::string("material.") + key).node();
+    if (!n) return std::nullopt;
+    auto v = n->value<double>();
+    if (!v || !std::isfinite(*v) || *v < 0)
+      throw InputError::at(path, long(n->source().begin.line), std::string("material.") + key,
+                           "expected a finite, non-negative number");
+    return v;
+  };
+  if (auto c0 = strength("cohesion"); c0 && into.tensileStrength) into.cohesion = *c0;
+  if (auto xi = strength("softening"); xi && into.tensileStrength) into.softening = *xi;
+  if (auto t = strength("tensile_strength"); t && into.tensileStrength) into.tensileStrength = *t;
 }
 
 double targetElementSize(const Scenario& s) {

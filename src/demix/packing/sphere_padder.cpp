@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "demix/core/error.hpp"
+#include "demix/core/interrupt.hpp"
 #include "demix/core/progress.hpp"
 #include "demix/geometry/domain.hpp"
 #include "demix/geometry/tangent_sphere.hpp"
@@ -307,7 +308,10 @@ class Padder {
           int n = std::clamp(int(std::ceil(2.0 * mesh_.tetVolume(t) / sphereVolume)), 2, 400);
           for (int i = 0; i < n; ++i) fillAt(randomPointInTet(t, rng));
         }
-        if ((t & 63) == 0) progress.update(done);
+        if ((t & 63) == 0) {
+          progress.update(done);
+          checkInterrupt();
+        }
       }
       std::size_t added = out_.size() - before;
       if (pass > 0 && added <= out_.size() / 500) {

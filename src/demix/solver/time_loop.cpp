@@ -6,6 +6,7 @@
 #include <string>
 
 #include "demix/core/error.hpp"
+#include "demix/core/interrupt.hpp"
 
 namespace demix {
 
@@ -51,6 +52,7 @@ long runSteps(DemSolver& solver, long steps, int samples, int frames, const Loop
   const long frameEvery = frames > 0 ? std::max(1L, steps / frames) : 0;
   int frame = 0;
   for (long s = 1; s <= steps; ++s) {
+    checkInterrupt();  // between steps: the state is whole when a signal ends the run
     solver.step();
     const bool sampleNow = s % sampleEvery == 0 || s == steps;
     if (sampleNow || s % 1000 == 0) {
