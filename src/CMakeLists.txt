@@ -35,6 +35,7 @@ add_library(demix
   demix/mesh/gmsh_mesher.cpp
   demix/mesh/tet_mesh.cpp
   demix/packing/metrics.cpp
+  demix/packing/size_guard.cpp
   demix/packing/sphere_padder.cpp
   demix/io/assembly_file.cpp
   demix/io/scenario.cpp

@@ -34,3 +34,6 @@ target_link_libraries(test_io PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::
 demix_test(test_cli regression/test_cli.cpp)
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(test_cli demix_cli)
+demix_test(test_reliability regression/test_reliability.cpp)
+target_link_libraries(test_reliability PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(test_reliability demix_cli)

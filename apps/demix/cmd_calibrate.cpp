@@ -41,7 +41,7 @@ struct ZoneStage {
       : material(materialParams(s)),
         controls(demControls(s)),
         out(outputDirectory(s, args), "calibrate", args.scenario),
-        sample(obtainAssembly(s, mesh, info)),
+        sample(obtainAssembly(s, args, mesh, info)),
         csv(fmt::output_file(out.file("calibration.csv").string())) {
     controls.frames = 0;
     csv.print("{}\n", csvHeader);
@@ -190,7 +190,7 @@ std::string strengthLines(const std::optional<StrengthCalibration>& strength,
 }  // namespace
 
 int calibrate(const CommonArgs& args) {
-  Scenario s = loadScenario(args.scenario, args.overrides);
+  Scenario s = scenarioOf(args);
   if (s.calibration.tensileStrength > 0) return calibrateBrazilian(s, args);
   if (s.loading.test == "zones" && s.calibration.fractureEnergy > 0) return calibrateNotched(s, args);
   if (!s.material.youngModulus || !s.material.poissonRatio)
@@ -213,7 +213,7 @@ int calibrate(const CommonArgs& args) {
   OutputDir out(outputDirectory(s, args), "calibrate", args.scenario);
   TetMesh mesh;
   nlohmann::json info;
-  Assembly a = obtainAssembly(s, mesh, info);
+  Assembly a = obtainAssembly(s, args, mesh, info);
 
   auto csv = fmt::output_file(out.file("calibration.csv").string());
   csv.print("iteration,shear_ratio,scale,alpha,beta,gamma,young_modulus,poisson_ratio,kinetic_to_elastic,steps\n");

@@ -13,11 +13,11 @@
 namespace demix::cli {
 
 int pack(const CommonArgs& args) {
-  Scenario s = loadScenario(args.scenario, args.overrides);
+  Scenario s = scenarioOf(args);
   OutputDir out(outputDirectory(s, args), "pack", args.scenario);
   TetMesh mesh;
   nlohmann::json info;
-  Assembly a = obtainAssembly(s, mesh, info);
+  Assembly a = obtainAssembly(s, args, mesh, info);
   const bool hasMesh = mesh.n_tets() > 0;
 
   MetricsOptions mo;

@@ -133,7 +133,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
   RunOutputs out(s, args, controls, "zones");
   TetMesh mesh;
   nlohmann::json info;
-  Assembly a = obtainAssembly(s, mesh, info);
+  Assembly a = obtainAssembly(s, args, mesh, info);
   auto& csv = out.csv;
   csv.print("time,kinetic_energy,elastic_energy,work");
   for (const auto& z : s.loading.zones) csv.print(",{0}_fx,{0}_fy,{0}_fz", z.name);
@@ -228,7 +228,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
 }  // namespace
 
 int run(const CommonArgs& args) {
-  Scenario s = loadScenario(args.scenario, args.overrides);
+  Scenario s = scenarioOf(args);
   // Check every parameter before any long work.
   MicroMacroParams material = materialParams(s);
   DemControls controls = demControls(s);
@@ -237,7 +237,7 @@ int run(const CommonArgs& args) {
   RunOutputs out(s, args, controls, s.loading.test);
   TetMesh mesh;
   nlohmann::json info;
-  Assembly a = obtainAssembly(s, mesh, info);
+  Assembly a = obtainAssembly(s, args, mesh, info);
 
   auto& csv = out.csv;
   csv.print("time,nominal_strain,stress,kinetic_energy,elastic_energy,work,kinetic_to_elastic\n");

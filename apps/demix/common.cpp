@@ -8,9 +8,11 @@
 
 #include "demix/core/child_process.hpp"
 #include "demix/core/error.hpp"
+#include "demix/core/interrupt.hpp"
 #include "demix/io/assembly_file.hpp"
 #include "demix/io/summary.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
+#include "demix/packing/size_guard.hpp"
 #include "demix/packing/sphere_padder.hpp"
 
 namespace fs = std::filesystem;
@@ -23,24 +25,42 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-Assembly obtainAssembly(const Scenario& s, TetMesh& mesh, nlohmann::json& info) {
+Assembly obtainAssembly(const Scenario& s, const CommonArgs& args, TetMesh& mesh, nlohmann::json& info) {
   if (!s.assemblyFile.empty()) {
     Assembly a = loadAssembly(s.assemblyFile);
     info["assembly"] = s.assemblyFile;
     return a;
   }
+  const double limit = args.maxMemoryGiB * double(1 << 30);
+  // What sets the size, for the message: the key the user would change.
+  const auto& g = s.geometry;
+  const std::string sizeKey = g.shape == "mesh_file"     ? "geometry.file = \"" + g.meshFile + "\""
+                              : g.elementSize > 0       ? fmt::format("geometry.element_size = {:g}", g.elementSize)
+                              : g.tetsPerEdge > 0       ? fmt::format("geometry.tets_per_edge = {}", g.tetsPerEdge)
+                              : s.packing.rmin > 0      ? fmt::format("packing.rmin = {:g}", s.packing.rmin)
+                                                        : std::string("geometry.size");
   auto t0 = std::chrono::steady_clock::now();
   double h = 0;
-  if (s.geometry.shape == "mesh_file") {
-    mesh = readGmshFile(s.geometry.meshFile);
+  if (g.shape == "mesh_file") {
+    mesh = readGmshFile(g.meshFile);
   } else {
     h = targetElementSize(s);
-    fmt::print(stderr, "demix: meshing {} with element size {:.4g} m\n", s.geometry.shape, h);
-    mesh = meshShape(s.geometry.spec, h);
+    if (std::string w = unitsWarning(g.spec.largestExtent()); !w.empty())
+      fmt::print(stderr, "demix: warning: {}: {}\n", s.path, w);
+    const double rmean = s.packing.rmin > 0 ? 0.5 * (s.packing.rmin + s.packing.rmax) : h / (2 * s.packing.edgeToDiameter);
+    guardSize(estimateSize(g.spec.volume(), h, rmean), limit, s.path + ": " + sizeKey);
+    fmt::print(stderr, "demix: meshing {} with element size {:.4g} m\n", g.shape, h);
+    mesh = meshShape(g.spec, h);
   }
+  checkInterrupt();
   const double tMesh = secondsSince(t0);
   EdgeStats edges = edgeStats(mesh);
   RadiusRange radii = resolveRadii(mesh, s.packing);
+  if (g.shape == "mesh_file")
+    if (std::string w = unitsWarning(mesh.bounds().size().maxCoeff()); !w.empty())
+      fmt::print(stderr, "demix: warning: {}: {}\n", g.meshFile, w);
+  guardSize(estimateSize(mesh.volume(), 0, 0.5 * (radii.rmin + radii.rmax), double(mesh.n_tets())), limit,
+            s.path + ": " + sizeKey);
   fmt::print(stderr, "demix: {} nodes, {} tets, mean edge {:.4g} m; radii [{:.4g}, {:.4g}] m\n", mesh.n_nodes(),
              mesh.n_tets(), edges.mean, radii.rmin, radii.rmax);
   auto t1 = std::chrono::steady_clock::now();
@@ -177,6 +197,12 @@ void runPlotScript(const std::string& script, const std::string& dir) {
     fmt::print(stderr, "demix: warning: plotting failed ({} {} {} exited with {}); the results are complete "
                "without the figure (install python3-matplotlib, or set output.plots = false)\n",
                argv[0], argv[1], argv[2], status);
+}
+
+Scenario scenarioOf(const CommonArgs& args) {
+  Scenario s = loadScenario(args.scenario, args.overrides);
+  for (const auto& w : s.warnings) fmt::print(stderr, "demix: warning: {}\n", w);
+  return s;
 }
 
 std::string outputDirectory(const Scenario& s, const CommonArgs& args) {

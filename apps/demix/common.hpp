@@ -12,13 +12,18 @@
 
 namespace demix::cli {
 
+/// The scenario with its --set overrides; its warnings printed.
+Scenario scenarioOf(const CommonArgs& args);
+
 /// -o if given (relative to the working directory), else output.directory
 /// (relative to the scenario file, like every path in it).
 std::string outputDirectory(const Scenario& s, const CommonArgs& args);
 
 /// The scenario's assembly: packing.assembly if given, else mesh + pad.
-/// Fills `info` with what was done (mesh, padding, timings).
-Assembly obtainAssembly(const Scenario& s, TetMesh& mesh, nlohmann::json& info);
+/// Fills `info` with what was done (mesh, padding, timings). Before meshing
+/// and before padding, the job's size is estimated and refused past
+/// args.maxMemoryGiB (packing/size_guard.hpp).
+Assembly obtainAssembly(const Scenario& s, const CommonArgs& args, TetMesh& mesh, nlohmann::json& info);
 
 /// E, nu, alpha, beta, gamma; InputError naming the first missing key.
 MicroMacroParams materialParams(const Scenario& s);

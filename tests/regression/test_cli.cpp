@@ -2,6 +2,8 @@
 // its files, and bad input that must fail cleanly without leaving results.
 #include <gtest/gtest.h>
 
+#include "cli_fixture.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -13,36 +15,8 @@
 
 namespace fs = std::filesystem;
 
-namespace {
-
-struct CommandResult {
-  int status;
-  std::string err;
-};
-
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("demix_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  CommandResult demix(const std::string& args) {
-    std::string cmd = "cd '" + dir_.string() + "' && '" DEMIX_BINARY "' " + args + " > stdout.txt 2> stderr.txt";
-    int rc = std::system(cmd.c_str());
-    std::ifstream in(dir_ / "stderr.txt");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return {WEXITSTATUS(rc), ss.str()};
-  }
-  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
-
-  fs::path dir_;
-};
-
-}  // namespace
+using Cli = demix::test_support::CliTest;
+using demix::test_support::CommandResult;
 
 TEST_F(Cli, PackWritesAssemblyVtkMetricsAndPlots) {
   write("box.toml",

@@ -5,17 +5,42 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "demix/core/error.hpp"
+#include "demix/geometry/pair_search.hpp"
 
 namespace demix {
 
 namespace {
 constexpr const char* kMagic = "demix-assembly";
 constexpr int kVersion = 1;
+constexpr double kHeavyOverlap = 0.5;   // centres closer than this x (R_I + R_J): an error
+constexpr double kMarkedOverlap = 0.95; // ... than this: a warning
 }  // namespace
+
+void checkOverlaps(const Assembly& a, const std::function<std::string(std::size_t)>& where) {
+  // Padded assemblies overlap by at most their tolerance (1e-4 of R_I + R_J).
+  const auto heavy = findPairs(a.center, a.radius, kHeavyOverlap);
+  if (!heavy.empty()) {
+    const auto [i, j] = heavy.front();
+    const double d = (a.center[i] - a.center[j]).norm();
+    throw InputError(fmt::format("{}: spheres {} and {} ({}) {}: their centres are {:.3g} m apart against radii "
+                                 "{:.3g} and {:.3g} m ({} such pair{}); an assembly's spheres may touch, not overlap "
+                                 "by half",
+                                 where(i), i + 1, j + 1, where(j), d == 0 ? "lie at one centre" : "overlap heavily", d,
+                                 a.radius[i], a.radius[j], heavy.size(), heavy.size() > 1 ? "s" : ""));
+  }
+  const auto marked = findPairs(a.center, a.radius, kMarkedOverlap);
+  if (!marked.empty()) {
+    const auto [i, j] = marked.front();
+    fmt::print(stderr, "demix: warning: {}: spheres {} and {} ({}) overlap by more than 5 % of their radii sum ({} "
+               "such pair{}); links there start prestressed\n",
+               where(i), i + 1, j + 1, where(j), marked.size(), marked.size() > 1 ? "s" : "");
+  }
+}
 
 void saveAssembly(const Assembly& a, const std::string& path) {
   auto out = fmt::output_file(path);
@@ -53,10 +78,20 @@ Assembly loadAssembly(const std::string& path) {
   {
     std::istringstream h(line);
     std::string word;
-    h >> word >> count;
-    if (word != "count" || h.fail()) fail("expected 'count N'");
+    long long n = -1;
+    h >> word >> n;
+    if (word != "count" || h.fail() || n < 0) fail("expected 'count N' with N >= 0");
+    // A sphere line holds at least 10 bytes ("0 0 0 1 0\n"): a count the
+    // file cannot hold is a damaged file, not a reason to reserve memory.
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(path, ec);
+    if (!ec && std::uintmax_t(n) > bytes / 10)
+      fail(fmt::format("count {} is more spheres than a file of {} bytes can hold", n, bytes));
+    count = std::size_t(n);
   }
   Assembly a;
+  std::vector<long> lineOf;  // for messages naming spheres
+  lineOf.reserve(count);
   a.center.reserve(count);
   a.radius.reserve(count);
   a.group.reserve(count);
@@ -77,8 +112,10 @@ Assembly loadAssembly(const std::string& path) {
     if (r.ec != std::errc()) fail("expected 'x y z radius group' (five numbers)");
     if (!(v[3] > 0) || !std::isfinite(v[0] + v[1] + v[2] + v[3])) fail("radius must be positive and coordinates finite");
     a.add({v[0], v[1], v[2]}, v[3], g);
+    lineOf.push_back(lineNo);
   }
   if (next()) fail("more spheres than the announced count " + std::to_string(count));
+  checkOverlaps(a, [&](std::size_t i) { return path + ":" + std::to_string(lineOf[i]); });
   return a;
 }
 

@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 #include <toml++/toml.h>
+#include <fmt/format.h>
 
 #include "demix/core/error.hpp"
 
@@ -535,6 +536,17 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   }
 
   L.gravity = r.vec3("loading.gravity", Vec3::Zero());
+  // Loads that can never act: valid, but surely not meant.
+  for (const auto& z : L.zones)
+    if (L.duration > 0 && z.start >= L.duration)
+      s.warnings.push_back(fmt::format("{}: zone '{}' starts at {:g} s, at or after the end of the run "
+                                       "(loading.duration = {:g} s): it holds its DEs still and never moves",
+                                       path, z.name, z.start, L.duration));
+  for (const auto& w : L.platens)
+    if (w.velocity.dot(w.normal) < 0)
+      s.warnings.push_back(fmt::format("{}: platen '{}' moves away from the sample (its velocity points against its "
+                                       "normal, which points towards the sample): it will never push it",
+                                       path, w.name));
 
   // [fem]
   FemSection& fem = s.fem;

@@ -80,7 +80,7 @@ struct CalibrationSection {
 };
 
 struct OutputSection {
-  std::string directory = "demix-out";  ///< results folder, relative to the working directory
+  std::string directory = "demix-out";  ///< results folder (relative: to the scenario file's folder)
   bool vtk = true;                      ///< spheres.vtu, mesh.vtu; series of frames for runs
   bool plots = true;                    ///< PNG plots through matplotlib
   int frames = 10;                      ///< ParaView frames over a run
@@ -100,6 +100,7 @@ struct Scenario {
   FemSection fem;                 ///< [fem]: steel and other FE parts, for test = "zones"
   CalibrationSection calibration;
   OutputSection output;
+  std::vector<std::string> warnings;  ///< what is valid but likely not meant (a platen moving away, ...)
 };
 
 /// Parse and validate. `overrides` are "dotted.key=toml-value" strings

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <numbers>
 #include <fstream>
 #include <map>
 #include <unordered_map>
@@ -60,6 +61,8 @@ TetMesh extractMesh(const std::string& source) {
   for (std::size_t i = 0; i < nodeTags.size(); ++i) {
     index[nodeTags[i]] = int(mesh.nodes.size());
     mesh.nodes.emplace_back(coord[3 * i], coord[3 * i + 1], coord[3 * i + 2]);
+    if (!mesh.nodes.back().allFinite())
+      throw InputError(source + ": node " + std::to_string(nodeTags[i]) + " has a coordinate that is not a finite number");
   }
   auto node = [&](std::size_t tag) {
     auto it = index.find(tag);
@@ -93,6 +96,7 @@ TetMesh extractMesh(const std::string& source) {
     for (std::size_t i = 0; i + 3 < conn.size(); i += 4) {
       mesh.tets.push_back({node(conn[i]), node(conn[i + 1]), node(conn[i + 2]), node(conn[i + 3])});
       mesh.tetGroup.push_back(g);
+      mesh.tetTag.push_back(elems[i / 4]);
     }
   }
   gmsh::model::getEntities(surfaces, 2);
@@ -151,6 +155,27 @@ double ShapeSpec::referenceLength() const {
     case ShapeKind::Cylinder: return std::min(diameter, length);
     case ShapeKind::HalfCylinder: return std::min(0.5 * diameter, length);
     case ShapeKind::NotchedPlate: return std::min({width, height, thickness});
+  }
+  return 0;
+}
+
+double ShapeSpec::volume() const {
+  const double disc = std::numbers::pi / 4 * diameter * diameter;
+  switch (kind) {
+    case ShapeKind::Box: return size.prod();
+    case ShapeKind::Cylinder: return disc * length;
+    case ShapeKind::HalfCylinder: return 0.5 * disc * length;
+    case ShapeKind::NotchedPlate: return (width * height - 2 * notchDepth * notchWidth) * thickness;
+  }
+  return 0;
+}
+
+double ShapeSpec::largestExtent() const {
+  switch (kind) {
+    case ShapeKind::Box: return size.maxCoeff();
+    case ShapeKind::Cylinder:
+    case ShapeKind::HalfCylinder: return std::max(diameter, length);
+    case ShapeKind::NotchedPlate: return std::max({width, height, thickness});
   }
   return 0;
 }

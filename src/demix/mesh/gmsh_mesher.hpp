@@ -25,6 +25,8 @@ struct ShapeSpec {
 
   /// Smallest characteristic length: the reference for "tetrahedra per edge".
   double referenceLength() const;
+  double volume() const;         ///< [m^3]
+  double largestExtent() const;  ///< [m]
 };
 
 /// Mesh a shape with target element size `elementSize` [m] (> 0).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <string>
 #include <tuple>
 #include <unordered_map>
 
@@ -22,17 +23,32 @@ std::uint64_t faceKey(std::array<int, 3> f) {
 void TetMesh::finalize(const std::string& source) {
   if (tets.empty()) throw InputError(source + ": the mesh holds no tetrahedra (expected a 3D tetrahedral mesh)");
   if (tetGroup.size() != tets.size()) tetGroup.assign(tets.size(), 0);
+  if (tetTag.size() != tets.size()) tetTag.clear();
   Box3 box = bounds();
   double scale = box.size().maxCoeff();
   for (std::size_t t = 0; t < tets.size(); ++t) {
     auto& q = tets[t];
     for (int n : q)
       if (n < 0 || std::size_t(n) >= nodes.size())
-        throw InputError(source + ": tetrahedron " + std::to_string(t) + " refers to a missing node");
+        throw InputError(source + ": " + tetName(t) + " refers to a missing node");
     double v = signedVolume(nodes[q[0]], nodes[q[1]], nodes[q[2]], nodes[q[3]]);
-    if (std::abs(v) <= 1e-14 * scale * scale * scale)
-      throw InputError(source + ": tetrahedron " + std::to_string(t) + " has zero volume");
+    if (!(std::abs(v) > 1e-14 * scale * scale * scale))
+      throw InputError(source + ": " + tetName(t) + " has zero volume (degenerate: its four nodes are coplanar or "
+                       "repeated)");
     if (v < 0) std::swap(q[2], q[3]);
+  }
+  // A tet listed twice would count its volume twice and pad it twice.
+  {
+    std::unordered_map<std::string, std::size_t> firstOf;
+    firstOf.reserve(tets.size());
+    for (std::size_t t = 0; t < tets.size(); ++t) {
+      auto k = tets[t];
+      std::sort(k.begin(), k.end());
+      auto [it, fresh] = firstOf.try_emplace(std::string(reinterpret_cast<const char*>(k.data()), sizeof k), t);
+      if (!fresh)
+        throw InputError(source + ": " + tetName(it->second) + " and " + tetName(t) +
+                         " have the same four nodes (a tetrahedron listed twice)");
+    }
   }
   // Boundary = faces seen once. Face i of a positive tet is opposite node i;
   // these node orders make each face's normal point out of the tet.
@@ -75,7 +91,7 @@ void TetMesh::sortCanonically() {
   }
   nodes = std::move(sorted);
   // Cells keep their orientation (a cyclic shift of a face, an even one of a tet).
-  auto byNodes = [&](auto& cells, std::vector<int>& group) {
+  auto byNodes = [&](auto& cells, std::vector<int>& group, std::vector<std::size_t>* tags) {
     for (auto& c : cells)
       for (int& n : c) n = newIndex[n];
     std::vector<std::size_t> idx(cells.size());
@@ -94,9 +110,14 @@ void TetMesh::sortCanonically() {
     }
     cells = std::move(c2);
     group = std::move(g2);
+    if (tags && tags->size() == idx.size()) {
+      auto t2 = *tags;
+      for (std::size_t k = 0; k < idx.size(); ++k) t2[k] = (*tags)[idx[k]];
+      *tags = std::move(t2);
+    }
   };
-  byNodes(tets, tetGroup);
-  byNodes(boundaryFaces, faceGroup);
+  byNodes(tets, tetGroup, &tetTag);
+  byNodes(boundaryFaces, faceGroup, nullptr);
 }
 
 double TetMesh::tetVolume(std::size_t t) const {
@@ -125,6 +146,10 @@ std::vector<std::array<int, 2>> TetMesh::edges() const {
   std::sort(e.begin(), e.end());
   e.erase(std::unique(e.begin(), e.end()), e.end());
   return e;
+}
+
+std::string TetMesh::tetName(std::size_t t) const {
+  return t < tetTag.size() ? "element " + std::to_string(tetTag[t]) : "tetrahedron " + std::to_string(t + 1);
 }
 
 std::string TetMesh::groupName(int dim, int tag) const {

@@ -22,6 +22,7 @@ struct TetMesh {
   std::vector<Vec3> nodes;                     ///< node positions [m]
   std::vector<std::array<int, 4>> tets;        ///< node indices per tet
   std::vector<int> tetGroup;                   ///< physical volume tag per tet (0: none)
+  std::vector<std::size_t> tetTag;             ///< the mesh's own element tag per tet (empty: none)
   std::vector<std::array<int, 3>> boundaryFaces;  ///< outward triangles
   std::vector<int> faceGroup;                  ///< physical surface tag per boundary face (0: none)
   std::vector<PhysicalGroup> groups;
@@ -30,7 +31,8 @@ struct TetMesh {
   std::size_t n_tets() const { return tets.size(); }
 
   /// Orient tets positively and extract the boundary. Throws InputError
-  /// (naming `source`) if the mesh has no tets or a degenerate tet.
+  /// (naming `source` and the element's own tag) if the mesh has no tets, a
+  /// degenerate tet, or a tet listed twice.
   void finalize(const std::string& source);
   /// Number nodes by their coordinates and tets and faces by their nodes:
   /// the same shape then gives the same mesh, whatever order the mesher
@@ -42,6 +44,8 @@ struct TetMesh {
   Box3 bounds() const;
   /// Unique edges (node index pairs, first < second).
   std::vector<std::array<int, 2>> edges() const;
+  /// "element <tag>" (the mesh file's numbering), else "tetrahedron <k>" (1-based).
+  std::string tetName(std::size_t t) const;
   /// Name of a group, or "" when the tag has no name.
   std::string groupName(int dim, int tag) const;
 };

@@ -151,6 +151,10 @@ void DemSolver::addPlaten(Platen w, const MicroMacroParams& m) {
     rmax = std::max(rmax, p_.radius[i]);
   }
   if (w.touch) w.point += nearest * w.normal;  // the outermost DE just touches the plane
+  else if (nearest < -rmax)
+    throw InputError("loading.platen '" + w.name + "' cuts " + std::to_string(-nearest) +
+                     " m into the sample: its normal must point towards the sample, and its point lie on its surface "
+                     "(or set touch = true)");
   else if (nearest > 0.5 * rmax)
     throw InputError("loading.platen '" + w.name + "' touches no DE: the nearest is " + std::to_string(nearest) +
                      " m away from its plane; place the platen on the sample");

@@ -1,0 +1,47 @@
+#include "demix/packing/size_guard.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "demix/core/error.hpp"
+
+namespace demix {
+
+namespace {
+// Measured on the bundled examples (docs/reliability.md): Gmsh's mesh and
+// ours per tetrahedron, padding, links, contacts and frames per DE, and the
+// process itself (libraries, Gmsh, VTK).
+constexpr double kBytesPerTet = 2500;
+constexpr double kBytesPerParticle = 6000;
+constexpr double kBaseBytes = 150e6;
+constexpr double kTetsPerCube = 6;          // tets per h^3 of volume (a cube cut in six)
+constexpr double kSolidFraction = 0.66;     // of our packings
+constexpr double kMillimetreHint = 20;      // [m]: larger structures get a warning
+}  // namespace
+
+SizeEstimate estimateSize(double volume, double elementSize, double meanRadius, double knownTets) {
+  SizeEstimate e;
+  e.tets = knownTets > 0 ? knownTets : elementSize > 0 ? kTetsPerCube * volume / std::pow(elementSize, 3) : 0;
+  if (meanRadius > 0) e.particles = kSolidFraction * volume / (4.0 / 3.0 * std::numbers::pi * std::pow(meanRadius, 3));
+  e.bytes = kBaseBytes + kBytesPerTet * e.tets + kBytesPerParticle * e.particles;
+  return e;
+}
+
+void guardSize(const SizeEstimate& e, double limitBytes, const std::string& what) {
+  if (std::isfinite(e.bytes) && e.bytes <= limitBytes) return;
+  auto count = [](double n) { return std::isfinite(n) && n < 1e15 ? fmt::format("{:.3g}", n) : std::string("too many"); };
+  throw InputError(fmt::format("{} asks for about {} tetrahedra and {} DEs, which needs about {} GiB; the limit is "
+                               "{:.3g} GiB. Coarsen it, or raise the limit with --max-memory GIB",
+                               what, count(e.tets), count(e.particles), count(e.bytes / (1 << 30)),
+                               limitBytes / (1 << 30)));
+}
+
+std::string unitsWarning(double largestExtent) {
+  if (!(largestExtent > kMillimetreHint)) return "";
+  return fmt::format("the structure is {:.4g} m across: lengths are in metres; if you meant millimetres, divide them "
+                     "by 1000", largestExtent);
+}
+
+}  // namespace demix
