@@ -20,11 +20,18 @@ def main(out: Path) -> None:
     summary = json.loads((out / "summary.json").read_text())
     col = {k: [float(r[k]) for r in rows] for k in rows[0]}
     fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4.2))
-    a.plot([1e6 * e for e in col["nominal_strain"]], [s / 1e6 for s in col["stress"]], "-", color="#2b6cb0")
-    a.set_xlabel("imposed strain [1e-6]")
-    a.set_ylabel("stress from the loaded zones [MPa]")
     res = summary.get("result", {})
-    if summary.get("test") == "shear":
+    # Compression is drawn positive, as papers draw it.
+    sign = -1 if summary.get("test") == "compression" else 1
+    a.plot([sign * 1e6 * e for e in col["nominal_strain"]], [sign * s / 1e6 for s in col["stress"]], "-",
+           color="#2b6cb0")
+    a.set_xlabel(("compressive " if sign < 0 else "") + "imposed strain [1e-6]")
+    a.set_ylabel(("compressive " if sign < 0 else "") + "stress from the loaded zones [MPa]")
+    if res.get("broken_links", 0) > 0:  # a run to failure: E and nu at its end mean nothing
+        a.set_title(f"{summary.get('title', '')}: peak {abs(res['peak_stress']) / 1e6:.1f} MPa "
+                    f"at {abs(res['strain_at_peak']):.2e}")
+        a.axvline(1e6 * abs(res["strain_at_peak"]), color="gray", lw=0.6, ls=":")
+    elif summary.get("test") == "shear":
         a.set_title(f"{summary.get('title', '')}: G = {res.get('shear_modulus', 0) / 1e9:.2f} GPa")
     else:
         a.set_title(f"{summary.get('title', '')}: E = {res.get('young_modulus', 0) / 1e9:.2f} GPa, "
