@@ -171,6 +171,11 @@ TEST_F(Reliability, MeshesAreCheckedAndNamedByTheirOwnTags) {
   write("flat.toml", "[geometry]\nshape = \"mesh_file\"\nfile = \"flat.msh\"\n");
   expectError(demix("pack twice.toml -o out"), "element 7 and element 9 have the same four nodes");
   expectError(demix("pack flat.toml -o out"), "element 8 has zero volume");
+  // A bad node count crashes Gmsh's own reader (found by fuzz/fuzz_msh): it reads in a child process.
+  write("crash.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n5MeshFor\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n"
+                     "0 1 1 1\n$EndNodes\n$Elements\n2\n7 4 2 1 1 1 2 3 4\n8 4 2 1 1 2 3 4 5\n$EndElements\n");
+  write("crash.toml", "[geometry]\nshape = \"mesh_file\"\nfile = \"crash.msh\"\n");
+  expectError(demix("pack crash.toml -o out"), "crash.msh: Gmsh crashed reading this file");
 }
 
 TEST_F(Reliability, TooLargeAJobStopsBeforeMeshingWithTheEstimate) {

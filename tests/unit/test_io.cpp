@@ -39,7 +39,7 @@ fs::path writeScenario(const std::string& name, const std::string& text) {
 TEST(AssemblyFile, RoundTripIsExact) {
   Assembly a;
   a.add(Vec3(0.1 + 0.2, -1e-300, 1.0 / 3.0), 0.0035000000000000001, 1);
-  a.add(Vec3(1e10, 2.5, -0.0), 1e-7, 0);
+  a.add(Vec3(1.5e8, 2.5, -0.0), 1e-7, 0);
   a.add(Vec3(0.123456789012345678, 9.87654321e-5, 4), 0.0105, 42);
   fs::path p = tmp("a.dea");
   saveAssembly(a, p.string());

@@ -10,7 +10,10 @@ namespace demix {
 CellGrid::CellGrid(const Box3& box, double cell) {
   DEMIX_ASSERT(cell > 0);
   Vec3 size = box.size();
-  // Cap the cell count so a tiny cell on a huge box cannot exhaust memory.
+  DEMIX_ASSERT(size.allFinite());
+  // Cap the cell count so a tiny cell on a huge box cannot exhaust memory:
+  // at most 4e5 cells along an axis (a needle of a box), 6e7 in all.
+  cell = std::max(cell, size.maxCoeff() / 4e5);
   double volumeCells = (size.x() / cell + 3) * (size.y() / cell + 3) * (size.z() / cell + 3);
   if (volumeCells > 6e7) cell *= std::cbrt(volumeCells / 6e7);
   cell_ = cell;

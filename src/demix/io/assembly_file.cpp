@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/os.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -19,6 +20,7 @@ constexpr const char* kMagic = "demix-assembly";
 constexpr int kVersion = 1;
 constexpr double kHeavyOverlap = 0.5;   // centres closer than this x (R_I + R_J): an error
 constexpr double kMarkedOverlap = 0.95; // ... than this: a warning
+constexpr double kFarthest = 1e9;       // [m]: no structure lies farther from the origin
 }  // namespace
 
 void checkOverlaps(const Assembly& a, const std::function<std::string(std::size_t)>& where) {
@@ -111,6 +113,8 @@ Assembly loadAssembly(const std::string& path) {
     auto r = std::from_chars(p, end, g);
     if (r.ec != std::errc()) fail("expected 'x y z radius group' (five numbers)");
     if (!(v[3] > 0) || !std::isfinite(v[0] + v[1] + v[2] + v[3])) fail("radius must be positive and coordinates finite");
+    if (std::max({std::abs(v[0]), std::abs(v[1]), std::abs(v[2]), v[3]}) > kFarthest)
+      fail("coordinates and radius must lie within 1e9 m of the origin");
     a.add({v[0], v[1], v[2]}, v[3], g);
     lineOf.push_back(lineNo);
   }

@@ -25,23 +25,18 @@ constexpr int kMarkerVersion = 1;
 constexpr const char* kStagingInfix = ".demix-staging-";
 constexpr const char* kOldInfix = ".demix-old-";
 
-std::string newRunId() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &utc);
-  std::random_device rd;
-  return fmt::format("{}-{}-{:04x}", stamp, getpid(), rd() & 0xffff);
-}
-
-std::string utcNow() {
+std::string utcNow(const char* format) {
   const std::time_t now = std::time(nullptr);
   std::tm utc{};
   gmtime_r(&now, &utc);
   char s[32];
-  std::strftime(s, sizeof s, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  std::strftime(s, sizeof s, format, &utc);
   return s;
+}
+
+std::string newRunId() {
+  std::random_device rd;
+  return fmt::format("{}-{}-{:04x}", utcNow("%Y%m%dT%H%M%SZ"), getpid(), rd() & 0xffff);
 }
 
 // Whether `a` is `b` or a folder above it (both absolute and normal).
@@ -56,7 +51,7 @@ void writeMarker(const fs::path& dir, const std::string& runId, const std::strin
                  const std::vector<std::string>& files) {
   nlohmann::json j = {{"format", "demix-result"}, {"version", kMarkerVersion}, {"run_id", runId},
                       {"command", command},       {"state", state},          {"demix_version", DEMIX_VERSION},
-                      {"written", utcNow()},      {"files", files}};
+                      {"written", utcNow("%Y-%m-%dT%H:%M:%SZ")},      {"files", files}};
   const fs::path tmp = dir / (std::string(kResultMarker) + ".tmp");
   {
     std::ofstream out(tmp);

@@ -1,11 +1,18 @@
 #include "demix/mesh/gmsh_mesher.hpp"
 
+#include <fmt/format.h>
 #include <gmsh.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <string_view>
 #include <filesystem>
 #include <numbers>
 #include <fstream>
@@ -13,6 +20,7 @@
 #include <unordered_map>
 
 #include "demix/core/error.hpp"
+#include "demix/core/interrupt.hpp"
 
 namespace demix {
 
@@ -287,11 +295,9 @@ TetMesh meshShape(const ShapeSpec& s, double h) {
   return mesh;
 }
 
-TetMesh readGmshFile(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": mesh file not found");
-  if (!std::ifstream(path).good()) throw InputError(path + ": mesh file cannot be read");
+namespace {
+
+TetMesh readGmshFileHere(const std::string& path) {
   GmshSession session;
   try {
     gmsh::open(path);
@@ -301,6 +307,130 @@ TetMesh readGmshFile(const std::string& path) {
   std::string err = session.lastError();
   if (!err.empty()) throw InputError(path + ": not a readable Gmsh mesh (" + err + ")");
   return extractMesh(path);
+}
+
+// A finalized mesh through a pipe, from the reading child to its parent.
+template <class T>
+void put(std::string& out, const std::vector<T>& v) {
+  const std::uint64_t n = v.size();
+  out.append(reinterpret_cast<const char*>(&n), sizeof n);
+  out.append(reinterpret_cast<const char*>(v.data()), n * sizeof(T));
+}
+template <class T>
+void take(std::string_view& in, std::vector<T>& v) {
+  std::uint64_t n = 0;
+  if (in.size() < sizeof n) throw std::runtime_error("truncated mesh from the reading process");
+  std::memcpy(&n, in.data(), sizeof n);
+  in.remove_prefix(sizeof n);
+  if (n > in.size() / sizeof(T)) throw std::runtime_error("truncated mesh from the reading process");
+  v.resize(n);
+  std::memcpy(static_cast<void*>(v.data()), in.data(), n * sizeof(T));
+  in.remove_prefix(n * sizeof(T));
+}
+
+std::string serialise(const TetMesh& m) {
+  std::string out;
+  put(out, m.nodes);
+  put(out, m.tets);
+  put(out, m.tetGroup);
+  put(out, m.tetTag);
+  put(out, m.boundaryFaces);
+  put(out, m.faceGroup);
+  std::vector<int> dims, tags;
+  std::vector<char> names;
+  for (const auto& g : m.groups) {
+    dims.push_back(g.dim);
+    tags.push_back(g.tag);
+    names.insert(names.end(), g.name.begin(), g.name.end());
+    names.push_back('\0');
+  }
+  put(out, dims);
+  put(out, tags);
+  put(out, names);
+  return out;
+}
+
+TetMesh deserialise(std::string_view in) {
+  TetMesh m;
+  take(in, m.nodes);
+  take(in, m.tets);
+  take(in, m.tetGroup);
+  take(in, m.tetTag);
+  take(in, m.boundaryFaces);
+  take(in, m.faceGroup);
+  std::vector<int> dims, tags;
+  std::vector<char> names;
+  take(in, dims);
+  take(in, tags);
+  take(in, names);
+  std::size_t at = 0;
+  for (std::size_t g = 0; g < dims.size() && g < tags.size(); ++g) {
+    std::string name(names.data() + at);
+    at += name.size() + 1;
+    m.groups.push_back({dims[g], tags[g], name});
+  }
+  return m;
+}
+
+}  // namespace
+
+TetMesh readGmshFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": mesh file not found");
+  if (!std::ifstream(path).good()) throw InputError(path + ": mesh file cannot be read");
+  // Gmsh's reader can crash on a damaged file (a null pointer in
+  // _associateEntityWithMeshVertices on a bad node count, found by
+  // fuzz/fuzz_msh): it reads in a child process, and a crash there is a
+  // clear error here instead of the end of the run.
+  int fds[2];
+  if (pipe(fds) != 0) return readGmshFileHere(path);
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return readGmshFileHere(path);
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    std::string out;
+    try {
+      out = "M" + serialise(readGmshFileHere(path));
+    } catch (const InputError& e) {
+      out = std::string("E") + e.what();
+    } catch (const std::exception& e) {
+      out = std::string("X") + e.what();
+    }
+    for (std::size_t at = 0; at < out.size();) {
+      const ssize_t n = ::write(fds[1], out.data() + at, out.size() - at);
+      if (n <= 0) _exit(1);
+      at += std::size_t(n);
+    }
+    _exit(0);
+  }
+  ::close(fds[1]);
+  std::string in;
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    if (n > 0) in.append(buf, std::size_t(n));
+    else if (n == 0 || errno != EINTR) break;
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    throw InputError(fmt::format("{}: Gmsh crashed reading this file ({}): it is damaged, or not a mesh Gmsh can read; "
+                                 "open it in Gmsh to see where",
+                                 path, strsignal(WTERMSIG(status))));
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || in.empty())
+    throw InputError(path + ": the mesh could not be read (the reading process failed)");
+  if (in[0] == 'E') throw InputError(in.substr(1));
+  if (in[0] == 'X') throw std::runtime_error(in.substr(1));
+  checkInterrupt();
+  return deserialise(std::string_view(in).substr(1));
 }
 
 void writeGmshFile(const TetMesh& mesh, const std::string& path, bool binary) {

@@ -24,6 +24,10 @@ void TetMesh::finalize(const std::string& source) {
   if (tets.empty()) throw InputError(source + ": the mesh holds no tetrahedra (expected a 3D tetrahedral mesh)");
   if (tetGroup.size() != tets.size()) tetGroup.assign(tets.size(), 0);
   if (tetTag.size() != tets.size()) tetTag.clear();
+  for (std::size_t n = 0; n < nodes.size(); ++n)
+    if (!(nodes[n].cwiseAbs().maxCoeff() <= 1e9))  // [m]; NaN fails too
+      throw InputError(source + ": node " + std::to_string(n + 1) + " lies " +
+                       (nodes[n].allFinite() ? "more than 1e9 m from the origin" : "at a non-finite coordinate"));
   Box3 box = bounds();
   double scale = box.size().maxCoeff();
   for (std::size_t t = 0; t < tets.size(); ++t) {

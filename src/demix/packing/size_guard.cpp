@@ -10,12 +10,14 @@
 namespace demix {
 
 namespace {
-// Measured on the bundled examples (docs/reliability.md): Gmsh's mesh and
-// ours per tetrahedron, padding, links, contacts and frames per DE, and the
-// process itself (libraries, Gmsh, VTK).
-constexpr double kBytesPerTet = 2500;
-constexpr double kBytesPerParticle = 6000;
-constexpr double kBaseBytes = 150e6;
+// Peak resident memory, measured (docs/reliability.md) and then taken about
+// four times larger: an elastic run held 530 B per DE (21,125 DEs), a
+// padding 280 B per tetrahedron after meshing (324k tets); Gmsh's own peak
+// while meshing and a run's contacts and frames come on top. The process
+// itself (Gmsh, VTK, the libraries) holds about 85 MB.
+constexpr double kBytesPerTet = 2000;
+constexpr double kBytesPerParticle = 2000;
+constexpr double kBaseBytes = 100e6;
 constexpr double kTetsPerCube = 6;          // tets per h^3 of volume (a cube cut in six)
 constexpr double kSolidFraction = 0.66;     // of our packings
 constexpr double kMillimetreHint = 20;      // [m]: larger structures get a warning
