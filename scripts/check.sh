@@ -22,8 +22,10 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DDEMIX_SANITIZE=ON -DDEMIX_BUILD_FUZZERS=ON -DDEMIX_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build "$build" -j 2
 
+# All but one: Solid.BarUnderTensionYields takes 12 s natively and 6 min
+# here; the fibre-beam updates it runs are in the other FE tests too.
 echo "check: unit tests under ASan + UBSan"
-(cd "$build" && ctest -L unit --output-on-failure -j 2)
+(cd "$build" && ctest -L unit -E '^Solid\.BarUnderTensionYields$' --output-on-failure -j 2)
 
 seconds="${DEMIX_FUZZ_SECONDS:-20}"
 for reader in scenario calibration assembly msh; do
