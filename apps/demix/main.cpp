@@ -63,8 +63,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int status = app.exit(e);  // prints help, the version, or the mistake
-    return status == 0 ? 0 : 2;      // every usage error exits 2
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    fmt::print(stderr, "demix: error: {}\nRun 'demix --help' or 'demix COMMAND --help' for the usage.\n", e.what());
+    return 2;  // every usage error
   }
   Progress::setMode(quiet ? 0 : progress ? 1 : -1);
 #ifdef _OPENMP

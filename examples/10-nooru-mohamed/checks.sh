@@ -103,7 +103,7 @@ phase1 22.5e3 > "$out/xi-20-22.5kN.toml"
   -o "$out/xi-20-22.5kN" > "$out/xi-20-22.5kN.log"
 report xi-20-22.5kN
 # 8. Path 4c below the largest Ps, and with the shear side held from 1.5 ms.
-notched="$root/results/10-nooru-mohamed/identification/notched/calibration.toml"
+notched="$root/results/10-nooru-mohamed/identification-notched/calibration.toml"
 path4c="$root/results/10-nooru-mohamed/scenario-4c.toml"
 sed -e 's/^force = \[[1-9][0-9.e]*, 0, 0\]/force = [25e3, 0, 0]/' "$path4c" > "$out/4c-25kN.toml"
 sed -e 's/^stroke = 2.5e-4.*/&\nforce_until = 1.5e-3/' "$path4c" > "$out/4c-shear-held.toml"
@@ -120,7 +120,7 @@ done
 report 4c-seed-c0
 "$py" "$root/scripts/crack_paths.py" "$out/4c-seed-c0"
 # 10. Path 4c at the largest Ps held with the identified C0.
-strength="$root/results/10-nooru-mohamed/identification/compression/calibration.toml"
+strength="$root/results/10-nooru-mohamed/identification-compression/calibration.toml"
 sed -e 's/^force = \[[1-9][0-9.e]*, 0, 0\]/force = [31875, 0, 0]/' "$path4c" > "$out/4c-largest.toml"
 "$demix" run "$out/4c-largest.toml" --set "material.calibration=\"$strength\"" --set output.frames=20 \
   -o "$out/4c-largest" > "$out/4c-largest.log"

@@ -23,18 +23,18 @@ mkdir -p "$out"
 # same G_F: the cube reaches it with a smaller xi because its whole section
 # softens before one crack runs; through the plate's ligament that xi gives
 # much less (docs/fracture.md).
-notched="$out/identification/notched/calibration.toml"
+notched="$out/identification-notched/calibration.toml"
 [[ "$notched" -nt "$out/identification/calibration.toml" && "$notched" -nt "$here/tension.toml" ]] ||
   "$demix" calibrate "$here/tension.toml" \
-    --set "material.calibration=\"$out/identification/calibration.toml\"" -o "$out/identification/notched"
+    --set "material.calibration=\"$out/identification/calibration.toml\"" -o "$out/identification-notched"
 
 # C0 for the compressive strength, with that xi: with the seed's C0 the band
 # that takes the plate apart at large Ps is one of links broken in shear
 # (docs/fracture.md). Its calibration file carries T, C0 and xi.
-strength="$out/identification/compression/calibration.toml"
+strength="$out/identification-compression/calibration.toml"
 [[ "$strength" -nt "$notched" && "$strength" -nt "$here/compression.toml" ]] ||
   "$demix" calibrate "$here/compression.toml" --set "material.calibration=\"$notched\"" \
-    -o "$out/identification/compression"
+    -o "$out/identification-compression"
 cal="material.calibration=\"$strength\""
 
 # A copy of the scenario with shear force $1 [N], label $2, top displacement $3 [m].

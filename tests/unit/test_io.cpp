@@ -276,6 +276,10 @@ TEST(OutputDir, RefusesTheWorkingDirectoryItsParentsAndTheScenariosFolder) {
   EXPECT_THROW(OutputDir::normalise("case", "case/scenario.toml"), InputError);
   EXPECT_EQ(OutputDir::normalise("case/out/", "case/scenario.toml"), fs::canonical(root) / "work" / "case" / "out");
   fs::current_path(before);
+  // A link as the target is not followed into someone else's folder.
+  fs::create_directory_symlink(root / "work" / "case", root / "link");
+  const std::string e = errorOf([&] { OutputDir out(root / "link", "test"); });
+  EXPECT_NE(e.find("symbolic link"), std::string::npos) << e;
 }
 
 TEST(OutputDir, ASecondRunOnTheSameTargetIsRefusedAndStaleStagingIsCleaned) {

@@ -136,10 +136,14 @@ bool readResultMarker(const fs::path& dir, std::vector<std::string>& files) {
 fs::path OutputDir::normalise(const fs::path& dir, const fs::path& scenario) {
   if (dir.empty()) throw InputError("the output directory name is empty");
   std::error_code ec;
-  fs::path p = fs::weakly_canonical(fs::absolute(dir), ec);
-  if (ec) p = fs::absolute(dir);
-  p = p.lexically_normal();
+  fs::path p = fs::absolute(dir).lexically_normal();
   if (p.filename().empty()) p = p.parent_path();  // "results/run/" as tab completion writes it
+  // Links in the parents are resolved; the target itself is kept as named,
+  // so that a link there is seen (and refused) rather than followed.
+  if (p != p.root_path()) {
+    const fs::path parent = fs::weakly_canonical(p.parent_path(), ec);
+    if (!ec) p = parent / p.filename();
+  }
   const std::string shown = dir.string();
   if (p == p.root_path()) throw InputError(shown + ": the output directory cannot be the file system's root");
   const fs::path cwd = fs::weakly_canonical(fs::current_path(), ec);
