@@ -369,8 +369,8 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
       low = (*arr)[0].value<double>();
       high = (*arr)[1].value<double>();
     }
-    if (!low || !high || *low < 0 || *high < 0)
-      r.fail(sn, "material.strain_rate_slopes", "expected two non-negative slopes [low, high] of log(DIF) against log(rate)");
+    if (!low || !high || !(*low >= 0) || !(*high >= 0) || !std::isfinite(*low) || !std::isfinite(*high))
+      r.fail(sn, "material.strain_rate_slopes", "expected two finite, non-negative slopes [low, high] of log(DIF) against log(rate)");
     law.slopeLow = *low;
     law.slopeHigh = *high;
     law.filter = r.number("material.strain_rate_filter", 0.01, 0, 1, true);

@@ -302,7 +302,8 @@ TetMesh readGmshFileHere(const std::string& path) {
   try {
     gmsh::open(path);
   } catch (...) {
-    throw InputError(path + ": not a readable Gmsh mesh (" + session.lastError() + ")");
+    const std::string why = session.lastError();
+    throw InputError(path + ": not a readable Gmsh mesh" + (why.empty() ? std::string(" (Gmsh gave no reason)") : " (" + why + ")"));
   }
   std::string err = session.lastError();
   if (!err.empty()) throw InputError(path + ": not a readable Gmsh mesh (" + err + ")");
@@ -428,7 +429,8 @@ TetMesh readGmshFile(const std::string& path) {
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || in.empty())
     throw InputError(path + ": the mesh could not be read (the reading process failed)");
   if (in[0] == 'E') throw InputError(in.substr(1));
-  if (in[0] == 'X') throw std::runtime_error(in.substr(1));
+  if (in[0] == 'X')  // Gmsh threw on the file (bad_alloc on a huge count, ...): still the file's fault
+    throw InputError(path + ": Gmsh could not read this file (" + in.substr(1) + "): it is damaged, or not a mesh Gmsh can read");
   checkInterrupt();
   return deserialise(std::string_view(in).substr(1));
 }
