@@ -96,6 +96,22 @@ TEST(Shapes, RejectsNonPositiveSize) {
   EXPECT_THROW(meshShape(box, -1.0), InputError);
 }
 
+// Files are read in a child process (Gmsh's reader can crash on a damaged
+// file); the child must work after the parent ran OpenMP threads, as a
+// calibration reading an FE part's mesh between two tests does.
+TEST(GmshFile, ReadsAfterParallelWorkInTheParent) {
+  ShapeSpec box;
+  TetMesh m = meshShape(box, 0.05);
+  fs::path file = tempFile("after_omp.msh");
+  writeGmshFile(m, file.string(), false);
+  double sum = 0;
+#pragma omp parallel for reduction(+ : sum)
+  for (int i = 0; i < 100000; ++i) sum += 1e-5 * i;
+  EXPECT_GT(sum, 0);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(readGmshFile(file.string()).n_tets(), m.n_tets());
+  fs::remove(file);
+}
+
 class MshRoundTrip : public ::testing::TestWithParam<bool> {};
 
 TEST_P(MshRoundTrip, KeepsNodesTetsAndPhysicalGroups) {
