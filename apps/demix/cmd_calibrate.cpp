@@ -107,10 +107,11 @@ int calibrateBrazilian(const Scenario& s, const CommonArgs& args) {
              "cohesion = {}  # C0 / T of the scenario kept\n"
              "softening = {}  # the xi T was identified with: they belong together\n\n"
              "[brazilian]\nscenario = \"{}\"\nsplitting_strength_target = {}\nsplitting_strength_measured = {}\n"
-             "press = \"{}\"\ndiameter = {}\nlength = {}\nparticles = {}\ntests = {}\n",
+             "press = \"{}\"\ndiameter = {}\nlength = {}\nparticles = {}\ntests = {}\n{}",
              s.material.calibration, material.alpha, material.beta, material.gamma, t.tensileStrength, t.cohesion,
              z.controls.fracture->softening, args.scenario, s.calibration.tensileStrength, t.splittingStrength,
-             s.calibration.press, test.diameter, test.length, z.sample.size(), t.history.size());
+             s.calibration.press, test.diameter, test.length, z.sample.size(), t.history.size(),
+             calibrationPackingToml(s));
   toml.close();
   z.commit(s, args, "brazilian",
            {{"tensile_strength", t.tensileStrength},
@@ -161,10 +162,11 @@ int calibrateNotched(const Scenario& s, const CommonArgs& args) {
              "cohesion = {}  # and its C0\n"
              "softening = {}  # identified: replaces the scenario's\n\n"
              "[fracture_energy]\nscenario = \"{}\"\ntarget = {}\nmeasured = {}\ncrack_area = {}\npull = \"{}\"\n"
-             "particles = {}\ntests = {}\n",
+             "particles = {}\ntests = {}\n{}",
              s.material.calibration, material.alpha, material.beta, material.gamma, t, z.controls.fracture->cohesion,
              x.softening, args.scenario,
-             s.calibration.fractureEnergy, x.fractureEnergy, test.crackArea, test.pull, z.sample.size(), x.history.size());
+             s.calibration.fractureEnergy, x.fractureEnergy, test.crackArea, test.pull, z.sample.size(), x.history.size(),
+             calibrationPackingToml(s));
   toml.close();
   z.commit(s, args, "notched",
            {{"tensile_strength", t},
@@ -320,6 +322,7 @@ int calibrate(const CommonArgs& args) {
                "tensile_strength = {}\nfriction_angle_deg = {}\nsoftening = {}\n",
                s.calibration.compressiveStrength, strength->compressiveStrength, *s.material.tensileStrength,
                *s.material.frictionAngle * 180 / std::numbers::pi, strengthControls.fracture->softening);
+  toml.print("{}", calibrationPackingToml(s));
   toml.close();
   nlohmann::json j = {{"command", "calibrate"},
                       {"demix_version", DEMIX_VERSION},

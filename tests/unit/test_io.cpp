@@ -176,6 +176,26 @@ TEST(Scenario, MistakesNameFileLineAndKey) {
             std::string::npos);
 }
 
+TEST(Scenario, ACalibrationIsRefusedOnAnotherPacking) {
+  writeScenario("cal_packing.toml", "[material]\nalpha = 4\nbeta = 3\ngamma = 3\n"
+                                    "[packing]\ninteraction_range = 1.2\nradius_ratio = 3\n");
+  const std::string material = "[material]\ncalibration = \"demix_io_cal_packing.toml\"\n";
+  // The same packing (rmin, rmax rounded as users give them) reads it.
+  Scenario ok = loadScenario(writeScenario("on_same.toml", material + "[packing]\nrmin = 0.002022\nrmax = 0.006065\n").string());
+  EXPECT_EQ(*ok.material.alpha, 4);
+  auto p = writeScenario("on_other.toml", material + "[packing]\ninteraction_range = 1.5\n");
+  std::string e = errorOf([&] { loadScenario(p.string()); });
+  EXPECT_NE(e.find(p.string() + ":2: key 'material.calibration'"), std::string::npos) << e;
+  EXPECT_NE(e.find("belongs to packing.interaction_range = 1.2"), std::string::npos) << e;
+  EXPECT_NE(e.find("this scenario has 1.5"), std::string::npos) << e;
+  p = writeScenario("on_ratio.toml", material + "[packing]\nradius_ratio = 2\n");
+  e = errorOf([&] { loadScenario(p.string()); });
+  EXPECT_NE(e.find("belongs to Rmax / Rmin = 3"), std::string::npos) << e;
+  // --set names itself.
+  e = errorOf([&] { loadScenario(tmp("on_same.toml").string(), {"packing.interaction_range=1.4"}); });
+  EXPECT_NE(e.find("this scenario has 1.4"), std::string::npos) << e;
+}
+
 TEST(Scenario, MeshFileIsResolvedBesideTheScenario) {
   auto p = writeScenario("mf.toml", "[geometry]\nshape = \"mesh_file\"\nfile = \"parts/beam.msh\"\n");
   Scenario s = loadScenario(p.string());

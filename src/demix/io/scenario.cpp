@@ -375,7 +375,13 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     law.slopeHigh = *high;
     law.filter = r.number("material.strain_rate_filter", 0.01, 0, 1, true);
   }
-  if (!m.calibration.empty()) readCalibration(m.calibration, m);
+  if (!m.calibration.empty()) {
+    try {
+      readCalibration(m.calibration, m, calibrationPacking(s));
+    } catch (const InputError& e) {  // named from the scenario's side too: which key brought the file in
+      r.fail(root.at_path("material.calibration").node(), "material.calibration", e.what());
+    }
+  }
 
   // [dem]
   s.dem.timeStep = r.number("dem.time_step", 0, 0, kInf);
@@ -774,7 +780,23 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   return s;
 }
 
-void readCalibration(const std::string& path, MaterialSection& into) {
+CalibrationPacking calibrationPacking(const Scenario& s) {
+  CalibrationPacking c;
+  c.interactionRange = s.interactionRange;
+  if (s.packing.rmin > 0) c.radiusRatio = s.packing.rmax / s.packing.rmin;
+  else if (s.assemblyFile.empty()) c.radiusRatio = s.packing.radiusRatio;
+  return c;
+}
+
+std::string calibrationPackingToml(const Scenario& s) {
+  const CalibrationPacking c = calibrationPacking(s);
+  std::string t = fmt::format("\n# alpha, beta, gamma belong to these: a scenario with others is refused.\n"
+                              "[packing]\ninteraction_range = {}\n", c.interactionRange);
+  if (c.radiusRatio > 0) t += fmt::format("radius_ratio = {}  # Rmax / Rmin of the padding\n", c.radiusRatio);
+  return t;
+}
+
+void readCalibration(const std::string& path, MaterialSection& into, const CalibrationPacking& packing) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw InputError(path + ": calibration file not found");
@@ -792,6 +814,21 @@ void readCalibration(const std::string& path, MaterialSection& into) {
                            std::string("material.") + key, "expected a finite number");
     *field = *v;
   }
+  // The packing the parameters were identified on (radius ratios within 2 %:
+  // rmin and rmax are often given rounded).
+  auto belongs = [&](const char* key, double scenarioValue, double tolerance, const char* what) {
+    const toml::node* n = root.at_path(std::string("packing.") + key).node();
+    if (!n || !(scenarioValue > 0)) return;
+    const auto v = n->value<double>();
+    if (!v || !std::isfinite(*v) || !(*v > 0))
+      throw InputError::at(path, long(n->source().begin.line), std::string("packing.") + key, "expected a positive number");
+    if (std::abs(*v - scenarioValue) > tolerance * *v)
+      throw InputError(fmt::format("{} belongs to {} = {:g} (its alpha, beta, gamma were identified with it), but this "
+                                   "scenario has {:g}; identify them again with demix calibrate, or use {:g}",
+                                   path, what, *v, scenarioValue, *v));
+  };
+  belongs("interaction_range", packing.interactionRange, 1e-9, "packing.interaction_range");
+  belongs("radius_ratio", packing.radiusRatio, 0.02, "Rmax / Rmin");
   // Identified strengths replace the scenario's (its first guesses).
   auto strength = [&](const char* key) -> std::optional<double> {
     const toml::node* n = root.at_path(std::string("material.") + key).node();

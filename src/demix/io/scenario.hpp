@@ -110,7 +110,20 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
 /// The element size a scenario asks for, given the padding radii (if set).
 double targetElementSize(const Scenario& s);
 
-/// Read alpha, beta, gamma from a calibration file written by `demix calibrate`.
-void readCalibration(const std::string& path, MaterialSection& into);
+/// What a calibration's alpha, beta, gamma belong to: the interaction range
+/// and the padding's Rmax / Rmin (0: not known before padding, an assembly file).
+struct CalibrationPacking {
+  double interactionRange = 1.2;
+  double radiusRatio = 0;
+};
+CalibrationPacking calibrationPacking(const Scenario& s);
+/// The [packing] table a calibration file records them in.
+std::string calibrationPackingToml(const Scenario& s);
+
+/// Read alpha, beta, gamma (and identified strengths) from a calibration file
+/// written by `demix calibrate`. InputError if its [packing] table records an
+/// interaction range or radius ratio other than `packing`'s: its parameters
+/// do not transfer. A file without that table (older, or written by hand) is read.
+void readCalibration(const std::string& path, MaterialSection& into, const CalibrationPacking& packing = {});
 
 }  // namespace demix
