@@ -34,7 +34,7 @@ for reader in scenario calibration assembly msh; do
   mkdir -p "$crashes"
   echo "check: fuzz_$reader for $seconds s"
   if ! "$build/fuzz/fuzz_$reader" "$scratch" "$root/fuzz/corpus/$reader" -max_total_time="$seconds" \
-       -max_len=65536 -timeout=10 -rss_limit_mb=4096 -artifact_prefix="$crashes/" -print_final_stats=1 \
+       -max_len=65536 -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$crashes/" -print_final_stats=1 \
        > "$build/fuzz-$reader.log" 2>&1; then
     tail -40 "$build/fuzz-$reader.log"
     echo "check: fuzz_$reader failed; the input is in $crashes/" >&2

@@ -7,15 +7,16 @@
 
 namespace demix {
 
-CellGrid::CellGrid(const Box3& box, double cell) {
+CellGrid::CellGrid(const Box3& box, double cell, double maxCells) {
   DEMIX_ASSERT(cell > 0);
   Vec3 size = box.size();
   DEMIX_ASSERT(size.allFinite());
   // Cap the cell count so a tiny cell on a huge box cannot exhaust memory:
-  // at most 4e5 cells along an axis (a needle of a box), 6e7 in all.
+  // at most 4e5 cells along an axis (a needle of a box), maxCells in all.
+  maxCells = std::min(maxCells, 6e7);
   cell = std::max(cell, size.maxCoeff() / 4e5);
   double volumeCells = (size.x() / cell + 3) * (size.y() / cell + 3) * (size.z() / cell + 3);
-  if (volumeCells > 6e7) cell *= std::cbrt(volumeCells / 6e7);
+  if (volumeCells > maxCells) cell *= std::cbrt(volumeCells / maxCells);
   cell_ = cell;
   origin_ = box.lo - Vec3::Constant(cell);
   for (int a = 0; a < 3; ++a) dims_[a] = std::max(1, int(std::ceil(size[a] / cell)) + 2);

@@ -13,7 +13,9 @@ class CellGrid {
  public:
   CellGrid() = default;
   /// Grid over `box` (padded by one cell) with cells of edge >= `cell`.
-  CellGrid(const Box3& box, double cell);
+  /// `maxCells` bounds the grid (cells grow past `cell` to keep within it):
+  /// a few points spread far apart need no more cells than points.
+  CellGrid(const Box3& box, double cell, double maxCells = 6e7);
 
   double cellSize() const { return cell_; }
   std::array<int, 3> cellOf(const Vec3& p) const;

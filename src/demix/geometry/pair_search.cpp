@@ -13,7 +13,8 @@ std::vector<std::array<int, 2>> findPairs(const std::vector<Vec3>& center, const
   Box3 box;
   for (const auto& c : center) box.extend(c);
   double rmax = *std::max_element(radius.begin(), radius.end());
-  CellGrid grid(box, 2 * factor * rmax + margin);
+  // Packings need fewer cells than spheres; a sparse cloud gets larger cells, the same pairs.
+  CellGrid grid(box, 2 * factor * rmax + margin, std::max(4096.0, 8.0 * double(center.size())));
   grid.buildPoints(center);
   for (std::size_t i = 0; i < center.size(); ++i) {
     double reach = factor * (radius[i] + rmax) + margin;
