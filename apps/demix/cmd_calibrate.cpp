@@ -194,7 +194,7 @@ std::string strengthLines(const std::optional<StrengthCalibration>& strength,
 int calibrate(const CommonArgs& args) {
   Scenario s = scenarioOf(args);
   if (s.calibration.tensileStrength > 0) return calibrateBrazilian(s, args);
-  if (s.loading.test == "zones" && s.calibration.fractureEnergy > 0) return calibrateNotched(s, args);
+  if (s.loading.test == LoadingTest::Zones && s.calibration.fractureEnergy > 0) return calibrateNotched(s, args);
   if (!s.material.youngModulus || !s.material.poissonRatio)
     throw InputError(s.path + ": keys 'material.young_modulus' and 'material.poisson_ratio' are the calibration targets");
   DemControls controls = demControls(s);
@@ -202,9 +202,11 @@ int calibrate(const CommonArgs& args) {
   const DemControls withFracture = controls;
   controls.fracture.reset();  // the elastic stage stays elastic
   Scenario forTest = s;
-  if (forTest.loading.test.empty()) forTest.loading.test = "compression";
-  if (forTest.loading.test == "shear")
-    throw InputError(s.path + ": key 'loading.test': the calibration needs a uniaxial test (compression or tension)");
+  if (forTest.loading.test == LoadingTest::None) forTest.loading.test = LoadingTest::Compression;
+  if (forTest.loading.test == LoadingTest::Shear || forTest.loading.test == LoadingTest::Zones)
+    throw InputError(s.path + ": key 'loading.test': alpha, beta, gamma are identified in a uniaxial test (compression "
+                     "or tension); a zones scenario identifies xi (calibration.fracture_energy, crack_area, pull) or T "
+                     "(calibration.tensile_strength, press)");
   LabTestSpec spec = labTestSpec(forTest);
   ElasticTargets targets;
   targets.youngModulus = *s.material.youngModulus;

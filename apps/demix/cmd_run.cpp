@@ -99,7 +99,7 @@ nlohmann::json summaryHead(const Scenario& s, const CommonArgs& args, const Micr
           {"demix_version", DEMIX_VERSION},
           {"scenario", args.scenario},
           {"title", s.title},
-          {"test", s.loading.test},
+          {"test", loadingTestName(s.loading.test)},
           {"material", materialJson(material, controls)}};
 }
 
@@ -232,9 +232,9 @@ int run(const CommonArgs& args) {
   // Check every parameter before any long work.
   MicroMacroParams material = materialParams(s);
   DemControls controls = demControls(s);
-  if (s.loading.test == "zones") return runWithZones(s, args, material, controls);
+  if (s.loading.test == LoadingTest::Zones) return runWithZones(s, args, material, controls);
   LabTestSpec spec = labTestSpec(s);
-  RunOutputs out(s, args, controls, s.loading.test);
+  RunOutputs out(s, args, controls, loadingTestName(s.loading.test));
   TetMesh mesh;
   nlohmann::json info;
   Assembly a = obtainAssembly(s, args, mesh, info);

@@ -130,13 +130,13 @@ DemControls demControls(const Scenario& s) {
 
 LabTestSpec labTestSpec(const Scenario& s) {
   const auto& L = s.loading;
-  if (L.test.empty())
+  if (L.test == LoadingTest::None || L.test == LoadingTest::Zones)
     throw InputError(s.path + ": key 'loading.test' is required: \"compression\", \"tension\" or \"shear\"");
   LabTestSpec t;
-  t.kind = L.test == "shear" ? LabTestSpec::Kind::Shear : LabTestSpec::Kind::Uniaxial;
+  t.kind = L.test == LoadingTest::Shear ? LabTestSpec::Kind::Shear : LabTestSpec::Kind::Uniaxial;
   t.axis = L.axis;
   t.shearDirection = L.shearDirection;
-  t.strain = L.test == "compression" ? -L.strain : L.strain;
+  t.strain = L.test == LoadingTest::Compression ? -L.strain : L.strain;
   t.duration = L.duration;
   t.transits = L.transits;
   t.hold = L.hold;

@@ -243,6 +243,12 @@ std::string applyOverride(toml::table& root, const std::string& assignment) {
 }
 
 constexpr double kInf = 1e300;
+
+// loading.test: the one table of names.
+constexpr std::pair<LoadingTest, const char*> kLoadingTests[] = {{LoadingTest::Compression, "compression"},
+                                                                 {LoadingTest::Tension, "tension"},
+                                                                 {LoadingTest::Shear, "shear"},
+                                                                 {LoadingTest::Zones, "zones"}};
 constexpr double kDeg = std::numbers::pi / 180;  // angles are given in degrees
 
 }  // namespace
@@ -389,7 +395,13 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
 
   // [loading]
   auto& L = s.loading;
-  L.test = r.string("loading.test", "", {"compression", "tension", "shear", "zones"});
+  {
+    std::vector<std::string> names;
+    for (const auto& [test, name] : kLoadingTests) names.push_back(name);
+    const std::string given = r.string("loading.test", "", names);
+    for (const auto& [test, name] : kLoadingTests)
+      if (given == name) L.test = test;
+  }
   auto axisOf = [&](const std::string& key, const std::string& def) {
     return r.string(key, def, {"x", "y", "z"})[0] - 'x';
   };
@@ -530,7 +542,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
       L.platens.push_back(std::move(w));
     }
   }
-  if (L.test == "zones") {
+  if (L.test == LoadingTest::Zones) {
     if (L.zones.empty() && L.platens.empty() && !root.at_path("fem").node())
       r.fail(root.at_path("loading.test").node(), "loading.zone",
              "test = \"zones\" needs at least one [[loading.zone]], [[loading.platen]] or FE part");
@@ -685,7 +697,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     if (z.has("at")) p.at = z.vec3("at", Vec3::Zero());
     fem.probes.push_back(p);
   });
-  if (!fem.empty() && L.test != "zones")
+  if (!fem.empty() && L.test != LoadingTest::Zones)
     r.fail(root.at_path("fem").node(), "fem", "FE parts are used with loading.test = \"zones\"");
 
   // Whether a zone, platen or FE drive list has one called `name`.
@@ -701,7 +713,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     const char* key = L.stopAfterPeak > 0 ? "loading.stop_after_peak"
                       : L.stopAbove > 0   ? "loading.stop_above"
                                           : "loading.stop_force";
-    if (L.test != "zones") r.fail(root.at_path(key).node(), key, "ends a run with test = \"zones\" early");
+    if (L.test != LoadingTest::Zones) r.fail(root.at_path(key).node(), key, "ends a run with test = \"zones\" early");
     if (L.stopForce.empty())
       r.fail(root.at_path(key).node(), "loading.stop_force", "name the FE drive, zone or platen whose force is watched");
     if (!(L.stopAfterPeak > 0))
@@ -729,7 +741,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   s.calibration.press = r.string("calibration.press", "");
   s.calibration.crackArea = r.number("calibration.crack_area", 0, 0, kInf, true);
   s.calibration.pull = r.string("calibration.pull", "");
-  if (L.test == "zones" && s.calibration.fractureEnergy > 0) {
+  if (L.test == LoadingTest::Zones && s.calibration.fractureEnergy > 0) {
     // xi on a notched sample: G_f = dissipated energy / the ligament's area.
     const toml::node* n = root.at_path("calibration.fracture_energy").node();
     if (!(s.calibration.crackArea > 0))
@@ -750,7 +762,7 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   }
   if (s.calibration.tensileStrength > 0) {
     const toml::node* n = root.at_path("calibration.tensile_strength").node();
-    if (L.test != "zones" || s.geometry.spec.kind != ShapeKind::Cylinder)
+    if (L.test != LoadingTest::Zones || s.geometry.spec.kind != ShapeKind::Cylinder)
       r.fail(n, "calibration.tensile_strength",
              "T is identified in the Brazilian test: a cylinder (geometry.shape = \"cylinder\") loaded by zones, "
              "platens or FE strips (loading.test = \"zones\")");
@@ -778,6 +790,12 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
 
   r.rejectUnknown();
   return s;
+}
+
+const char* loadingTestName(LoadingTest t) {
+  for (const auto& [test, name] : kLoadingTests)
+    if (test == t) return name;
+  return "";
 }
 
 CalibrationPacking calibrationPacking(const Scenario& s) {

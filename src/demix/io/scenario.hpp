@@ -44,8 +44,14 @@ struct DemSection {
   double timeStepSafety = 0.5;  ///< fraction of the critical step [-]
 };
 
+/// [loading] test: one of the virtual lab tests on the sample, or the user's
+/// own zones, platens and FE drives.
+enum class LoadingTest { None, Compression, Tension, Shear, Zones };
+/// Its name in scenario files and summary.json ("" for None).
+const char* loadingTestName(LoadingTest t);
+
 struct LoadingSection {
-  std::string test;             ///< "", "compression", "tension", "shear", "zones"
+  LoadingTest test = LoadingTest::None;
   int axis = 2;                 ///< loading axis (shear: normal of the sheared faces)
   int shearDirection = 0;       ///< shear: direction of sliding
   double strain = 1e-4;         ///< magnitude of the imposed strain [-]
