@@ -146,12 +146,16 @@ class Padder {
       shortest[b] = std::min(shortest[b], l);
     }
     nodeSphere_.assign(mesh_.n_nodes(), -1);
-    for (std::size_t n = 0; n < mesh_.n_nodes(); ++n)
+    for (std::size_t n = 0; n < mesh_.n_nodes(); ++n) {
+      if ((n & 1023) == 0) checkInterrupt();
       if (placeShrinking(mesh_.nodes[n], 0.25 * shortest[n])) nodeSphere_[n] = int(out_.size()) - 1;
+    }
   }
 
   void placeOnEdges() {
+    std::size_t done = 0;
     for (auto [a, b] : edges_) {
+      if ((done++ & 1023) == 0) checkInterrupt();
       int sa = nodeSphere_[a], sb = nodeSphere_[b];
       Vec3 c;
       double r;
