@@ -25,7 +25,7 @@ class Reliability : public demix::test_support::CliTest {
     write(name, "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n" + extra +
                     "[output]\ndirectory = \"out\"\nplots = false\n");
   }
-  // A compression run long enough to be interrupted.
+  // A compression run long enough to be interrupted: about 160 s on 2 cores, always killed long before.
   void longRun(const std::string& name) {
     write(name, "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n"
                 "[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\nalpha = 4\nbeta = 3\n"
@@ -184,6 +184,7 @@ TEST_F(Reliability, TooLargeAJobStopsBeforeMeshingWithTheEstimate) {
   CommandResult r = demix("pack big.toml -o out");
   expectError(r, "geometry.tets_per_edge = 1000");
   EXPECT_NE(r.err.find("--max-memory"), std::string::npos) << r.err;
+  // An estimate, not meshing: 1.2e10 tets would take hours; 10 s leaves room for a loaded CI machine.
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
   // Millimetres for metres: a warning, then the guard.
   write("mm.toml", "[geometry]\nshape = \"box\"\nsize = [100, 100, 200]\n[packing]\nrmin = 3.5e-3\nrmax = 10.5e-3\n");
@@ -192,6 +193,7 @@ TEST_F(Reliability, TooLargeAJobStopsBeforeMeshingWithTheEstimate) {
   EXPECT_NE(mm.err.find("if you meant millimetres"), std::string::npos) << mm.err;
   // The limit is the user's to raise: the same small job passes with a generous one.
   smallBox();
+  // 0.05 GiB is below the process's own 100 MB of the estimate; 4 GiB is far above this ~1,700-DE job.
   EXPECT_EQ(demix("pack box.toml --max-memory 0.05").status, 2);
   EXPECT_EQ(demix("pack box.toml --max-memory 4").status, 0);
 }

@@ -25,17 +25,22 @@ constexpr double kFarthest = 1e9;       // [m]: no structure lies farther from t
 
 void checkOverlaps(const Assembly& a, const std::function<std::string(std::size_t)>& where) {
   // Padded assemblies overlap by at most their tolerance (1e-4 of R_I + R_J).
-  const auto heavy = findPairs(a.center, a.radius, kHeavyOverlap);
-  if (!heavy.empty()) {
-    const auto [i, j] = heavy.front();
+  // One search for the marked pairs; the heavy ones are among them.
+  const auto marked = findPairs(a.center, a.radius, kMarkedOverlap);
+  std::size_t heavy = 0, first = marked.size();
+  for (std::size_t k = 0; k < marked.size(); ++k) {
+    const auto [i, j] = marked[k];
+    if ((a.center[i] - a.center[j]).norm() < kHeavyOverlap * (a.radius[i] + a.radius[j]) && heavy++ == 0) first = k;
+  }
+  if (heavy > 0) {
+    const auto [i, j] = marked[first];
     const double d = (a.center[i] - a.center[j]).norm();
     throw InputError(fmt::format("{}: spheres {} and {} ({}) {}: their centres are {:.3g} m apart against radii "
                                  "{:.3g} and {:.3g} m ({} such pair{}); an assembly's spheres may touch, not overlap "
                                  "by half",
                                  where(i), i + 1, j + 1, where(j), d == 0 ? "lie at one centre" : "overlap heavily", d,
-                                 a.radius[i], a.radius[j], heavy.size(), heavy.size() > 1 ? "s" : ""));
+                                 a.radius[i], a.radius[j], heavy, heavy > 1 ? "s" : ""));
   }
-  const auto marked = findPairs(a.center, a.radius, kMarkedOverlap);
   if (!marked.empty()) {
     const auto [i, j] = marked.front();
     fmt::print(stderr, "demix: warning: {}: spheres {} and {} ({}) overlap by more than 5 % of their radii sum ({} "

@@ -243,13 +243,13 @@ std::string applyOverride(toml::table& root, const std::string& assignment) {
 }
 
 constexpr double kInf = 1e300;
+constexpr double kDeg = std::numbers::pi / 180;  // angles are given in degrees
 
 // loading.test: the one table of names.
 constexpr std::pair<LoadingTest, const char*> kLoadingTests[] = {{LoadingTest::Compression, "compression"},
                                                                  {LoadingTest::Tension, "tension"},
                                                                  {LoadingTest::Shear, "shear"},
                                                                  {LoadingTest::Zones, "zones"}};
-constexpr double kDeg = std::numbers::pi / 180;  // angles are given in degrees
 
 }  // namespace
 
@@ -375,7 +375,8 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
       low = (*arr)[0].value<double>();
       high = (*arr)[1].value<double>();
     }
-    if (!low || !high || !(*low >= 0) || !(*high >= 0) || !std::isfinite(*low) || !std::isfinite(*high))
+    auto slope = [](const std::optional<double>& x) { return x && *x >= 0 && std::isfinite(*x); };
+    if (!slope(low) || !slope(high))
       r.fail(sn, "material.strain_rate_slopes", "expected two finite, non-negative slopes [low, high] of log(DIF) against log(rate)");
     law.slopeLow = *low;
     law.slopeHigh = *high;
@@ -398,9 +399,9 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   {
     std::vector<std::string> names;
     for (const auto& [test, name] : kLoadingTests) names.push_back(name);
-    const std::string given = r.string("loading.test", "", names);
+    const std::string chosen = r.string("loading.test", "", names);
     for (const auto& [test, name] : kLoadingTests)
-      if (given == name) L.test = test;
+      if (chosen == name) L.test = test;
   }
   auto axisOf = [&](const std::string& key, const std::string& def) {
     return r.string(key, def, {"x", "y", "z"})[0] - 'x';
@@ -824,23 +825,28 @@ void readCalibration(const std::string& path, MaterialSection& into, const Calib
   } catch (const toml::parse_error& e) {
     throw InputError::at(path, long(e.source().begin.line), "", "not valid TOML: " + std::string(e.description()));
   }
-  for (auto [key, field] : {std::pair{"alpha", &into.alpha}, {"beta", &into.beta}, {"gamma", &into.gamma}}) {
-    auto v = root.at_path(std::string("material.") + key).value<double>();
-    if (!v) throw InputError::at(path, 0, std::string("material.") + key, "missing in the calibration file");
-    if (!std::isfinite(*v))
-      throw InputError::at(path, long(root.at_path(std::string("material.") + key).node()->source().begin.line),
-                           std::string("material.") + key, "expected a finite number");
-    *field = *v;
+  // A number of the file: nullopt if absent, InputError (file, line, key) if not one `ok` accepts.
+  auto numberAt = [&](const std::string& key, bool (*ok)(double), const char* expected) -> std::optional<double> {
+    const toml::node* n = root.at_path(key).node();
+    if (!n) return std::nullopt;
+    const auto v = n->value<double>();
+    if (!v || !std::isfinite(*v) || !ok(*v)) throw InputError::at(path, long(n->source().begin.line), key, expected);
+    return v;
+  };
+  auto any = [](double) { return true; };
+  auto positive = [](double v) { return v > 0; };
+  auto nonNegative = [](double v) { return v >= 0; };
+  for (auto [key, field] : {std::pair{"material.alpha", &into.alpha}, {"material.beta", &into.beta},
+                            {"material.gamma", &into.gamma}}) {
+    *field = numberAt(key, any, "expected a finite number");
+    if (!*field) throw InputError::at(path, 0, key, "missing in the calibration file");
   }
   // The packing the parameters were identified on (radius ratios within 2 %:
   // rmin and rmax are often given rounded).
   auto belongs = [&](const char* key, double scenarioValue, double tolerance, const char* what) {
-    const toml::node* n = root.at_path(std::string("packing.") + key).node();
-    if (!n || !(scenarioValue > 0)) return;
-    const auto v = n->value<double>();
-    if (!v || !std::isfinite(*v) || !(*v > 0))
-      throw InputError::at(path, long(n->source().begin.line), std::string("packing.") + key, "expected a positive number");
-    if (std::abs(*v - scenarioValue) > tolerance * *v)
+    if (!(scenarioValue > 0)) return;  // not known before padding: nothing to compare
+    const auto v = numberAt(std::string("packing.") + key, positive, "expected a positive number");
+    if (v && std::abs(*v - scenarioValue) > tolerance * *v)
       throw InputError(fmt::format("{} belongs to {} = {:g} (its alpha, beta, gamma were identified with it), but this "
                                    "scenario has {:g}; identify them again with demix calibrate, or use {:g}",
                                    path, what, *v, scenarioValue, *v));
@@ -848,14 +854,8 @@ void readCalibration(const std::string& path, MaterialSection& into, const Calib
   belongs("interaction_range", packing.interactionRange, 1e-9, "packing.interaction_range");
   belongs("radius_ratio", packing.radiusRatio, 0.02, "Rmax / Rmin");
   // Identified strengths replace the scenario's (its first guesses).
-  auto strength = [&](const char* key) -> std::optional<double> {
-    const toml::node* n = root.at_path(std::string("material.") + key).node();
-    if (!n) return std::nullopt;
-    auto v = n->value<double>();
-    if (!v || !std::isfinite(*v) || *v < 0)
-      throw InputError::at(path, long(n->source().begin.line), std::string("material.") + key,
-                           "expected a finite, non-negative number");
-    return v;
+  auto strength = [&](const char* key) {
+    return numberAt(std::string("material.") + key, nonNegative, "expected a finite, non-negative number");
   };
   if (auto c0 = strength("cohesion"); c0 && into.tensileStrength) into.cohesion = *c0;
   if (auto xi = strength("softening"); xi && into.tensileStrength) into.softening = *xi;

@@ -4,6 +4,7 @@
 #include <numeric>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <unordered_map>
 
 #include "demix/core/error.hpp"
@@ -43,16 +44,16 @@ void TetMesh::finalize(const std::string& source) {
   }
   // A tet listed twice would count its volume twice and pad it twice.
   {
-    std::unordered_map<std::string, std::size_t> firstOf;
-    firstOf.reserve(tets.size());
+    std::vector<std::pair<std::array<int, 4>, std::size_t>> byNodes(tets.size());
     for (std::size_t t = 0; t < tets.size(); ++t) {
-      auto k = tets[t];
-      std::sort(k.begin(), k.end());
-      auto [it, fresh] = firstOf.try_emplace(std::string(reinterpret_cast<const char*>(k.data()), sizeof k), t);
-      if (!fresh)
-        throw InputError(source + ": " + tetName(it->second) + " and " + tetName(t) +
-                         " have the same four nodes (a tetrahedron listed twice)");
+      byNodes[t] = {tets[t], t};
+      std::sort(byNodes[t].first.begin(), byNodes[t].first.end());
     }
+    std::sort(byNodes.begin(), byNodes.end());
+    for (std::size_t k = 1; k < byNodes.size(); ++k)
+      if (byNodes[k].first == byNodes[k - 1].first)
+        throw InputError(source + ": " + tetName(byNodes[k - 1].second) + " and " + tetName(byNodes[k].second) +
+                         " have the same four nodes (a tetrahedron listed twice)");
   }
   // Boundary = faces seen once. Face i of a positive tet is opposite node i;
   // these node orders make each face's normal point out of the tet.
