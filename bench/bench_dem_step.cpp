@@ -12,7 +12,7 @@
 #include "demix/dem/time_step.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
 #include "demix/packing/sphere_padder.hpp"
-#include "demix/solver/dem_solver.hpp"
+#include "demix/model/model.hpp"
 
 namespace {
 
@@ -37,9 +37,9 @@ void step(benchmark::State& state) {
   demix::Particles p = demix::Particles::fromAssembly(a, 2400);
   demix::CohesiveLinks l = demix::createLinks(p, 1.2, {30e9, 0.2, 4.0, 1.0, 1.0});
   for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] = demix::Vec3(1e-3 * (i % 7), -1e-3 * (i % 5), 1e-3 * (i % 3));
-  const double dt = 0.5 * demix::criticalTimeStep(p, l).critical;
   const double links = double(l.size()), des = double(p.size());
-  demix::DemSolver solver(std::move(p), std::move(l), {}, dt);
+  demix::Model solver(std::move(p), std::move(l), {});
+  solver.decideTimeStep(0, 0.5);
   solver.run(20);  // warm up
   for (auto _ : state) solver.step();
   state.counters["DEs"] = des;

@@ -12,9 +12,11 @@ add_library(demix
   demix/dem/contacts.cpp
   demix/dem/laws/concrete_link.cpp
   demix/dem/laws/elastic_link.cpp
+  demix/dem/link_laws.cpp
   demix/dem/particles.cpp
   demix/dem/time_step.cpp
   demix/fem/beam.cpp
+  demix/fem/fe_archive.cpp
   demix/fem/fe_model.cpp
   demix/fem/material.cpp
   demix/fem/solid.cpp
@@ -22,7 +24,14 @@ add_library(demix
   demix/coupling/fe_setup.cpp
   demix/loading/platen.cpp
   demix/loading/zones.cpp
-  demix/solver/dem_solver.cpp
+  demix/model/model.cpp
+  demix/model/forces/cohesive_links.cpp
+  demix/model/forces/contacts.cpp
+  demix/model/forces/fe_contact.cpp
+  demix/model/forces/fe_internal.cpp
+  demix/model/forces/gravity.cpp
+  demix/model/forces/platens.cpp
+  demix/model/forces/table.cpp
   demix/solver/lab_test.cpp
   demix/solver/time_loop.cpp
   demix/solver/zone_run.cpp
@@ -38,6 +47,7 @@ add_library(demix
   demix/packing/size_guard.cpp
   demix/packing/sphere_padder.cpp
   demix/io/assembly_file.cpp
+  demix/io/checkpoint.cpp
   demix/io/scenario.cpp
   demix/io/summary.cpp
   demix/io/vtk_output.cpp
@@ -51,7 +61,7 @@ target_compile_definitions(demix PRIVATE DEMIX_VERSION="${PROJECT_VERSION}")
 target_link_libraries(demix
   PUBLIC Eigen3::Eigen
   PRIVATE fmt::fmt PkgConfig::TOMLPP nlohmann_json::nlohmann_json ${GMSH_LIBRARY}
-          VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+          VTK::CommonCore VTK::CommonDataModel VTK::IOXML PkgConfig::HDF5)
 if(DEMIX_USE_OPENMP)
   target_link_libraries(demix PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "demix/core/error.hpp"
+#include "demix/model/model.hpp"
 
 namespace demix::test_support {
 
@@ -15,6 +16,12 @@ inline std::string errorOf(const std::function<void()>& f) {
     return e.what();
   }
   return "(no error)";
+}
+
+/// A model stepped by `dt`, checked against its critical step.
+inline Model withStep(Model m, double dt) {
+  m.decideTimeStep(dt, 1.0);
+  return m;
 }
 
 }  // namespace demix::test_support

@@ -3,22 +3,30 @@
 #include <fmt/os.h>
 
 #include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <memory>
 #include <numbers>
 
 #include "commands.hpp"
 #include "common.hpp"
 #include "demix/core/error.hpp"
+#include "demix/core/interrupt.hpp"
 #include "demix/core/progress.hpp"
 #include "demix/coupling/fe_setup.hpp"
 #include "demix/fem/fe_model.hpp"
+#include "demix/io/checkpoint.hpp"
 #include "demix/io/output_dir.hpp"
 #include "demix/io/summary.hpp"
 #include "demix/io/vtk_series.hpp"
 #include "demix/solver/zone_run.hpp"
 
 namespace demix::cli {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -43,15 +51,29 @@ nlohmann::json materialJson(const MicroMacroParams& m, const DemControls& c) {
 class RunOutputs {
  public:
   RunOutputs(const Scenario& s, const CommonArgs& args, const DemControls& controls, std::string stage)
-      : dir(outputDirectory(s, args), "run", args.scenario),
-        csv(fmt::output_file(dir.file("series.csv").string())),
+      : RunOutputs(OutputDir(outputDirectory(s, args), "run", args.scenario), s, controls, std::move(stage), false) {}
+  /// Go on writing the outputs of a run that stopped, in its staging folder.
+  RunOutputs(OutputDir resumed, const Scenario& s, const DemControls& controls, std::string stage, bool append)
+      : dir(std::move(resumed)),
+        csv(append ? fmt::output_file(dir.file("series.csv").string(), fmt::file::WRONLY | fmt::file::APPEND)
+                   : fmt::output_file(dir.file("series.csv").string())),
         stage_(std::move(stage)) {
     if (s.output.vtk && controls.frames > 0) series_ = std::make_unique<PvdSeries>(dir.file(""), "dem");
   }
+  /// What a checkpoint keeps of the outputs: the series' length and the frames.
+  void archive(StateArchive& a) {
+    long bytes = 0;
+    if (!a.loading()) {
+      csv.flush();
+      bytes = long(std::filesystem::file_size(dir.file("series.csv")));
+    }
+    a.value("series_bytes", bytes);
+    if (series_) series_->archive(a);
+  }
 
-  std::function<void(const DemSolver&, int)> frameHook() {
+  std::function<void(const Model&, int)> frameHook() {
     if (!series_) return {};
-    return [this](const DemSolver& solver, int frame) {
+    return [this](const Model& solver, int frame) {
       series_->writeFrame(solver.time(), frame, solver.particles(), solver.links(), solver.fem());
     };
   }
@@ -80,11 +102,13 @@ class RunOutputs {
     if (tables_) f.push_back("fragments.csv"), f.push_back("core_fragments.csv");
     if (series_)
       for (const auto& name : series_->files()) f.push_back(name);
+    if (checkpoints) f.push_back("checkpoint.h5");
     return f;
   }
 
   OutputDir dir;
   fmt::ostream csv;
+  bool checkpoints = false;  ///< the run saves checkpoint.h5
 
  private:
   std::string stage_;
@@ -113,6 +137,8 @@ bool guarded(RunOutputs& outputs, nlohmann::json& j, Body&& body) {
     body();
   } catch (const InputError&) {
     throw;
+  } catch (const FileError&) {
+    throw;
   } catch (const std::runtime_error& e) {
     outputs.finish();
     j["status"] = "unstable";
@@ -127,27 +153,140 @@ bool guarded(RunOutputs& outputs, nlohmann::json& j, Body&& body) {
   return true;
 }
 
+std::string fileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream t;
+  t << in.rdbuf();
+  return t.str();
+}
+
+std::string joinedOverrides(const CommonArgs& args) {
+  std::string o;
+  for (const auto& x : args.overrides) o += x + "\n";
+  return o;
+}
+
+// --checkpoint-every: "1e-3" (seconds of simulated time) or "500steps".
+void parseCheckpointEvery(const std::string& text, LoopHooks& hooks) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  std::string unit = text.substr(used);
+  while (!unit.empty() && unit.front() == ' ') unit.erase(unit.begin());
+  if (used == 0 || !(v > 0) || !std::isfinite(v) || !(unit.empty() || unit == "s" || unit == "steps"))
+    throw InputError("--checkpoint-every " + text + ": expected a positive time in seconds of simulated time "
+                     "(1e-3) or a number of steps (500steps)");
+  if (unit == "steps") hooks.checkpointEvery = std::max(1L, long(v));
+  else hooks.checkpointEveryTime = v;
+}
+
+// The --set options again, for the line that tells how to go on.
+std::string sameOverrides(const CommonArgs& args) {
+  std::string o;
+  for (const auto& x : args.overrides) o += " --set '" + x + "'";
+  return o;
+}
+
+// A restart must run the scenario its checkpoint was written for.
+void checkSameScenario(const CommonArgs& args, const CheckpointInfo& saved) {
+  const std::string now = fileText(args.scenario);
+  std::string why = scenarioDifference(saved.scenarioText, now);
+  if (why.empty() && saved.overrides != joinedOverrides(args))
+    why = "the --set options differ: saved [" + saved.overrides + "], now [" + joinedOverrides(args) + "]";
+  if (!why.empty())
+    throw InputError(args.scenario + ": not the scenario " + args.restart + " was written for; a restart needs the same "
+                     "scenario and --set options:\n  " + why);
+}
+
 // [[loading.zone]] for loading.duration: reactions of every zone over time.
 int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroParams& material,
                  const DemControls& controls) {
-  RunOutputs out(s, args, controls, "zones");
+  const bool restart = !args.restart.empty();
+  LoopHooks hooks;
+  if (!args.checkpointEvery.empty()) parseCheckpointEvery(args.checkpointEvery, hooks);
+  CheckpointInfo saved;
+  std::unique_ptr<RunOutputs> outputs;
+  if (restart) {
+    if (!args.output.empty())
+      throw InputError("-o " + args.output + ": a restart writes where its run was going; leave -o out");
+    saved = readCheckpointInfo(args.restart);
+    checkSameScenario(args, saved);
+    const fs::path staging = fs::absolute(args.restart).parent_path();
+    OutputDir dir = OutputDir::resume(staging, saved.runId);
+    long bytes = 0;
+    readCheckpoint(args.restart, [&](StateArchive& a) {
+      ArchiveGroup g(a, "output");
+      a.value("series_bytes", bytes);
+    });
+    std::error_code ec;
+    fs::remove(dir.file("checkpoint.h5.tmp"), ec);  // a checkpoint the run did not finish writing
+    fs::resize_file(dir.file("series.csv"), std::uintmax_t(bytes), ec);
+    if (ec) throw InputError(dir.file("series.csv").string() + ": cannot go on with the series (" + ec.message() + ")");
+    outputs = std::make_unique<RunOutputs>(std::move(dir), s, controls, "zones", true);
+    readCheckpoint(args.restart, [&](StateArchive& a) {
+      ArchiveGroup g(a, "output");
+      outputs->archive(a);
+    });
+    fmt::print(stderr, "demix: going on from {} (step {}, t = {:.6g} s)\n", args.restart, saved.step, saved.time);
+  } else {
+    outputs = std::make_unique<RunOutputs>(s, args, controls, "zones");
+  }
+  RunOutputs& out = *outputs;
   TetMesh mesh;
   nlohmann::json info;
   Assembly a = obtainAssembly(s, args, mesh, info);
   auto& csv = out.csv;
-  csv.print("time,kinetic_energy,elastic_energy,work");
-  for (const auto& z : s.loading.zones) csv.print(",{0}_fx,{0}_fy,{0}_fz", z.name);
-  for (const auto& w : s.loading.platens) csv.print(",{0}_fx,{0}_fy,{0}_fz", w.name);
-  for (const auto& d : s.fem.drives) csv.print(",{0}_fx,{0}_fy,{0}_fz", d.name);
-  if (!s.fem.empty()) csv.print(",fe_kinetic_energy,fe_strain_energy");
-  for (const auto& p : s.fem.probes) {
-    csv.print(",{0}_ux,{0}_uy,{0}_uz", p.name);
-    if (p.at) csv.print(",{0}_axial_force,{0}_bending_moment", p.name);
+  if (!args.checkpointEvery.empty() || restart) {
+    out.checkpoints = true;
+    const fs::path file = out.dir.file("checkpoint.h5");
+    CheckpointInfo head{DEMIX_VERSION, out.dir.runId(), restart ? saved.scenarioText : fileText(args.scenario),
+                        joinedOverrides(args)};
+    hooks.checkpoint = [&out, file, head](Model& m, const RunCounters& c) mutable {
+      head.step = c.step;
+      head.time = m.time();
+      writeCheckpoint(file, head, [&](StateArchive& ar) {
+        {
+          ArchiveGroup g(ar, "model");
+          m.archive(ar);
+        }
+        {
+          ArchiveGroup g(ar, "run");
+          const_cast<RunCounters&>(c).archive(ar);
+        }
+        ArchiveGroup g(ar, "output");
+        out.archive(ar);
+      });
+    };
   }
-  csv.print("\n");
-  LoopHooks hooks;
+  if (restart)
+    hooks.restore = [&](Model& m, RunCounters& c) {
+      readCheckpoint(args.restart, [&](StateArchive& ar) {
+        {
+          ArchiveGroup g(ar, "model");
+          m.archive(ar);
+        }
+        ArchiveGroup g(ar, "run");
+        c.archive(ar);
+      });
+    };
+  if (!restart) {
+    csv.print("time,kinetic_energy,elastic_energy,work");
+    for (const auto& z : s.loading.zones) csv.print(",{0}_fx,{0}_fy,{0}_fz", z.name);
+    for (const auto& w : s.loading.platens) csv.print(",{0}_fx,{0}_fy,{0}_fz", w.name);
+    for (const auto& d : s.fem.drives) csv.print(",{0}_fx,{0}_fy,{0}_fz", d.name);
+    if (!s.fem.empty()) csv.print(",fe_kinetic_energy,fe_strain_energy");
+    for (const auto& p : s.fem.probes) {
+      csv.print(",{0}_ux,{0}_uy,{0}_uz", p.name);
+      if (p.at) csv.print(",{0}_axial_force,{0}_bending_moment", p.name);
+    }
+    csv.print("\n");
+  }
   std::vector<FeProbe> probes;  // resolved on the first sample, once the FE model exists
-  hooks.sample = [&](const DemSolver& solver, const Energies& e) {
+  hooks.sample = [&](const Model& solver, const Energies& e) {
     csv.print("{:.9g},{:.9g},{:.9g},{:.9g}", solver.time(), e.kinetic, e.elastic, e.work);
     for (const auto& z : solver.zones()) csv.print(",{:.9g},{:.9g},{:.9g}", z.reaction.x(), z.reaction.y(), z.reaction.z());
     for (const auto& w : solver.platens()) csv.print(",{:.9g},{:.9g},{:.9g}", w.reaction.x(), w.reaction.y(), w.reaction.z());
@@ -173,8 +312,18 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
   j.update(info);
   const ZoneLoading loading = zoneLoading(s, controls);
   ZoneRunResult r;
-  if (!guarded(out, j, [&] { r = runZones(a, material, loading, controls, mesh.n_tets() ? &mesh : nullptr, hooks); }))
-    return 4;
+  try {
+    if (!guarded(out, j, [&] { r = runZones(a, material, loading, controls, mesh.n_tets() ? &mesh : nullptr, hooks); }))
+      return 4;
+  } catch (const Interrupted& e) {
+    if (!hooks.checkpoint) throw;
+    out.finish();
+    out.dir.keepForRestart();
+    const fs::path file = out.dir.file("checkpoint.h5");
+    fmt::print(stderr, "\ndemix: {}; the state is saved in {}\ndemix: go on with: demix run {} --restart {}{}\n",
+               e.what(), file.string(), args.scenario, file.string(), sameOverrides(args));
+    return 128 + e.signal();
+  }
   nlohmann::json zones = nlohmann::json::array();
   for (std::size_t z = 0; z < r.zoneNames.size(); ++z)
     zones.push_back({{"name", r.zoneNames[z]},
@@ -233,6 +382,9 @@ int run(const CommonArgs& args) {
   MicroMacroParams material = materialParams(s);
   DemControls controls = demControls(s);
   if (s.loading.test == LoadingTest::Zones) return runWithZones(s, args, material, controls);
+  if (!args.checkpointEvery.empty() || !args.restart.empty())
+    throw InputError(args.scenario + ": --checkpoint-every and --restart are for zone runs ([[loading.zone]], FE parts); "
+                     "loading.test = \"" + std::string(loadingTestName(s.loading.test)) + "\" runs are short lab tests without checkpoints");
   LabTestSpec spec = labTestSpec(s);
   RunOutputs out(s, args, controls, loadingTestName(s.loading.test));
   TetMesh mesh;
@@ -242,7 +394,7 @@ int run(const CommonArgs& args) {
   auto& csv = out.csv;
   csv.print("time,nominal_strain,stress,kinetic_energy,elastic_energy,work,kinetic_to_elastic\n");
   LabObserver obs;
-  obs.sample = [&](const DemSolver& solver, const LabSample& x) {
+  obs.sample = [&](const Model& solver, const LabSample& x) {
     csv.print("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g}\n", solver.time(), x.nominalStrain, x.stress,
               x.energy.kinetic, x.energy.elastic, x.energy.work,
               x.energy.elastic > 0 ? x.energy.kinetic / x.energy.elastic : 0.0);

@@ -3,9 +3,10 @@
 //   demix pack SCENARIO.toml [-o DIR] [--set key=value]...
 //       mesh (or read) the structure, pad it with spheres, write the
 //       assembly, its ParaView files, metrics (summary.json) and plots.
-//   demix run SCENARIO.toml [-o DIR] [--set key=value]...
-//       a quasi-static virtual test ([loading] test) on the DE sample:
-//       time series, ParaView series, moduli in summary.json, plots.
+//   demix run SCENARIO.toml [-o DIR] [--set key=value]... [--checkpoint-every T] [--restart FILE]
+//       a virtual test ([loading] test) or a zone run on the DE sample:
+//       time series, ParaView series, moduli in summary.json, plots;
+//       zone runs save checkpoints and go on from them.
 //   demix calibrate SCENARIO.toml [-o DIR] [--set key=value]...
 //       identify alpha, beta, gamma of Eq. (1) for the scenario's E and nu;
 //       writes calibration.toml for material.calibration of later runs.
@@ -50,6 +51,12 @@ int main(int argc, char** argv) {
   };
   auto* pack = scenarioCommand("pack", "Mesh and pad a structure with spheres; write assembly, VTK, metrics, plots");
   auto* run = scenarioCommand("run", "Run the scenario's quasi-static test on its DE sample");
+  run->add_option("--checkpoint-every", args.checkpointEvery,
+                  "Save the whole state every T seconds of simulated time, or every N steps with 'Nsteps' "
+                  "(zone runs); SIGINT/SIGTERM also save it");
+  run->add_option("--restart", args.restart,
+                  "Go on from a checkpoint.h5 (in the staging folder of a run that stopped), with the same "
+                  "scenario and --set options");
   auto* calibrate = scenarioCommand("calibrate", "Identify alpha, beta, gamma for the scenario's E and nu");
 
   std::string assembly, meshFile;

@@ -122,16 +122,24 @@ TEST_F(Cli, StrengthStageFileCarriesTheTAndXiOfItsC0) {
 }
 
 TEST_F(Cli, UnstableRunStopsAndKeepsItsGoodOutput) {
+  // dem.time_step above the critical step is refused before the run (below);
+  // an absurd imposed velocity still overflows the state as it runs.
   write("u.toml",
         "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n"
         "[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\nalpha = 4\nbeta = 3\ngamma = 3\n"
-        "[dem]\ntime_step = 2e-6\n[loading]\ntest = \"tension\"\n[output]\ndirectory = \"u\"\nplots = false\n");
+        "[loading]\ntest = \"zones\"\nduration = 1e-4\n"
+        "[[loading.zone]]\nname = \"bottom\"\nface = \"zmin\"\nthickness = 0.01\n"
+        "[[loading.zone]]\nname = \"top\"\nface = \"zmax\"\nthickness = 0.01\nvelocity = [0, 0, 1e150]\n"
+        "[output]\ndirectory = \"u\"\nplots = false\n");
   CommandResult r = demix("run u.toml");
   EXPECT_EQ(r.status, 4) << r.err;
   EXPECT_NE(r.err.find("went unstable at step"), std::string::npos) << r.err;
   auto j = nlohmann::json::parse(std::ifstream(dir_ / "u/summary.json"));
   EXPECT_EQ(j["status"], "unstable");
   EXPECT_TRUE(fs::exists(dir_ / "u/series.csv"));
+  CommandResult big = demix("run u.toml --set dem.time_step=2e-6 -o big");
+  EXPECT_EQ(big.status, 2) << big.err;
+  EXPECT_NE(big.err.find("dem.time_step = 2e-06 s is above the critical step of DEM"), std::string::npos) << big.err;
 }
 
 TEST_F(Cli, RunNamesMissingOrBadKeys) {

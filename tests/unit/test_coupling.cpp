@@ -10,9 +10,11 @@
 #include "demix/coupling/fe_contact.hpp"
 #include "demix/fem/fe_model.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
-#include "demix/solver/dem_solver.hpp"
+#include "demix/model/model.hpp"
+#include "support.hpp"
 
 using namespace demix;
+using test_support::withStep;
 
 namespace {
 
@@ -33,13 +35,13 @@ TetMesh box(const Vec3& lo, const Vec3& size, double h) {
   return m;
 }
 
-DemSolver spheres(const Assembly& a, double range, double dt) {
+Model spheres(const Assembly& a, double range, double dt) {
   Particles p = Particles::fromAssembly(a, 2400);
   CohesiveLinks l = createLinks(p, range, concrete());
-  return DemSolver(std::move(p), std::move(l), {}, dt);
+  return withStep(Model(std::move(p), std::move(l), {}), dt);
 }
 
-Vec3 momentum(const DemSolver& s) {
+Vec3 momentum(const Model& s) {
   Vec3 m = Vec3::Zero();
   const Particles& p = s.particles();
   for (std::size_t i = 0; i < p.size(); ++i) m += p.mass[i] * p.velocity[i];
@@ -54,7 +56,7 @@ double total(const Energies& e) { return e.kinetic + e.elastic; }
 
 // One 5 mm sphere at 1 m/s onto an FE target, no friction, no gravity.
 struct Drop {
-  DemSolver solver;
+  Model solver;
   double mass, k, peakOverlap = 0, energy0 = 0, worstEnergy = 0;
   Vec3 momentum0;
   Drop(FeModel fe, const Vec3& centre, double dt) : solver(spheres(one(centre), 1.2, dt)) {
@@ -156,12 +158,12 @@ TEST(FeContact, SphereOnBeamConservesMomentumAndEnergy) {
 
 namespace {
 // A 3 x 3 x 3 lattice of linked 5 mm spheres resting on a steel support.
-DemSolver blockOnSupport(bool rigid, double& weight, const TetMesh& support) {
+Model blockOnSupport(bool rigid, double& weight, const TetMesh& support) {
   Assembly a;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       for (int k = 0; k < 3; ++k) a.add(Vec3(i, j, k) * 2 * kRadius, kRadius, 1);
-  DemSolver s = spheres(a, 1.5, 2 * contactStep());
+  Model s = spheres(a, 1.5, 2 * contactStep());
   FeModel fe;
   const int mat = fe.addMaterial(steel(), "test");
   fe.addSolid("support", support, mat, rigid);
@@ -184,7 +186,7 @@ TEST(FeContact, BlockRestingOnSupportUnderGravity) {
   // The support's reaction, averaged over many periods of the block's
   // bounce on its contacts, equals the block's weight within 2 %.
   double W;
-  DemSolver s = blockOnSupport(true, W, supportMesh());
+  Model s = blockOnSupport(true, W, supportMesh());
   double sum = 0;
   long n = 0;
   for (long k = 0; k < 30000; ++k) {
@@ -203,7 +205,7 @@ TEST(FeContact, SameBitsOnOneAndTwoThreads) {
   auto runWith = [&](int threads) {
     omp_set_num_threads(threads);
     double W;
-    DemSolver s = blockOnSupport(false, W, support);
+    Model s = blockOnSupport(false, W, support);
     for (auto& v : s.particles().velocity) v += Vec3(0.01, -0.02, 0.005);
     for (int k = 0; k < 2000; ++k) s.step();
     std::vector<double> out;

@@ -14,10 +14,11 @@
 #include "demix/dem/time_step.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
 #include "demix/packing/sphere_padder.hpp"
-#include "demix/solver/dem_solver.hpp"
+#include "demix/model/model.hpp"
 #include "support.hpp"
 
 using namespace demix;
+using test_support::withStep;
 
 // Count C++ heap allocations, to check that a time step makes none.
 static std::atomic<long> gAllocations{0};
@@ -163,7 +164,7 @@ Assembly smallSample() {
   return padMesh(mesh, PaddingParams{});
 }
 
-DemSolver vibratingSample(const Assembly& a) {
+Model vibratingSample(const Assembly& a) {
   Particles p = Particles::fromAssembly(a, 2400);
   CohesiveLinks l = createLinks(p, 1.2, concrete());
   std::mt19937 rng(11);
@@ -173,7 +174,7 @@ DemSolver vibratingSample(const Assembly& a) {
     p.angularVelocity[i] = Vec3(g(rng), g(rng), g(rng)) / p.radius[i];
   }
   double dt = 0.5 * criticalTimeStep(p, l).critical;
-  return DemSolver(std::move(p), std::move(l), {}, dt);
+  return withStep(Model(std::move(p), std::move(l), {}), dt);
 }
 }  // namespace
 
@@ -181,7 +182,7 @@ TEST(ExplicitLoop, FreeVibrationConservesEnergy) {
   // No damping, no load: kinetic + elastic stays constant over many periods
   // of the highest modes (2000 steps at half the critical step).
   Assembly a = smallSample();
-  DemSolver s = vibratingSample(a);
+  Model s = vibratingSample(a);
   const Energies e0 = s.energies();
   double lo = 1e300, hi = 0;
   for (int k = 0; k < 40; ++k) {
@@ -201,7 +202,7 @@ TEST(ExplicitLoop, SameBitsOnOneAndTwoThreads) {
   Assembly a = smallSample();
   auto runWith = [&](int threads) {
     omp_set_num_threads(threads);
-    DemSolver s = vibratingSample(a);
+    Model s = vibratingSample(a);
     s.run(300);
     return std::make_pair(s.particles().position, s.energies().elastic);
   };
@@ -226,7 +227,7 @@ TEST(ExplicitLoop, AStepAllocatesNothing) {
   std::vector<Zone> zones{makeZone(top, p, nullptr)};
   CohesiveLinks l = createLinks(p, 1.2, concrete());
   const double dt = 0.5 * criticalTimeStep(p, l).critical;
-  DemSolver s(std::move(p), std::move(l), std::move(zones), dt);
+  Model s = withStep(Model(std::move(p), std::move(l), std::move(zones)), dt);
   s.run(5);
   const long before = gAllocations.load();
   s.run(200);

@@ -8,10 +8,11 @@
 #include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
 #include "demix/dem/laws/concrete_link.hpp"
-#include "demix/solver/dem_solver.hpp"
+#include "demix/model/model.hpp"
 #include "support.hpp"
 
 using namespace demix;
+using test_support::withStep;
 
 namespace {
 // K_N = 1e8 N/m, S_int T = 100 N: peak at 1 um, xi = 5: rupture at 6 um.
@@ -19,7 +20,7 @@ constexpr double kn = 1e8, ft = 100, xi = 5, peak = 1e-6, dmax = 6e-6;
 
 // Two linked spheres of 1 mm, 2 mm apart along x, concrete law on; I held
 // by a zone, J moved at `speed` along `along` (x: pulled apart; y: sheared).
-DemSolver pulledPair(double speed, const StrainRateLaw& rate, double dt, const Vec3& along = Vec3::UnitX(),
+Model pulledPair(double speed, const StrainRateLaw& rate, double dt, const Vec3& along = Vec3::UnitX(),
                      bool spinsLocked = false) {
   Assembly a;
   a.add(Vec3(0, 0, 0), 1e-3, 1);
@@ -38,7 +39,7 @@ DemSolver pulledPair(double speed, const StrainRateLaw& rate, double dt, const V
   pull.velocityMode = true;
   pull.displacement = speed * along;
   std::vector<Zone> zones{makeZone(hold, p, nullptr), makeZone(pull, p, nullptr)};
-  return DemSolver(std::move(p), std::move(l), std::move(zones), dt);
+  return withStep(Model(std::move(p), std::move(l), std::move(zones)), dt);
 }
 }  // namespace
 
@@ -113,18 +114,18 @@ TEST(ConcreteLink, BadStrengthsNameTheKey) {
 }
 
 TEST(ConcreteLink, TwoSpheresPulledApartBreakAtDmax) {
-  DemSolver s = pulledPair(1e-3, {}, 1e-6);  // 1 mm/s
+  Model s = pulledPair(1e-3, {}, 3e-7);  // 1 mm/s, below the pair's critical step of 3.5e-7 s
   const double peakStretch = s.links().fracture.tensileForce[0] / s.links().state[0].kn;
   double peak = 0;
   long brokeAt = -1;
-  for (long k = 0; k < 10000 && brokeAt < 0; ++k) {
+  for (long k = 0; k < 40000 && brokeAt < 0; ++k) {
     s.step();
     peak = std::max(peak, s.links().forces[0].normalForce);
     if (s.links().fracture.broken[0]) brokeAt = k;
   }
   ASSERT_GT(brokeAt, 0);
   EXPECT_NEAR(peak, s.links().fracture.tensileForce[0], 1e-3 * s.links().fracture.tensileForce[0]);
-  // Stretch at rupture: (1 + xi) times the peak stretch (one step of 1 nm of slack).
+  // Stretch at rupture: (1 + xi) times the peak stretch (one step of 0.3 nm of slack).
   const double stretch = (s.particles().position[1] - s.particles().position[0]).norm() - 2e-3;
   EXPECT_NEAR(stretch, 6 * peakStretch, 2e-9);
   EXPECT_EQ(s.links().fracture.broken[0], kBrokenInTension);
@@ -137,15 +138,15 @@ TEST(ConcreteLink, TwoSpheresShearedApartBreakInShear) {
   // force stays near zero: the stretch is second order in u_s), long before
   // the pair's distance reaches D_max. Their spins are locked: a lone pair
   // would roll about the link instead (a link carries no bending moment).
-  DemSolver s = pulledPair(1e-3, {}, 1e-6, Vec3::UnitY(), true);
+  Model s = pulledPair(1e-3, {}, 3e-7, Vec3::UnitY(), true);
   const double limit = s.links().fracture.cohesionForce[0];
   double peak = 0;
-  for (long k = 0; k < 10000 && !s.links().fracture.broken[0]; ++k) {
+  for (long k = 0; k < 40000 && !s.links().fracture.broken[0]; ++k) {
     peak = std::max(peak, s.links().state[0].shearForce.norm());
     s.step();
   }
   EXPECT_EQ(s.links().fracture.broken[0], kBrokenInShear);
-  EXPECT_NEAR(peak, limit, 1e-2 * limit);  // a step adds K_S x 1 nm, 0.15 % of the limit
+  EXPECT_NEAR(peak, limit, 1e-2 * limit);  // a step adds K_S x 0.3 nm, 0.05 % of the limit
   EXPECT_EQ(s.links().fracture.n_broken(), 1u);
   EXPECT_EQ(s.links().fracture.n_broken(kBrokenInShear), 1u);
   EXPECT_EQ(s.links().fracture.n_broken(kBrokenInTension), 0u);
@@ -155,7 +156,7 @@ TEST(Fragments, HandMadeGraphs) {
   // Chain 0-1-2-3-4 and pair 5-6; then break 1-2.
   CohesiveLinks l;
   l.ends = {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {5, 6}};
-  l.fracture.enabled = true;
+  l.law = LinkLaw::Concrete;
   l.fracture.broken.assign(5, 0);
   l.adjacencyStart = {0, 1, 3, 5, 7, 8, 9, 10, 10};  // DE 7 has none
   l.adjacency = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
@@ -202,7 +203,7 @@ TEST(Fragments, ThreeLinkCorePeelsPinJointedChains) {
   std::vector<int> fill(l.adjacencyStart.begin(), l.adjacencyStart.end() - 1);
   for (std::size_t k = 0; k < l.ends.size(); ++k)
     for (int side = 0; side < 2; ++side) l.adjacency[fill[l.ends[k][side]]++] = int(2 * k + side);
-  l.fracture.enabled = true;
+  l.law = LinkLaw::Concrete;
   l.fracture.broken.assign(l.ends.size(), 0);
   std::vector<double> mass(n, 1.0);
   EXPECT_EQ(findFragments(l, mass).size, (std::vector<std::size_t>{11}));
@@ -226,7 +227,7 @@ TEST(Fragments, ThreeLinkCorePeelsPinJointedChains) {
 }
 
 namespace {
-DemSolver collidingPair(double v, double tanPhi, bool linkedAndBroken) {
+Model collidingPair(double v, double tanPhi, bool linkedAndBroken) {
   Assembly a;
   a.add(Vec3(0, 0, 0), 1e-3, 1);
   a.add(Vec3(2.1e-3, 0, 0), 1e-3, 1);
@@ -239,7 +240,7 @@ DemSolver collidingPair(double v, double tanPhi, bool linkedAndBroken) {
   p.velocity[1] = Vec3(-v, 0, 0);
   const double kn = linkStiffness(m, 1e-3, 1e-3, 2e-3).normal;
   const double dt = 0.1 * std::sqrt(p.mass[0] / kn);
-  DemSolver s(std::move(p), std::move(l), {}, dt);
+  Model s = withStep(Model(std::move(p), std::move(l), {}), dt);
   s.enableContacts({m, tanPhi, 2e-4});
   return s;
 }
@@ -247,7 +248,7 @@ DemSolver collidingPair(double v, double tanPhi, bool linkedAndBroken) {
 
 TEST(Contact, HeadOnCollisionGivesBackItsEnergy) {
   for (bool broken : {false, true}) {
-    DemSolver s = collidingPair(0.1, std::tan(0.26), broken);
+    Model s = collidingPair(0.1, std::tan(0.26), broken);
     const double e0 = s.energies().kinetic;
     double maxOverlap = 0;
     for (int k = 0; k < 20000; ++k) {
@@ -291,7 +292,7 @@ TEST(Platen, PushesASphereAndReportsTheReaction) {
   w.point = Vec3(0, 0, 5e-3);  // 4 mm above the sphere: slid down onto it (touch = true)
   w.normal = Vec3(0, 0, -1);
   w.velocity = Vec3(0, 0, -0.01);
-  DemSolver s(std::move(p), std::move(l), {}, 1e-8);
+  Model s = withStep(Model(std::move(p), std::move(l), {}), 1e-8);
   s.addPlaten(w, m);
   EXPECT_NEAR(s.platens()[0].point.z(), 1e-3, 1e-15);
   // At each step the platen force is K overlap, with K of Eq. (1) for D = R,
@@ -335,7 +336,7 @@ TEST(StrainRate, BilinearFactorInLogLog) {
 
 TEST(StrainRate, AFastPullBreaksAtAHigherForce) {
   auto peakAt = [](double speed, bool rateLaw) {
-    DemSolver s = pulledPair(speed, StrainRateLaw{rateLaw, 1.0, 100.0, 0.2, 0.5, 0.5}, 1e-8);
+    Model s = pulledPair(speed, StrainRateLaw{rateLaw, 1.0, 100.0, 0.2, 0.5, 0.5}, 1e-8);
     double peak = 0;
     for (int k = 0; k < 200000 && !s.links().fracture.broken[0]; ++k) {
       s.step();
@@ -359,7 +360,7 @@ namespace {
 struct PulledColumn {
   double kn = 0;
   ZoneSpec head;
-  std::unique_ptr<DemSolver> solver;
+  std::unique_ptr<Model> solver;
   double headRise() const { return solver->particles().position[9].z() - solver->particles().initialPosition[9].z(); }
 };
 
@@ -384,7 +385,7 @@ PulledColumn pulledColumn(const std::function<void(ZoneSpec& head, double kn)>& 
   if (adjust) adjust(c.head, c.kn);
   std::vector<Zone> zones{makeZone(base, p, nullptr), makeZone(c.head, p, nullptr)};
   const double dt = 0.2 * std::sqrt(p.mass[0] / c.kn);
-  c.solver = std::make_unique<DemSolver>(std::move(p), std::move(l), std::move(zones), dt);
+  c.solver = std::make_unique<Model>(withStep(Model(std::move(p), std::move(l), std::move(zones)), dt));
   return c;
 }
 
@@ -394,7 +395,7 @@ TEST(ForceControl, AColumnCarriesTheForceItWasGiven) {
   // The head settles where the links carry 1 N (the static solution),
   // within 2 %.
   PulledColumn c = pulledColumn();
-  DemSolver& s = *c.solver;
+  Model& s = *c.solver;
   double sum = 0;
   int n = 0;
   while (s.time() < 2e-3) {
@@ -413,7 +414,7 @@ TEST(ForceControl, AnEndStopHoldsTheZoneAtItsStroke) {
   // stays there, and the column carries what that stretch gives,
   // kn stroke / 9 (0.5 N), not 1 N.
   PulledColumn c = pulledColumn([](ZoneSpec& head, double kn) { head.stroke = 0.5 * 9 * 1.0 / kn; });
-  DemSolver& s = *c.solver;
+  Model& s = *c.solver;
   double most = 0;
   while (s.time() < 2e-3) {
     s.step();
@@ -436,7 +437,7 @@ TEST(ForceControl, AfterForceUntilTheZoneFollowsItsImposedMotion) {
     head.displacement = Vec3(0, 0, 1e-8);
     head.start = 2e-3;
   });
-  DemSolver& s = *c.solver;
+  Model& s = *c.solver;
   while (s.time() < 2e-3) s.step();
   const double travel = s.zones()[1].travel.z();
   // About where 1 N holds it: 9 / kn, give or take the ramp's oscillation.

@@ -10,7 +10,7 @@ namespace {
 template <class Counts>
 std::vector<double> shareOfLinks(const CohesiveLinks& l, std::size_t n, Counts counts) {
   std::vector<double> d(n, 0.0);
-  if (!l.fracture.enabled) return d;
+  if (!l.canBreak()) return d;
   for (std::size_t i = 0; i < n; ++i) {
     const int a = l.adjacencyStart[i], b = l.adjacencyStart[i + 1];
     if (b == a) continue;
@@ -38,7 +38,7 @@ namespace {
 std::vector<char> coreMembers(const CohesiveLinks& l, std::size_t n, int k) {
   std::vector<char> in(n, 1);
   if (k <= 1) return in;
-  auto intact = [&](int link) { return !(l.fracture.enabled && l.fracture.broken[link]); };
+  auto intact = [&](int link) { return !(l.canBreak() && l.fracture.broken[link]); };
   std::vector<int> degree(n, 0), queue;
   for (std::size_t m = 0; m < l.size(); ++m)
     if (intact(int(m))) ++degree[l.ends[m][0]], ++degree[l.ends[m][1]];
@@ -69,7 +69,7 @@ Fragments findFragments(const CohesiveLinks& l, const std::vector<double>& mass,
     return x;
   };
   for (std::size_t k = 0; k < l.size(); ++k) {
-    if (l.fracture.enabled && l.fracture.broken[k]) continue;
+    if (l.canBreak() && l.fracture.broken[k]) continue;
     if (!in[l.ends[k][0]] || !in[l.ends[k][1]]) continue;
     int a = root(l.ends[k][0]), b = root(l.ends[k][1]);
     if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the root is the smallest index

@@ -10,7 +10,7 @@
 
 namespace demix {
 
-double bearingForce(const DemSolver& solver, const std::string& press) {
+double bearingForce(const Model& solver, const std::string& press) {
   // The press's kind (FE drives or platens): the mean over the two bearings,
   // or the press alone if there are more or fewer of its kind.
   std::vector<double> forces;
@@ -48,7 +48,7 @@ TensileCalibration calibrateTensileStrength(const Assembly& cylinder, const Micr
   TensileCalibration out;
   double peak = 0;
   LoopHooks sampled = hooks;
-  sampled.sample = [&](const DemSolver& solver, const Energies& e) {
+  sampled.sample = [&](const Model& solver, const Energies& e) {
     peak = std::max(peak, bearingForce(solver, test.press));
     if (hooks.sample) hooks.sample(solver, e);
   };

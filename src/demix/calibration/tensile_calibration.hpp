@@ -43,7 +43,7 @@ struct TensileCalibration {
 /// step: the pushed strip rings, and that peak catches the ringing (16 %
 /// above the mean at the validation resolution). InputError if no drive or
 /// platen is named `press`.
-double bearingForce(const DemSolver& solver, const std::string& press);
+double bearingForce(const Model& solver, const std::string& press);
 
 /// `mesh` (may be null) resolves zones given by physical group; `hooks`
 /// (progress, notes) are passed to every run.

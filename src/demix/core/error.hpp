@@ -17,6 +17,13 @@ class InputError : public std::runtime_error {
                        const std::string& expected);
 };
 
+/// A file demix writes could not be written (disk full, permissions):
+/// not the user's input, not an instability of the run.
+class FileError : public std::runtime_error {
+ public:
+  explicit FileError(const std::string& message) : std::runtime_error(message) {}
+};
+
 }  // namespace demix
 
 #define DEMIX_ASSERT(cond) assert(cond)

@@ -270,3 +270,32 @@ double FeContact::energy() const {
 }
 
 }  // namespace demix
+
+namespace demix {
+
+void FeContact::archive(StateArchive& a) {
+  a.expectSize("features", features_.size());
+  std::vector<std::array<int, 4>> groups(groups_.size());
+  for (std::size_t g = 0; g < groups_.size(); ++g)
+    groups[g] = {groups_[g].de, groups_[g].part, groups_[g].first, groups_[g].count};
+  a.array("groups", groups);
+  if (a.loading()) {
+    groups_.resize(groups.size());
+    for (std::size_t g = 0; g < groups.size(); ++g) groups_[g] = {groups[g][0], groups[g][1], groups[g][2], groups[g][3]};
+  }
+  a.array("candidates", candidates_);
+  a.array("de_start", deStart_);
+  a.array("shear", shear_);
+  a.array("force", force_);
+  a.array("torque", torque_);
+  a.array("overlap", overlap_);
+  a.array("stiffness", stiffness_);
+  a.array("feature", feature_);
+  a.array("weight", weight_);
+  a.array("arm", arm_);
+  a.array("de_at_build", deAtBuild_);
+  a.array("fe_at_build", feAtBuild_);
+  a.value("rebuilds", rebuilds_);
+}
+
+}  // namespace demix

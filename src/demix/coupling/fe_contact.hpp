@@ -26,6 +26,7 @@
 #include <array>
 #include <vector>
 
+#include "demix/core/state_archive.hpp"
 #include "demix/dem/particles.hpp"
 #include "demix/fem/fe_model.hpp"
 
@@ -59,6 +60,8 @@ class FeContact {
   double energy() const;   ///< stored in the penalty springs [J]
   double maxOverlap() const;  ///< of the acting contacts [m]
   long rebuilds() const { return rebuilds_; }
+  /// The candidate list and every contact's history, for checkpoints.
+  void archive(StateArchive& a);
 
  private:
   struct Feature {

@@ -76,6 +76,10 @@ FeModel buildFem(const FemSection& s, const Particles& particles, const Vec3& gr
     if (!sp.meshFile.empty()) mesh = readGmshFile(sp.meshFile);
     else {
       mesh = meshShape(sp.shape, sp.elementSize);
+      // Gmsh numbers the nodes of some shapes differently from one process
+      // to the next (its order follows heap addresses): a restart must
+      // rebuild the very same FE model, so the numbering is made canonical.
+      mesh.sortCanonically();
       const Mat3 R = (Eigen::AngleAxisd(sp.rotation.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(sp.rotation.y(), Vec3::UnitY()) *
                       Eigen::AngleAxisd(sp.rotation.x(), Vec3::UnitX()))
                          .toRotationMatrix();

@@ -51,8 +51,8 @@ std::size_t LinkFracture::n_broken(LinkBreak how) const {
 void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& c, const StrainRateLaw& rate) {
   validate(c);
   validate(rate);
+  l.law = LinkLaw::Concrete;
   LinkFracture& f = l.fracture;
-  f.enabled = true;
   f.tanFriction = std::tan(c.frictionAngle);
   f.softening = c.softening;
   const std::size_t n = l.size();

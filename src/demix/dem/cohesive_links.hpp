@@ -17,9 +17,14 @@ namespace demix {
 /// criterion (Eq. (2)). Zero while it holds.
 enum LinkBreak : std::uint8_t { kIntact = 0, kBrokenInTension = 1, kBrokenInShear = 2 };
 
-/// Strength and history of the links when the concrete law is on.
+/// The law the links follow: a choice in one table (dem/link_laws.hpp).
+enum class LinkLaw : std::uint8_t {
+  Elastic,   ///< Eq. (1): elastic for ever
+  Concrete,  ///< Eqs. (2)-(5): brittle in tension with softening, Mohr-Coulomb in shear
+};
+
+/// Strength and history of the links under the concrete law.
 struct LinkFracture {
-  bool enabled = false;
   double tanFriction = 0;            ///< tan(Phi_i) [-]
   double softening = 0;              ///< xi [-]
   std::vector<double> tensileForce;  ///< S_int T per link [N]
@@ -40,8 +45,10 @@ struct CohesiveLinks {
   /// Per particle, its links in CSR form: entries link * 2 + (0 if the
   /// particle is I, 1 if J), in increasing link order.
   std::vector<int> adjacencyStart, adjacency;
-  LinkFracture fracture;
+  LinkLaw law = LinkLaw::Elastic;
+  LinkFracture fracture;                 ///< filled under the concrete law
 
+  bool canBreak() const { return law == LinkLaw::Concrete; }
   std::size_t size() const { return ends.size(); }
   /// Links per particle on average.
   double perParticle(std::size_t nParticles) const { return nParticles ? 2.0 * size() / nParticles : 0.0; }

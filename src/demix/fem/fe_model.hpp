@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "demix/core/state_archive.hpp"
 #include "demix/fem/beam.hpp"
 #include "demix/fem/solid.hpp"
 #include "demix/mesh/tet_mesh.hpp"
@@ -102,6 +103,8 @@ class FeModel {
   void integrate(double t, double dt);
   FeEnergies energies() const;
   double time() const { return time_; }
+  /// Every array that changes in a run (fe_archive.cpp), for checkpoints.
+  void archive(StateArchive& a);
 
  private:
   void integrateBodies(double dt);

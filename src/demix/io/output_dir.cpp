@@ -133,6 +133,14 @@ bool readResultMarker(const fs::path& dir, std::vector<std::string>& files) {
   return true;
 }
 
+std::string resultRunId(const fs::path& dir) {
+  std::ifstream in(dir / kResultMarker);
+  if (!in) return "";
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || j.value("format", "") != "demix-result") return "";
+  return j.value("run_id", "");
+}
+
 fs::path OutputDir::normalise(const fs::path& dir, const fs::path& scenario) {
   if (dir.empty()) throw InputError("the output directory name is empty");
   std::error_code ec;
@@ -204,17 +212,50 @@ void OutputDir::removeStaleSiblings() {
                        other.filename().string() + " is locked); wait for it or choose another output directory");
     std::vector<std::string> unused;
     if (readResultMarker(other, unused)) {
+      const bool checkpoint = fs::exists(other / "checkpoint.h5", ec);
       fs::remove_all(other, ec);
-      fmt::print(stderr, "demix: removed {}, the staging folder of an earlier run that did not finish\n",
-                 other.string());
+      fmt::print(stderr, "demix: removed {}, the staging folder of an earlier run that did not finish{}\n",
+                 other.string(), checkpoint ? " (with its checkpoint: this new run starts from t = 0)" : "");
     }
     ::close(fd);
   }
 }
 
+OutputDir OutputDir::resume(const fs::path& staging, const std::string& runId) {
+  OutputDir d;
+  // Never removed by this run, even if it fails: it holds the checkpoint
+  // the user may restart from again; commit() makes it the result.
+  d.kept_ = true;
+  std::error_code ec;
+  d.staging_ = fs::weakly_canonical(fs::absolute(staging), ec);
+  const std::string name = d.staging_.filename().string();
+  const std::string suffix = kStagingInfix + runId;
+  if (runId.empty() || name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+    throw InputError(staging.string() + ": not the staging folder of run " + runId +
+                     " (a restart goes on in the folder its checkpoint was written to; was the checkpoint moved?)");
+  if (resultRunId(d.staging_) != runId)
+    throw InputError(staging.string() + ": its " + kResultMarker + " marker is missing or names another run than " +
+                     runId);
+  d.final_ = d.staging_.parent_path() / name.substr(0, name.size() - suffix.size());
+  d.command_ = "run";
+  d.runId_ = runId;
+  d.lockFd_ = lockFolder(d.staging_);
+  if (d.lockFd_ < 0)
+    throw InputError(staging.string() + ": another demix run is writing this staging folder; wait for it to end");
+  if (std::string why = whyNotReplaceable(d.final_); !why.empty()) throw InputError(d.final_.string() + ": " + why);
+  return d;
+}
+
+OutputDir::OutputDir(OutputDir&& o) noexcept
+    : final_(std::move(o.final_)), staging_(std::move(o.staging_)), command_(std::move(o.command_)),
+      runId_(std::move(o.runId_)), lockFd_(o.lockFd_), committed_(o.committed_), kept_(o.kept_) {
+  o.lockFd_ = -1;
+  o.committed_ = true;  // the moved-from object owns nothing
+}
+
 OutputDir::~OutputDir() {
   std::error_code ec;
-  if (!committed_) fs::remove_all(staging_, ec);  // all of it is this run's
+  if (!committed_ && !kept_ && !staging_.empty()) fs::remove_all(staging_, ec);  // all of it is this run's
   if (lockFd_ >= 0) ::close(lockFd_);
 }
 

@@ -26,7 +26,13 @@ class OutputDir {
   /// input file, whose own folder may not be the output. Throws InputError
   /// for a target that is not safe to write.
   OutputDir(const std::filesystem::path& dir, const std::string& command, const std::filesystem::path& scenario = {});
+  /// Go on writing the staging folder of an earlier run that stopped
+  /// (a restart from its checkpoint): `staging` must be that folder, its
+  /// marker must carry `runId`, and no live run may hold it. Without
+  /// commit() the folder stays as it is, with its checkpoint.
+  static OutputDir resume(const std::filesystem::path& staging, const std::string& runId);
   ~OutputDir();
+  OutputDir(OutputDir&&) noexcept;
   OutputDir(const OutputDir&) = delete;
   OutputDir& operator=(const OutputDir&) = delete;
 
@@ -34,6 +40,10 @@ class OutputDir {
   std::filesystem::path file(const std::string& name) const { return staging_ / name; }
   /// Replace the target by the staging folder (see above).
   void commit();
+  /// Leave the staging folder as it is, unlocked, for a later restart
+  /// (a run interrupted after writing its checkpoint).
+  void keepForRestart() { kept_ = true; }
+  const std::filesystem::path& stagingPath() const { return staging_; }
   const std::filesystem::path& finalPath() const { return final_; }
   const std::string& runId() const { return runId_; }
 
@@ -43,15 +53,18 @@ class OutputDir {
   static std::filesystem::path normalise(const std::filesystem::path& dir, const std::filesystem::path& scenario);
 
  private:
+  OutputDir() = default;
   void removeStaleSiblings();
   std::filesystem::path final_, staging_;
   std::string command_, runId_;
   int lockFd_ = -1;
-  bool committed_ = false;
+  bool committed_ = false, kept_ = false;
 };
 
 /// The entries a result folder's marker lists, if `dir` holds a valid
 /// marker; nullopt-like empty + false otherwise.
 bool readResultMarker(const std::filesystem::path& dir, std::vector<std::string>& files);
+/// The run id in `dir`'s marker, or "" if it has none.
+std::string resultRunId(const std::filesystem::path& dir);
 
 }  // namespace demix

@@ -12,6 +12,8 @@
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <fstream>
+#include <set>
+#include <sstream>
 
 #include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
@@ -72,7 +74,7 @@ void writeParticlesVtu(const Particles& p, const std::string& path, const Cohesi
   vtkNew<vtkUnstructuredGrid> g;
   g->SetPoints(pointsOf(p));
   g->SetCells(VTK_VERTEX, cells);
-  if (links && links->fracture.enabled) {
+  if (links && links->canBreak()) {
     const std::vector<double> d = damagePerParticle(*links, n), ds = damagePerParticle(*links, n, kBrokenInShear);
     const Fragments f = findFragments(*links, p.mass), core = findFragments(*links, p.mass, kCoreLinks);
     auto damage = namedArray<vtkDoubleArray>("damage", n);
@@ -113,7 +115,7 @@ void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string
   g->SetCells(VTK_LINE, cells);
   g->GetCellData()->AddArray(fn);
   g->GetCellData()->AddArray(fs);
-  if (l.fracture.enabled) {
+  if (l.canBreak()) {
     auto broken = namedArray<vtkIntArray>("broken", l.size());
     for (std::size_t k = 0; k < l.size(); ++k) broken->SetValue(vtkIdType(k), l.fracture.broken[k]);
     g->GetCellData()->AddArray(broken);
@@ -213,6 +215,32 @@ void PvdSeries::writeIndex() const {
     out << fmt::format("    <DataSet timestep=\"{:.9g}\" part=\"{}\" file=\"{}\"/>\n", e.time, e.part, e.file);
   out << "  </Collection>\n</VTKFile>\n";
   if (!out) throw InputError((dir_ / (name_ + ".pvd")).string() + ": cannot write");
+}
+
+void PvdSeries::archive(StateArchive& a) {
+  std::vector<double> times;
+  std::vector<int> parts;
+  std::string files;
+  for (const auto& e : entries_) {
+    times.push_back(e.time);
+    parts.push_back(e.part);
+    files += e.file + "\n";
+  }
+  a.array("times", times);
+  a.array("parts", parts);
+  a.text("files", files);
+  if (!a.loading()) return;
+  entries_.clear();
+  std::istringstream in(files);
+  std::string file;
+  for (std::size_t k = 0; k < times.size() && std::getline(in, file); ++k) entries_.push_back({times[k], parts[k], file});
+  if (entries_.size() != times.size() || times.size() != parts.size()) a.fail("files", "one file per frame part expected");
+  std::set<std::string> kept;
+  for (const auto& e : entries_) kept.insert(std::filesystem::path(e.file).filename().string());
+  std::error_code ec;
+  for (const auto& f : std::filesystem::directory_iterator(dir_ / "frames", ec))
+    if (!kept.count(f.path().filename().string())) std::filesystem::remove(f.path(), ec);  // ours: in our staging folder
+  writeIndex();
 }
 
 std::vector<std::string> PvdSeries::files() const {

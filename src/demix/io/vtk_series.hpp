@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "demix/core/state_archive.hpp"
 #include "demix/dem/cohesive_links.hpp"
 #include "demix/dem/particles.hpp"
 
@@ -23,6 +24,10 @@ class PvdSeries {
   /// Rewrite the index (after every frame, so it is valid if a run stops).
   void writeIndex() const;
   std::vector<std::string> files() const;
+  /// The frames written so far, for checkpoints. Loading also deletes the
+  /// frame files written after the checkpoint (by a run that went on and
+  /// died) and rewrites the index.
+  void archive(StateArchive& a);
 
  private:
   std::filesystem::path dir_;

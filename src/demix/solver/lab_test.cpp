@@ -77,20 +77,19 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
   for (const auto& s : specs) zones.push_back(makeZone(s, p, nullptr));
 
   const TimeStepEstimate crit = setup.critical;
-  const double dt = setup.timeStep;
+  LabTestResult r;
+  r.particles = p.size();
+  r.links = setup.links.size();
+  Model solver(std::move(setup.particles), std::move(setup.links), std::move(zones));
+  if (setup.contacts) solver.enableContacts(*setup.contacts);
+  const double dt = solver.decideTimeStep(c.timeStep, c.timeStepSafety).timeStep;
   const double total = ramp * (1 + spec.hold);
   const long steps = std::max(1L, long(std::ceil(total / dt)));
-
-  LabTestResult r;
   r.timeStep = dt;
   r.criticalTimeStep = crit.critical;
   r.timeStepRotational = crit.rotational;
-  r.particles = p.size();
-  r.links = setup.links.size();
-  DemSolver solver(std::move(setup.particles), std::move(setup.links), std::move(zones), dt);
-  if (setup.contacts) solver.enableContacts(*setup.contacts);
 
-  auto stressNow = [&](const DemSolver& s) {
+  auto stressNow = [&](const Model& s) {
     const Zone& bottom = s.zones()[0];
     const Zone& top = s.zones()[1];
     if (spec.kind == LabTestSpec::Kind::Uniaxial) return 0.5 * (top.reaction[a] - bottom.reaction[a]) / top.area;
@@ -98,7 +97,7 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     return 0.5 * (top.reaction[spec.shearDirection] - bottom.reaction[spec.shearDirection]) / top.area;
   };
   LoopHooks hooks;
-  hooks.sample = [&](const DemSolver& solver, const Energies& e) {
+  hooks.sample = [&](const Model& solver, const Energies& e) {
     const double ratio = e.kinetic / std::max(e.elastic, 1e-30);
     if (solver.time() > 0.5 * ramp) r.maxKineticToElastic = std::max(r.maxKineticToElastic, ratio);
     r.kineticToElastic = ratio;  // the last sample is at the end
@@ -124,7 +123,7 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
   r.area = solver.zones()[1].area;
   const Energies e = solver.energies();
   r.dissipated = e.work - e.elastic - e.kinetic;
-  if (solver.links().fracture.enabled) {
+  if (solver.links().canBreak()) {
     r.brokenLinks = solver.links().fracture.n_broken();
     r.brokenInShear = solver.links().fracture.n_broken(kBrokenInShear);
     r.fragments = fragmentTables(solver.links(), solver.particles());

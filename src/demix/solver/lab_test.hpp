@@ -58,8 +58,8 @@ struct LabSample {
 };
 
 struct LabObserver {
-  std::function<void(const DemSolver&, const LabSample&)> sample;  ///< `samples` times
-  std::function<void(const DemSolver&, int frame)> frame;          ///< `frames` times
+  std::function<void(const Model&, const LabSample&)> sample;  ///< `samples` times
+  std::function<void(const Model&, int frame)> frame;          ///< `frames` times
   std::function<void(long step, long total)> progress;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -29,12 +30,9 @@ int worstParticle(const Particles& p) {
 
 DemSetup prepareDem(const Assembly& sample, const MicroMacroParams& material, const DemControls& c) {
   validate(material);
-  if (!(c.timeStepSafety > 0 && c.timeStepSafety <= 1))
-    throw InputError("dem.time_step_safety must lie in (0, 1], got " + std::to_string(c.timeStepSafety));
   Particles p = Particles::fromAssembly(sample, c.density);
   CohesiveLinks l = createLinks(p, c.interactionRange, material);
   TimeStepEstimate crit = criticalTimeStep(p, l);
-  const double dt = c.timeStep > 0 ? c.timeStep : c.timeStepSafety * crit.critical;
   std::optional<ContactParams> contacts;
   if (c.fracture) {
     enableFracture(l, p, *c.fracture, c.strainRate);
@@ -44,26 +42,37 @@ DemSetup prepareDem(const Assembly& sample, const MicroMacroParams& material, co
     for (double r : p.radius) rmin = std::min(rmin, r);
     contacts = ContactParams{material, std::tan(c.contactFrictionAngle), 0.2 * rmin};
   }
-  return {std::move(p), std::move(l), crit, dt, contacts};
+  return {std::move(p), std::move(l), crit, contacts};
 }
 
-long runSteps(DemSolver& solver, long steps, int samples, int frames, const LoopHooks& hooks, double initialEnergy) {
+long runSteps(Model& solver, long steps, int samples, int frames, const LoopHooks& hooks, double initialEnergy,
+              RunCounters* counters) {
   const long sampleEvery = std::max(1L, steps / std::max(1, samples));
   const long frameEvery = frames > 0 ? std::max(1L, steps / frames) : 0;
-  int frame = 0;
-  for (long s = 1; s <= steps; ++s) {
+  const long checkpointEvery = hooks.checkpointEvery > 0 ? hooks.checkpointEvery
+                              : hooks.checkpointEveryTime > 0
+                                  ? std::max(1L, std::lround(hooks.checkpointEveryTime / solver.timeStep()))
+                                  : 0;
+  RunCounters local;
+  RunCounters& c = counters ? *counters : local;
+  int& frame = c.frame;
+  for (long s = c.step + 1; s <= steps; ++s) {
+    if (pendingInterrupt() && hooks.checkpoint) hooks.checkpoint(solver, c);
     checkInterrupt();  // between steps: the state is whole when a signal ends the run
     solver.step();
+    c.step = s;
     const bool sampleNow = s % sampleEvery == 0 || s == steps;
     if (sampleNow || s % 1000 == 0) {
       const Energies e = solver.energies();
       const double inside = e.kinetic + e.elastic;
       if (!std::isfinite(inside) || inside > 2.0 * (std::abs(e.work) + initialEnergy) + 1e-9) {
         const int i = worstParticle(solver.particles());
-        throw std::runtime_error("the run went unstable at step " + std::to_string(s) + " (t = " +
-                                 std::to_string(solver.time()) + " s) near DE " + std::to_string(i) + ": energy " +
-                                 std::to_string(inside) + " J against work " + std::to_string(e.work) +
-                                 " J; reduce dem.time_step or dem.time_step_safety");
+        char msg[320];
+        std::snprintf(msg, sizeof msg,
+                      "the run went unstable at step %ld (t = %.6g s) near DE %d: energy %.4g J against work %.4g J; "
+                      "reduce dem.time_step_safety, or check the imposed motions and forces",
+                      s, solver.time(), i, inside, e.work);
+        throw std::runtime_error(msg);
       }
       if (sampleNow && hooks.sample) hooks.sample(solver, e);
       if (sampleNow && hooks.stop && hooks.stop()) {
@@ -73,6 +82,8 @@ long runSteps(DemSolver& solver, long steps, int samples, int frames, const Loop
     }
     if (frameEvery && (s % frameEvery == 0 || s == steps) && hooks.frame) hooks.frame(solver, frame++);
     if (hooks.progress && (s % 256 == 0 || s == steps)) hooks.progress(s, steps);
+    if (hooks.checkpoint && checkpointEvery > 0 && s % checkpointEvery == 0 && s < steps)
+      hooks.checkpoint(solver, c);
   }
   return steps;
 }

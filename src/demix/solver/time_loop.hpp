@@ -1,5 +1,5 @@
 #pragma once
-// Advancing a DemSolver over many steps with what every run needs: samples
+// Advancing a Model over many steps with what every run needs: samples
 // for time series, ParaView frames, progress, and the instability check.
 #include <functional>
 #include <string>
@@ -7,7 +7,7 @@
 
 #include "demix/dem/time_step.hpp"
 #include "demix/packing/assembly.hpp"
-#include "demix/solver/dem_solver.hpp"
+#include "demix/model/model.hpp"
 
 namespace demix {
 
@@ -24,30 +24,52 @@ struct DemControls {
   StrainRateLaw strainRate;                ///< with fracture; off by default
 };
 
-/// Spheres at rest, their links, and the time step to use.
+/// Spheres at rest and their links; the Model decides the time step once
+/// everything is in it (Model::decideTimeStep).
 struct DemSetup {
   Particles particles;
   CohesiveLinks links;
-  TimeStepEstimate critical;
-  double timeStep;
-  std::optional<ContactParams> contacts;  ///< to enable on the solver (with fracture)
+  TimeStepEstimate critical;  ///< of the DEM alone, and what sets it
+  std::optional<ContactParams> contacts;  ///< to enable on the model (with fracture)
 };
 /// Throws InputError for bad material or controls.
 DemSetup prepareDem(const Assembly& sample, const MicroMacroParams& material, const DemControls& controls);
 
+/// Where a run stands, beyond the Model: what a checkpoint needs to go on
+/// as if the run had never stopped.
+struct RunCounters {
+  long step = 0;        ///< steps run
+  int frame = 0;        ///< ParaView frames written
+  double stopPeak = 0;  ///< stop after peak: the largest sampled force so far [N]
+  int stopBelow = 0;    ///< samples in a row below the stop threshold
+  void archive(StateArchive& a) {
+    a.value("step", step);
+    a.value("frame", frame);
+    a.value("stop_peak", stopPeak);
+    a.value("stop_below", stopBelow);
+  }
+};
+
 struct LoopHooks {
-  std::function<void(const DemSolver&, const Energies&)> sample;  ///< `samples` times, last at the end
-  std::function<void(const DemSolver&, int frame)> frame;         ///< `frames` times, last at the end
+  std::function<void(const Model&, const Energies&)> sample;  ///< `samples` times, last at the end
+  std::function<void(const Model&, int frame)> frame;         ///< `frames` times, last at the end
   std::function<void(long step, long total)> progress;
   std::function<bool()> stop;  ///< asked after every sample: true ends the run early
   std::function<void(const std::string&)> note;  ///< a line for the user before the run (the time step, say)
+  /// Save the state, every `checkpointEvery` steps, and when a signal ends the run.
+  std::function<void(Model&, const RunCounters&)> checkpoint;
+  long checkpointEvery = 0;        ///< [steps]; 0: see checkpointEveryTime
+  double checkpointEveryTime = 0;  ///< [s of simulated time]; 0 and checkpointEvery 0: no periodic checkpoints
+  /// Called once the model is built, before the first step: a restart
+  /// restores the model and the counters here.
+  std::function<void(Model&, RunCounters&)> restore;
 };
 
 /// Run `steps` steps (fewer if `hooks.stop` says so); returns the steps run. Every 1000 steps and at every sample the energies are
 /// checked: a NaN, or more kinetic + elastic energy than twice the work of
 /// the zones (plus `initialEnergy`), throws std::runtime_error naming the
 /// step, the time and the DE with the largest velocity.
-long runSteps(DemSolver& solver, long steps, int samples, int frames, const LoopHooks& hooks,
-              double initialEnergy = 0);
+long runSteps(Model& solver, long steps, int samples, int frames, const LoopHooks& hooks,
+              double initialEnergy = 0, RunCounters* counters = nullptr);
 
 }  // namespace demix

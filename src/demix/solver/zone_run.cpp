@@ -15,7 +15,7 @@ namespace demix {
 
 namespace {
 // |force| of the FE drive, zone or platen called `name`, read at each call.
-std::function<double()> watchedForce(const DemSolver& solver, const std::string& name) {
+std::function<double()> watchedForce(const Model& solver, const std::string& name) {
   if (const FeModel* fe = solver.fem())
     for (std::size_t k = 0; k < fe->drives.size(); ++k)
       if (fe->drives[k].name == name) return [fe, k] { return fe->drives[k].reaction.norm(); };
@@ -37,16 +37,6 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
   ZoneRunResult r;
   if (!L.fem.empty()) {
     fe = buildFem(L.fem, setup.particles, L.gravity);
-    std::string limit;
-    const double critical = fe->criticalTimeStep(&limit);
-    const double feStep = c.timeStepSafety * critical;
-    if (c.timeStep > critical)
-      throw InputError("dem.time_step = " + std::to_string(c.timeStep) + " s is above the critical step of " + limit +
-                       ", " + std::to_string(critical) + " s");
-    if (!(c.timeStep > 0) && feStep < setup.timeStep) {
-      setup.timeStep = feStep;
-      r.timeStepLimit = limit;
-    }
     fe->checkDrives();
     resolveProbes(*fe, L.fem.probes);  // bad probes fail now, not at the first sample
     r.feNodes = fe->nodes.size();
@@ -56,36 +46,42 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
     r.zoneNames.push_back(z.name);
     r.zoneSizes.push_back(z.members.size());
   }
-  r.timeStep = setup.timeStep;
   r.criticalTimeStep = setup.critical.critical;
   r.particles = setup.particles.size();
   r.links = setup.links.size();
-  r.steps = std::max(1L, long(std::ceil(L.duration / setup.timeStep)));
-  if (hooks.note) {
-    std::ostringstream line;
-    line << "time step " << setup.timeStep << " s (" << (c.timeStep > 0 ? "given" : "limited by " + r.timeStepLimit)
-         << "), " << r.steps << " steps";
-    hooks.note(line.str());
-  }
-  DemSolver solver(std::move(setup.particles), std::move(setup.links), std::move(zones), setup.timeStep);
+  Model solver(std::move(setup.particles), std::move(setup.links), std::move(zones));
   if (setup.contacts) solver.enableContacts(*setup.contacts);
   for (const auto& w : L.platens) solver.addPlaten(w, material);
   solver.setGravity(L.gravity);
   if (fe) solver.attachFem(std::move(*fe), material, std::tan(L.feFrictionAngle));
+  const TimeStepChoice step = solver.decideTimeStep(c.timeStep, c.timeStepSafety);
+  r.timeStep = step.timeStep;
+  r.timeStepLimit = step.critical.limitedBy;
+  r.steps = std::max(1L, long(std::ceil(L.duration / r.timeStep)));
+  if (hooks.note) {
+    std::ostringstream line;
+    line << "time step " << r.timeStep << " s (" << (step.given ? "given" : "limited by " + r.timeStepLimit)
+         << "), " << r.steps << " steps";
+    hooks.note(line.str());
+  }
   const Energies start = solver.energies();  // moving FE parts (an impactor) bring energy of their own
+  RunCounters counters;
+  if (hooks.restore) hooks.restore(solver, counters);
   LoopHooks h = hooks;
   if (L.stopAfterPeak > 0) {
     const auto force = watchedForce(solver, L.stopForce);
     const int hold = std::max(3, c.samples / 50);
-    h.stop = [&, force, hold, peak = 0.0, below = 0]() mutable {
+    h.stop = [&, force, hold] {
       const double f = force();
+      double& peak = counters.stopPeak;
       peak = std::max(peak, f);
-      below = peak > L.stopAbove && f < L.stopAfterPeak * peak ? below + 1 : 0;
-      r.stoppedAfterPeak = below >= hold;
+      counters.stopBelow = peak > L.stopAbove && f < L.stopAfterPeak * peak ? counters.stopBelow + 1 : 0;
+      r.stoppedAfterPeak = counters.stopBelow >= hold;
       return r.stoppedAfterPeak || (hooks.stop && hooks.stop());
     };
   }
-  r.steps = runSteps(solver, r.steps, c.samples, c.frames, h, start.kinetic + start.elastic);
+  r.steps = runSteps(solver, r.steps, c.samples, c.frames, h, start.kinetic + start.elastic, &counters);
+  if (hooks.checkpoint) hooks.checkpoint(solver, counters);  // the final state
   if (const FeModel* m = solver.fem()) {
     for (const NodeDrive& d : m->drives) r.drives.push_back({d.name, d.reaction, d.peakForce});
     r.feContacts = solver.feContact()->active();
@@ -103,7 +99,7 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
     r.platens.push_back(std::move(light));
   }
   r.energies = solver.energies();
-  if (solver.links().fracture.enabled) {
+  if (solver.links().canBreak()) {
     r.brokenLinks = solver.links().fracture.n_broken();
     r.brokenInShear = solver.links().fracture.n_broken(kBrokenInShear);
     r.fragments = fragmentTables(solver.links(), solver.particles());

@@ -27,3 +27,48 @@ void validate(const StrainRateLaw& law) {
 }
 
 }  // namespace demix
+
+#include "demix/dem/link_laws.hpp"
+
+namespace demix {
+
+void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
+  const auto n = std::ptrdiff_t(l.size());
+  const auto* ends = l.ends.data();
+  auto* state = l.state.data();
+  auto* out = l.forces.data();
+  const double* share = l.shareI.data();
+  const Vec3* x = p.position.data();
+  const Vec3* v = p.velocity.data();
+  const Vec3* w = p.angularVelocity.data();
+  LinkFracture& f = l.fracture;
+  const double xi = f.softening, tanPhi = f.tanFriction;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    if (f.broken[k]) {
+      out[k] = LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
+      continue;
+    }
+    const int i = ends[k][0], j = ends[k][1];
+    const LinkGeometry g = updateShear(state[k], share[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
+    double dif = 1.0;  // strengths raised at high strain rates (off by default)
+    if (f.rate.enabled) {
+      const double sample = (v[j] - v[i]).dot(g.normal) / state[k].restLength;
+      f.filteredRate[k] = filterRate(f.filteredRate[k], sample, f.rate.filter);
+      dif = dynamicIncreaseFactor(f.rate, f.filteredRate[k]);
+    }
+    const NormalResponse r = concreteNormalForce(state[k].kn, dif * f.tensileForce[k], xi,
+                                                 g.length - state[k].restLength, f.maxStretch[k]);
+    f.maxStretch[k] = r.maxStretch;
+    const bool sheared = !r.ruptured && shearRupture(state[k].shearForce.norm(), r.force, dif * f.cohesionForce[k], tanPhi);
+    if (r.ruptured || sheared) {
+      f.broken[k] = sheared ? kBrokenInShear : kBrokenInTension;  // for ever: the pair may touch again as a contact
+      state[k].shearForce.setZero();
+      out[k] = LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
+      continue;
+    }
+    out[k] = linkForces(g, r.force, state[k].shearForce);
+  }
+}
+
+}  // namespace demix

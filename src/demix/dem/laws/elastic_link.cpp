@@ -41,3 +41,25 @@ LinkStiffness linkStiffness(const MicroMacroParams& p, double ri, double rj, dou
 }
 
 }  // namespace demix
+
+#include "demix/dem/link_laws.hpp"
+
+namespace demix {
+
+void updateElasticLinks(CohesiveLinks& l, const Particles& p, double dt) {
+  const auto n = std::ptrdiff_t(l.size());
+  const auto* ends = l.ends.data();
+  auto* state = l.state.data();
+  auto* out = l.forces.data();
+  const double* share = l.shareI.data();
+  const Vec3* x = p.position.data();
+  const Vec3* v = p.velocity.data();
+  const Vec3* w = p.angularVelocity.data();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const int i = ends[k][0], j = ends[k][1];
+    out[k] = updateElasticLink(state[k], share[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
+  }
+}
+
+}  // namespace demix

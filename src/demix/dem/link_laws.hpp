@@ -1,0 +1,26 @@
+#pragma once
+// The link laws, one table: a law is a kernel that updates every link of a
+// batch (its forces and its history) from the particles' motion, written
+// in its own file under laws/, plus one line in link_laws.cpp.
+#include <span>
+
+#include "demix/dem/cohesive_links.hpp"
+
+namespace demix {
+
+struct LinkLawKernel {
+  LinkLaw law;
+  const char* name;  ///< as users and files call it
+  /// Forces at t of links [0, n) into l.forces, histories advanced over dt;
+  /// parallel over links, each writing only its own entries.
+  void (*update)(CohesiveLinks& l, const Particles& p, double dt);
+};
+
+std::span<const LinkLawKernel> linkLaws();
+const LinkLawKernel& linkLaw(LinkLaw law);
+
+// The kernels (laws/elastic_link.cpp, laws/concrete_link.cpp).
+void updateElasticLinks(CohesiveLinks& l, const Particles& p, double dt);
+void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt);
+
+}  // namespace demix

@@ -1,0 +1,68 @@
+// Cohesive links: the law chosen for the links (dem/link_laws.hpp) updates
+// them all in one call.
+#include "demix/dem/link_laws.hpp"
+#include "demix/dem/time_step.hpp"
+#include "demix/model/deterministic_sum.hpp"
+#include "demix/model/forces/contributors.hpp"
+
+namespace demix::forces {
+
+void addPairForces(std::size_t begin, std::size_t end, const int* start, const int* adj, const LinkForces* f,
+                   const double* shareI, Vec3* F, Vec3* T) {
+  for (std::size_t i = begin; i < end; ++i)
+    for (int e = start[i]; e < start[i + 1]; ++e) {
+      const int k = adj[e] >> 1;
+      if (adj[e] & 1) {
+        F[i] -= f[k].forceOnI;
+        T[i] += (1.0 - shareI[k]) * f[k].couple;
+      } else {
+        F[i] += f[k].forceOnI;
+        T[i] += shareI[k] * f[k].couple;
+      }
+    }
+}
+
+namespace {
+
+
+void archiveLinks(Stores& s, StateArchive& a) {
+  CohesiveLinks& l = s.links;
+  a.expectSize("count", l.size());
+  a.constant("ends", l.ends);
+  a.constant("share_i", l.shareI);
+  a.array("state", l.state);
+  a.array("forces", l.forces);
+  std::uint8_t law = std::uint8_t(l.law);
+  a.value("law", law);
+  if (a.loading() && law != std::uint8_t(l.law)) a.fail("law", "the saved link law differs from the scenario's");
+  if (!l.canBreak()) return;
+  LinkFracture& f = l.fracture;
+  a.constant("tensile_force", f.tensileForce);
+  a.constant("cohesion_force", f.cohesionForce);
+  a.array("max_stretch", f.maxStretch);
+  a.array("broken", f.broken);
+  a.array("filtered_rate", f.filteredRate);
+}
+
+}  // namespace
+
+const ForceContributor kCohesiveLinks{
+    "cohesive_links",
+    [](const Stores&) { return true; },
+    [](Stores& s) { linkLaw(s.links.law).update(s.links, s.particles, s.clock.timeStep); },
+    [](const Stores& s, std::size_t b, std::size_t e, Vec3* F, Vec3* T) {
+      const CohesiveLinks& l = s.links;
+      addPairForces(b, e, l.adjacencyStart.data(), l.adjacency.data(), l.forces.data(), l.shareI.data(), F, T);
+    },
+    [](const Stores& s) {
+      const CohesiveLinks& l = s.links;
+      return deterministicSum(l.size(), [&](std::size_t k) { return linkEnergy(l.state[k], l.forces[k].normalForce); });
+    },
+    [](const Stores& s) {
+      const TimeStepEstimate t = criticalTimeStep(s.particles, s.links);
+      return CriticalStep{t.critical, "DEM"};
+    },
+    archiveLinks,
+};
+
+}  // namespace demix::forces

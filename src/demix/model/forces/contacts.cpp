@@ -1,0 +1,64 @@
+// Frictional contacts between DEs that touch without an intact link
+// (dem/contacts.hpp): the Verlet list is refreshed, then every pair's force.
+#include "demix/model/deterministic_sum.hpp"
+#include "demix/model/forces/contributors.hpp"
+
+namespace demix::forces {
+
+namespace {
+
+void compute(Stores& s) {
+  Contacts& c = *s.contacts;
+  const CohesiveLinks& l = s.links;
+  const Particles& p = s.particles;
+  updateContactList(c, p, l);
+  const auto n = std::ptrdiff_t(c.size());
+  const Vec3* x = p.position.data();
+  const Vec3* v = p.velocity.data();
+  const Vec3* w = p.angularVelocity.data();
+  const double dt = s.clock.timeStep, tanPhi = c.params.tanFriction;
+  const bool fracture = l.canBreak();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const int link = c.link[k];
+    if (link >= 0 && !(fracture && l.fracture.broken[link])) {  // the link still holds the pair
+      c.forces[k] = LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
+      continue;
+    }
+    const int i = c.pairs[k][0], j = c.pairs[k][1];
+    c.forces[k] = contactForce(c.state[k], c.shareI[k], tanPhi, x[i], x[j], v[i], v[j], w[i], w[j], dt);
+  }
+}
+
+void archive(Stores& s, StateArchive& a) {
+  Contacts& c = *s.contacts;
+  a.array("pairs", c.pairs);
+  a.array("link", c.link);
+  a.array("state", c.state);
+  a.array("share_i", c.shareI);
+  a.array("forces", c.forces);
+  a.array("adjacency_start", c.adjacencyStart);
+  a.array("adjacency", c.adjacency);
+  a.array("position_at_build", c.positionAtBuild);
+  a.value("builds", c.builds);
+}
+
+}  // namespace
+
+const ForceContributor kContacts{
+    "contacts",
+    [](const Stores& s) { return s.contacts.has_value(); },
+    compute,
+    [](const Stores& s, std::size_t b, std::size_t e, Vec3* F, Vec3* T) {
+      const Contacts& c = *s.contacts;
+      addPairForces(b, e, c.adjacencyStart.data(), c.adjacency.data(), c.forces.data(), c.shareI.data(), F, T);
+    },
+    [](const Stores& s) {
+      const Contacts& c = *s.contacts;
+      return deterministicSum(c.size(), [&](std::size_t k) { return linkEnergy(c.state[k], c.forces[k].normalForce); });
+    },
+    nullptr,  // contact springs are as stiff as the links, which set the step
+    archive,
+};
+
+}  // namespace demix::forces

@@ -1,0 +1,67 @@
+// Rigid platens (loading/platen.hpp): forces per DE (parallel, each DE its
+// own entry); reactions summed in DE order.
+#include <cmath>
+
+#include "demix/model/forces/contributors.hpp"
+
+namespace demix::forces {
+
+namespace {
+
+void compute(Stores& s) {
+  const Particles& p = s.particles;
+  const auto n = std::ptrdiff_t(p.size());
+  const double t = s.clock.time, dt = s.clock.timeStep;
+  for (Platen& w : s.platens) {
+    const Vec3 at = w.pointAt(t);
+    const Vec3 vw = w.velocity * ((w.travel(t + dt) - w.travel(t)) / dt);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      const double k = w.stiffness[i];
+      w.force[i] = platenForce(k, k * w.shearStiffnessRatio, w.tanFriction, at, w.normal, vw, p.position[i], p.radius[i],
+                               p.velocity[i], p.angularVelocity[i], dt, w.shear[i]);
+    }
+    Vec3 r = Vec3::Zero();
+    for (std::ptrdiff_t i = 0; i < n; ++i) r += w.force[i];
+    w.reaction = r;
+    s.work += r.dot(vw) * dt;
+    w.peakNormalForce = std::max(w.peakNormalForce, std::abs(r.dot(w.normal)));
+  }
+}
+
+void gather(const Stores& s, std::size_t b, std::size_t e, Vec3* F, Vec3* T) {
+  const Particles& p = s.particles;
+  for (const Platen& w : s.platens)
+    for (std::size_t i = b; i < e; ++i) {
+      F[i] += w.force[i];
+      T[i] += (-p.radius[i] * w.normal).cross(w.force[i]);
+    }
+}
+
+void archive(Stores& s, StateArchive& a) {
+  a.expectSize("count", s.platens.size());
+  for (std::size_t k = 0; k < s.platens.size(); ++k) {
+    ArchiveGroup g(a, std::to_string(k));
+    Platen& w = s.platens[k];
+    a.value("point", w.point);
+    a.value("reaction", w.reaction);
+    a.value("peak_normal_force", w.peakNormalForce);
+    a.array("stiffness", w.stiffness);
+    a.array("shear", w.shear);
+    a.array("force", w.force);
+  }
+}
+
+}  // namespace
+
+const ForceContributor kPlatens{
+    "platens",
+    [](const Stores& s) { return !s.platens.empty(); },
+    compute,
+    gather,
+    nullptr,  // the springs of a platen are not counted in the elastic energy
+    nullptr,  // as stiff as a link of the DE's own radius: the links set the step
+    archive,
+};
+
+}  // namespace demix::forces

@@ -1,0 +1,281 @@
+#include "demix/model/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "demix/core/error.hpp"
+#include "demix/coupling/fe_contact.hpp"
+#include "demix/fem/fe_model.hpp"
+#include "demix/model/deterministic_sum.hpp"
+
+namespace demix {
+
+Stores::Stores() = default;
+Stores::~Stores() = default;
+Stores::Stores(Stores&&) noexcept = default;
+Stores& Stores::operator=(Stores&&) noexcept = default;
+
+Model::Model(Particles particles, CohesiveLinks links, std::vector<Zone> zones) {
+  s_.particles = std::move(particles);
+  s_.links = std::move(links);
+  s_.zones = std::move(zones);
+  s_.zoneOf.assign(s_.particles.size(), -1);
+  for (std::size_t z = 0; z < s_.zones.size(); ++z)
+    for (int i : s_.zones[z].members)
+      if (s_.zoneOf[i] < 0) s_.zoneOf[i] = int(z);
+  s_.zoneRate.assign(s_.zones.size(), 0.0);
+}
+
+Model::~Model() = default;
+Model::Model(Model&&) noexcept = default;
+Model& Model::operator=(Model&&) noexcept = default;
+
+void Model::attachFem(FeModel fe, const MicroMacroParams& m, double tanFriction) {
+  const Particles& p = s_.particles;
+  s_.fe = std::make_unique<FeModel>(std::move(fe));
+  FeContactParams c;
+  c.stiffness.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) c.stiffness[i] = linkStiffness(m, p.radius[i], p.radius[i], p.radius[i]).normal;
+  const LinkStiffness unit = linkStiffness(m, 1, 1, 1);
+  c.shearRatio = unit.shear / unit.normal;
+  c.tanFriction = tanFriction;
+  s_.feContact = std::make_unique<FeContact>(*s_.fe, p, std::move(c));
+}
+
+void Model::enableContacts(const ContactParams& params) {
+  s_.contacts.emplace();
+  s_.contacts->params = params;
+  updateContactList(*s_.contacts, s_.particles, s_.links, true);
+}
+
+void Model::addPlaten(Platen w, const MicroMacroParams& m) {
+  const Particles& p = s_.particles;
+  w.normal.normalize();
+  double nearest = 1e300, rmax = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    nearest = std::min(nearest, (p.position[i] - w.point).dot(w.normal) - p.radius[i]);
+    rmax = std::max(rmax, p.radius[i]);
+  }
+  if (w.touch) w.point += nearest * w.normal;  // the outermost DE just touches the plane
+  else if (nearest < -rmax)
+    throw InputError("loading.platen '" + w.name + "' cuts " + std::to_string(-nearest) +
+                     " m into the sample: its normal must point towards the sample, and its point lie on its surface "
+                     "(or set touch = true)");
+  else if (nearest > 0.5 * rmax)
+    throw InputError("loading.platen '" + w.name + "' touches no DE: the nearest is " + std::to_string(nearest) +
+                     " m away from its plane; place the platen on the sample");
+  w.stiffness.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) w.stiffness[i] = linkStiffness(m, p.radius[i], p.radius[i], p.radius[i]).normal;
+  const LinkStiffness unit = linkStiffness(m, 1, 1, 1);  // K_S / K_N of Eq. (1) is the same for every pair
+  w.shearStiffnessRatio = unit.shear / unit.normal;
+  w.shear.assign(p.size(), Vec3::Zero());
+  w.force.assign(p.size(), Vec3::Zero());
+  s_.platens.push_back(std::move(w));
+}
+
+CriticalStep Model::criticalStep() const {
+  CriticalStep least;
+  for (const ForceContributor& c : forceContributors())
+    if (c.criticalStep && c.present(s_))
+      if (CriticalStep b = c.criticalStep(s_); b.step < least.step) least = b;
+  return least;
+}
+
+TimeStepChoice Model::decideTimeStep(double given, double safety) {
+  if (!(safety > 0 && safety <= 1))
+    throw InputError("dem.time_step_safety must lie in (0, 1], got " + std::to_string(safety));
+  TimeStepChoice choice;
+  choice.critical = criticalStep();
+  if (given > 0) {
+    if (given > choice.critical.step) {
+      std::ostringstream m;
+      m << "dem.time_step = " << given << " s is above the critical step of " << choice.critical.limitedBy << ", "
+        << choice.critical.step << " s: the run would go unstable; leave dem.time_step out (safety x critical)";
+      throw InputError(m.str());
+    }
+    choice.timeStep = given;
+    choice.given = true;
+  } else {
+    if (!std::isfinite(choice.critical.step) || !(choice.critical.step > 0))
+      throw InputError("no stable time step follows from the model (no links, no FE parts): give dem.time_step");
+    choice.timeStep = safety * choice.critical.step;
+  }
+  s_.clock.timeStep = choice.timeStep;
+  return choice;
+}
+
+// Every contributor's forces on each DE, summed in table order, block by
+// block; the blocks are fixed, so the sums do not depend on the threads.
+void Model::gatherForces() {
+  constexpr std::ptrdiff_t kBlock = 512;
+  const auto n = std::ptrdiff_t(s_.particles.size());
+  const auto contributors = forceContributors();
+  Vec3* F = s_.particles.force.data();
+  Vec3* T = s_.particles.torque.data();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t b = 0; b < n; b += kBlock) {
+    const std::ptrdiff_t e = std::min(n, b + kBlock);
+    for (std::ptrdiff_t i = b; i < e; ++i) F[i].setZero(), T[i].setZero();
+    for (const ForceContributor& c : contributors)
+      if (c.gather && c.present(s_)) c.gather(s_, std::size_t(b), std::size_t(e), F, T);
+  }
+}
+
+void Model::prepareZones() {
+  const double t = s_.clock.time, dt = s_.clock.timeStep;
+  for (std::size_t z = 0; z < s_.zones.size(); ++z) {
+    Zone& zone = s_.zones[z];
+    s_.zoneRate[z] = (zone.profile(t + dt) - zone.profile(t)) / dt;
+    for (int a = 0; a < 3; ++a)
+      zone.driven[a] = zone.forceControlled[a] && (!zone.imposed[a] || t < zone.forceUntil);
+    if (!(zone.driven[0] || zone.driven[1] || zone.driven[2]) || !(zone.mass > 0)) continue;
+    // Force control: the zone as one rigid body, v(t + dt/2) = v(t - dt/2) +
+    // dt (load + forces of the sample on it at t) / mass.
+    Vec3 r = Vec3::Zero();
+    for (int i : zone.members)
+      if (s_.zoneOf[i] == int(z)) r += s_.particles.force[i];
+    for (int a = 0; a < 3; ++a) {
+      if (!zone.driven[a]) continue;
+      double& v = zone.rigidVelocity[a];
+      v += dt * (zone.force[a] * zone.forceProfile(t) + r[a]) / zone.mass;
+      // An actuator's end stop: the travel stays within +- stroke, and the
+      // zone stops dead there (an inelastic stop) until the load turns back.
+      if (zone.stroke > 0) v = (std::clamp(zone.travel[a] + dt * v, -zone.stroke, zone.stroke) - zone.travel[a]) / dt;
+      zone.travel[a] += dt * v;
+    }
+  }
+}
+
+// Advance each particle: free components by Newton, imposed ones by their zone.
+void Model::integrate() {
+  Particles& p = s_.particles;
+  const auto n = std::ptrdiff_t(p.size());
+  const double dt = s_.clock.timeStep;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    Vec3& v = p.velocity[i];
+    v += (dt / p.mass[i]) * p.force[i];
+    if (const int z = s_.zoneOf[i]; z >= 0) {
+      const Zone& zone = s_.zones[z];
+      const Vec3 imposed = zone.motionOf(p.initialPosition[i]) * s_.zoneRate[z];
+      for (int a = 0; a < 3; ++a) {
+        if (zone.driven[a]) v[a] = zone.rigidVelocity[a];
+        else if (zone.imposed[a]) v[a] = imposed[a];
+      }
+    }
+    p.angularVelocity[i] += (dt / p.inertia[i]) * p.torque[i];
+    p.position[i] += dt * v;
+  }
+}
+
+// What holds each zone on its path acts on the sample with minus the link
+// forces on its particles; its power over the step is the zones' work.
+void Model::updateReactions() {
+  const double t = s_.clock.time, dt = s_.clock.timeStep;
+  const Particles& p = s_.particles;
+  for (std::size_t z = 0; z < s_.zones.size(); ++z) {
+    Zone& zone = s_.zones[z];
+    Vec3 r = Vec3::Zero();
+    const Vec3 rigid = zone.rigidVelocity;  // what the force-controlled components moved with this step
+    for (int i : zone.members) {
+      if (s_.zoneOf[i] != int(z)) continue;
+      r += p.force[i];
+      const Vec3 v = zone.motionOf(p.initialPosition[i]) * s_.zoneRate[z];
+      for (int a = 0; a < 3; ++a)
+        if (!zone.driven[a] && zone.imposed[a]) s_.work -= p.force[i][a] * v[a] * dt;
+    }
+    zone.reaction = -r;
+    zone.peakReaction = std::max(zone.peakReaction, r.norm());
+    for (int a = 0; a < 3; ++a)
+      if (zone.driven[a]) s_.work += zone.force[a] * zone.forceProfile(t) * rigid[a] * dt;
+  }
+}
+
+void Model::step() {
+  if (!(s_.clock.timeStep > 0)) throw std::logic_error("Model::step before decideTimeStep");
+  for (const ForceContributor& c : forceContributors())
+    if (c.present(s_)) c.compute(s_);
+  gatherForces();
+  prepareZones();
+  integrate();
+  if (s_.fe) s_.fe->integrate(s_.clock.time, s_.clock.timeStep);
+  updateReactions();
+  s_.clock.time += s_.clock.timeStep;
+  ++s_.clock.steps;
+}
+
+Energies Model::energies() const {
+  const Particles& p = s_.particles;
+  Energies e;
+  // The zones' DEs move as imposed: their kinetic energy belongs to the
+  // loading device, not to the sample's balance with the zones' work.
+  e.kinetic = deterministicSum(p.size(), [&](std::size_t i) {
+    if (s_.zoneOf[i] >= 0) return 0.0;
+    return 0.5 * p.mass[i] * p.velocity[i].squaredNorm() + 0.5 * p.inertia[i] * p.angularVelocity[i].squaredNorm();
+  });
+  for (const ForceContributor& c : forceContributors())
+    if (c.energy && c.present(s_)) e.elastic += c.energy(s_);
+  e.work = s_.work;
+  if (s_.gravity.squaredNorm() > 0)  // the work of constant gravity: its potential energy lost
+    e.work += deterministicSum(p.size(), [&](std::size_t i) {
+      return p.mass[i] * s_.gravity.dot(p.position[i] - p.initialPosition[i]);
+    });
+  if (s_.fe) {
+    const FeEnergies f = s_.fe->energies();
+    e.feKinetic = f.kinetic;
+    e.feStrain = f.strain + s_.feContact->energy();
+    e.kinetic += f.kinetic;
+    e.work += f.work;
+  }
+  return e;
+}
+
+void Model::archive(StateArchive& a) {
+  {
+    ArchiveGroup g(a, "clock");
+    a.value("time_step", s_.clock.timeStep);
+    a.value("time", s_.clock.time);
+    a.value("steps", s_.clock.steps);
+    a.value("work", s_.work);
+  }
+  {
+    ArchiveGroup g(a, "particles");
+    Particles& p = s_.particles;
+    a.expectSize("count", p.size());
+    a.array("position", p.position);
+    a.constant("initial_position", p.initialPosition);
+    a.array("velocity", p.velocity);
+    a.array("angular_velocity", p.angularVelocity);
+    a.array("force", p.force);
+    a.array("torque", p.torque);
+    a.constant("radius", p.radius);
+    a.constant("mass", p.mass);
+    a.constant("inertia", p.inertia);
+    a.constant("group", p.group);
+  }
+  {
+    ArchiveGroup g(a, "zones");
+    a.expectSize("count", s_.zones.size());
+    for (std::size_t z = 0; z < s_.zones.size(); ++z) {
+      ArchiveGroup gz(a, std::to_string(z));
+      Zone& zone = s_.zones[z];
+      a.expectSize("members", zone.members.size());
+      a.value("rigid_velocity", zone.rigidVelocity);
+      a.value("travel", zone.travel);
+      a.value("reaction", zone.reaction);
+      a.value("peak_reaction", zone.peakReaction);
+      std::array<std::uint8_t, 3> driven{zone.driven[0], zone.driven[1], zone.driven[2]};
+      a.value("driven", driven);
+      for (int k = 0; k < 3; ++k) zone.driven[k] = driven[k];
+    }
+    a.array("rate", s_.zoneRate);
+  }
+  for (const ForceContributor& c : forceContributors())
+    if (c.archive && c.present(s_)) {
+      ArchiveGroup g(a, c.name);
+      c.archive(s_, a);
+    }
+}
+
+}  // namespace demix

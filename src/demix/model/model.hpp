@@ -1,0 +1,99 @@
+#pragma once
+// The whole state of a simulation and its explicit central-difference step.
+// A step reads as its phases: every force contributor computes its forces
+// (forces/table.cpp: cohesive links, contacts, platens, FE internal forces,
+// DE-FE contact, gravity) -> the contributors' forces are summed on each DE
+// in table order -> zone velocities (force control) -> per particle,
+// integrate (imposed components follow their zone) -> FE nodes -> zone
+// reactions and work.
+// Loops over links and particles run in parallel with OpenMP; each writes
+// only its own entries and sums in a fixed order, so results are the same
+// bit for bit on any number of threads. A step allocates nothing.
+#include <string>
+#include <vector>
+
+#include "demix/core/state_archive.hpp"
+#include "demix/model/force_contributor.hpp"
+#include "demix/model/stores.hpp"
+
+namespace demix {
+
+struct Energies {
+  double kinetic = 0;  ///< of the DEs outside zones, translation + rotation, velocities at t - dt/2 [J]
+  double elastic = 0;  ///< stored in the links, contacts and FE parts [J]
+  double work = 0;     ///< done by the imposed zones, platens, FE drives and gravity since t = 0 [J]
+  double feKinetic = 0, feStrain = 0;  ///< parts of the above from the FE model [J]
+};
+
+/// What sets the step, decided once every store is in the model.
+struct TimeStepChoice {
+  double timeStep = 0;  ///< [s]
+  CriticalStep critical;  ///< the smallest over the contributors
+  bool given = false;   ///< dem.time_step, checked against `critical`
+};
+
+class Model {
+ public:
+  /// Zones must not share particles (the first zone listing one keeps it).
+  /// The time step is decided by decideTimeStep() once everything is attached.
+  Model(Particles particles, CohesiveLinks links, std::vector<Zone> zones);
+  ~Model();
+  Model(Model&&) noexcept;
+  Model& operator=(Model&&) noexcept;
+
+  /// Frictional contacts between DEs without an intact link (after fracture).
+  void enableContacts(const ContactParams& params);
+  /// A rigid platen; its contact stiffness follows Eq. (1) with D = R.
+  /// Throws InputError if it touches no DE at the start.
+  void addPlaten(Platen platen, const MicroMacroParams& stiffness);
+  /// Steel and other FE parts, advanced in the same loop, in unilateral
+  /// frictional contact with the DEs (penalty K_N of Eq. (1) with D = R,
+  /// as the platens; see coupling/fe_contact.hpp).
+  void attachFem(FeModel fe, const MicroMacroParams& stiffness, double tanFriction);
+  /// Gravity on the DEs (the FE model has its own) [m/s^2].
+  void setGravity(const Vec3& g) { s_.gravity = g; }
+
+  /// The one place the step is chosen: `given` > 0 is checked against the
+  /// critical step of every contributor (InputError naming the one it
+  /// exceeds); otherwise safety x the smallest of them.
+  TimeStepChoice decideTimeStep(double given, double safety);
+  /// The smallest critical step over the contributors present.
+  CriticalStep criticalStep() const;
+
+  void step();
+  void run(long steps) {
+    for (long k = 0; k < steps; ++k) step();
+  }
+  Energies energies() const;
+
+  /// Every array of every store, for checkpoints (io/checkpoint). Loading
+  /// expects a model built from the same scenario.
+  void archive(StateArchive& a);
+
+  const Particles& particles() const { return s_.particles; }
+  Particles& particles() { return s_.particles; }
+  const CohesiveLinks& links() const { return s_.links; }
+  const std::optional<Contacts>& contacts() const { return s_.contacts; }
+  const std::vector<Zone>& zones() const { return s_.zones; }
+  const std::vector<Platen>& platens() const { return s_.platens; }
+  FeModel* fem() { return s_.fe.get(); }
+  const FeModel* fem() const { return s_.fe.get(); }
+  const FeContact* feContact() const { return s_.feContact.get(); }
+  const Vec3& gravity() const { return s_.gravity; }
+  double time() const { return s_.clock.time; }
+  double timeStep() const { return s_.clock.timeStep; }
+  long steps() const { return s_.clock.steps; }
+  /// For force contributors, checkpoints and tests.
+  Stores& stores() { return s_; }
+  const Stores& stores() const { return s_; }
+
+ private:
+  void gatherForces();
+  void prepareZones();
+  void integrate();
+  void updateReactions();
+
+  Stores s_;
+};
+
+}  // namespace demix

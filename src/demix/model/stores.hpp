@@ -1,0 +1,48 @@
+#pragma once
+// Everything a step reads and writes, in one place: the stores of a Model.
+// Force contributors (forces/) and checkpoints see these; users of a Model
+// go through its accessors.
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "demix/core/vec3.hpp"
+#include "demix/dem/cohesive_links.hpp"
+#include "demix/dem/contacts.hpp"
+#include "demix/dem/particles.hpp"
+#include "demix/loading/platen.hpp"
+#include "demix/loading/zones.hpp"
+
+namespace demix {
+
+class FeModel;
+class FeContact;
+
+/// Simulated time and steps.
+struct Clock {
+  double timeStep = 0;  ///< [s]; 0 until the Model decides it
+  double time = 0;      ///< [s]
+  long steps = 0;
+};
+
+struct Stores {
+  Particles particles;
+  CohesiveLinks links;
+  std::optional<Contacts> contacts;     ///< after fracture: frictional contacts between DEs
+  std::vector<Zone> zones;
+  std::vector<Platen> platens;
+  std::unique_ptr<FeModel> fe;          ///< steel and other FE parts
+  std::unique_ptr<FeContact> feContact; ///< between the DEs and the FE parts
+  Vec3 gravity{Vec3::Zero()};           ///< on the DEs [m/s^2] (the FE model has its own)
+  Clock clock;
+  double work = 0;                      ///< of zones and platens since t = 0 [J]
+  std::vector<int> zoneOf;              ///< per particle: zone index or -1
+  std::vector<double> zoneRate;         ///< d profile / dt over the current step, per zone
+
+  Stores();
+  ~Stores();
+  Stores(Stores&&) noexcept;
+  Stores& operator=(Stores&&) noexcept;
+};
+
+}  // namespace demix
