@@ -17,7 +17,7 @@ build="$root/build-check"
 # which runs the test programs to list their tests.
 export ASAN_OPTIONS="detect_leaks=0:alloc_dealloc_mismatch=0:detect_odr_violation=0:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDEMIX_BUILD_PYTHON=OFF \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DDEMIX_SANITIZE=ON -DDEMIX_BUILD_FUZZERS=ON -DDEMIX_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build "$build" -j 2

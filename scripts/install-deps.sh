@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev libomp-14-dev
   python3 python3-matplotlib python3-numpy python3-vtk9
+  python3-dev pybind11-dev python3-pybind11 python3-pytest
 )
 
 missing=()

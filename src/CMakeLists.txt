@@ -33,6 +33,7 @@ add_library(demix
   demix/model/forces/platens.cpp
   demix/model/forces/table.cpp
   demix/solver/lab_test.cpp
+  demix/solver/scenario_setup.cpp
   demix/solver/time_loop.cpp
   demix/solver/zone_run.cpp
   demix/core/progress.cpp

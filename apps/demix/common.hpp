@@ -7,6 +7,7 @@
 #include "demix/mesh/tet_mesh.hpp"
 #include "demix/packing/assembly.hpp"
 #include "demix/solver/lab_test.hpp"
+#include "demix/solver/scenario_setup.hpp"
 #include "demix/solver/zone_run.hpp"
 #include "commands.hpp"
 
@@ -19,21 +20,11 @@ Scenario scenarioOf(const CommonArgs& args);
 /// (relative to the scenario file, like every path in it).
 std::string outputDirectory(const Scenario& s, const CommonArgs& args);
 
-/// The scenario's assembly: packing.assembly if given, else mesh + pad.
-/// Fills `info` with what was done (mesh, padding, timings). Before meshing
-/// and before padding, the job's size is estimated and refused past
-/// args.maxMemoryGiB (packing/size_guard.hpp).
+/// The scenario's assembly (solver/scenario_setup.hpp), its lines printed,
+/// under --max-memory.
 Assembly obtainAssembly(const Scenario& s, const CommonArgs& args, TetMesh& mesh, nlohmann::json& info);
-
-/// E, nu, alpha, beta, gamma; InputError naming the first missing key.
-MicroMacroParams materialParams(const Scenario& s);
-/// Density, interaction range, time step; InputError naming missing keys.
-DemControls demControls(const Scenario& s);
-/// The virtual test of [loading]; InputError if loading.test is missing.
-LabTestSpec labTestSpec(const Scenario& s);
-
-/// The zones, platens, FE parts, gravity and duration of a zones run.
-ZoneLoading zoneLoading(const Scenario& s, const DemControls& controls);
+/// "demix: LINE" on stderr.
+void printNote(const std::string& line);
 
 nlohmann::json toJson(const LabTestResult& r);
 

@@ -27,8 +27,8 @@ std::function<double()> watchedForce(const Model& solver, const std::string& nam
 }
 }  // namespace
 
-ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material, const ZoneLoading& L,
-                       const DemControls& c, const TetMesh* mesh, const LoopHooks& hooks) {
+ZoneModel buildZoneModel(const Assembly& sample, const MicroMacroParams& material, const ZoneLoading& L,
+                         const DemControls& c, const TetMesh* mesh, const std::function<void(const std::string&)>& note) {
   if (!(L.duration > 0)) throw InputError("loading.duration must be positive for zone loading");
   DemSetup setup = prepareDem(sample, material, c);
   std::vector<Zone> zones;
@@ -58,13 +58,27 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
   r.timeStep = step.timeStep;
   r.timeStepLimit = step.critical.limitedBy;
   r.steps = std::max(1L, long(std::ceil(L.duration / r.timeStep)));
-  if (hooks.note) {
+  if (note) {
     std::ostringstream line;
     line << "time step " << r.timeStep << " s (" << (step.given ? "given" : "limited by " + r.timeStepLimit)
          << "), " << r.steps << " steps";
-    hooks.note(line.str());
+    note(line.str());
   }
   const Energies start = solver.energies();  // moving FE parts (an impactor) bring energy of their own
+  return ZoneModel{std::move(solver), std::move(r), start.kinetic + start.elastic, L, c, {}};
+}
+
+ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material, const ZoneLoading& loading,
+                       const DemControls& controls, const TetMesh* mesh, const LoopHooks& hooks) {
+  ZoneModel z = buildZoneModel(sample, material, loading, controls, mesh, hooks.note);
+  return runZoneModel(z, hooks);
+}
+
+ZoneRunResult runZoneModel(ZoneModel& z, const LoopHooks& hooks) {
+  Model& solver = z.model;
+  ZoneRunResult r = z.result;
+  const ZoneLoading& L = z.loading;
+  const DemControls& c = z.controls;
   RunCounters counters;
   if (hooks.restore) hooks.restore(solver, counters);
   LoopHooks h = hooks;
@@ -80,7 +94,7 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
       return r.stoppedAfterPeak || (hooks.stop && hooks.stop());
     };
   }
-  r.steps = runSteps(solver, r.steps, c.samples, c.frames, h, start.kinetic + start.elastic, &counters);
+  r.steps = runSteps(solver, r.steps, c.samples, c.frames, h, z.initialEnergy, &counters);
   if (hooks.checkpoint) hooks.checkpoint(solver, counters);  // the final state
   if (const FeModel* m = solver.fem()) {
     for (const NodeDrive& d : m->drives) r.drives.push_back({d.name, d.reaction, d.peakForce});

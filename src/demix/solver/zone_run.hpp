@@ -1,6 +1,8 @@
 #pragma once
 // A run driven by user-defined zones ([[loading.zone]]) for a given time:
 // the general loading of `demix run` when no built-in test fits.
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -53,7 +55,25 @@ struct ZoneLoading {
   double stopAbove = 0;  ///< [N]
 };
 
-/// `mesh` (may be null) resolves zones given by physical group.
+/// A zone run's Model, built and with its time step decided, and what its
+/// run needs besides.
+struct ZoneModel {
+  Model model;
+  ZoneRunResult result;      ///< what is known before the run: sizes, time step, steps to run
+  double initialEnergy = 0;  ///< kinetic + elastic at t = 0 (moving FE parts)
+  ZoneLoading loading;
+  DemControls controls;
+  nlohmann::json setup;      ///< mesh and padding figures, when built from a scenario
+};
+
+/// `mesh` (may be null) resolves zones given by physical group. `note`
+/// gets the time step line.
+ZoneModel buildZoneModel(const Assembly& sample, const MicroMacroParams& material, const ZoneLoading& loading,
+                         const DemControls& controls, const TetMesh* mesh,
+                         const std::function<void(const std::string&)>& note = {});
+/// Run it for loading.duration (or until the stop after peak).
+ZoneRunResult runZoneModel(ZoneModel& z, const LoopHooks& hooks);
+/// Both.
 ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material, const ZoneLoading& loading,
                        const DemControls& controls, const TetMesh* mesh, const LoopHooks& hooks);
 

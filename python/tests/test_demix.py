@@ -1,0 +1,146 @@
+"""The Python module against the command line's own behaviour: scenarios,
+a zone run stepped from Python, NumPy views, checkpoints, lab tests and
+the elastic calibration stage. Run by ctest (python.pytest)."""
+import numpy as np
+import pytest
+
+import demix
+
+ZONES = """
+[geometry]
+shape = "box"
+size = [0.04, 0.04, 0.08]
+tets_per_edge = 2
+[material]
+density = 2400
+young_modulus = 30e9
+poisson_ratio = 0.2
+alpha = 4
+beta = 3
+gamma = 3
+tensile_strength = 3e6
+cohesion = 6e6
+friction_angle = 15
+contact_friction_angle = 15
+softening = 3
+[loading]
+test = "zones"
+duration = 1e-4
+[[loading.zone]]
+name = "bottom"
+face = "zmin"
+thickness = 0.006
+[[loading.zone]]
+name = "top"
+face = "zmax"
+thickness = 0.006
+velocity = [0, 0, 0.5]
+ramp = 2e-5
+"""
+
+LAB = """
+[geometry]
+shape = "box"
+size = [0.04, 0.04, 0.08]
+tets_per_edge = 2
+[material]
+density = 2400
+young_modulus = 30e9
+poisson_ratio = 0.2
+alpha = 3.2
+beta = 2.5
+gamma = 2.5
+[loading]
+test = "compression"
+transits = 10
+[calibration]
+tolerance = 0.05
+"""
+
+
+@pytest.fixture
+def zones(tmp_path):
+    path = tmp_path / "zones.toml"
+    path.write_text(ZONES)
+    return demix.load_scenario(str(path))
+
+
+def test_overrides_and_errors_name_the_key(tmp_path, zones):
+    assert zones.test == "zones"
+    path = tmp_path / "zones.toml"
+    s = demix.load_scenario(str(path), {"loading.duration": 2e-4, "material.softening": 4})
+    assert s.overrides == ["loading.duration=0.0002", "material.softening=4"]
+    with pytest.raises(demix.InputError, match="key 'geometry.colour'"):
+        demix.load_scenario(str(path), {"geometry.colour": 1})
+    with pytest.raises(demix.InputError, match="lab test"):
+        lab = tmp_path / "lab.toml"
+        lab.write_text(LAB)
+        demix.build_model(demix.load_scenario(str(lab)))
+
+
+def test_arrays_are_views_of_the_model(zones):
+    m = demix.build_model(zones)
+    n = m.particles
+    assert m.positions.shape == (n, 3) and m.radii.shape == (n,)
+    assert np.shares_memory(m.positions, m.positions)  # the same storage each time: no copy
+    assert m.link_ends.shape[1] == 2 and m.link_ends.max() < n
+    assert m.fe_positions is None
+    x0 = m.positions.copy()
+    m.step(10)
+    assert m.steps == 10 and m.time == pytest.approx(10 * m.time_step)
+    assert not np.array_equal(x0, m.positions)
+    view = m.velocities
+    m.step()
+    assert np.array_equal(view, m.velocities)  # a view follows the model
+
+
+def test_run_with_a_callback_that_stops(zones):
+    m = demix.build_model(zones)
+    seen = []
+
+    def every(model):
+        seen.append(model.steps)
+        return model.steps >= 300
+
+    m.run(callback=every, every=100)
+    assert seen == [100, 200, 300] and m.steps == 300
+    m.run()  # to the end of loading.duration
+    assert m.steps == m.total_steps
+    e = m.energies()
+    assert e["work"] > 0 and e["elastic"] > 0
+    r = m.reactions()
+    assert set(r) == {"bottom", "top"}
+    assert m.damage.shape == (m.particles,) and m.fragment_ids.min() >= 0
+
+
+def test_a_checkpoint_restores_bit_for_bit(tmp_path, zones):
+    a = demix.build_model(zones)
+    a.step(200)
+    a.save_checkpoint(str(tmp_path / "a.h5"))
+    b = demix.build_model(zones)
+    b.load_checkpoint(str(tmp_path / "a.h5"))
+    assert b.steps == 200
+    a.step(300)
+    b.step(300)
+    assert np.array_equal(a.positions, b.positions)
+    assert np.array_equal(a.broken, b.broken)
+    other = tmp_path / "other.toml"
+    other.write_text(ZONES.replace("softening = 3", "softening = 4"))
+    c = demix.build_model(demix.load_scenario(str(other)))
+    with pytest.raises(demix.InputError, match="saved `softening = 3`, now `softening = 4`"):
+        c.load_checkpoint(str(tmp_path / "a.h5"))
+    (tmp_path / "junk.h5").write_text("junk")
+    with pytest.raises(demix.InputError, match="not a demix checkpoint"):
+        b.load_checkpoint(str(tmp_path / "junk.h5"))
+
+
+def test_lab_test_and_elastic_calibration(tmp_path):
+    lab = tmp_path / "lab.toml"
+    lab.write_text(LAB)
+    s = demix.load_scenario(str(lab))
+    r = demix.run_lab_test(s)
+    assert 10e9 < r["young_modulus"] < 60e9 and 0 < r["poisson_ratio"] < 0.5
+    c = demix.calibrate_elastic(s)
+    assert c["converged"]
+    assert c["young_modulus"] == pytest.approx(30e9, rel=0.05)
+    assert c["poisson_ratio"] == pytest.approx(0.2, rel=0.05)
