@@ -14,7 +14,6 @@
 #include "demix/calibration/elastic_calibration.hpp"
 #include "demix/calibration/strength_calibration.hpp"
 #include "demix/core/error.hpp"
-#include "demix/core/interrupt.hpp"
 #include "demix/fem/fe_model.hpp"
 #include "demix/io/checkpoint.hpp"
 #include "demix/io/scenario.hpp"
@@ -74,6 +73,21 @@ py::array_t<T> column(std::vector<T>& v, py::handle owner) {
   return py::array_t<T>({v.size()}, {sizeof(T)}, v.data(), owner);
 }
 
+// n steps without the GIL, in blocks between which Python's own signal
+// handling runs: Ctrl-C raises KeyboardInterrupt with the state whole.
+void advance(Model& m, long n) {
+  constexpr long kBlock = 64;
+  for (long done = 0; done < n;) {
+    const long k = std::min(kBlock, n - done);
+    {
+      py::gil_scoped_release nogil;
+      for (long j = 0; j < k; ++j) m.step();
+    }
+    done += k;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+}
+
 py::dict energiesOf(const Model& m) {
   const Energies e = m.energies();
   py::dict d;
@@ -108,8 +122,6 @@ PYBIND11_MODULE(demix, mod) {
   mod.doc() = "demix: DEM/FEM simulation of damage in reinforced concrete";
   mod.attr("__version__") = DEMIX_VERSION;
   py::register_exception<InputError>(mod, "InputError", PyExc_ValueError);
-  installInterruptHandlers();  // Ctrl-C ends a run between steps (demix.Interrupted)
-  py::register_exception<Interrupted>(mod, "Interrupted", PyExc_KeyboardInterrupt);
 
   py::class_<PyScenario>(mod, "Scenario", "A scenario file with its overrides (docs/scenario.md)")
       .def_property_readonly("path", [](const PyScenario& s) { return s.scenario.path; })
@@ -127,21 +139,13 @@ PYBIND11_MODULE(demix, mod) {
       .def_property_readonly("steps", [](PyModel& m) { return m.m().steps(); })
       .def_property_readonly("total_steps", [](PyModel& m) { return m.zone.result.steps; },
                              "steps of loading.duration")
-      .def("step", [](PyModel& m, long n) {
-            py::gil_scoped_release nogil;
-            for (long k = 0; k < n; ++k) m.m().step();
-          }, py::arg("n") = 1, "Advance n steps")
+      .def("step", [](PyModel& m, long n) { advance(m.m(), n); }, py::arg("n") = 1,
+           "Advance n steps (Ctrl-C: KeyboardInterrupt between steps)")
       .def("run", [](PyModel& m, long steps, const std::function<bool(PyModel&)>& callback, long every) {
             if (steps < 0) steps = m.zone.result.steps - m.m().steps();
             for (long done = 0; done < steps;) {
               const long n = callback && every > 0 ? std::min(every, steps - done) : steps - done;
-              {
-                py::gil_scoped_release nogil;
-                for (long k = 0; k < n; ++k) {
-                  checkInterrupt();
-                  m.m().step();
-                }
-              }
+              advance(m.m(), n);
               done += n;
               if (callback && callback(m)) break;  // True: stop
             }

@@ -50,6 +50,14 @@ add_library(demix
   demix/io/assembly_file.cpp
   demix/io/checkpoint.cpp
   demix/io/scenario.cpp
+  demix/io/scenario/calibration.cpp
+  demix/io/scenario/dem.cpp
+  demix/io/scenario/fem.cpp
+  demix/io/scenario/geometry.cpp
+  demix/io/scenario/loading.cpp
+  demix/io/scenario/material.cpp
+  demix/io/scenario/output.cpp
+  demix/io/scenario/packing.cpp
   demix/io/summary.cpp
   demix/io/vtk_output.cpp
   demix/io/vtk_series.cpp

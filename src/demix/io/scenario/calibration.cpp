@@ -1,0 +1,69 @@
+// [calibration]
+#include "demix/io/scenario/reader.hpp"
+
+namespace demix::scenario_input {
+
+void readCalibrationSection(const Input& in, Scenario& s) {
+  Reader& r = in.r;
+  [[maybe_unused]] const toml::table& root = in.root;
+  [[maybe_unused]] const std::string& path = in.path;
+  [[maybe_unused]] const auto& given = in.given;
+  const LoadingSection& L = s.loading;
+  const MaterialSection& m = s.material;
+  s.calibration.tolerance = r.number("calibration.tolerance", 0.005, 0, 0.5, true);
+  s.calibration.maxIterations = int(r.integer("calibration.max_iterations", 12, 1, 100));
+  s.calibration.compressiveStrength = r.number("calibration.compressive_strength", 0, 0, kInf);
+  s.calibration.strengthTolerance = r.number("calibration.strength_tolerance", 0.02, 0, 0.5, true);
+  s.calibration.strengthStrain = r.number("calibration.strength_strain", 5e-3, 0, 0.1, true);
+  s.calibration.strengthTransits = r.number("calibration.strength_transits", 60, 1, 1e5);
+  s.calibration.fractureEnergy = r.number("calibration.fracture_energy", 0, 0, kInf);
+  s.calibration.fractureTolerance = r.number("calibration.fracture_energy_tolerance", 0.05, 0, 0.5, true);
+  s.calibration.fractureStrain = r.number("calibration.fracture_strain", 1e-3, 0, 0.1, true);
+  s.calibration.fractureTransits = r.number("calibration.fracture_transits", 200, 1, 1e5);
+  s.calibration.tensileStrength = r.number("calibration.tensile_strength", 0, 0, kInf);
+  s.calibration.tensileTolerance = r.number("calibration.tensile_tolerance", 0.03, 0, 0.5, true);
+  s.calibration.press = r.string("calibration.press", "");
+  s.calibration.crackArea = r.number("calibration.crack_area", 0, 0, kInf, true);
+  s.calibration.pull = r.string("calibration.pull", "");
+  if (L.test == LoadingTest::Zones && s.calibration.fractureEnergy > 0) {
+    // xi on a notched sample: G_f = dissipated energy / the ligament's area.
+    const toml::node* n = root.at_path("calibration.fracture_energy").node();
+    if (!(s.calibration.crackArea > 0))
+      r.fail(n, "calibration.crack_area",
+             "a zones run measures G_f over the area the crack runs through: give the ligament's area [m^2]");
+    const auto& pull = s.calibration.pull;
+    if (pull.empty()) r.fail(n, "calibration.pull", "name the [[loading.zone]] that pulls the sample apart");
+    if (!isNamed(L.zones, pull))
+      r.fail(root.at_path("calibration.pull").node(), "calibration.pull",
+             "no [[loading.zone]] is named \"" + pull + "\"");
+    if (s.calibration.tensileStrength > 0)
+      r.fail(n, "calibration.fracture_energy",
+             "identify xi (a notched sample) and T (the Brazilian test) in two scenarios, not one");
+  } else if (s.calibration.crackArea > 0 || !s.calibration.pull.empty()) {
+    const char* key = s.calibration.crackArea > 0 ? "calibration.crack_area" : "calibration.pull";
+    r.fail(root.at_path(key).node(), key,
+           "belongs to xi on a notched sample: loading.test = \"zones\" and calibration.fracture_energy");
+  }
+  if (s.calibration.tensileStrength > 0) {
+    const toml::node* n = root.at_path("calibration.tensile_strength").node();
+    if (L.test != LoadingTest::Zones || s.geometry.spec.kind != ShapeKind::Cylinder)
+      r.fail(n, "calibration.tensile_strength",
+             "T is identified in the Brazilian test: a cylinder (geometry.shape = \"cylinder\") loaded by zones, "
+             "platens or FE strips (loading.test = \"zones\")");
+    if (s.calibration.press.empty())
+      r.fail(n, "calibration.press", "name the FE drive or platen whose peak force P gives sigma_t = 2 P / (pi d L)");
+    const auto& press = s.calibration.press;
+    if (!isNamed(L.platens, press) && !isNamed(s.fem.drives, press))
+      r.fail(root.at_path("calibration.press").node(), "calibration.press",
+             "no [[loading.platen]] or [[fem.drive]] is named \"" + press + "\"");
+  }
+  for (auto [key, target] : {std::pair{"calibration.compressive_strength", s.calibration.compressiveStrength},
+                             {"calibration.fracture_energy", s.calibration.fractureEnergy},
+                             {"calibration.tensile_strength", s.calibration.tensileStrength}})
+    if (target > 0 && !m.tensileStrength)
+      r.fail(root.at_path(key).node(), key,
+             "identifying T, C0 or xi needs the concrete law: give material.tensile_strength, cohesion, "
+             "friction_angle, contact_friction_angle, softening (first guesses of the identified ones)");
+}
+
+}  // namespace demix::scenario_input

@@ -1,0 +1,179 @@
+// [fem]
+#include "demix/io/scenario/reader.hpp"
+
+namespace demix::scenario_input {
+
+void readFem(const Input& in, Scenario& s) {
+  Reader& r = in.r;
+  [[maybe_unused]] const toml::table& root = in.root;
+  [[maybe_unused]] const std::string& path = in.path;
+  [[maybe_unused]] const auto& given = in.given;
+  namespace fs = std::filesystem;
+  LoadingSection& L = s.loading;
+  // Zones, platens and FE drives each name their series.csv columns: one name, one owner.
+  std::set<std::string> loadNames;
+  for (const auto& z : L.zones) loadNames.insert(z.name);
+  for (const auto& w : L.platens) loadNames.insert(w.name);
+  auto uniqueLoadName = [&](Reader& z, const toml::node& el, const std::string& name) {
+    if (!loadNames.insert(name).second)
+      z.fail(el.as_table()->get("name"), "name",
+             "the name '" + name + "' is already used by another zone, platen or FE drive (their series.csv columns "
+             "would clash)");
+  };
+  FemSection& fem = s.fem;
+  fem.damping = r.number("fem.damping", 0, 0, kInf);
+  if (r.has("fem.contact_friction_angle"))
+    fem.contactFrictionAngle = r.number("fem.contact_friction_angle", 0, 0, 90, false, true) * kDeg;
+  r.forEachTable("fem.material", [&](Reader& z, const toml::node& el) {
+    FeMaterial mat;
+    if (!z.has("name")) z.fail(&el, "name", "each FE material needs a name");
+    mat.name = z.string("name", "");
+    for (const char* key : {"density", "young_modulus", "poisson_ratio"})
+      if (!z.has(key)) z.fail(&el, key, "FE material '" + mat.name + "' needs density, young_modulus and poisson_ratio");
+    mat.density = z.number("density", 0, 0, kInf, true);
+    mat.young = z.number("young_modulus", 0, 0, kInf, true);
+    mat.poisson = z.number("poisson_ratio", 0, -1, 0.5, true, true);
+    mat.yield = z.number("yield_stress", 0, 0, kInf);
+    mat.tangent = z.number("tangent_modulus", 0, 0, mat.young, false, true);
+    mat.failureStrain = z.number("failure_strain", 0, 0, kInf);
+    if (mat.tangent > 0 && !(mat.yield > 0)) z.fail(&el, "yield_stress", "a tangent_modulus needs a yield_stress");
+    fem.materials.push_back(mat);
+  });
+  std::set<std::string> names;  // of FE parts, drives and probes: each used once
+  auto needName = [&](Reader& z, const toml::node& el, const char* what) {
+    if (!z.has("name")) z.fail(&el, "name", std::string("each ") + what + " needs a name");
+    const std::string name = z.string("name", "");
+    if (!names.insert(std::string(what == std::string("drive") || what == std::string("probe") ? what : "part") + ":" + name).second)
+      z.fail(el.as_table()->get("name"), "name", std::string("the name '") + name + "' is used twice");
+    return name;
+  };
+  auto needMaterial = [&](Reader& z, const toml::node& el) {
+    const std::string m = z.string("material", "");
+    for (const FeMaterial& x : fem.materials)
+      if (x.name == m) return m;
+    z.fail(z.has("material") ? el.as_table()->get("material") : &el, "material",
+           "expected the name of a [[fem.material]]" + (m.empty() ? std::string() : ", got \"" + m + "\""));
+  };
+  r.forEachTable("fem.bar", [&](Reader& z, const toml::node& el) {
+    FeBarSpec b;
+    b.name = needName(z, el, "bar");
+    b.material = needMaterial(z, el);
+    b.points = z.points("points");
+    if (b.points.size() < 2) z.fail(el.as_table()->get("points"), "points", "a bar needs at least two points");
+    b.diameter = z.number("diameter", 0, 0, kInf, true);
+    if (!z.has("diameter")) z.fail(&el, "diameter", "a bar needs its diameter [m]");
+    b.elementSize = z.number("element_size", 0, 0, kInf, true);
+    if (!z.has("element_size")) z.fail(&el, "element_size", "a bar needs its element length [m]");
+    b.rings = int(z.integer("fibre_rings", 4, 1, 64));
+    b.sectors = int(z.integer("fibre_sectors", 8, 3, 256));
+    fem.bars.push_back(b);
+  });
+  r.forEachTable("fem.solid", [&](Reader& z, const toml::node& el) {
+    FeSolidSpec sp;
+    sp.name = needName(z, el, "FE solid");
+    sp.material = needMaterial(z, el);
+    sp.rigid = z.boolean("rigid", false);
+    const std::string shape = z.string("shape", "box", {"box", "cylinder", "half_cylinder", "mesh_file"});
+    if (shape == "mesh_file") {
+      if (!z.has("file")) z.fail(&el, "file", "shape = \"mesh_file\" needs file = \"path.msh\"");
+      fs::path f(z.string("file", ""));
+      if (f.is_relative()) f = fs::path(path).parent_path() / f;
+      sp.meshFile = f.lexically_normal().string();
+    } else {
+      sp.shape.kind = shape == "box" ? ShapeKind::Box : shape == "cylinder" ? ShapeKind::Cylinder : ShapeKind::HalfCylinder;
+      sp.shape.structured = true;
+      sp.origin = z.vec3("origin", Vec3::Zero());
+      sp.rotation = z.vec3("rotation", Vec3::Zero()) * kDeg;
+      if (shape == "box") {
+        if (!z.has("size")) z.fail(&el, "size", "a box needs its size [dx, dy, dz] [m]");
+        sp.shape.size = z.positiveVec3("size", Vec3::Ones());
+      } else {
+        sp.shape.diameter = z.number("diameter", 0, 0, kInf, true);
+        sp.shape.length = z.number("length", 0, 0, kInf, true);
+        if (!z.has("diameter") || !z.has("length"))
+          z.fail(&el, "diameter", "a (half-)cylinder needs diameter and length [m]");
+      }
+      if (!z.has("element_size")) z.fail(&el, "element_size", "an FE solid needs its element size [m]");
+      sp.elementSize = z.number("element_size", 0, 0, kInf, true);
+    }
+    sp.velocity = z.vec3("velocity", Vec3::Zero());
+    if (z.has("touch")) {
+      const Vec3 d = z.vec3("touch", Vec3::Zero());
+      if (!(d.norm() > 0)) z.fail(el.as_table()->get("touch"), "touch", "expected a direction towards the sample");
+      sp.touch = d;
+    }
+    fem.solids.push_back(sp);
+  });
+  auto needPart = [&](Reader& z, const toml::node& el, const char* key, bool barOnly) {
+    if (!z.has(key)) z.fail(&el, key, std::string("expected the name of ") + (barOnly ? "a [[fem.bar]]" : "an FE part"));
+    const std::string name = z.string(key, "");
+    for (const auto& b : fem.bars)
+      if (b.name == name) return name;
+    if (!barOnly)
+      for (const auto& b : fem.solids)
+        if (b.name == name) return name;
+    z.fail(el.as_table()->get(key), key,
+           std::string("no ") + (barOnly ? "[[fem.bar]]" : "[[fem.bar]] or [[fem.solid]]") + " is named '" + name + "'");
+  };
+  r.forEachTable("fem.drive", [&](Reader& z, const toml::node& el) {
+    FeDriveSpec d;
+    d.name = needName(z, el, "drive");
+    uniqueLoadName(z, el, d.name);
+    d.part = needPart(z, el, "part", false);
+    d.nodes = z.string("nodes", "all");
+    if (z.has("velocity") && z.has("displacement")) z.fail(&el, "displacement", "give velocity or displacement, not both");
+    d.displacementMode = z.has("displacement");
+    d.velocity = d.displacementMode ? z.vec3("displacement", Vec3::Zero()) : z.vec3("velocity", Vec3::Zero());
+    d.ramp = z.number("ramp", 0, 0, kInf);
+    if (d.displacementMode && !(d.ramp > 0))
+      z.fail(&el, "ramp", "a displacement drive needs a ramp > 0 [s] (reached at once, it would be an infinite velocity)");
+    const std::string comps = z.string("components", "xyz");
+    if (comps.empty() || comps.find_first_not_of("xyz") != std::string::npos)
+      z.fail(el.as_table()->get("components"), "components", "expected letters among x, y, z, like \"y\" or \"xyz\"");
+    for (int a = 0; a < 3; ++a) d.axes[a] = comps.find(char('x' + a)) != std::string::npos;
+    d.fixRotation = z.boolean("fix_rotation", false);
+    fem.drives.push_back(d);
+  });
+  r.forEachTable("fem.tie", [&](Reader& z, const toml::node& el) {
+    FeTieSpec t;
+    t.bar = needPart(z, el, "bar", true);
+    t.end = z.string("end", "ends", {"first", "last", "ends"});
+    t.part = needPart(z, el, "part", false);
+    t.tolerance = z.number("tolerance", 0, 0, kInf);
+    fem.ties.push_back(t);
+  });
+  r.forEachTable("fem.probe", [&](Reader& z, const toml::node& el) {
+    FeProbeSpec p;
+    p.name = needName(z, el, "probe");
+    p.part = needPart(z, el, "part", false);
+    p.nodes = z.string("nodes", "all");
+    if (z.has("at")) p.at = z.vec3("at", Vec3::Zero());
+    fem.probes.push_back(p);
+  });
+  if (!fem.empty() && L.test != LoadingTest::Zones)
+    r.fail(root.at_path("fem").node(), "fem", "FE parts are used with loading.test = \"zones\"");
+
+  // Whether a zone, platen or FE drive list has one called `name`.
+
+  // A press stops at failure: [loading] stop_after_peak, watching stop_force.
+  L.stopAfterPeak = r.number("loading.stop_after_peak", 0, 0, 1, true, true);
+  L.stopForce = r.string("loading.stop_force", "");
+  L.stopAbove = r.number("loading.stop_above", 0, 0, kInf);
+  if (L.stopAfterPeak > 0 || !L.stopForce.empty() || L.stopAbove > 0) {
+    const char* key = L.stopAfterPeak > 0 ? "loading.stop_after_peak"
+                      : L.stopAbove > 0   ? "loading.stop_above"
+                                          : "loading.stop_force";
+    if (L.test != LoadingTest::Zones) r.fail(root.at_path(key).node(), key, "ends a run with test = \"zones\" early");
+    if (L.stopForce.empty())
+      r.fail(root.at_path(key).node(), "loading.stop_force", "name the FE drive, zone or platen whose force is watched");
+    if (!(L.stopAfterPeak > 0))
+      r.fail(root.at_path(key).node(), "loading.stop_after_peak",
+             "give the fraction of its peak the force falls below when the run ends, in (0, 1)");
+    const auto& w = L.stopForce;
+    if (!isNamed(L.zones, w) && !isNamed(L.platens, w) && !isNamed(fem.drives, w))
+      r.fail(root.at_path("loading.stop_force").node(), "loading.stop_force",
+             "no [[fem.drive]], [[loading.zone]] or [[loading.platen]] is named \"" + w + "\"");
+  }
+}
+
+}  // namespace demix::scenario_input

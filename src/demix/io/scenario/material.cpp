@@ -1,0 +1,71 @@
+// [material]: read now so that mistakes surface before any long work.
+#include "demix/io/scenario/reader.hpp"
+
+namespace demix::scenario_input {
+
+void readMaterial(const Input& in, Scenario& s) {
+  Reader& r = in.r;
+  [[maybe_unused]] const toml::table& root = in.root;
+  [[maybe_unused]] const std::string& path = in.path;
+  [[maybe_unused]] const auto& given = in.given;
+  auto& m = s.material;
+  if (r.has("material.density")) m.density = r.number("material.density", 0, 0, kInf, true);
+  if (r.has("material.young_modulus")) m.youngModulus = r.number("material.young_modulus", 0, 0, kInf, true);
+  if (r.has("material.poisson_ratio")) m.poissonRatio = r.number("material.poisson_ratio", 0, -1, 0.5, true, true);
+  for (auto [key, field] : {std::pair{"material.alpha", &m.alpha}, {"material.beta", &m.beta}, {"material.gamma", &m.gamma}})
+    if (r.has(key)) *field = r.number(key, 0, -kInf, kInf);
+  if (r.has("material.calibration")) {
+    if (m.alpha || m.beta || m.gamma)
+      r.fail(root.at_path("material.calibration").node(), "material.calibration",
+             "give alpha, beta, gamma or a calibration file, not both");
+    m.calibration = in.pathKey("material.calibration");
+  }
+
+  if (r.allOrNone({"material.tensile_strength", "material.cohesion", "material.friction_angle",
+                   "material.contact_friction_angle", "material.softening"},
+                  "fracture needs all of tensile_strength, cohesion, friction_angle, contact_friction_angle, softening")) {
+    m.tensileStrength = r.number("material.tensile_strength", 0, 0, kInf);
+    m.cohesion = r.number("material.cohesion", 0, 0, kInf);
+    m.frictionAngle = kDeg * r.number("material.friction_angle", 0, 0, 90, false, true);
+    m.contactFrictionAngle = kDeg * r.number("material.contact_friction_angle", 0, 0, 90, false, true);
+    m.softening = r.number("material.softening", 0, 0, kInf, true);
+  }
+  if (r.allOrNone({"material.strain_rate_threshold", "material.strain_rate_break", "material.strain_rate_slopes",
+                   "material.strain_rate_filter"},
+                  "the strain-rate law needs strain_rate_threshold, strain_rate_break, strain_rate_slopes, "
+                  "strain_rate_filter")) {
+    if (!m.tensileStrength)
+      r.fail(root.at_path("material.strain_rate_threshold").node(), "material.strain_rate_threshold",
+             "the strain-rate law scales T and C0: give the concrete law's keys too");
+    auto& law = m.strainRate;
+    law.enabled = true;
+    law.threshold = r.number("material.strain_rate_threshold", 1, 0, kInf, true);
+    law.breakRate = r.number("material.strain_rate_break", 10, 0, kInf, true);
+    if (law.breakRate <= law.threshold)
+      r.fail(root.at_path("material.strain_rate_break").node(), "material.strain_rate_break",
+             "must be larger than strain_rate_threshold");
+    const toml::node* sn = root.at_path("material.strain_rate_slopes").node();
+    r.markUsed("material.strain_rate_slopes");
+    const toml::array* arr = sn->as_array();
+    std::optional<double> low, high;
+    if (arr && arr->size() == 2) {
+      low = (*arr)[0].value<double>();
+      high = (*arr)[1].value<double>();
+    }
+    auto slope = [](const std::optional<double>& x) { return x && *x >= 0 && std::isfinite(*x); };
+    if (!slope(low) || !slope(high))
+      r.fail(sn, "material.strain_rate_slopes", "expected two finite, non-negative slopes [low, high] of log(DIF) against log(rate)");
+    law.slopeLow = *low;
+    law.slopeHigh = *high;
+    law.filter = r.number("material.strain_rate_filter", 0.01, 0, 1, true);
+  }
+  if (!m.calibration.empty()) {
+    try {
+      readCalibration(m.calibration, m, calibrationPacking(s));
+    } catch (const InputError& e) {  // named from the scenario's side too: which key brought the file in
+      r.fail(root.at_path("material.calibration").node(), "material.calibration", e.what());
+    }
+  }
+}
+
+}  // namespace demix::scenario_input
