@@ -48,6 +48,7 @@ add_library(demix
   demix/packing/size_guard.cpp
   demix/packing/sphere_padder.cpp
   demix/io/assembly_file.cpp
+  demix/io/calibration_file.cpp
   demix/io/checkpoint.cpp
   demix/io/scenario.cpp
   demix/io/scenario/calibration.cpp

@@ -16,6 +16,7 @@
 #include "demix/calibration/tensile_calibration.hpp"
 #include "demix/core/progress.hpp"
 #include "demix/core/error.hpp"
+#include "demix/io/calibration_file.hpp"
 #include "demix/io/output_dir.hpp"
 #include "demix/io/summary.hpp"
 
@@ -99,20 +100,26 @@ int calibrateBrazilian(const Scenario& s, const CommonArgs& args) {
                                  "gave {:.4g} Pa); no calibration written",
                                  s.path, s.calibration.tensileStrength, s.calibration.tensileTolerance,
                                  t.history.size(), t.tensileStrength, t.splittingStrength));
-  auto toml = fmt::output_file(z.out.file("calibration.toml").string());
-  toml.print("# demix calibration: alpha, beta, gamma from {}, and T identified in the\n"
-             "# Brazilian test below (C0 / T kept); use it with\n#   [material]\n#   calibration = \"calibration.toml\"\n"
-             "[material]\nalpha = {}\nbeta = {}\ngamma = {}\n"
-             "tensile_strength = {}  # identified: replaces the scenario's\n"
-             "cohesion = {}  # C0 / T of the scenario kept\n"
-             "softening = {}  # the xi T was identified with: they belong together\n\n"
-             "[brazilian]\nscenario = \"{}\"\nsplitting_strength_target = {}\nsplitting_strength_measured = {}\n"
-             "press = \"{}\"\ndiameter = {}\nlength = {}\nparticles = {}\ntests = {}\n{}",
-             s.material.calibration, material.alpha, material.beta, material.gamma, t.tensileStrength, t.cohesion,
-             z.controls.fracture->softening, args.scenario, s.calibration.tensileStrength, t.splittingStrength,
-             s.calibration.press, test.diameter, test.length, z.sample.size(), t.history.size(),
-             calibrationPackingToml(s));
-  toml.close();
+  CalibrationFile file;
+  file.heading = "demix calibration: alpha, beta, gamma from " + s.material.calibration +
+                 ", and T identified in the\nBrazilian test below (C0 / T kept); use it with\n  [material]\n"
+                 "  calibration = \"calibration.toml\"";
+  file.material = elasticEntries(material);
+  file.material.insert(file.material.end(),
+                       {{"tensile_strength", t.tensileStrength, "identified: replaces the scenario's"},
+                        {"cohesion", t.cohesion, "C0 / T of the scenario kept"},
+                        {"softening", z.controls.fracture->softening, "the xi T was identified with: they belong together"}});
+  file.tables = {{"", "brazilian",
+                  {{"scenario", args.scenario, ""},
+                   {"splitting_strength_target", s.calibration.tensileStrength, ""},
+                   {"splitting_strength_measured", t.splittingStrength, ""},
+                   {"press", s.calibration.press, ""},
+                   {"diameter", test.diameter, ""},
+                   {"length", test.length, ""},
+                   {"particles", long(z.sample.size()), ""},
+                   {"tests", long(t.history.size()), ""}}}};
+  file.packing = calibrationPacking(s);
+  writeCalibrationFile(z.out.file("calibration.toml"), file);
   z.commit(s, args, "brazilian",
            {{"tensile_strength", t.tensileStrength},
             {"cohesion", t.cohesion},
@@ -154,20 +161,25 @@ int calibrateNotched(const Scenario& s, const CommonArgs& args) {
                                  s.path, s.calibration.fractureEnergy, s.calibration.fractureTolerance,
                                  x.history.size(), x.softening, x.fractureEnergy));
   const double t = z.controls.fracture->tensileStrength;
-  auto toml = fmt::output_file(z.out.file("calibration.toml").string());
-  toml.print("# demix calibration: alpha, beta, gamma from {}, and xi identified on the\n"
-             "# notched sample below; use it with\n#   [material]\n#   calibration = \"calibration.toml\"\n"
-             "[material]\nalpha = {}\nbeta = {}\ngamma = {}\n"
-             "tensile_strength = {}  # the T xi was identified with: G_f grows as xi T^2\n"
-             "cohesion = {}  # and its C0\n"
-             "softening = {}  # identified: replaces the scenario's\n\n"
-             "[fracture_energy]\nscenario = \"{}\"\ntarget = {}\nmeasured = {}\ncrack_area = {}\npull = \"{}\"\n"
-             "particles = {}\ntests = {}\n{}",
-             s.material.calibration, material.alpha, material.beta, material.gamma, t, z.controls.fracture->cohesion,
-             x.softening, args.scenario,
-             s.calibration.fractureEnergy, x.fractureEnergy, test.crackArea, test.pull, z.sample.size(), x.history.size(),
-             calibrationPackingToml(s));
-  toml.close();
+  CalibrationFile file;
+  file.heading = "demix calibration: alpha, beta, gamma from " + s.material.calibration +
+                 ", and xi identified on the\nnotched sample below; use it with\n  [material]\n"
+                 "  calibration = \"calibration.toml\"";
+  file.material = elasticEntries(material);
+  file.material.insert(file.material.end(),
+                       {{"tensile_strength", t, "the T xi was identified with: G_f grows as xi T^2"},
+                        {"cohesion", z.controls.fracture->cohesion, "and its C0"},
+                        {"softening", x.softening, "identified: replaces the scenario's"}});
+  file.tables = {{"", "fracture_energy",
+                  {{"scenario", args.scenario, ""},
+                   {"target", s.calibration.fractureEnergy, ""},
+                   {"measured", x.fractureEnergy, ""},
+                   {"crack_area", test.crackArea, ""},
+                   {"pull", test.pull, ""},
+                   {"particles", long(z.sample.size()), ""},
+                   {"tests", long(x.history.size()), ""}}}};
+  file.packing = calibrationPacking(s);
+  writeCalibrationFile(z.out.file("calibration.toml"), file);
   z.commit(s, args, "notched",
            {{"tensile_strength", t},
             {"softening", x.softening},
@@ -180,14 +192,6 @@ int calibrateNotched(const Scenario& s, const CommonArgs& args) {
 
 // C0 belongs to the T and xi it was identified with, as xi does to its T:
 // the file carries them, so that a scenario using it gets all three.
-std::string strengthLines(const std::optional<StrengthCalibration>& strength,
-                          const std::optional<SofteningCalibration>& softening, const DemControls& used) {
-  if (!strength) return "";
-  std::string lines = fmt::format("cohesion = {}  # identified: replaces the scenario's\n", strength->cohesion);
-  lines += fmt::format("tensile_strength = {}  # the T C0 was identified with\n", used.fracture->tensileStrength);
-  if (!softening) lines += fmt::format("softening = {}  # the xi C0 was identified with\n", used.fracture->softening);
-  return lines;
-}
 
 }  // namespace
 
@@ -297,35 +301,47 @@ int calibrate(const CommonArgs& args) {
                                    s.path, s.calibration.compressiveStrength, s.calibration.strengthTolerance,
                                    strength->cohesion, strength->compressiveStrength));
   }
-  auto toml = fmt::output_file(out.file("calibration.toml").string());
-  toml.print("# demix calibration of Eq. (1) for this packing: use it with\n"
-             "#   [material]\n#   calibration = \"calibration.toml\"\n"
-             "# alpha, beta, gamma belong to the packing generator, its settings and\n"
-             "# the interaction range; E and nu come from the scenario that uses them.\n"
-             "[material]\nalpha = {}\nbeta = {}\ngamma = {}\n{}{}\n"
-             "[calibration]\nscenario = \"{}\"\nyoung_modulus_target = {}\npoisson_ratio_target = {}\n"
-             "young_modulus_measured = {}\npoisson_ratio_measured = {}\ninteraction_range = {}\n"
-             "particles = {}\nlinks = {}\ntests = {}\n",
-             c.params.alpha, c.params.beta, c.params.gamma, strengthLines(strength, softening, strengthControls),
-             softening ? fmt::format("softening = {}  # identified: replaces the scenario's\n", softening->softening) : "",
-             args.scenario, targets.youngModulus,
-             targets.poissonRatio, c.youngModulus, c.poissonRatio, s.interactionRange, a.size(),
-             c.history.back().test.links, c.history.size());
+  CalibrationFile file;
+  file.heading = "demix calibration of Eq. (1) for this packing: use it with\n  [material]\n"
+                 "  calibration = \"calibration.toml\"\nalpha, beta, gamma belong to the packing generator, its "
+                 "settings and\nthe interaction range; E and nu come from the scenario that uses them.";
+  file.material = elasticEntries(c.params);
+  if (strength) {
+    file.material.push_back({"cohesion", strength->cohesion, "identified: replaces the scenario's"});
+    file.material.push_back({"tensile_strength", strengthControls.fracture->tensileStrength, "the T C0 was identified with"});
+    if (!softening)
+      file.material.push_back({"softening", strengthControls.fracture->softening, "the xi C0 was identified with"});
+  }
+  if (softening) file.material.push_back({"softening", softening->softening, "identified: replaces the scenario's"});
+  file.tables.push_back({"", "calibration",
+                         {{"scenario", args.scenario, ""},
+                          {"young_modulus_target", targets.youngModulus, ""},
+                          {"poisson_ratio_target", targets.poissonRatio, ""},
+                          {"young_modulus_measured", c.youngModulus, ""},
+                          {"poisson_ratio_measured", c.poissonRatio, ""},
+                          {"interaction_range", s.interactionRange, ""},
+                          {"particles", long(a.size()), ""},
+                          {"links", long(c.history.back().test.links), ""},
+                          {"tests", long(c.history.size()), ""}}});
   if (softening)
-    toml.print("\n# xi identified for the fracture energy below (with the scenario's T), in direct\n"
-               "# tension to separation; it replaces material.softening of the scenarios that use this file.\n"
-               "[fracture_energy]\ntarget = {}\nmeasured = {}\ntensile_strength = {}\ntests = {}\n",
-               s.calibration.fractureEnergy, softening->fractureEnergy, *s.material.tensileStrength,
-               softening->history.size());
+    file.tables.push_back({"xi identified for the fracture energy below (with the scenario's T), in direct\n"
+                           "tension to separation; it replaces material.softening of the scenarios that use this file.",
+                           "fracture_energy",
+                           {{"target", s.calibration.fractureEnergy, ""},
+                            {"measured", softening->fractureEnergy, ""},
+                            {"tensile_strength", *s.material.tensileStrength, ""},
+                            {"tests", long(softening->history.size()), ""}}});
   if (strength)
-    toml.print("\n# C0 identified for the compressive strength below (with the T, Phi_i and xi listed);\n"
-               "# it replaces material.cohesion of the scenarios that use this file.\n"
-               "[strength]\ncompressive_strength_target = {}\ncompressive_strength_measured = {}\n"
-               "tensile_strength = {}\nfriction_angle_deg = {}\nsoftening = {}\n",
-               s.calibration.compressiveStrength, strength->compressiveStrength, *s.material.tensileStrength,
-               *s.material.frictionAngle * 180 / std::numbers::pi, strengthControls.fracture->softening);
-  toml.print("{}", calibrationPackingToml(s));
-  toml.close();
+    file.tables.push_back({"C0 identified for the compressive strength below (with the T, Phi_i and xi listed);\n"
+                           "it replaces material.cohesion of the scenarios that use this file.",
+                           "strength",
+                           {{"compressive_strength_target", s.calibration.compressiveStrength, ""},
+                            {"compressive_strength_measured", strength->compressiveStrength, ""},
+                            {"tensile_strength", *s.material.tensileStrength, ""},
+                            {"friction_angle_deg", *s.material.frictionAngle * 180 / std::numbers::pi, ""},
+                            {"softening", strengthControls.fracture->softening, ""}}});
+  file.packing = calibrationPacking(s);
+  writeCalibrationFile(out.file("calibration.toml"), file);
   nlohmann::json j = {{"command", "calibrate"},
                       {"demix_version", DEMIX_VERSION},
                       {"scenario", args.scenario},

@@ -98,14 +98,6 @@ CalibrationPacking calibrationPacking(const Scenario& s) {
   return c;
 }
 
-std::string calibrationPackingToml(const Scenario& s) {
-  const CalibrationPacking c = calibrationPacking(s);
-  std::string t = fmt::format("\n# alpha, beta, gamma belong to these: a scenario with others is refused.\n"
-                              "[packing]\ninteraction_range = {}\n", c.interactionRange);
-  if (c.radiusRatio > 0) t += fmt::format("radius_ratio = {}  # Rmax / Rmin of the padding\n", c.radiusRatio);
-  return t;
-}
-
 void readCalibration(const std::string& path, MaterialSection& into, const CalibrationPacking& packing) {
   namespace fs = std::filesystem;
   std::error_code ec;

@@ -122,9 +122,8 @@ struct CalibrationPacking {
   double interactionRange = 1.2;
   double radiusRatio = 0;
 };
+/// The packing a calibration file records (io/calibration_file.hpp).
 CalibrationPacking calibrationPacking(const Scenario& s);
-/// The [packing] table a calibration file records them in.
-std::string calibrationPackingToml(const Scenario& s);
 
 /// Read alpha, beta, gamma (and identified strengths) from a calibration file
 /// written by `demix calibrate`. InputError if its [packing] table records an
