@@ -20,6 +20,7 @@ add_library(demix
   demix/fem/fe_model.cpp
   demix/fem/material.cpp
   demix/fem/solid.cpp
+  demix/coupling/bond_law.cpp
   demix/coupling/fe_contact.cpp
   demix/coupling/fe_setup.cpp
   demix/loading/platen.cpp
