@@ -21,12 +21,14 @@ add_library(demix
   demix/fem/material.cpp
   demix/fem/solid.cpp
   demix/coupling/bond_law.cpp
+  demix/coupling/bond_links.cpp
   demix/coupling/fe_contact.cpp
   demix/coupling/fe_setup.cpp
   demix/loading/platen.cpp
   demix/loading/zones.cpp
   demix/model/model.cpp
   demix/model/forces/cohesive_links.cpp
+  demix/model/forces/bond.cpp
   demix/model/forces/contacts.cpp
   demix/model/forces/fe_contact.cpp
   demix/model/forces/fe_internal.cpp

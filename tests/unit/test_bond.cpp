@@ -4,7 +4,16 @@
 
 #include <cmath>
 
+#include <omp.h>
+
+#include <filesystem>
+#include <random>
+
 #include "demix/coupling/bond_law.hpp"
+#include "demix/coupling/bond_links.hpp"
+#include "demix/fem/fe_model.hpp"
+#include "demix/io/checkpoint.hpp"
+#include "demix/model/model.hpp"
 #include "support.hpp"
 
 using namespace demix;
@@ -98,4 +107,177 @@ TEST(BondNormalForce, BrittleInTensionPlasticInCompression) {
   EXPECT_DOUBLE_EQ(bondNormalForce(k, ft, fc, -3e-6, st), 0.0);  // past F_t: broken
   EXPECT_TRUE(st.broken);
   EXPECT_DOUBLE_EQ(bondNormalForce(k, ft, fc, -2e-5, st), 0.0);  // for ever (contact takes over)
+}
+
+namespace {
+
+BondParams bondParams() {
+  BondParams b;
+  b.interactionFactor = 3.0;
+  b.envelope = confinedGood();
+  b.slipStiffness = 1e13;      // [Pa/m]: tau_max over 1.25 um
+  b.normalStiffness = 1e13;
+  b.tensileStrength = 3e6;
+  b.compressiveStrength = 30e6;
+  return b;
+}
+
+// A 12 mm bar along `points` (elements of 10 mm), and DEs at `centres`.
+struct BarAndSpheres {
+  FeModel fe;
+  Particles p;
+  BarAndSpheres(const std::vector<Vec3>& points, const std::vector<Vec3>& centres, double r = 4e-3) {
+    FeMaterial steel;
+    steel.density = 7800;
+    steel.young = 210e9;
+    steel.poisson = 0.3;
+    fe.addBar("rebar", points, 12e-3, 10e-3, fe.addMaterial(steel, "test"));
+    Assembly a;
+    for (const Vec3& c : centres) a.add(c, r, 1);
+    p = Particles::fromAssembly(a, 2400);
+  }
+};
+
+}  // namespace
+
+TEST(BondLinks, OneLinkPerDeWithinReachNoneBeyondTheEnds) {
+  // Bar from x = 0 to 0.1 m; D_int = 3 x 6 mm = 18 mm.
+  BarAndSpheres s({Vec3(0, 0, 0), Vec3(0.1, 0, 0)},
+                  {Vec3(0.05, 0.010, 0), Vec3(0.03, 0, 0.017), Vec3(0.05, 0.019, 0), Vec3(-0.002, 0.01, 0),
+                   Vec3(0.1, -0.01, 0), Vec3(0.102, 0.005, 0)});
+  const BondLinks b = createBondLinks(s.fe, s.p, bondParams());
+  ASSERT_EQ(b.size(), 3u);  // not the one 19 mm away, nor those beyond the two ends
+  EXPECT_EQ(b.de, (std::vector<int>{0, 1, 4}));
+  EXPECT_NEAR(b.restDistance[0], 0.010, 1e-15);
+  // Over the node at 50 mm it projects onto two elements: one link, to the first.
+  EXPECT_EQ(b.homeElement[0], 4);
+  EXPECT_NEAR(b.homeParameter[0], 1.0, 1e-12);
+  // The element's surface pi d L goes to its links: here one each.
+  EXPECT_NEAR(b.area[1], std::numbers::pi * 12e-3 * 10e-3, 1e-15);
+}
+
+TEST(BondLinks, ADeInTheWedgeOfABendIsLinkedToTheJoint) {
+  // An L-shaped bar: along x to (0.05, 0, 0), then along y. A DE outside the
+  // bend projects onto neither leg; one inside it onto both: each gets one link.
+  BarAndSpheres s({Vec3(0, 0, 0), Vec3(0.05, 0, 0), Vec3(0.05, 0.05, 0)},
+                  {Vec3(0.058, -0.008, 0), Vec3(0.045, 0.005, 0)});
+  const BondLinks b = createBondLinks(s.fe, s.p, bondParams());
+  ASSERT_EQ(b.size(), 2u);
+  EXPECT_EQ(b.de, (std::vector<int>{0, 1}));
+  const auto& joint = s.fe.nodes.position[s.fe.beams.nodes[b.homeElement[0]][b.homeParameter[0] > 0.5 ? 1 : 0]];
+  EXPECT_NEAR((joint - Vec3(0.05, 0, 0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(b.restDistance[0], std::sqrt(2.0) * 0.008, 1e-12);
+}
+
+TEST(BondLinks, ForcesAndMomentsBalanceForRandomGeometries) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Vec3 c(0.05 + 0.04 * u(rng), 0.012 * u(rng), 0.012 * u(rng));
+    BarAndSpheres s({Vec3(0, 0, 0), Vec3(0.1, 0, 0)}, {c});
+    BondLinks b = createBondLinks(s.fe, s.p, bondParams());
+    ASSERT_EQ(b.size(), 1u);
+    // Move the DE and the bar's nodes at random (slip, opening, bending of the bar).
+    s.p.position[0] += Vec3(2e-3 * u(rng), 1e-5 * u(rng), 1e-5 * u(rng));
+    for (auto& x : s.fe.nodes.position) x += Vec3(1e-5 * u(rng), 1e-4 * u(rng), 1e-4 * u(rng));
+    for (auto& f : s.fe.nodes.force) f.setZero();
+    computeBondForces(b, s.p, s.fe);
+    Vec3 force = b.forceOnDe[0], moment = s.p.position[0].cross(b.forceOnDe[0]);
+    for (std::size_t i = 0; i < s.fe.nodes.size(); ++i) {
+      force += s.fe.nodes.force[i];
+      moment += s.fe.nodes.position[i].cross(s.fe.nodes.force[i]);
+    }
+    const double scale = b.forceOnDe[0].norm();
+    ASSERT_GT(scale, 0.0);
+    EXPECT_LT(force.norm(), 1e-12 * scale) << trial;
+    EXPECT_LT(moment.norm(), 1e-12 * scale * 0.1) << trial;  // lever arms of 0.1 m at most
+  }
+}
+
+TEST(BondLinks, ARigidMotionOfBarAndDesGivesNoForce) {
+  BarAndSpheres s({Vec3(0, 0, 0), Vec3(0.1, 0, 0)}, {Vec3(0.033, 0.009, 0.004), Vec3(0.071, -0.006, 0.008)});
+  BondLinks b = createBondLinks(s.fe, s.p, bondParams());
+  ASSERT_EQ(b.size(), 2u);
+  const Mat3 R = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  const Vec3 shift(0.3, -0.2, 0.5);
+  for (auto& x : s.p.position) x = R * x + shift;
+  for (auto& x : s.fe.nodes.position) x = R * x + shift;
+  computeBondForces(b, s.p, s.fe);
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    EXPECT_LT(b.forceOnDe[k].norm(), 1e-6) << k;  // [N]: round-off of a 10 mm lever against 1e13 Pa/m x 1 cm^2
+    EXPECT_NEAR(b.slipNow[k], 0.0, 1e-15);
+  }
+}
+
+TEST(BondLinks, ASlipAlongTheBarGivesTheBondStressOfTheLaw) {
+  // The DE slides 0.5 mm along the bar, past the node at 50 mm: P_N moves to
+  // the next element, u_S = 0.5 mm, and the force is tau(0.5 mm) A back along the bar.
+  BarAndSpheres s({Vec3(0, 0, 0), Vec3(0.1, 0, 0)}, {Vec3(0.0498, 0.008, 0)});
+  const BondParams q = bondParams();
+  BondLinks b = createBondLinks(s.fe, s.p, q);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b.homeElement[0], 4);
+  for (int step = 1; step <= 50; ++step) {  // in steps of 10 um, as a pull-out would go
+    s.p.position[0].x() = 0.0498 + step * 1e-5;
+    computeBondForces(b, s.p, s.fe);
+  }
+  EXPECT_EQ(b.element[0], 5);
+  EXPECT_NEAR(b.slipNow[0], 0.5e-3, 1e-12);
+  EXPECT_NEAR(b.forceOnDe[0].x(), -q.envelope(0.5e-3) * b.area[0], 1e-6 * q.envelope(0.5e-3) * b.area[0]);
+  EXPECT_NEAR(b.forceOnDe[0].y(), 0.0, 1e-9);
+}
+
+namespace {
+// A 0.1 m bar through a block of DEs 8 mm apart, its ends pulled apart:
+// the bond is the only thing holding the bar to the concrete.
+Model bondedBlock() {
+  std::vector<Vec3> centres;
+  for (int i = 0; i < 12; ++i)
+    for (int j = -2; j <= 2; ++j)
+      for (int k = -2; k <= 2; ++k)
+        if (j || k) centres.push_back(Vec3(0.006 + 0.008 * i, 0.008 * j, 0.008 * k));
+  BarAndSpheres s({Vec3(0, 0, 0), Vec3(0.1, 0, 0)}, centres);
+  CohesiveLinks links = createLinks(s.p, 1.2, {30e9, 0.2, 4.0, 1.0, 1.0});
+  Model m(std::move(s.p), std::move(links), {});
+  NodeDrive pull;
+  pull.name = "pull";
+  pull.nodes = {int(s.fe.nodes.size()) - 1};
+  pull.velocity = Vec3(0.5, 0, 0);
+  pull.ramp = 1e-5;
+  s.fe.drives.push_back(pull);
+  m.attachFem(std::move(s.fe), {30e9, 0.2, 4.0, 1.0, 1.0}, 0.0);
+  m.attachBond(bondParams());
+  m.decideTimeStep(0, 0.5);
+  return m;
+}
+}  // namespace
+
+TEST(BondLinks, InAModelTheyPullTheConcreteAndRestartBitForBit) {
+  const auto dir = std::filesystem::temp_directory_path() / "demix_bond_checkpoint";
+  std::filesystem::create_directories(dir);
+  auto archive = [](Model& m) { return [&m](StateArchive& a) { ArchiveGroup g(a, "model"); m.archive(a); }; };
+  auto runWith = [&](int threads) {
+    omp_set_num_threads(threads);
+    Model a = bondedBlock();
+    a.run(400);
+    writeCheckpoint(dir / "bond.h5", {"test", "bond", "", "", a.steps(), a.time()}, archive(a));
+    a.run(400);
+    Model b = bondedBlock();
+    readCheckpoint(dir / "bond.h5", archive(b));
+    b.run(400);
+    EXPECT_EQ(a.particles().position, b.particles().position);
+    EXPECT_EQ(a.fem()->nodes.position, b.fem()->nodes.position);
+    return a.particles().position;
+  };
+  const auto one = runWith(1), two = runWith(2);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(one, two);
+  Model m = bondedBlock();
+  m.run(800);
+  // The bar's pull reaches the concrete through the links: the block moves along it.
+  double mean = 0;
+  for (std::size_t i = 0; i < m.particles().size(); ++i) mean += m.particles().position[i].x() - m.particles().initialPosition[i].x();
+  EXPECT_GT(mean / double(m.particles().size()), 0.0);
+  EXPECT_GT(m.energies().elastic, 0.0);
+  std::filesystem::remove_all(dir);
 }

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "demix/core/error.hpp"
+#include "demix/coupling/bond_links.hpp"
 #include "demix/coupling/fe_contact.hpp"
 #include "demix/fem/fe_model.hpp"
 #include "demix/model/deterministic_sum.hpp"
@@ -41,6 +42,11 @@ void Model::attachFem(FeModel fe, const MicroMacroParams& m, double tanFriction)
   c.shearRatio = unit.shear / unit.normal;
   c.tanFriction = tanFriction;
   s_.feContact = std::make_unique<FeContact>(*s_.fe, p, std::move(c));
+}
+
+void Model::attachBond(const BondParams& params) {
+  if (!s_.fe) throw InputError("bond links need FE bars: attach the FE model first");
+  s_.bond = std::make_unique<BondLinks>(createBondLinks(*s_.fe, s_.particles, params));
 }
 
 void Model::enableContacts(const ContactParams& params) {

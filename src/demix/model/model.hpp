@@ -18,6 +18,8 @@
 
 namespace demix {
 
+struct BondParams;
+
 struct Energies {
   double kinetic = 0;  ///< of the DEs outside zones, translation + rotation, velocities at t - dt/2 [J]
   double elastic = 0;  ///< stored in the links, contacts and FE parts [J]
@@ -50,6 +52,10 @@ class Model {
   /// frictional contact with the DEs (penalty K_N of Eq. (1) with D = R,
   /// as the platens; see coupling/fe_contact.hpp).
   void attachFem(FeModel fe, const MicroMacroParams& stiffness, double tanFriction);
+  /// Steel-concrete bond links between the DEs and the FE bars
+  /// (coupling/bond_links.hpp); after attachFem.
+  void attachBond(const BondParams& params);
+  const BondLinks* bond() const { return s_.bond.get(); }
   /// Gravity on the DEs (the FE model has its own) [m/s^2].
   void setGravity(const Vec3& g) { s_.gravity = g; }
 

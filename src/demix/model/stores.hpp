@@ -17,6 +17,7 @@ namespace demix {
 
 class FeModel;
 class FeContact;
+struct BondLinks;
 
 /// Simulated time and steps.
 struct Clock {
@@ -33,6 +34,7 @@ struct Stores {
   std::vector<Platen> platens;
   std::unique_ptr<FeModel> fe;          ///< steel and other FE parts
   std::unique_ptr<FeContact> feContact; ///< between the DEs and the FE parts
+  std::unique_ptr<BondLinks> bond;      ///< steel-concrete bond between the DEs and the FE bars
   Vec3 gravity{Vec3::Zero()};           ///< on the DEs [m/s^2] (the FE model has its own)
   Clock clock;
   double work = 0;                      ///< of zones and platens since t = 0 [J]

@@ -1,0 +1,206 @@
+#include "demix/coupling/bond_links.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "demix/core/error.hpp"
+
+namespace demix {
+
+template <>
+struct RowLayout<BondSlipState> : DoublesRow<BondSlipState> {};
+
+namespace {
+
+// xi of the orthogonal projection of c on the element's chord (unclamped).
+double projection(const FeModel& fe, int e, const Vec3& c) {
+  const Vec3& a = fe.nodes.position[fe.beams.nodes[e][0]];
+  const Vec3 d = fe.nodes.position[fe.beams.nodes[e][1]] - a;
+  return (c - a).dot(d) / d.squaredNorm();
+}
+
+Vec3 pointOn(const FeModel& fe, int e, double xi) {
+  const Vec3& a = fe.nodes.position[fe.beams.nodes[e][0]];
+  return a + xi * (fe.nodes.position[fe.beams.nodes[e][1]] - a);
+}
+
+// Slide P_N from element e to where the DE centre projects now: onto a
+// neighbour of the same bar past a node, onto the joint in the wedge of a
+// bend (it projects onto neither), clamped at the bar's ends.
+void slide(const FeModel& fe, const FePart& bar, const Vec3& c, int& e, double& xi) {
+  const int first = bar.firstElement, last = bar.firstElement + bar.elementCount - 1;
+  xi = projection(fe, e, c);
+  for (int guard = 0; guard < bar.elementCount; ++guard) {
+    if (xi < 0 && e > first) {
+      const double back = projection(fe, e - 1, c);
+      if (back > 1) { xi = 0; break; }  // the wedge: on the joint
+      --e, xi = back;
+    } else if (xi > 1 && e < last) {
+      const double ahead = projection(fe, e + 1, c);
+      if (ahead < 0) { xi = 1; break; }
+      ++e, xi = ahead;
+    } else {
+      break;
+    }
+  }
+  xi = std::clamp(xi, 0.0, 1.0);
+}
+
+double elementLength(const FeModel& fe, int e) {
+  return (fe.nodes.position[fe.beams.nodes[e][1]] - fe.nodes.position[fe.beams.nodes[e][0]]).norm();
+}
+
+}  // namespace
+
+void BondLinks::archive(StateArchive& a) {
+  a.expectSize("count", size());
+  a.constant("de", de);
+  a.constant("part", part);
+  a.constant("home_element", homeElement);
+  a.constant("home_parameter", homeParameter);
+  a.constant("rest_distance", restDistance);
+  a.constant("area", area);
+  a.array("element", element);
+  a.array("parameter", parameter);
+  a.array("slip_state", slip);
+  std::vector<double> offset(normal.size());
+  std::vector<std::uint8_t> broken(normal.size());
+  for (std::size_t k = 0; k < normal.size(); ++k) offset[k] = normal[k].plasticOffset, broken[k] = normal[k].broken;
+  a.array("plastic_offset", offset);
+  a.array("broken", broken);
+  if (a.loading()) {
+    if (offset.size() != size() || broken.size() != size()) a.fail("broken", "one entry per link expected");
+    for (std::size_t k = 0; k < normal.size(); ++k) normal[k] = {offset[k], broken[k] != 0};
+  }
+  a.array("force_on_de", forceOnDe);
+  a.array("node_force", nodeForce);
+  a.array("slip", slipNow);
+  a.array("normal_force", normalForce);
+}
+
+BondLinks createBondLinks(const FeModel& fe, const Particles& p, const BondParams& params) {
+  params.envelope.validate("bond");
+  if (!(params.interactionFactor > 0)) throw InputError("bond: the interaction factor lambda_a must be positive");
+  if (!(params.slipStiffness > 0 && params.normalStiffness > 0))
+    throw InputError("bond: the slip and normal stiffnesses must be positive");
+  BondLinks b;
+  b.params = params;
+  for (std::size_t k = 0; k < fe.parts.size(); ++k) {
+    const FePart& bar = fe.parts[k];
+    if (bar.kind != FePart::Kind::Bar) continue;
+    const double reach = params.interactionFactor * bar.radius;
+    const int first = bar.firstElement, last = first + bar.elementCount - 1;
+    std::size_t linked = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec3& c = p.position[i];
+      int best = -1;
+      double bestDistance = std::numeric_limits<double>::infinity(), bestXi = 0;
+      // Candidates: an orthogonal projection onto an element, or a joint whose
+      // wedge holds the centre (past the end of one element, before the
+      // start of the next). The nearest wins; the first of equals, so a DE
+      // over a node gets one link, not two.
+      double previous = 0;  // xi on the element before
+      for (int e = first; e <= last; ++e) {
+        const double xi = projection(fe, e, c);
+        double at = -1;
+        if (xi >= 0 && xi <= 1) at = xi;
+        else if (xi < 0 && e > first && previous > 1) at = 0;  // the joint with the element before
+        previous = xi;
+        if (at < 0) continue;
+        const double d = (c - pointOn(fe, e, at)).norm();
+        if (d < bestDistance) best = e, bestDistance = d, bestXi = at;
+      }
+      if (best < 0 || bestDistance > reach) continue;
+      b.de.push_back(int(i));
+      b.part.push_back(int(k));
+      b.homeElement.push_back(best);
+      b.homeParameter.push_back(bestXi);
+      b.restDistance.push_back(bestDistance);
+      ++linked;
+    }
+    if (!linked)
+      throw InputError("fem.bar '" + bar.name + "': no concrete DE lies within D_int = " + std::to_string(reach) +
+                       " m of its axis: no bond link (raise lambda_a, or check that the bar lies in the concrete)");
+  }
+  const std::size_t n = b.size();
+  b.element = b.homeElement;
+  b.parameter = b.homeParameter;
+  // Each element's surface pi d L, shared among its links by DE radius.
+  std::vector<double> radiusSum(fe.beams.size(), 0.0);
+  for (std::size_t k = 0; k < n; ++k) radiusSum[b.homeElement[k]] += p.radius[b.de[k]];
+  b.area.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const int e = b.homeElement[k];
+    const double surface = std::numbers::pi * 2 * fe.parts[b.part[k]].radius * fe.beams.length0[e];
+    b.area[k] = surface * p.radius[b.de[k]] / radiusSum[e];
+  }
+  b.slip.assign(n, {});
+  b.normal.assign(n, {});
+  b.forceOnDe.assign(n, Vec3::Zero());
+  b.nodeForce.assign(n, {Vec3::Zero(), Vec3::Zero()});
+  b.slipNow.assign(n, 0.0);
+  b.normalForce.assign(n, 0.0);
+  b.deStart.assign(p.size() + 1, 0);
+  for (int i : b.de) ++b.deStart[i + 1];
+  for (std::size_t i = 0; i < p.size(); ++i) b.deStart[i + 1] += b.deStart[i];
+  b.deLinks.resize(n);
+  std::vector<int> fill(b.deStart.begin(), b.deStart.end() - 1);
+  for (std::size_t k = 0; k < n; ++k) b.deLinks[fill[b.de[k]]++] = int(k);
+  return b;
+}
+
+void computeBondForces(BondLinks& b, const Particles& p, FeModel& fe) {
+  const BondParams& q = b.params;
+  const auto n = std::ptrdiff_t(b.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const FePart& bar = fe.parts[b.part[k]];
+    const Vec3& c = p.position[b.de[k]];
+    int& e = b.element[k];
+    double& xi = b.parameter[k];
+    slide(fe, bar, c, e, xi);
+    // Slip along the bar, P_S -> P_N, over the current element lengths.
+    const int h = b.homeElement[k];
+    double u = (xi * elementLength(fe, e)) - (b.homeParameter[k] * elementLength(fe, h));
+    for (int j = std::min(h, e); j < std::max(h, e); ++j) u += (e > h ? 1.0 : -1.0) * elementLength(fe, j);
+    const Vec3 a = fe.nodes.position[fe.beams.nodes[e][0]];
+    const Vec3 chord = fe.nodes.position[fe.beams.nodes[e][1]] - a;
+    const double length = chord.norm();
+    const Vec3 t = chord / length;
+    const Vec3 offset = c - (a + xi * chord);
+    const double dist = offset.norm();
+    const Vec3 nrm = dist > 1e-12 * length ? Vec3(offset / dist) : Vec3(t.unitOrthogonal());
+    const double A = b.area[k];
+    const double fn = bondNormalForce(q.normalStiffness * A, q.tensileStrength * A, q.compressiveStrength * A,
+                                      dist - b.restDistance[k], b.normal[k]);
+    const double fs = -bondSlipStress(q.envelope, q.slipStiffness, u, b.slip[k]) * A;  // on the DE, along t
+    const Vec3 onDe = -fn * nrm + fs * t;
+    // The bar takes -onDe at P_N by the lever rule, and the pair R_n = -R_m
+    // = (h F_S / L) n that balances the moment of F_S about the axis.
+    const Vec3 pair = (dist * fs / length) * nrm;
+    b.forceOnDe[k] = onDe;
+    b.nodeForce[k] = {-(1 - xi) * onDe - pair, -xi * onDe + pair};
+    b.slipNow[k] = u;
+    b.normalForce[k] = fn;
+  }
+  for (std::ptrdiff_t k = 0; k < n; ++k) {  // in link order: the same sums on any thread count
+    const auto& nodes = fe.beams.nodes[b.element[k]];
+    fe.nodes.force[nodes[0]] += b.nodeForce[k][0];
+    fe.nodes.force[nodes[1]] += b.nodeForce[k][1];
+  }
+}
+
+double bondEnergy(const BondLinks& b) {
+  double e = 0;
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const double A = b.area[k];
+    const double fs = b.slip[k].stress * A;
+    e += 0.5 * b.normalForce[k] * b.normalForce[k] / (b.params.normalStiffness * A) +
+         0.5 * fs * fs / (b.params.slipStiffness * A);
+  }
+  return e;
+}
+
+}  // namespace demix

@@ -1,0 +1,78 @@
+#pragma once
+// Steel-concrete bond links (seed Figs. 17 and 19): each concrete DE whose
+// centre lies within D_int = lambda_a R_a of a rebar's axis, and projects
+// onto it, is tied to the bar by one link, with two points on the bar:
+//  - P_S, the material point where the link was made (an element and a
+//    parameter along it): it moves with the bar;
+//  - P_N, the DE centre's current orthogonal projection: it slides along the
+//    bar, onto the next element under large slip.
+// The normal spring acts along P_N -> DE (Eq. (6)), the tangential one
+// along the bar with the slip u_S from P_S to P_N measured along the bar
+// (Eq. (7)); their laws are in bond_law.hpp. The forces on the bar go to
+// the two nodes of the element under P_N by the lever rule, and a pair of
+// reactions R_m, R_n normal to the bar balances the moment of the
+// tangential force about the axis (Fig. 19b): forces and moments on DE plus
+// bar sum to zero.
+//
+// Link surface: the bar surface pi d L of each element is shared among the
+// links made on it in proportion to their DE's radius, so that a bar's
+// links together stand for its whole bonded surface, and a large DE (which
+// covers more of it) carries more.
+#include <array>
+#include <vector>
+
+#include "demix/coupling/bond_law.hpp"
+#include "demix/core/state_archive.hpp"
+#include "demix/dem/particles.hpp"
+#include "demix/fem/fe_model.hpp"
+
+namespace demix {
+
+struct BondParams {
+  double interactionFactor = 1.5;  ///< lambda_a: links reach D_int = lambda_a R_a from the axis [-]
+  BondSlipEnvelope envelope;       ///< tau(s) [Pa]
+  double slipStiffness = 0;        ///< initial slope of tau(s), unloading and reloading [Pa/m]
+  double normalStiffness = 0;      ///< K_N per unit bond surface [Pa/m]
+  double tensileStrength = 0;      ///< normal stress at which a link breaks in tension [Pa]
+  double compressiveStrength = 0;  ///< normal stress at which it crushes [Pa]
+};
+
+struct BondLinks {
+  BondParams params;
+  // Per link: the DE, the bar (FeModel::parts index), P_S, P_N, constants.
+  std::vector<int> de;
+  std::vector<int> part;
+  std::vector<int> homeElement;        ///< element of P_S
+  std::vector<double> homeParameter;   ///< P_S = (1 - xi) x_m + xi x_n on it [-]
+  std::vector<int> element;            ///< element of P_N (slides)
+  std::vector<double> parameter;       ///< xi of P_N on it [-]
+  std::vector<double> restDistance;    ///< h0 [m]
+  std::vector<double> area;            ///< bar surface it stands for [m^2]
+  std::vector<BondSlipState> slip;
+  std::vector<BondNormalState> normal;
+  // Results of the last update, per link.
+  std::vector<Vec3> forceOnDe;                 ///< [N]
+  std::vector<std::array<Vec3, 2>> nodeForce;  ///< on the nodes of `element` [N]
+  std::vector<double> slipNow, normalForce;    ///< u_S [m], F_N positive in tension [N]
+  /// Per DE, its links in CSR form (increasing link order).
+  std::vector<int> deStart, deLinks;
+
+  std::size_t size() const { return de.size(); }
+  void archive(StateArchive& a);
+};
+
+/// One link per DE and bar (Fig. 17): to the element whose clamped
+/// projection of the DE centre is nearest, within D_int of the axis. A DE
+/// beyond a bar's end (its projection off the end element) gets none; one
+/// in the wedge of a bend, which projects onto neither element, gets one to
+/// the joint. InputError naming the bar if it gets no link.
+BondLinks createBondLinks(const FeModel& fe, const Particles& p, const BondParams& params);
+
+/// Forces of every link at time t: per link in parallel, then the nodes'
+/// shares added to fe.nodes.force in link order.
+void computeBondForces(BondLinks& b, const Particles& p, FeModel& fe);
+
+/// Energy stored in the links' springs [J] (elastic parts).
+double bondEnergy(const BondLinks& b);
+
+}  // namespace demix
