@@ -347,6 +347,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
                  {"fe_nodes", r.feNodes},
                  {"fe_elements", r.feElements},
                  {"fe_contacts", r.feContacts},
+                 {"bond_links", r.bondLinks},
                  {"time_step_limited_by", r.timeStepLimit},
                  {"platens", platens},
                  {"broken_links", r.brokenLinks},

@@ -429,3 +429,31 @@ TEST(Scenario, FemPartsAndTheirMistakes) {
   auto bad = writeScenario("fem_mat.toml", "[loading]\ntest = \"zones\"\nduration = 1\n[[fem.material]]\nname = \"m\"\ndensity = 1\n");
   EXPECT_NE(errorOf([&] { loadScenario(bad.string()); }).find("key 'fem.material[1].young_modulus'"), std::string::npos);
 }
+
+TEST(Scenario, BondSectionGivesTheModelCodeCurveOrSaysWhatIsMissing) {
+  const std::string head =
+      "[loading]\ntest = \"zones\"\nduration = 1e-3\n"
+      "[[fem.material]]\nname = \"steel\"\ndensity = 7800\nyoung_modulus = 210e9\npoisson_ratio = 0.3\n"
+      "[[fem.bar]]\nname = \"rebar\"\nmaterial = \"steel\"\ndiameter = 0.012\nelement_size = 0.01\n"
+      "points = [[0, 0, 0], [0.1, 0, 0]]\n";
+  const std::string bond = "[fem.bond]\ninteraction_factor = 1.8\nfck = 25e6\nclear_rib_spacing = 0.007\n"
+                           "slip_stiffness = 2e11\nnormal_stiffness = 2e11\ntensile_strength = 3e6\n"
+                           "compressive_strength = 60e6\nwithin = [[0, -1, -1], [0.06, 1, 1]]\n";
+  auto p = writeScenario("bond.toml", head + bond);
+  Scenario s = loadScenario(p.string());
+  ASSERT_TRUE(s.fem.bond.has_value());
+  EXPECT_DOUBLE_EQ(s.fem.bond->interactionFactor, 1.8);
+  EXPECT_DOUBLE_EQ(s.fem.bond->fck, 25e6);
+  EXPECT_TRUE(s.fem.bond->confined && s.fem.bond->goodBond);
+  ASSERT_TRUE(s.fem.bond->within.has_value());
+  EXPECT_DOUBLE_EQ(s.fem.bond->within->hi.x(), 0.06);
+  auto missing = writeScenario("nostiff.toml", head + "[fem.bond]\nfck = 25e6\nclear_rib_spacing = 0.007\n");
+  const std::string e = test_support::errorOf([&] { loadScenario(missing.string()); });
+  EXPECT_NE(e.find("key 'fem.bond.slip_stiffness': required"), std::string::npos) << e;
+  auto noLaw = writeScenario("nolaw.toml", head + "[fem.bond]\nslip_stiffness = 2e11\n");
+  const std::string f = test_support::errorOf([&] { loadScenario(noLaw.string()); });
+  EXPECT_NE(f.find("give fck (the fib MC2010 curve) or the envelope's"), std::string::npos) << f;
+  fs::remove(p);
+  fs::remove(missing);
+  fs::remove(noLaw);
+}

@@ -80,6 +80,24 @@ void BondLinks::archive(StateArchive& a) {
   a.array("normal_force", normalForce);
 }
 
+BondParams bondParams(const FeBondSpec& spec) {
+  BondParams b;
+  b.interactionFactor = spec.interactionFactor;
+  if (spec.fck > 0) {
+    b.envelope = BondSlipEnvelope::modelCode2010(spec.fck, spec.confined ? BondConfinement::Confined : BondConfinement::Unconfined,
+                                                 spec.goodBond ? BondCondition::Good : BondCondition::Other,
+                                                 spec.clearRibSpacing);
+  } else {
+    b.envelope = {spec.tauMax, spec.s1, spec.s2, spec.s3, spec.alpha, spec.tauF};
+  }
+  b.slipStiffness = spec.slipStiffness;
+  b.normalStiffness = spec.normalStiffness;
+  b.tensileStrength = spec.tensileStrength;
+  b.compressiveStrength = spec.compressiveStrength;
+  b.within = spec.within;
+  return b;
+}
+
 BondLinks createBondLinks(const FeModel& fe, const Particles& p, const BondParams& params) {
   params.envelope.validate("bond");
   if (!(params.interactionFactor > 0)) throw InputError("bond: the interaction factor lambda_a must be positive");
@@ -95,6 +113,8 @@ BondLinks createBondLinks(const FeModel& fe, const Particles& p, const BondParam
     std::size_t linked = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       const Vec3& c = p.position[i];
+      if (params.within && ((c.array() < params.within->lo.array()).any() || (c.array() > params.within->hi.array()).any()))
+        continue;
       int best = -1;
       double bestDistance = std::numeric_limits<double>::infinity(), bestXi = 0;
       // Candidates: an orthogonal projection onto an element, or a joint whose

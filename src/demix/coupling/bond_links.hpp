@@ -19,12 +19,14 @@
 // links together stand for its whole bonded surface, and a large DE (which
 // covers more of it) carries more.
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "demix/coupling/bond_law.hpp"
 #include "demix/core/state_archive.hpp"
 #include "demix/dem/particles.hpp"
 #include "demix/fem/fe_model.hpp"
+#include "demix/fem/fe_spec.hpp"
 
 namespace demix {
 
@@ -35,7 +37,11 @@ struct BondParams {
   double normalStiffness = 0;      ///< K_N per unit bond surface [Pa/m]
   double tensileStrength = 0;      ///< normal stress at which a link breaks in tension [Pa]
   double compressiveStrength = 0;  ///< normal stress at which it crushes [Pa]
+  std::optional<Box3> within;      ///< only DEs whose centre lies in this box (a sleeve elsewhere) [m]
 };
+
+/// From the scenario's [fem.bond] (fem/fe_spec.hpp).
+BondParams bondParams(const FeBondSpec& spec);
 
 struct BondLinks {
   BondParams params;

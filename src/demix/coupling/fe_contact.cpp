@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "demix/core/error.hpp"
+#include "demix/coupling/bond_links.hpp"
 #include "demix/geometry/cell_grid.hpp"
 
 namespace demix {
@@ -155,6 +156,7 @@ void FeContact::rebuild(const Particles& p, const FeModel& fe) {
   feature_.assign(n, -1);
   weight_.assign(n, {0, 0, 0});
   arm_.assign(n, Vec3::Zero());
+  findBonds();
   deStart_.assign(p.size() + 1, 0);
   for (const Group& g : groups_) ++deStart_[g.de + 1];
   for (std::size_t i = 0; i < p.size(); ++i) deStart_[i + 1] += deStart_[i];
@@ -173,7 +175,9 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
     const double R = p.radius[i];
     Touch best;
     int bestFeature = -1;
-    for (int c = grp.first; c < grp.first + grp.count; ++c) {
+    // A bonded pair touches through its bond's normal spring while that holds.
+    const bool bonded = groupBond_[g] >= 0 && !(*bondState_)[groupBond_[g]].broken;
+    for (int c = grp.first; !bonded && c < grp.first + grp.count; ++c) {
       const Feature& f = features_[candidates_[c]];
       if (f.element >= 0 && fe.beams.broken[f.element]) continue;  // a snapped bar leaves no cylinder behind
       Touch t;
@@ -202,7 +206,7 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
       }
       if (t.overlap > best.overlap) best = t, bestFeature = candidates_[c];
     }
-    if (bestFeature < 0 || best.overlap <= 0) {
+    if (bestFeature < 0 || best.overlap <= 0) {  // apart, or bonded
       shear_[g].setZero();
       force_[g].setZero();
       torque_[g].setZero();
@@ -273,6 +277,32 @@ double FeContact::energy() const {
 
 namespace demix {
 
+void FeContact::setBond(const BondLinks& bond) {
+  bonded_.clear();
+  bondedLink_.clear();
+  std::vector<std::size_t> order(bond.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return std::pair(bond.de[a], bond.part[a]) < std::pair(bond.de[b], bond.part[b]);
+  });
+  for (std::size_t k : order) {
+    bonded_.push_back({bond.de[k], bond.part[k]});
+    bondedLink_.push_back(int(k));
+  }
+  bondState_ = &bond.normal;
+  findBonds();
+}
+
+void FeContact::findBonds() {
+  groupBond_.assign(groups_.size(), -1);
+  if (!bondState_) return;
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    const std::array<int, 2> key{groups_[g].de, groups_[g].part};
+    const auto it = std::lower_bound(bonded_.begin(), bonded_.end(), key);
+    if (it != bonded_.end() && *it == key) groupBond_[g] = bondedLink_[std::size_t(it - bonded_.begin())];
+  }
+}
+
 void FeContact::archive(StateArchive& a) {
   a.expectSize("features", features_.size());
   std::vector<std::array<int, 4>> groups(groups_.size());
@@ -296,6 +326,7 @@ void FeContact::archive(StateArchive& a) {
   a.array("de_at_build", deAtBuild_);
   a.array("fe_at_build", feAtBuild_);
   a.value("rebuilds", rebuilds_);
+  a.array("group_bond", groupBond_);
 }
 
 }  // namespace demix

@@ -27,10 +27,13 @@
 #include <vector>
 
 #include "demix/core/state_archive.hpp"
+#include "demix/coupling/bond_law.hpp"
 #include "demix/dem/particles.hpp"
 #include "demix/fem/fe_model.hpp"
 
 namespace demix {
+
+struct BondLinks;
 
 struct FeContactParams {
   std::vector<double> stiffness;   ///< per DE: normal penalty K [N/m]
@@ -60,6 +63,10 @@ class FeContact {
   double energy() const;   ///< stored in the penalty springs [J]
   double maxOverlap() const;  ///< of the acting contacts [m]
   long rebuilds() const { return rebuilds_; }
+  /// A DE bonded to a bar (bond_links.hpp) does not touch that bar while
+  /// its bond's normal spring holds: that spring is its contact. Once the
+  /// link has broken, contact acts again. `bond` must outlive this.
+  void setBond(const BondLinks& bond);
   /// The candidate list and every contact's history, for checkpoints.
   void archive(StateArchive& a);
 
@@ -90,6 +97,11 @@ class FeContact {
   std::vector<std::array<double, 3>> weight_;  // barycentric weights of the contact point
   std::vector<Vec3> arm_;            // bars: from the axis to the contact point
   std::vector<Vec3> deAtBuild_, feAtBuild_;
+  std::vector<std::array<int, 2>> bonded_;  // (DE, part) pairs with a bond link, sorted
+  std::vector<int> bondedLink_;             // their link
+  const std::vector<BondNormalState>* bondState_ = nullptr;
+  std::vector<int> groupBond_;              // per group: its bond link, or -1
+  void findBonds();
   long rebuilds_ = 0;
 };
 

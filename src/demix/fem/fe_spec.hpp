@@ -55,6 +55,20 @@ struct FeProbeSpec {
   std::optional<Vec3> at;
 };
 
+/// [fem.bond]: steel-concrete bond links on the bars (coupling/bond_links.hpp).
+struct FeBondSpec {
+  double interactionFactor = 1.5;  ///< lambda_a [-]
+  /// The bond-slip envelope: fib MC2010 from fck (> 0), or given point by point.
+  double fck = 0;                  ///< [Pa]
+  bool confined = true, goodBond = true;
+  double clearRibSpacing = 0;      ///< s3 of the confined curve [m]
+  double tauMax = 0, s1 = 0, s2 = 0, s3 = 0, alpha = 0.4, tauF = 0;  ///< [Pa], [m], [-], [Pa]
+  double slipStiffness = 0;        ///< [Pa/m]
+  double normalStiffness = 0;      ///< [Pa/m]
+  double tensileStrength = 0, compressiveStrength = 0;  ///< of the normal spring [Pa]
+  std::optional<Box3> within;      ///< only DEs whose centre lies in this box (the bonded length) [m]
+};
+
 struct FemSection {
   std::vector<FeMaterial> materials;
   std::vector<FeBarSpec> bars;
@@ -62,6 +76,7 @@ struct FemSection {
   std::vector<FeDriveSpec> drives;
   std::vector<FeTieSpec> ties;
   std::vector<FeProbeSpec> probes;
+  std::optional<FeBondSpec> bond;
   double damping = 0;                         ///< mass-proportional on FE nodes [1/s]
   std::optional<double> contactFrictionAngle;  ///< DE-FE [rad]; default: material.contact_friction_angle
   bool empty() const { return bars.empty() && solids.empty(); }

@@ -47,6 +47,7 @@ void Model::attachFem(FeModel fe, const MicroMacroParams& m, double tanFriction)
 void Model::attachBond(const BondParams& params) {
   if (!s_.fe) throw InputError("bond links need FE bars: attach the FE model first");
   s_.bond = std::make_unique<BondLinks>(createBondLinks(*s_.fe, s_.particles, params));
+  if (s_.feContact) s_.feContact->setBond(*s_.bond);
 }
 
 void Model::enableContacts(const ContactParams& params) {

@@ -9,6 +9,7 @@
 #include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
 #include "demix/coupling/fe_contact.hpp"
+#include "demix/coupling/bond_links.hpp"
 #include "demix/coupling/fe_setup.hpp"
 
 namespace demix {
@@ -54,6 +55,8 @@ ZoneModel buildZoneModel(const Assembly& sample, const MicroMacroParams& materia
   for (const auto& w : L.platens) solver.addPlaten(w, material);
   solver.setGravity(L.gravity);
   if (fe) solver.attachFem(std::move(*fe), material, std::tan(L.feFrictionAngle));
+  if (L.fem.bond) solver.attachBond(bondParams(*L.fem.bond));
+  if (const BondLinks* b = solver.bond()) r.bondLinks = b->size();
   const TimeStepChoice step = solver.decideTimeStep(c.timeStep, c.timeStepSafety);
   r.timeStep = step.timeStep;
   r.timeStepLimit = step.critical.limitedBy;

@@ -36,6 +36,7 @@ struct ZoneRunResult {
   };
   std::vector<Drive> drives;                  ///< FE drives
   std::size_t feNodes = 0, feElements = 0, feContacts = 0;  ///< contacts acting at the end
+  std::size_t bondLinks = 0;                  ///< steel-concrete links
 };
 
 /// What a zone run loads the sample with.

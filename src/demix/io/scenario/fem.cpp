@@ -150,10 +150,41 @@ void readFem(const Input& in, Scenario& s) {
     if (z.has("at")) p.at = z.vec3("at", Vec3::Zero());
     fem.probes.push_back(p);
   });
+  if (r.has("fem.bond")) {
+    r.markSection("fem.bond");
+    FeBondSpec b;
+    const std::string k = "fem.bond.";
+    b.interactionFactor = r.number(k + "interaction_factor", 1.5, 0, 100, true);
+    b.fck = r.number(k + "fck", 0, 0, kInf);
+    if (b.fck > 0) {
+      b.confined = r.string(k + "confinement", "confined", {"confined", "unconfined"}) == "confined";
+      b.goodBond = r.string(k + "condition", "good", {"good", "other"}) == "good";
+      b.clearRibSpacing = r.number(k + "clear_rib_spacing", b.confined ? 0 : 1e-2, 0, 1, true);
+    } else {
+      for (const char* key : {"tau_max", "s1", "s2", "s3", "tau_f"})
+        if (!r.has(k + key))
+          r.fail(root.at_path("fem.bond").node(), k + key,
+                 "give fck (the fib MC2010 curve) or the envelope's tau_max, s1, s2, s3, tau_f");
+      b.tauMax = r.number(k + "tau_max", 0, 0, kInf, true);
+      b.s1 = r.number(k + "s1", 0, 0, 1, true);
+      b.s2 = r.number(k + "s2", 0, 0, 1, true);
+      b.s3 = r.number(k + "s3", 0, 0, 1, true);
+      b.alpha = r.number(k + "alpha", 0.4, 0, 1, true);
+      b.tauF = r.number(k + "tau_f", 0, 0, kInf);
+    }
+    for (const char* key : {"slip_stiffness", "normal_stiffness", "tensile_strength", "compressive_strength"})
+      if (!r.has(k + key))
+        r.fail(root.at_path("fem.bond").node(), k + key, "required: [Pa/m] for the stiffnesses, [Pa] for the strengths");
+    b.slipStiffness = r.number(k + "slip_stiffness", 0, 0, kInf, true);
+    b.normalStiffness = r.number(k + "normal_stiffness", 0, 0, kInf, true);
+    b.tensileStrength = r.number(k + "tensile_strength", 0, 0, kInf);
+    b.compressiveStrength = r.number(k + "compressive_strength", 0, 0, kInf, true);
+    b.within = r.box(k + "within");
+    if (fem.bars.empty()) r.fail(root.at_path("fem.bond").node(), "fem.bond", "bond links need a [[fem.bar]]");
+    fem.bond = b;
+  }
   if (!fem.empty() && L.test != LoadingTest::Zones)
     r.fail(root.at_path("fem").node(), "fem", "FE parts are used with loading.test = \"zones\"");
-
-  // Whether a zone, platen or FE drive list has one called `name`.
 
   // A press stops at failure: [loading] stop_after_peak, watching stop_force.
   L.stopAfterPeak = r.number("loading.stop_after_peak", 0, 0, 1, true, true);

@@ -108,26 +108,7 @@ void readLoading(const Input& in, Scenario& s) {
         z.fail(el.as_table()->get("force_until"), "force_until", "force_until ends a zone's force control: give its force too");
       if (!z.has("force") && z.has("stroke"))
         z.fail(el.as_table()->get("stroke"), "stroke", "end stops limit a force-driven zone: give its force too");
-      if (const toml::node* wn = el.as_table()->get("within")) {
-        z.markUsed("within");
-        const toml::array* w = wn->as_array();
-        auto corner = [&](std::size_t k) -> std::optional<Vec3> {
-          if (!w || w->size() != 2 || !(*w)[k].as_array() || (*w)[k].as_array()->size() != 3) return std::nullopt;
-          Vec3 v;
-          for (int a = 0; a < 3; ++a) {
-            auto x = (*(*w)[k].as_array())[a].value<double>();
-            if (!x || !std::isfinite(*x)) return std::nullopt;
-            v[a] = *x;
-          }
-          return v;
-        };
-        auto lo = corner(0), hi = corner(1);
-        if (!lo || !hi) z.fail(wn, "within", "expected a box [[xmin, ymin, zmin], [xmax, ymax, zmax]] of finite numbers [m]");
-        Box3 b;
-        b.lo = *lo;
-        b.hi = *hi;
-        spec.within = b;
-      }
+      spec.within = z.box("within");
       z.rejectUnknown();
       L.zones.push_back(spec);
     }

@@ -77,6 +77,29 @@ class Reader {
     return s->get();
   }
 
+  /// A box [[xmin, ymin, zmin], [xmax, ymax, zmax]] [m], or nullopt if absent.
+  std::optional<Box3> box(const std::string& key) {
+    const toml::node* n = take(key);
+    if (!n) return std::nullopt;
+    const toml::array* w = n->as_array();
+    auto corner = [&](std::size_t k) -> std::optional<Vec3> {
+      if (!w || w->size() != 2 || !(*w)[k].as_array() || (*w)[k].as_array()->size() != 3) return std::nullopt;
+      Vec3 v;
+      for (int a = 0; a < 3; ++a) {
+        auto x = (*(*w)[k].as_array())[a].value<double>();
+        if (!x || !std::isfinite(*x)) return std::nullopt;
+        v[a] = *x;
+      }
+      return v;
+    };
+    const auto lo = corner(0), hi = corner(1);
+    if (!lo || !hi) fail(n, key, "expected a box [[xmin, ymin, zmin], [xmax, ymax, zmax]] of finite numbers [m]");
+    Box3 b;
+    b.lo = *lo;
+    b.hi = *hi;
+    return b;
+  }
+
   Vec3 positiveVec3(const std::string& key, const Vec3& def) {
     if (!has(key)) return def;
     const Vec3 v = vec3(key, def);
