@@ -76,7 +76,26 @@ FeContact::FeContact(const FeModel& fe, const Particles& p, FeContactParams para
       for (const auto& f : part.faces) features_.push_back({int(k), 3, f, 0.0, lightest(f.data(), 3), -1});
     }
   }
+  findEmbedded(p, fe);
   update(p, fe, true);
+}
+
+void FeContact::findEmbedded(const Particles& p, const FeModel& fe) {
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t k = 0; k < fe.parts.size(); ++k) {
+      const FePart& bar = fe.parts[k];
+      if (bar.kind != FePart::Kind::Bar) continue;
+      double deepest = 0;
+      for (int e = bar.firstElement; e < bar.firstElement + bar.elementCount; ++e) {
+        const Vec3 a = fe.nodes.position[fe.beams.nodes[e][0]], ab = fe.nodes.position[fe.beams.nodes[e][1]] - a;
+        const double s = std::clamp((p.position[i] - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+        deepest = std::max(deepest, p.radius[i] + bar.radius - (p.position[i] - (a + s * ab)).norm());
+      }
+      if (deepest > 0) {
+        embedded_.push_back({int(i), int(k)});
+        embeddedOverlap_.push_back(deepest);
+      }
+    }
 }
 
 void FeContact::update(const Particles& p, const FeModel& fe, bool force) {
@@ -157,6 +176,12 @@ void FeContact::rebuild(const Particles& p, const FeModel& fe) {
   weight_.assign(n, {0, 0, 0});
   arm_.assign(n, Vec3::Zero());
   findBonds();
+  groupOffset_.assign(groups_.size(), 0.0);
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    const std::array<int, 2> key{groups_[g].de, groups_[g].part};
+    const auto it = std::lower_bound(embedded_.begin(), embedded_.end(), key);
+    if (it != embedded_.end() && *it == key) groupOffset_[g] = embeddedOverlap_[std::size_t(it - embedded_.begin())];
+  }
   deStart_.assign(p.size() + 1, 0);
   for (const Group& g : groups_) ++deStart_[g.de + 1];
   for (std::size_t i = 0; i < p.size(); ++i) deStart_[i + 1] += deStart_[i];
@@ -188,7 +213,7 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
         const double dist = d.norm();
         if (dist < 1e-300) continue;
         t.normal = d / dist;
-        t.overlap = R + f.radius - dist;
+        t.overlap = R + f.radius - dist - groupOffset_[g];
         t.weight = {1 - s, s, 0};
         t.arm = f.radius * t.normal;
       } else {
@@ -327,6 +352,7 @@ void FeContact::archive(StateArchive& a) {
   a.array("fe_at_build", feAtBuild_);
   a.value("rebuilds", rebuilds_);
   a.array("group_bond", groupBond_);
+  a.array("group_offset", groupOffset_);
 }
 
 }  // namespace demix

@@ -23,6 +23,11 @@
 //
 // Candidates come from a cell grid over the FE features, with a skin: the
 // list is rebuilt only when DEs and FE nodes together moved more than it.
+//
+// DEs embedded in a bar at the start (the padding fills the concrete
+// without a hole for the rebars, so DEs lie across them) touch it only by
+// what they overlap beyond their initial overlap: the bar's volume is
+// concrete's too, and pushing those DEs out would blow the model apart.
 #include <array>
 #include <vector>
 
@@ -101,6 +106,10 @@ class FeContact {
   std::vector<int> bondedLink_;             // their link
   const std::vector<BondNormalState>* bondState_ = nullptr;
   std::vector<int> groupBond_;              // per group: its bond link, or -1
+  std::vector<std::array<int, 2>> embedded_;  // (DE, bar part) pairs overlapping at the start, sorted
+  std::vector<double> embeddedOverlap_;       // their initial overlap [m]
+  std::vector<double> groupOffset_;           // per group: the initial overlap its bar contact starts from [m]
+  void findEmbedded(const Particles& p, const FeModel& fe);
   void findBonds();
   long rebuilds_ = 0;
 };

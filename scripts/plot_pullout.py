@@ -1,0 +1,64 @@
+#!/usr/bin/env python3
+"""Mean bond stress against free-end slip of a pull-out run, over the fib
+MC2010 curve it was given.
+
+    plot_pullout.py RESULT_DIR [--diameter 0.012] [--bonded 0.06] [--fck 25e6] [--s3 0.007]
+
+Reads RESULT_DIR/series.csv (columns pull_fy and free_end_uy), writes
+RESULT_DIR/bond-slip.png and prints tau_max and the slip at the peak."""
+import argparse
+import csv
+import math
+import pathlib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+
+def mc2010(s, tau_max, s1, s2, s3, tau_f, alpha=0.4):
+    s = abs(s)
+    if s <= s1:
+        return tau_max * (s / s1) ** alpha
+    if s <= s2:
+        return tau_max
+    if s <= s3:
+        return tau_max - (tau_max - tau_f) * (s - s2) / (s3 - s2)
+    return tau_f
+
+
+def main():
+    a = argparse.ArgumentParser()
+    a.add_argument("dir")
+    a.add_argument("--diameter", type=float, default=0.012)
+    a.add_argument("--bonded", type=float, default=0.06)
+    a.add_argument("--fck", type=float, default=25e6)
+    a.add_argument("--s3", type=float, default=0.007)
+    args = a.parse_args()
+    d = pathlib.Path(args.dir)
+    with open(d / "series.csv") as f:
+        rows = list(csv.DictReader(f))
+    surface = math.pi * args.diameter * args.bonded
+    slip = [abs(float(r["free_end_uy"])) for r in rows]
+    tau = [abs(float(r["pull_fy"])) / surface for r in rows]
+    tau_max = 2.5 * math.sqrt(args.fck / 1e6) * 1e6
+    law = [mc2010(s, tau_max, 1e-3, 2e-3, args.s3, 0.4 * tau_max) for s in slip]
+    k = max(range(len(tau)), key=lambda i: tau[i])
+    print(f"tau_max = {tau[k] / 1e6:.2f} MPa at a free-end slip of {slip[k] * 1e3:.3f} mm "
+          f"(MC2010: {tau_max / 1e6:.2f} MPa from 1 to 2 mm)")
+    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    ax.plot([s * 1e3 for s in slip], [t / 1e6 for t in tau], label="demix: F / (pi phi l_b)")
+    grid = [i * max(slip + [args.s3 * 1.2]) / 200 for i in range(201)]
+    ax.plot([s * 1e3 for s in grid], [mc2010(s, tau_max, 1e-3, 2e-3, args.s3, 0.4 * tau_max) / 1e6 for s in grid],
+            "--", label="fib MC2010, confined, good bond")
+    ax.set_xlabel("free-end slip [mm]")
+    ax.set_ylabel("mean bond stress [MPa]")
+    ax.legend()
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(d / "bond-slip.png", dpi=150)
+
+
+if __name__ == "__main__":
+    main()
