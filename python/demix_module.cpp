@@ -12,6 +12,7 @@
 
 #include "demix/analysis/fragments.hpp"
 #include "demix/calibration/elastic_calibration.hpp"
+#include "demix/calibration/stage_setup.hpp"
 #include "demix/calibration/strength_calibration.hpp"
 #include "demix/core/error.hpp"
 #include "demix/fem/fe_model.hpp"
@@ -260,24 +261,15 @@ PYBIND11_MODULE(demix, mod) {
 
   mod.def("calibrate_elastic", [](const PyScenario& ps, double maxMemoryGiB) {
         const Scenario& s = ps.scenario;
+        const ElasticStage stage = elasticStage(s);
         DemControls controls = demControls(s);
         controls.frames = 0;
-        controls.fracture.reset();
-        Scenario forTest = s;
-        if (forTest.loading.test == LoadingTest::None) forTest.loading.test = LoadingTest::Compression;
-        const LabTestSpec spec = labTestSpec(forTest);
-        ElasticTargets targets;
-        if (!s.material.youngModulus || !s.material.poissonRatio)
-          throw InputError(s.path + ": material.young_modulus and material.poisson_ratio are the targets");
-        targets.youngModulus = *s.material.youngModulus;
-        targets.poissonRatio = *s.material.poissonRatio;
-        targets.tolerance = s.calibration.tolerance;
-        targets.maxIterations = s.calibration.maxIterations;
+        controls.fracture.reset();  // the elastic stage stays elastic
         TetMesh mesh;
         nlohmann::json info;
         const Assembly a = obtainAssembly(s, maxMemoryGiB, mesh, info);
         py::gil_scoped_release nogil;
-        const ElasticCalibration c = calibrateElastic(a, targets, spec, controls);
+        const ElasticCalibration c = calibrateElastic(a, stage.targets, stage.test, controls);
         py::gil_scoped_acquire gil;
         py::dict d;
         d["alpha"] = c.params.alpha;
@@ -297,12 +289,7 @@ PYBIND11_MODULE(demix, mod) {
         DemControls controls = demControls(s);
         controls.frames = 0;
         if (!controls.fracture) throw InputError(s.path + ": the strength stage needs material.tensile_strength and the concrete law");
-        Scenario forTest = s;
-        if (forTest.loading.test == LoadingTest::None) forTest.loading.test = LoadingTest::Compression;
-        LabTestSpec spec = labTestSpec(forTest);
-        spec.strain = -s.calibration.strengthStrain;
-        spec.transits = s.calibration.strengthTransits;
-        spec.stopAfterPeak = 0.7;
+        const LabTestSpec spec = strengthStageTest(s, elasticStage(s).test);
         TetMesh mesh;
         nlohmann::json info;
         const Assembly a = obtainAssembly(s, maxMemoryGiB, mesh, info);

@@ -3,6 +3,7 @@ add_library(demix
   demix/analysis/fragments.cpp
   demix/analysis/strain_fit.cpp
   demix/calibration/elastic_calibration.cpp
+  demix/calibration/stage_setup.cpp
   demix/calibration/strength_calibration.cpp
   demix/calibration/tensile_calibration.cpp
   demix/core/child_process.cpp

@@ -16,6 +16,7 @@
 #include "demix/calibration/tensile_calibration.hpp"
 #include "demix/core/progress.hpp"
 #include "demix/core/error.hpp"
+#include "demix/calibration/stage_setup.hpp"
 #include "demix/io/calibration_file.hpp"
 #include "demix/io/output_dir.hpp"
 #include "demix/io/summary.hpp"
@@ -190,33 +191,19 @@ int calibrateNotched(const Scenario& s, const CommonArgs& args) {
   return 0;
 }
 
-// C0 belongs to the T and xi it was identified with, as xi does to its T:
-// the file carries them, so that a scenario using it gets all three.
-
 }  // namespace
 
 int calibrate(const CommonArgs& args) {
   Scenario s = scenarioOf(args);
   if (s.calibration.tensileStrength > 0) return calibrateBrazilian(s, args);
   if (s.loading.test == LoadingTest::Zones && s.calibration.fractureEnergy > 0) return calibrateNotched(s, args);
-  if (!s.material.youngModulus || !s.material.poissonRatio)
-    throw InputError(s.path + ": keys 'material.young_modulus' and 'material.poisson_ratio' are the calibration targets");
+  const ElasticStage stage = elasticStage(s);
   DemControls controls = demControls(s);
   controls.frames = 0;
   const DemControls withFracture = controls;
   controls.fracture.reset();  // the elastic stage stays elastic
-  Scenario forTest = s;
-  if (forTest.loading.test == LoadingTest::None) forTest.loading.test = LoadingTest::Compression;
-  if (forTest.loading.test == LoadingTest::Shear || forTest.loading.test == LoadingTest::Zones)
-    throw InputError(s.path + ": key 'loading.test': alpha, beta, gamma are identified in a uniaxial test (compression "
-                     "or tension); a zones scenario identifies xi (calibration.fracture_energy, crack_area, pull) or T "
-                     "(calibration.tensile_strength, press)");
-  LabTestSpec spec = labTestSpec(forTest);
-  ElasticTargets targets;
-  targets.youngModulus = *s.material.youngModulus;
-  targets.poissonRatio = *s.material.poissonRatio;
-  targets.tolerance = s.calibration.tolerance;
-  targets.maxIterations = s.calibration.maxIterations;
+  const LabTestSpec& spec = stage.test;
+  const ElasticTargets& targets = stage.targets;
 
   OutputDir out(outputDirectory(s, args), "calibrate", args.scenario);
   TetMesh mesh;
@@ -278,10 +265,7 @@ int calibrate(const CommonArgs& args) {
   // Strength stage: C0 for the target compressive strength, with that xi.
   std::optional<StrengthCalibration> strength;
   if (s.calibration.compressiveStrength > 0) {
-    LabTestSpec comp = spec;
-    comp.strain = -s.calibration.strengthStrain;
-    comp.transits = s.calibration.strengthTransits;
-    comp.stopAfterPeak = 0.7;
+    const LabTestSpec comp = strengthStageTest(s, spec);
     strength = calibrateCohesion(a, c.params, comp, strengthControls, s.calibration.compressiveStrength,
                                  s.calibration.strengthTolerance, s.calibration.maxIterations,
                                  [&](const StrengthStep& st) {

@@ -60,14 +60,22 @@ class RunOutputs {
         stage_(std::move(stage)) {
     if (s.output.vtk && controls.frames > 0) series_ = std::make_unique<PvdSeries>(dir.file(""), "dem");
   }
-  /// What a checkpoint keeps of the outputs: the series' length and the frames.
+  /// What a checkpoint keeps of the outputs: the series' length and the
+  /// frames. Loading cuts series.csv back to that length (rows written
+  /// after the checkpoint, by a run that went on and died) and appends.
   void archive(StateArchive& a) {
+    const fs::path series = dir.file("series.csv");
     long bytes = 0;
     if (!a.loading()) {
       csv.flush();
-      bytes = long(std::filesystem::file_size(dir.file("series.csv")));
+      bytes = long(fs::file_size(series));
     }
     a.value("series_bytes", bytes);
+    if (a.loading()) {
+      std::error_code ec;
+      fs::resize_file(series, std::uintmax_t(bytes), ec);
+      if (ec) throw InputError(series.string() + ": cannot go on with the series (" + ec.message() + ")");
+    }
     if (series_) series_->archive(a);
   }
 
@@ -217,15 +225,8 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
     checkSameScenario(args, saved);
     const fs::path staging = fs::absolute(args.restart).parent_path();
     OutputDir dir = OutputDir::resume(staging, saved.runId);
-    long bytes = 0;
-    readCheckpoint(args.restart, [&](StateArchive& a) {
-      ArchiveGroup g(a, "output");
-      a.value("series_bytes", bytes);
-    });
     std::error_code ec;
     fs::remove(dir.file("checkpoint.h5.tmp"), ec);  // a checkpoint the run did not finish writing
-    fs::resize_file(dir.file("series.csv"), std::uintmax_t(bytes), ec);
-    if (ec) throw InputError(dir.file("series.csv").string() + ": cannot go on with the series (" + ec.message() + ")");
     outputs = std::make_unique<RunOutputs>(std::move(dir), s, controls, "zones", true);
     readCheckpoint(args.restart, [&](StateArchive& a) {
       ArchiveGroup g(a, "output");
@@ -255,7 +256,8 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
         }
         {
           ArchiveGroup g(ar, "run");
-          const_cast<RunCounters&>(c).archive(ar);
+          RunCounters saved = c;  // archive() also loads, so it takes its own copy to save
+          saved.archive(ar);
         }
         ArchiveGroup g(ar, "output");
         out.archive(ar);

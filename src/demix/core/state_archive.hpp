@@ -102,8 +102,7 @@ class StateArchive {
   }
   /// A size the loaded arrays must agree with (the store was rebuilt from the scenario).
   void expectSize(const char* name, std::size_t n) {
-    std::size_t m = n;
-    long stored = long(m);
+    long stored = long(n);
     value(name, stored);
     if (loading() && std::size_t(stored) != n)
       fail(name, "holds " + std::to_string(stored) + " entries, the scenario builds " + std::to_string(n));
