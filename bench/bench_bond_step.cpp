@@ -61,7 +61,7 @@ void step(benchmark::State& state) {
     b.slipStiffness = b.normalStiffness = 2e11;
     b.tensileStrength = 3e6;
     b.compressiveStrength = 60e6;
-    m.attachBond(b);
+    m.attachBond({b});
   }
   m.decideTimeStep(0, 0.5);
   m.run(20);  // warm up

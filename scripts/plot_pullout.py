@@ -5,7 +5,9 @@ MC2010 curve it was given.
     plot_pullout.py RESULT_DIR [--diameter 0.012] [--bonded 0.06] [--fck 25e6] [--s3 0.007]
 
 Reads RESULT_DIR/series.csv (columns pull_fy and free_end_uy), writes
-RESULT_DIR/bond-slip.png and prints tau_max and the slip at the peak."""
+RESULT_DIR-bond-slip.png, beside the folder (demix replaces its own result
+folder on a rerun, never one holding files it did not write), and prints
+tau_max and the slip at the peak."""
 import argparse
 import csv
 import math
@@ -57,7 +59,7 @@ def main():
     ax.legend()
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(d / "bond-slip.png", dpi=150)
+    fig.savefig(d.parent / (d.name + "-bond-slip.png"), dpi=150)
 
 
 if __name__ == "__main__":

@@ -1,7 +1,9 @@
 # libdemix: one library, folders are layers (see docs/architecture.md).
 add_library(demix
+  demix/analysis/bar_gauges.cpp
   demix/analysis/fragments.cpp
   demix/analysis/strain_fit.cpp
+  demix/calibration/bond_calibration.cpp
   demix/calibration/elastic_calibration.cpp
   demix/calibration/stage_setup.cpp
   demix/calibration/strength_calibration.cpp
@@ -36,6 +38,7 @@ add_library(demix
   demix/model/forces/gravity.cpp
   demix/model/forces/platens.cpp
   demix/model/forces/table.cpp
+  demix/solver/bond_report.cpp
   demix/solver/lab_test.cpp
   demix/solver/scenario_setup.cpp
   demix/solver/time_loop.cpp

@@ -7,6 +7,9 @@
 #include <sys/wait.h>
 #include <fcntl.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -88,5 +91,31 @@ class CliTest : public ::testing::Test {
 
   std::filesystem::path dir_;
 };
+
+/// Columns of a CSV file with a header (series.csv) by name, as numbers;
+/// a name the header lacks fails the test.
+inline std::vector<std::vector<double>> csvColumns(const std::filesystem::path& file,
+                                                   const std::vector<std::string>& names) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream h(line);
+  for (std::string c; std::getline(h, c, ',');) header.push_back(c);
+  std::vector<std::size_t> at;
+  for (const auto& n : names) {
+    at.push_back(std::size_t(std::find(header.begin(), header.end(), n) - header.begin()));
+    EXPECT_LT(at.back(), header.size()) << file << " has no column " << n;
+  }
+  std::vector<std::vector<double>> out(names.size());
+  while (std::getline(in, line)) {
+    std::vector<std::string> row;
+    std::stringstream r(line);
+    for (std::string c; std::getline(r, c, ',');) row.push_back(c);
+    for (std::size_t k = 0; k < names.size(); ++k)
+      out[k].push_back(at[k] < row.size() ? std::strtod(row[at[k]].c_str(), nullptr) : NAN);
+  }
+  return out;
+}
 
 }  // namespace demix::test_support

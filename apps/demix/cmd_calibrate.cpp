@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "demix/calibration/bond_calibration.hpp"
 #include "demix/calibration/elastic_calibration.hpp"
 #include "demix/calibration/strength_calibration.hpp"
 #include "demix/calibration/tensile_calibration.hpp"
@@ -191,10 +192,84 @@ int calibrateNotched(const Scenario& s, const CommonArgs& args) {
   return 0;
 }
 
+// The pull-out stage: lambda_a (and the slip stiffness) of the pulled bar's
+// bond law, among the candidates, for the least curve error.
+int calibratePullOut(const Scenario& s, const CommonArgs& args) {
+  const CalibrationSection& cal = s.calibration;
+  ZoneStage z(s, args, "pull-out",
+              "test,interaction_factor,slip_stiffness,bond_links,peak_bond_stress,slip_at_peak,curve_error,steps");
+  PullOutTest test{zoneLoading(s, z.controls), cal.pullDrive, cal.freeEnd, 0, cal.bondedLength};
+  const std::size_t law = pulledBarLaw(test);
+  for (const auto& d : s.fem.drives)
+    if (d.name == cal.pullDrive)
+      for (const auto& b : s.fem.bars)
+        if (b.name == d.part) test.diameter = b.diameter;
+  const FeBondSpec& given = s.fem.bonds[law];
+  const std::vector<double> stiffnesses = cal.slipStiffnesses.empty() ? std::vector<double>{given.slipStiffness}
+                                                                       : cal.slipStiffnesses;
+  auto curves = fmt::output_file(z.out.file("pullout_curves.csv").string());
+  curves.print("test,interaction_factor,slip_stiffness,free_end_slip,mean_bond_stress\n");
+  auto onStep = [&](const PullOutStep& st) {
+    z.testDone();
+    const std::size_t k = z.history.size() + 1;
+    fmt::print(stderr, "demix: pull-out with lambda_a = {:.3g}, K_s = {:.3g} Pa/m ({} bond links) -> tau_max = {:.4g} Pa "
+               "at {:.3g} mm, curve error {:.4f} ({} steps)\n", st.interactionFactor, st.slipStiffness, st.bondLinks,
+               st.peakStress, 1e3 * st.slipAtPeak, st.error, st.steps);
+    z.csv.print("{},{:.9g},{:.9g},{},{:.9g},{:.9g},{:.9g},{}\n", k, st.interactionFactor, st.slipStiffness, st.bondLinks,
+                st.peakStress, st.slipAtPeak, st.error, st.steps);
+    for (std::size_t j = 0; j < st.curve.slip.size(); ++j)
+      curves.print("{},{:.9g},{:.9g},{:.9g},{:.9g}\n", k, st.interactionFactor, st.slipStiffness, st.curve.slip[j],
+                   st.curve.stress[j]);
+    z.history.push_back({{"interaction_factor", st.interactionFactor}, {"slip_stiffness", st.slipStiffness},
+                         {"bond_links", st.bondLinks}, {"peak_bond_stress", st.peakStress},
+                         {"slip_at_peak", st.slipAtPeak}, {"curve_error", st.error}});
+  };
+  BondCalibration b;
+  try {
+    b = calibrateBond(z.sample, z.material, test, z.controls, cal.interactionFactors, stiffnesses, z.meshOrNull(), onStep,
+                      z.hooks);
+  } catch (const InputError& e) {  // a pull-out too short for the curve error: say which file to change
+    throw InputError(s.path + ": " + e.what());
+  }
+  z.csv.close();
+  curves.close();
+  CalibrationFile file;
+  file.heading = "demix calibration of the bond links of a " + fmt::format("{:g}", 1e3 * test.diameter) +
+                 " mm bar, on the pull-out below: lambda_a and the\nslip stiffness of least curve error (RMS of the "
+                 "bond stress over slips 0 to s3, over tau_max).\nUse it with\n  [fem.bond]\n  calibration = "
+                 "\"calibration.toml\"\nfor bars of that diameter in this concrete; [material] is the concrete it "
+                 "was identified in.";
+  file.material = elasticEntries(z.material);
+  if (const auto& f = z.controls.fracture)
+    file.material.insert(file.material.end(), {{"tensile_strength", f->tensileStrength, "the concrete's"},
+                                               {"cohesion", f->cohesion, ""},
+                                               {"softening", f->softening, ""}});
+  file.tables = {{"lambda_a and the slip stiffness: they replace those of the [fem.bond] law that reads this file.",
+                  "bond",
+                  {{"interaction_factor", b.interactionFactor, "identified"},
+                   {"slip_stiffness", b.slipStiffness, "identified [Pa/m]"},
+                   {"diameter", test.diameter, "[m]: the bar it belongs to"},
+                   {"curve_error", b.error, ""},
+                   {"bonded_length", test.bondedLength, ""},
+                   {"scenario", args.scenario, ""},
+                   {"tests", long(b.history.size()), ""}}}};
+  file.packing = calibrationPacking(s);
+  writeCalibrationFile(z.out.file("calibration.toml"), file);
+  z.commit(s, args, "pull-out",
+           {{"interaction_factor", b.interactionFactor},
+            {"slip_stiffness", b.slipStiffness},
+            {"curve_error", b.error},
+            {"files", {"calibration.toml", "calibration.csv", "pullout_curves.csv"}}});
+  fmt::print(stderr, "demix: lambda_a = {:.3g}, K_s = {:.3g} Pa/m: curve error {:.4f}\ndemix: results in {}/\n",
+             b.interactionFactor, b.slipStiffness, b.error, z.out.finalPath().string());
+  return 0;
+}
+
 }  // namespace
 
 int calibrate(const CommonArgs& args) {
   Scenario s = scenarioOf(args);
+  if (!s.calibration.interactionFactors.empty()) return calibratePullOut(s, args);
   if (s.calibration.tensileStrength > 0) return calibrateBrazilian(s, args);
   if (s.loading.test == LoadingTest::Zones && s.calibration.fractureEnergy > 0) return calibrateNotched(s, args);
   const ElasticStage stage = elasticStage(s);

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <memory>
 #include <numbers>
+#include <optional>
+#include <set>
 
 #include "commands.hpp"
 #include "common.hpp"
@@ -22,6 +24,7 @@
 #include "demix/io/output_dir.hpp"
 #include "demix/io/summary.hpp"
 #include "demix/io/vtk_series.hpp"
+#include "demix/solver/bond_report.hpp"
 #include "demix/solver/zone_run.hpp"
 
 namespace demix::cli {
@@ -59,31 +62,49 @@ class RunOutputs {
                    : fmt::output_file(dir.file("series.csv").string())),
         stage_(std::move(stage)) {
     if (s.output.vtk && controls.frames > 0) series_ = std::make_unique<PvdSeries>(dir.file(""), "dem");
+    if (!s.fem.bonds.empty()) {
+      bool everyBar = false;  // a law that names no bar
+      std::set<std::string> named;
+      for (const auto& b : s.fem.bonds) {
+        everyBar |= b.bars.empty();
+        named.insert(b.bars.begin(), b.bars.end());
+      }
+      std::vector<std::string> bars;  // in part order
+      for (const auto& b : s.fem.bars)
+        if (everyBar || named.count(b.name)) bars.push_back(b.name);
+      bond = std::make_unique<BondReport>(std::move(bars));
+      profile_.open(dir.file("bar_profile.csv"), append ? std::ios::app : std::ios::trunc);
+      if (!profile_) throw FileError(dir.file("bar_profile.csv").string() + ": cannot write");
+      profileHeader_ = !append;
+    }
   }
-  /// What a checkpoint keeps of the outputs: the series' length and the
-  /// frames. Loading cuts series.csv back to that length (rows written
-  /// after the checkpoint, by a run that went on and died) and appends.
+  /// What a checkpoint keeps of the outputs: the lengths of series.csv and
+  /// bar_profile.csv, the frames and the bond peaks. Loading cuts the files
+  /// back to those lengths and appends.
   void archive(StateArchive& a) {
-    const fs::path series = dir.file("series.csv");
-    long bytes = 0;
-    if (!a.loading()) {
-      csv.flush();
-      bytes = long(fs::file_size(series));
-    }
-    a.value("series_bytes", bytes);
-    if (a.loading()) {
-      std::error_code ec;
-      fs::resize_file(series, std::uintmax_t(bytes), ec);
-      if (ec) throw InputError(series.string() + ": cannot go on with the series (" + ec.message() + ")");
-    }
+    csv.flush();
+    keepLength(a, "series_bytes", dir.file("series.csv"));
     if (series_) series_->archive(a);
+    if (bond) {
+      profile_.flush();
+      keepLength(a, "bar_profile_bytes", dir.file("bar_profile.csv"));
+      bond->archive(a);
+    }
   }
 
   std::function<void(const Model&, int)> frameHook() {
     if (!series_) return {};
     return [this](const Model& solver, int frame) {
-      series_->writeFrame(solver.time(), frame, solver.particles(), solver.links(), solver.fem());
+      series_->writeFrame(solver.time(), frame, solver.particles(), solver.links(), solver.fem(), solver.bond());
+      writeProfile(solver);
     };
+  }
+  /// bar_profile.csv at this time, once per time.
+  void writeProfile(const Model& solver) {
+    if (!bond || solver.time() == profileTime_) return;
+    bond->writeProfile(solver, profile_, profileHeader_);
+    profileHeader_ = false;
+    profileTime_ = solver.time();
   }
   std::function<void(long, long)> progressHook() {
     return [this](long step, long total) {
@@ -94,6 +115,7 @@ class RunOutputs {
   void finish() {
     if (progress_) progress_->finish();
     csv.close();
+    if (bond) profile_.close();
   }
   // The fragment tables at the end of a run with fracture, and their figures for summary.json.
   nlohmann::json fragmentTables(const FragmentTables& t) {
@@ -108,6 +130,7 @@ class RunOutputs {
   nlohmann::json files() const {
     nlohmann::json f = {"series.csv"};
     if (tables_) f.push_back("fragments.csv"), f.push_back("core_fragments.csv");
+    if (bond) f.push_back("bar_profile.csv");
     if (series_)
       for (const auto& name : series_->files()) f.push_back(name);
     if (checkpoints) f.push_back("checkpoint.h5");
@@ -117,8 +140,23 @@ class RunOutputs {
   OutputDir dir;
   fmt::ostream csv;
   bool checkpoints = false;  ///< the run saves checkpoint.h5
+  std::unique_ptr<BondReport> bond;  ///< with bond links
 
  private:
+  // A file the run appends to: its length at a checkpoint, and cut back to
+  // it on loading (rows written after the checkpoint, by a run that went
+  // on and died).
+  static void keepLength(StateArchive& a, const char* key, const fs::path& file) {
+    long bytes = a.loading() ? 0 : long(fs::file_size(file));
+    a.value(key, bytes);
+    if (!a.loading()) return;
+    std::error_code ec;
+    fs::resize_file(file, std::uintmax_t(bytes), ec);
+    if (ec) throw InputError(file.string() + ": cannot go on with it (" + ec.message() + ")");
+  }
+  std::ofstream profile_;
+  bool profileHeader_ = false;
+  double profileTime_ = -1;
   std::string stage_;
   bool tables_ = false;
   std::unique_ptr<PvdSeries> series_;
@@ -285,6 +323,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
       csv.print(",{0}_ux,{0}_uy,{0}_uz", p.name);
       if (p.at) csv.print(",{0}_axial_force,{0}_bending_moment", p.name);
     }
+    if (out.bond) csv.print("{}", out.bond->columns());
     csv.print("\n");
   }
   std::vector<FeProbe> probes;  // resolved on the first sample, once the FE model exists
@@ -305,6 +344,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
         }
       }
     }
+    if (out.bond) csv.print("{}", out.bond->sample(solver));
     csv.print("\n");
   };
   hooks.frame = out.frameHook();
@@ -314,8 +354,13 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
   j.update(info);
   const ZoneLoading loading = zoneLoading(s, controls);
   ZoneRunResult r;
+  std::optional<ZoneModel> model;
   try {
-    if (!guarded(out, j, [&] { r = runZones(a, material, loading, controls, mesh.n_tets() ? &mesh : nullptr, hooks); }))
+    if (!guarded(out, j, [&] {
+          model.emplace(buildZoneModel(a, material, loading, controls, mesh.n_tets() ? &mesh : nullptr, hooks.note));
+          r = runZoneModel(*model, hooks);
+          out.writeProfile(model->model);  // the final state
+        }))
       return 4;
   } catch (const Interrupted& e) {
     if (!hooks.checkpoint) throw;
@@ -366,6 +411,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
                  {"particles", r.particles},
                  {"links", r.links}};
   if (controls.fracture) j["result"].update(out.fragmentTables(r.fragments));
+  if (out.bond) j["result"]["bars"] = out.bond->summary(model->model);
   j["files"] = out.files();
   if (s.output.plots) j["files"].push_back("reactions.png");
   writeJson(j, out.dir.file("summary.json").string());

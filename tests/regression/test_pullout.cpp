@@ -7,7 +7,8 @@
 
 #include <cmath>
 #include <fstream>
-#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "cli_fixture.hpp"
 
@@ -15,37 +16,21 @@ using demix::test_support::CommandResult;
 
 namespace {
 class PullOut : public demix::test_support::CliTest {};
-
-// Columns of series.csv by name.
-std::vector<std::vector<double>> columns(std::istream& in, const std::vector<std::string>& names) {
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  std::stringstream h(line);
-  for (std::string c; std::getline(h, c, ',');) header.push_back(c);
-  std::vector<int> at;
-  for (const auto& n : names) at.push_back(int(std::find(header.begin(), header.end(), n) - header.begin()));
-  std::vector<std::vector<double>> out(names.size());
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream r(line);
-    for (std::string c; std::getline(r, c, ',');) row.push_back(std::stod(c));
-    for (std::size_t k = 0; k < names.size(); ++k) out[k].push_back(row.at(std::size_t(at[k])));
-  }
-  return out;
-}
 }  // namespace
 
 TEST_F(PullOut, Ha12ReachesTheModelCodeBondStrength) {
   CommandResult r = demix({"run", DEMIX_SOURCE_DIR "/examples/11-pull-out/ha12.toml", "--set", "loading.duration=2.5e-3",
                            "--set", "output.frames=0", "--set", "output.plots=false", "--quiet", "-o", "out"});
   ASSERT_EQ(r.status, 0) << r.err;
-  std::ifstream in(dir_ / "out/series.csv");
-  const auto c = columns(in, {"pull_fy", "free_end_uy"});
+  const auto c = demix::test_support::csvColumns(dir_ / "out/series.csv", {"pull_fy", "free_end_uy"});
   const double surface = M_PI * 0.012 * 0.060;
   double peak = 0;
   for (double f : c[0]) peak = std::max(peak, std::abs(f) / surface);
   EXPECT_NEAR(peak, 12.5e6, 0.10 * 12.5e6);
+  // The bond report's own figure, the bar's bond force over its bonded
+  // surface, is that mean bond stress once the bar is in equilibrium.
+  const auto j = nlohmann::json::parse(std::ifstream(dir_ / "out/summary.json"));
+  EXPECT_NEAR(j["result"]["bars"][0]["peak_mean_bond_stress"].get<double>(), peak, 0.05 * peak);
   std::size_t k = 0;
   while (std::abs(c[0][k]) / surface < 0.95 * peak) ++k;
   EXPECT_NEAR(std::abs(c[1][k]), 1e-3, 0.25e-3);

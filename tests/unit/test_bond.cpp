@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <random>
 
+#include "demix/analysis/bar_gauges.hpp"
 #include "demix/coupling/bond_law.hpp"
 #include "demix/coupling/bond_links.hpp"
 #include "demix/fem/fe_model.hpp"
@@ -152,8 +153,16 @@ TEST(BondLinks, OneLinkPerDeWithinReachNoneBeyondTheEnds) {
   // Over the node at 50 mm it projects onto two elements: one link, to the first.
   EXPECT_EQ(b.homeElement[0], 4);
   EXPECT_NEAR(b.homeParameter[0], 1.0, 1e-12);
-  // The element's surface pi d L goes to its links: here one each.
-  EXPECT_NEAR(b.area[1], std::numbers::pi * 12e-3 * 10e-3, 1e-15);
+  // Links on elements 2 (DE 1), 4 (DE 0) and 9 (DE 4). Each element's
+  // surface pi d L goes to its links, and that of an element without one to
+  // the nearest element with links, the earlier of two: 3 to 2; 5, 6 to 4;
+  // 7, 8 to 9. The links stand for the surface from element 2 to 9.
+  const double element = std::numbers::pi * 12e-3 * 10e-3;
+  EXPECT_EQ(b.homeElement[1], 2);
+  EXPECT_EQ(b.homeElement[2], 9);
+  EXPECT_NEAR(b.area[1], 2 * element, 1e-15);
+  EXPECT_NEAR(b.area[0], 3 * element, 1e-15);
+  EXPECT_NEAR(b.area[2], 3 * element, 1e-15);
 }
 
 TEST(BondLinks, ADeInTheWedgeOfABendIsLinkedToTheJoint) {
@@ -246,7 +255,7 @@ Model bondedBlock() {
   pull.ramp = 1e-5;
   s.fe.drives.push_back(pull);
   m.attachFem(std::move(s.fe), {30e9, 0.2, 4.0, 1.0, 1.0}, 0.0);
-  m.attachBond(bondParams());
+  m.attachBond({bondParams()});
   m.decideTimeStep(0, 0.5);
   return m;
 }
@@ -280,4 +289,64 @@ TEST(BondLinks, InAModelTheyPullTheConcreteAndRestartBitForBit) {
   EXPECT_GT(mean / double(m.particles().size()), 0.0);
   EXPECT_GT(m.energies().elastic, 0.0);
   std::filesystem::remove_all(dir);
+}
+
+TEST(CrackGauge, FindsTheBlocksThatMoveApartWithTheirOpenings) {
+  // A bar along x over 0..0.3 m, and a row of DEs every 5 mm around it, at
+  // two distances; slices of 10 mm. Three blocks: [0, 0.1), [0.1, 0.18)
+  // moved by 0.2 mm, [0.2, 0.3] by 0.5 mm, with a crack that branches: the
+  // slices [0.18, 0.2) moved by 0.35 mm. Cracks at 0.1 m (0.2 mm open) and
+  // 0.19 m (0.3 mm, one crack). The face layer [0, 0.01), dragged by 1 mm,
+  // is no crack, nor is a jump under 0.05 mm at 0.25 m. A DE past the
+  // bar's end and one out of reach are not gauged.
+  std::vector<Vec3> centres;
+  for (int k = 0; k < 60; ++k) {
+    centres.emplace_back(0.0025 + 0.005 * k, 0.02, 0);
+    centres.emplace_back(0.0025 + 0.005 * k, 0, -0.03);
+  }
+  centres.emplace_back(0.31, 0.02, 0);  // beyond the end
+  centres.emplace_back(0.15, 0.2, 0);   // out of reach
+  BarAndSpheres s({Vec3(0, 0, 0), Vec3(0.3, 0, 0)}, centres, 2.5e-3);
+  const CrackGauge gauge(s.fe, 0, s.p, 0.1, 0.01, 0.03, 5e-5);
+  EXPECT_TRUE(gauge.cracks(s.p).empty());  // nothing has moved
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    const double x = s.p.initialPosition[i].x();
+    const double shift = i >= 120  ? 5e-3
+                         : x < 0.01 ? -1e-3
+                         : x >= 0.25 ? 0.54e-3
+                         : x >= 0.2  ? 0.5e-3
+                         : x >= 0.18 ? 0.35e-3
+                         : x >= 0.1  ? 0.2e-3
+                                     : 0.0;
+    s.p.position[i].x() += shift + 1e-4 * x;  // and an elastic strain of 1e-4: no crack
+  }
+  const auto cracks = gauge.cracks(s.p);
+  ASSERT_EQ(cracks.size(), 2u);
+  EXPECT_NEAR(cracks[0].position, 0.1, 1e-9);
+  EXPECT_NEAR(cracks[0].width, 0.2e-3 + 1e-4 * 0.01, 1e-12);
+  EXPECT_NEAR(cracks[1].position, 0.19, 1e-9);
+  EXPECT_NEAR(cracks[1].width, 0.3e-3 + 2e-4 * 0.01, 1e-12);  // two jumps, each with its elastic part
+  const CrackSpacing sp = crackSpacing(cracks);
+  EXPECT_NEAR(sp.mean, 0.09, 1e-9);
+  EXPECT_NEAR(sp.max, 0.09, 1e-9);
+}
+
+TEST(BarProfile, StressAlongTheBarAndTheSlipOfItsLinks) {
+  BarAndSpheres s({Vec3(0, 0, 0), Vec3(0.03, 0, 0)}, {Vec3(0.005, 0.01, 0), Vec3(0.025, 0.01, 0)});
+  BondLinks b = createBondLinks(s.fe, s.p, bondParams());
+  ASSERT_EQ(b.size(), 2u);
+  b.slipNow = {1e-4, -2e-4};
+  b.slip[0].stress = 2e6, b.slip[1].stress = -4e6;
+  s.fe.beams.axialForce = {1000, 2000, 3000};
+  const auto rows = barProfile(s.fe, b, 0);
+  ASSERT_EQ(rows.size(), 3u);
+  const double area = std::numbers::pi * 36e-6;
+  EXPECT_NEAR(rows[1].position, 0.015, 1e-12);
+  EXPECT_NEAR(rows[2].stress, 3000 / area, 1e-6);
+  EXPECT_EQ(rows[0].links, 1);
+  EXPECT_EQ(rows[1].links, 0);
+  EXPECT_DOUBLE_EQ(rows[2].slip, -2e-4);
+  // Weighted by surface: the first link also stands for element 1's.
+  EXPECT_NEAR(meanBondStress(b, 0), (2 * 2e6 + 4e6) / 3, 1e-6);
+  EXPECT_EQ(bondedBars(b), std::vector<int>{0});
 }

@@ -441,19 +441,45 @@ TEST(Scenario, BondSectionGivesTheModelCodeCurveOrSaysWhatIsMissing) {
                            "compressive_strength = 60e6\nwithin = [[0, -1, -1], [0.06, 1, 1]]\n";
   auto p = writeScenario("bond.toml", head + bond);
   Scenario s = loadScenario(p.string());
-  ASSERT_TRUE(s.fem.bond.has_value());
-  EXPECT_DOUBLE_EQ(s.fem.bond->interactionFactor, 1.8);
-  EXPECT_DOUBLE_EQ(s.fem.bond->fck, 25e6);
-  EXPECT_TRUE(s.fem.bond->confined && s.fem.bond->goodBond);
-  ASSERT_TRUE(s.fem.bond->within.has_value());
-  EXPECT_DOUBLE_EQ(s.fem.bond->within->hi.x(), 0.06);
-  auto missing = writeScenario("nostiff.toml", head + "[fem.bond]\nfck = 25e6\nclear_rib_spacing = 0.007\n");
-  const std::string e = test_support::errorOf([&] { loadScenario(missing.string()); });
-  EXPECT_NE(e.find("key 'fem.bond.slip_stiffness': required"), std::string::npos) << e;
-  auto noLaw = writeScenario("nolaw.toml", head + "[fem.bond]\nslip_stiffness = 2e11\n");
-  const std::string f = test_support::errorOf([&] { loadScenario(noLaw.string()); });
-  EXPECT_NE(f.find("give fck (the fib MC2010 curve) or the envelope's"), std::string::npos) << f;
+  ASSERT_EQ(s.fem.bonds.size(), 1u);
+  const FeBondSpec& b = s.fem.bonds[0];
+  EXPECT_DOUBLE_EQ(b.interactionFactor, 1.8);
+  EXPECT_DOUBLE_EQ(b.fck, 25e6);
+  EXPECT_TRUE(b.confined && b.goodBond && b.bars.empty());
+  ASSERT_TRUE(b.within.has_value());
+  EXPECT_DOUBLE_EQ(b.within->hi.x(), 0.06);
+  auto error = [&](const std::string& name, const std::string& text) {
+    auto f = writeScenario(name, text);
+    const std::string e = test_support::errorOf([&] { loadScenario(f.string()); });
+    fs::remove(f);
+    return e;
+  };
+  const std::string stiff = "slip_stiffness = 2e11\nnormal_stiffness = 2e11\ntensile_strength = 3e6\ncompressive_strength = 6e7\n";
+  EXPECT_NE(error("nostiff.toml", head + "[fem.bond]\nfck = 25e6\nclear_rib_spacing = 0.007\n")
+                .find("key 'fem.bond.slip_stiffness': required"), std::string::npos);
+  EXPECT_NE(error("nolaw.toml", head + "[fem.bond]\nslip_stiffness = 2e11\n").find("give fck (the fib MC2010 curve) or the envelope's"),
+            std::string::npos);
+  // One law per bar: [[fem.bond]] tables naming their bars.
+  const std::string second = "[[fem.bar]]\nname = \"top\"\nmaterial = \"steel\"\ndiameter = 0.008\nelement_size = 0.01\n"
+                             "points = [[0, 0.1, 0], [0.1, 0.1, 0]]\n";
+  auto two = writeScenario("two.toml", head + second + "[[fem.bond]]\nbars = [\"top\"]\ninteraction_factor = 3\nfck = 25e6\n"
+                                       "clear_rib_spacing = 0.005\n" + stiff + "[[fem.bond]]\nfck = 25e6\nclear_rib_spacing = 0.007\n" + stiff);
+  Scenario t = loadScenario(two.string());
+  ASSERT_EQ(t.fem.bonds.size(), 2u);
+  EXPECT_EQ(t.fem.bonds[0].bars, std::vector<std::string>{"top"});
+  EXPECT_DOUBLE_EQ(t.fem.bonds[0].interactionFactor, 3);
+  fs::remove(two);
+  // Bad input, one clear message each.
+  const std::string law = "[[fem.bond]]\nfck = 25e6\nclear_rib_spacing = 0.007\n" + stiff;
+  EXPECT_NE(error("nobar.toml", head + "[[fem.bond]]\nbars = [\"bottom\"]\nfck = 25e6\nclear_rib_spacing = 0.007\n" + stiff)
+                .find("key 'fem.bond[1].bars': no [[fem.bar]] is named 'bottom'"), std::string::npos);
+  EXPECT_NE(error("twice.toml", head + law + law).find("key 'fem.bond[2].bars': two bond laws for every bar"), std::string::npos);
+  EXPECT_NE(error("lambda.toml", head + "[fem.bond]\ninteraction_factor = 0.5\nfck = 25e6\nclear_rib_spacing = 0.007\n" + stiff)
+                .find("key 'fem.bond.interaction_factor': expected a value in (1, 10]"), std::string::npos);
+  const std::string points = "tau_max = 1e7\ns1 = 2e-3\ns2 = 1e-3\ns3 = 5e-3\ntau_f = 4e6\n";
+  EXPECT_NE(error("order.toml", head + "[fem.bond]\n" + points + stiff).find("s1 <= s2 <= s3"), std::string::npos);
+  const std::string residual = "tau_max = 1e7\ns1 = 1e-3\ns2 = 2e-3\ns3 = 5e-3\ntau_f = 2e7\n";
+  EXPECT_NE(error("residual.toml", head + "[fem.bond]\n" + residual + stiff).find("key 'fem.bond.tau_f': the residual bond stress"),
+            std::string::npos);
   fs::remove(p);
-  fs::remove(missing);
-  fs::remove(noLaw);
 }

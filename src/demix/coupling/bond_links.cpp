@@ -95,19 +95,37 @@ BondParams bondParams(const FeBondSpec& spec) {
   b.tensileStrength = spec.tensileStrength;
   b.compressiveStrength = spec.compressiveStrength;
   b.within = spec.within;
+  b.bars = spec.bars;
   return b;
 }
 
-BondLinks createBondLinks(const FeModel& fe, const Particles& p, const BondParams& params) {
-  params.envelope.validate("bond");
-  if (!(params.interactionFactor > 0)) throw InputError("bond: the interaction factor lambda_a must be positive");
-  if (!(params.slipStiffness > 0 && params.normalStiffness > 0))
-    throw InputError("bond: the slip and normal stiffnesses must be positive");
+BondLinks createBondLinks(const FeModel& fe, const Particles& p, const std::vector<BondParams>& laws) {
   BondLinks b;
-  b.params = params;
+  b.laws = laws;
+  b.lawOfPart.assign(fe.parts.size(), -1);
+  for (std::size_t l = 0; l < laws.size(); ++l) {
+    const BondParams& params = laws[l];
+    const std::string where = laws.size() > 1 ? "bond law " + std::to_string(l + 1) : "bond";
+    params.envelope.validate(where);
+    if (!(params.interactionFactor > 0)) throw InputError(where + ": the interaction factor lambda_a must be positive");
+    if (!(params.slipStiffness > 0 && params.normalStiffness > 0))
+      throw InputError(where + ": the slip and normal stiffnesses must be positive");
+    for (const std::string& name : params.bars) {
+      std::size_t k = 0;
+      while (k < fe.parts.size() && !(fe.parts[k].kind == FePart::Kind::Bar && fe.parts[k].name == name)) ++k;
+      if (k == fe.parts.size()) throw InputError(where + ": no bar is named '" + name + "'");
+      if (b.lawOfPart[k] >= 0) throw InputError(where + ": bar '" + name + "' already has a bond law");
+      b.lawOfPart[k] = int(l);
+    }
+  }
+  for (std::size_t l = 0; l < laws.size(); ++l)  // the law for every other bar
+    if (laws[l].bars.empty())
+      for (std::size_t k = 0; k < fe.parts.size(); ++k)
+        if (fe.parts[k].kind == FePart::Kind::Bar && b.lawOfPart[k] < 0) b.lawOfPart[k] = int(l);
   for (std::size_t k = 0; k < fe.parts.size(); ++k) {
     const FePart& bar = fe.parts[k];
-    if (bar.kind != FePart::Kind::Bar) continue;
+    if (b.lawOfPart[k] < 0) continue;
+    const BondParams& params = laws[std::size_t(b.lawOfPart[k])];
     const double reach = params.interactionFactor * bar.radius;
     const int first = bar.firstElement, last = first + bar.elementCount - 1;
     std::size_t linked = 0;
@@ -147,14 +165,32 @@ BondLinks createBondLinks(const FeModel& fe, const Particles& p, const BondParam
   const std::size_t n = b.size();
   b.element = b.homeElement;
   b.parameter = b.homeParameter;
-  // Each element's surface pi d L, shared among its links by DE radius.
-  std::vector<double> radiusSum(fe.beams.size(), 0.0);
+  // Each element's surface pi d L, shared among its links by DE radius. An
+  // element with no link, between a bar's first and last linked ones, gives
+  // its surface to the nearest element with links (the earlier of two), so
+  // that the links stand for the whole bonded surface.
+  std::vector<double> radiusSum(fe.beams.size(), 0.0), surface(fe.beams.size(), 0.0);
   for (std::size_t k = 0; k < n; ++k) radiusSum[b.homeElement[k]] += p.radius[b.de[k]];
+  for (std::size_t k = 0; k < fe.parts.size(); ++k) {
+    const FePart& bar = fe.parts[k];
+    if (b.lawOfPart[k] < 0) continue;
+    std::vector<int> linked;
+    for (int e = bar.firstElement; e < bar.firstElement + bar.elementCount; ++e)
+      if (radiusSum[e] > 0) linked.push_back(e);
+    for (int e = linked.front(); e <= linked.back(); ++e) {
+      const int next = *std::lower_bound(linked.begin(), linked.end(), e);
+      int to = next;
+      if (next != e) {
+        const int before = *(std::lower_bound(linked.begin(), linked.end(), e) - 1);
+        if (e - before <= next - e) to = before;
+      }
+      surface[to] += std::numbers::pi * 2 * bar.radius * fe.beams.length0[e];
+    }
+  }
   b.area.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const int e = b.homeElement[k];
-    const double surface = std::numbers::pi * 2 * fe.parts[b.part[k]].radius * fe.beams.length0[e];
-    b.area[k] = surface * p.radius[b.de[k]] / radiusSum[e];
+    b.area[k] = surface[e] * p.radius[b.de[k]] / radiusSum[e];
   }
   b.slip.assign(n, {});
   b.normal.assign(n, {});
@@ -172,11 +208,11 @@ BondLinks createBondLinks(const FeModel& fe, const Particles& p, const BondParam
 }
 
 void computeBondForces(BondLinks& b, const Particles& p, FeModel& fe) {
-  const BondParams& q = b.params;
   const auto n = std::ptrdiff_t(b.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const FePart& bar = fe.parts[b.part[k]];
+    const BondParams& q = b.laws[std::size_t(b.lawOfPart[b.part[k]])];
     const Vec3& c = p.position[b.de[k]];
     int& e = b.element[k];
     double& xi = b.parameter[k];
@@ -215,10 +251,10 @@ void computeBondForces(BondLinks& b, const Particles& p, FeModel& fe) {
 double bondEnergy(const BondLinks& b) {
   double e = 0;
   for (std::size_t k = 0; k < b.size(); ++k) {
+    const BondParams& q = b.laws[std::size_t(b.lawOfPart[b.part[k]])];
     const double A = b.area[k];
     const double fs = b.slip[k].stress * A;
-    e += 0.5 * b.normalForce[k] * b.normalForce[k] / (b.params.normalStiffness * A) +
-         0.5 * fs * fs / (b.params.slipStiffness * A);
+    e += 0.5 * b.normalForce[k] * b.normalForce[k] / (q.normalStiffness * A) + 0.5 * fs * fs / (q.slipStiffness * A);
   }
   return e;
 }

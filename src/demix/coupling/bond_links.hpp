@@ -15,11 +15,13 @@
 // bar sum to zero.
 //
 // Link surface: the bar surface pi d L of each element is shared among the
-// links made on it in proportion to their DE's radius, so that a bar's
-// links together stand for its whole bonded surface, and a large DE (which
-// covers more of it) carries more.
+// links made on it in proportion to their DE's radius, and an element with
+// no link gives its surface to the nearest element that has some, so that
+// a bar's links together stand for its whole bonded surface, and a large DE
+// (which covers more of it) carries more.
 #include <array>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "demix/coupling/bond_law.hpp"
@@ -38,13 +40,15 @@ struct BondParams {
   double tensileStrength = 0;      ///< normal stress at which a link breaks in tension [Pa]
   double compressiveStrength = 0;  ///< normal stress at which it crushes [Pa]
   std::optional<Box3> within;      ///< only DEs whose centre lies in this box (a sleeve elsewhere) [m]
+  std::vector<std::string> bars;   ///< the bars it applies to; empty: every bar no other law names
 };
 
 /// From the scenario's [fem.bond] (fem/fe_spec.hpp).
 BondParams bondParams(const FeBondSpec& spec);
 
 struct BondLinks {
-  BondParams params;
+  std::vector<BondParams> laws;
+  std::vector<int> lawOfPart;  ///< per FeModel part: its law, -1 for none
   // Per link: the DE, the bar (FeModel::parts index), P_S, P_N, constants.
   std::vector<int> de;
   std::vector<int> part;
@@ -71,8 +75,13 @@ struct BondLinks {
 /// projection of the DE centre is nearest, within D_int of the axis. A DE
 /// beyond a bar's end (its projection off the end element) gets none; one
 /// in the wedge of a bend, which projects onto neither element, gets one to
-/// the joint. InputError naming the bar if it gets no link.
-BondLinks createBondLinks(const FeModel& fe, const Particles& p, const BondParams& params);
+/// the joint. Each bar follows the law that names it, or the one that names
+/// no bar. InputError naming the bar if a bar it bonds gets no link, and
+/// naming the law if it names a bar that does not exist.
+BondLinks createBondLinks(const FeModel& fe, const Particles& p, const std::vector<BondParams>& laws);
+inline BondLinks createBondLinks(const FeModel& fe, const Particles& p, const BondParams& law) {
+  return createBondLinks(fe, p, std::vector<BondParams>{law});
+}
 
 /// Forces of every link at time t: per link in parallel, then the nodes'
 /// shares added to fe.nodes.force in link order.

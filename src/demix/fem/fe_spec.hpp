@@ -55,8 +55,10 @@ struct FeProbeSpec {
   std::optional<Vec3> at;
 };
 
-/// [fem.bond]: steel-concrete bond links on the bars (coupling/bond_links.hpp).
+/// [fem.bond] or [[fem.bond]]: steel-concrete bond links on the bars
+/// (coupling/bond_links.hpp), one law per table.
 struct FeBondSpec {
+  std::vector<std::string> bars;   ///< the bars it applies to; empty: those no other law names
   double interactionFactor = 1.5;  ///< lambda_a [-]
   /// The bond-slip envelope: fib MC2010 from fck (> 0), or given point by point.
   double fck = 0;                  ///< [Pa]
@@ -67,6 +69,8 @@ struct FeBondSpec {
   double normalStiffness = 0;      ///< [Pa/m]
   double tensileStrength = 0, compressiveStrength = 0;  ///< of the normal spring [Pa]
   std::optional<Box3> within;      ///< only DEs whose centre lies in this box (the bonded length) [m]
+  std::string calibration;         ///< the pull-out calibration file lambda_a and K_s came from, if any
+  double calibratedDiameter = 0;   ///< the bar diameter they were identified for [m]
 };
 
 struct FemSection {
@@ -76,7 +80,7 @@ struct FemSection {
   std::vector<FeDriveSpec> drives;
   std::vector<FeTieSpec> ties;
   std::vector<FeProbeSpec> probes;
-  std::optional<FeBondSpec> bond;
+  std::vector<FeBondSpec> bonds;
   double damping = 0;                         ///< mass-proportional on FE nodes [1/s]
   std::optional<double> contactFrictionAngle;  ///< DE-FE [rad]; default: material.contact_friction_angle
   bool empty() const { return bars.empty() && solids.empty(); }

@@ -98,51 +98,81 @@ CalibrationPacking calibrationPacking(const Scenario& s) {
   return c;
 }
 
-void readCalibration(const std::string& path, MaterialSection& into, const CalibrationPacking& packing) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(path + ": calibration file not found");
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw InputError::at(path, long(e.source().begin.line), "", "not valid TOML: " + std::string(e.description()));
+namespace {
+
+// A calibration file, read by key: numbers with the file and line in every
+// message, and the check that it belongs to the scenario's packing.
+class CalibrationReader {
+ public:
+  explicit CalibrationReader(const std::string& path) : path_(path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": calibration file not found");
+    try {
+      root_ = toml::parse_file(path);
+    } catch (const toml::parse_error& e) {
+      throw InputError::at(path, long(e.source().begin.line), "", "not valid TOML: " + std::string(e.description()));
+    }
   }
-  // A number of the file: nullopt if absent, InputError (file, line, key) if not one `ok` accepts.
-  auto numberAt = [&](const std::string& key, bool (*ok)(double), const char* expected) -> std::optional<double> {
-    const toml::node* n = root.at_path(key).node();
+  /// nullopt if absent, InputError (file, line, key) if not one `ok` accepts.
+  std::optional<double> number(const std::string& key, bool (*ok)(double), const char* expected) const {
+    const toml::node* n = root_.at_path(key).node();
     if (!n) return std::nullopt;
     const auto v = n->value<double>();
-    if (!v || !std::isfinite(*v) || !ok(*v)) throw InputError::at(path, long(n->source().begin.line), key, expected);
+    if (!v || !std::isfinite(*v) || !ok(*v)) throw InputError::at(path_, long(n->source().begin.line), key, expected);
     return v;
-  };
-  auto any = [](double) { return true; };
-  auto positive = [](double v) { return v > 0; };
-  auto nonNegative = [](double v) { return v >= 0; };
-  for (auto [key, field] : {std::pair{"material.alpha", &into.alpha}, {"material.beta", &into.beta},
-                            {"material.gamma", &into.gamma}}) {
-    *field = numberAt(key, any, "expected a finite number");
-    if (!*field) throw InputError::at(path, 0, key, "missing in the calibration file");
   }
-  // The packing the parameters were identified on (radius ratios within 2 %:
-  // rmin and rmax are often given rounded).
-  auto belongs = [&](const char* key, double scenarioValue, double tolerance, const char* what) {
-    if (!(scenarioValue > 0)) return;  // not known before padding: nothing to compare
-    const auto v = numberAt(std::string("packing.") + key, positive, "expected a positive number");
-    if (v && std::abs(*v - scenarioValue) > tolerance * *v)
-      throw InputError(fmt::format("{} belongs to {} = {:g} (its alpha, beta, gamma were identified with it), but this "
-                                   "scenario has {:g}; identify them again with demix calibrate, or use {:g}",
-                                   path, what, *v, scenarioValue, *v));
-  };
-  belongs("interaction_range", packing.interactionRange, 1e-9, "packing.interaction_range");
-  belongs("radius_ratio", packing.radiusRatio, 0.02, "Rmax / Rmin");
+  double required(const std::string& key, bool (*ok)(double), const char* expected) const {
+    const auto v = number(key, ok, expected);
+    if (!v) throw InputError::at(path_, 0, key, "missing in the calibration file");
+    return *v;
+  }
+  /// The packing the parameters were identified on (radius ratios within 2 %:
+  /// rmin and rmax are often given rounded). `what` says what belongs to it.
+  void belongsTo(const CalibrationPacking& packing, const char* what) const {
+    auto check = [&](const char* key, double scenarioValue, double tolerance, const char* name) {
+      if (!(scenarioValue > 0)) return;  // not known before padding: nothing to compare
+      const auto v = number(std::string("packing.") + key, [](double x) { return x > 0; }, "expected a positive number");
+      if (v && std::abs(*v - scenarioValue) > tolerance * *v)
+        throw InputError(fmt::format("{} belongs to {} = {:g} ({} identified with it), but this scenario has {:g}; "
+                                     "identify them again with demix calibrate, or use {:g}",
+                                     path_, name, *v, what, scenarioValue, *v));
+    };
+    check("interaction_range", packing.interactionRange, 1e-9, "packing.interaction_range");
+    check("radius_ratio", packing.radiusRatio, 0.02, "Rmax / Rmin");
+  }
+
+ private:
+  std::string path_;
+  toml::table root_;
+};
+
+bool anyNumber(double) { return true; }
+bool nonNegative(double v) { return v >= 0; }
+
+}  // namespace
+
+void readCalibration(const std::string& path, MaterialSection& into, const CalibrationPacking& packing) {
+  const CalibrationReader file(path);
+  for (auto [key, field] : {std::pair{"material.alpha", &into.alpha}, {"material.beta", &into.beta},
+                            {"material.gamma", &into.gamma}})
+    *field = file.required(key, anyNumber, "expected a finite number");
+  file.belongsTo(packing, "its alpha, beta, gamma were");
   // Identified strengths replace the scenario's (its first guesses).
   auto strength = [&](const char* key) {
-    return numberAt(std::string("material.") + key, nonNegative, "expected a finite, non-negative number");
+    return file.number(std::string("material.") + key, nonNegative, "expected a finite, non-negative number");
   };
   if (auto c0 = strength("cohesion"); c0 && into.tensileStrength) into.cohesion = *c0;
   if (auto xi = strength("softening"); xi && into.tensileStrength) into.softening = *xi;
   if (auto t = strength("tensile_strength"); t && into.tensileStrength) into.tensileStrength = *t;
+}
+
+void readBondCalibration(const std::string& path, FeBondSpec& into, const CalibrationPacking& packing) {
+  const CalibrationReader file(path);
+  into.interactionFactor =
+      file.required("bond.interaction_factor", [](double v) { return v > 1 && v <= 10; }, "expected a value in (1, 10]");
+  into.slipStiffness = file.required("bond.slip_stiffness", [](double v) { return v > 0; }, "expected a positive number [Pa/m]");
+  into.calibratedDiameter = file.required("bond.diameter", [](double v) { return v > 0; }, "expected a positive number [m]");
+  file.belongsTo(packing, "its lambda_a was");
 }
 
 double targetElementSize(const Scenario& s) {

@@ -83,6 +83,12 @@ struct CalibrationSection {
   std::string press;               ///< the FE drive or platen whose peak force is P
   double crackArea = 0;            ///< a zones run: xi on a notched sample, G_f over this ligament [m^2]
   std::string pull;                ///< ... and the zone that pulls it apart
+  // The pull-out stage: lambda_a (and the slip stiffness) of a bond law.
+  std::vector<double> interactionFactors;  ///< candidates; non-empty: the stage runs
+  std::vector<double> slipStiffnesses;     ///< candidates [Pa/m]; empty: the law's own
+  std::string pullDrive;                   ///< the FE drive that pulls the bar
+  std::string freeEnd;                     ///< the FE probe at its free end
+  double bondedLength = 0;                 ///< l_b [m]
 };
 
 struct OutputSection {
@@ -130,5 +136,9 @@ CalibrationPacking calibrationPacking(const Scenario& s);
 /// interaction range or radius ratio other than `packing`'s: its parameters
 /// do not transfer. A file without that table (older, or written by hand) is read.
 void readCalibration(const std::string& path, MaterialSection& into, const CalibrationPacking& packing = {});
+/// Read lambda_a and the slip stiffness (and the bar diameter they belong
+/// to) from the [bond] table of a pull-out calibration file; InputError as
+/// for readCalibration.
+void readBondCalibration(const std::string& path, FeBondSpec& into, const CalibrationPacking& packing = {});
 
 }  // namespace demix

@@ -17,6 +17,7 @@
 
 #include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
+#include "demix/coupling/bond_links.hpp"
 #include "demix/fem/fe_model.hpp"
 
 namespace demix {
@@ -189,11 +190,53 @@ void writeFeVtu(const FeModel& fe, const std::string& path) {
   write(g, path);
 }
 
+void writeBondVtu(const Particles& p, const FeModel& fe, const BondLinks& b, const std::string& path) {
+  const std::size_t n = b.size();
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(vtkIdType(2 * n));
+  auto bar = namedArray<vtkIntArray>("bar", n);
+  auto opening = namedArray<vtkDoubleArray>("opening", n);
+  auto slip = namedArray<vtkDoubleArray>("slip", n);
+  auto normal = namedArray<vtkDoubleArray>("normal_force", n);
+  auto tangential = namedArray<vtkDoubleArray>("tangential_force", n);
+  auto stress = namedArray<vtkDoubleArray>("bond_stress", n);
+  auto maxSlip = namedArray<vtkDoubleArray>("max_slip", n);
+  auto broken = namedArray<vtkIntArray>("normal_broken", n);
+  vtkNew<vtkCellArray> cells;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& e = fe.beams.nodes[b.element[k]];
+    const Vec3& a = fe.nodes.position[e[0]];
+    const Vec3 onBar = a + b.parameter[k] * (fe.nodes.position[e[1]] - a);
+    const Vec3& c = p.position[b.de[k]];
+    pts->SetPoint(vtkIdType(2 * k), c.data());
+    pts->SetPoint(vtkIdType(2 * k + 1), onBar.data());
+    const vtkIdType ids[2] = {vtkIdType(2 * k), vtkIdType(2 * k + 1)};
+    cells->InsertNextCell(2, ids);
+    const auto id = vtkIdType(k);
+    bar->SetValue(id, b.part[k]);
+    opening->SetValue(id, (c - onBar).norm() - b.restDistance[k]);
+    slip->SetValue(id, b.slipNow[k]);
+    normal->SetValue(id, b.normalForce[k]);
+    tangential->SetValue(id, b.slip[k].stress * b.area[k]);
+    stress->SetValue(id, b.slip[k].stress);
+    maxSlip->SetValue(id, b.slip[k].maxSlip);
+    broken->SetValue(id, b.normal[k].broken);
+  }
+  vtkNew<vtkUnstructuredGrid> g;
+  g->SetPoints(pts);
+  g->SetCells(VTK_LINE, cells);
+  for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{bar, opening, slip, normal, tangential, stress, maxSlip, broken})
+    g->GetCellData()->AddArray(a);
+  write(g, path);
+}
+
 PvdSeries::PvdSeries(std::filesystem::path dir, std::string name) : dir_(std::move(dir)), name_(std::move(name)) {
   std::filesystem::create_directories(dir_ / "frames");
 }
 
-void PvdSeries::writeFrame(double time, int frame, const Particles& p, const CohesiveLinks& l, const FeModel* fe) {
+void PvdSeries::writeFrame(double time, int frame, const Particles& p, const CohesiveLinks& l, const FeModel* fe,
+                           const BondLinks* bond) {
   const std::string spheres = fmt::format("frames/spheres_{:05d}.vtu", frame);
   const std::string links = fmt::format("frames/links_{:05d}.vtu", frame);
   writeParticlesVtu(p, (dir_ / spheres).string(), &l);
@@ -204,6 +247,11 @@ void PvdSeries::writeFrame(double time, int frame, const Particles& p, const Coh
     const std::string steel = fmt::format("frames/fe_{:05d}.vtu", frame);
     writeFeVtu(*fe, (dir_ / steel).string());
     entries_.push_back({time, 2, steel});
+    if (bond) {
+      const std::string links = fmt::format("frames/bond_{:05d}.vtu", frame);
+      writeBondVtu(p, *fe, *bond, (dir_ / links).string());
+      entries_.push_back({time, 3, links});
+    }
   }
   writeIndex();
 }

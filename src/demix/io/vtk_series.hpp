@@ -13,14 +13,16 @@
 namespace demix {
 
 class FeModel;
+struct BondLinks;
 
 class PvdSeries {
  public:
   /// Frames go to `dir`/frames/, the index to `dir`/`name`.pvd.
   PvdSeries(std::filesystem::path dir, std::string name);
-  /// Write the spheres and links (and the FE model, if any) at `time` as
-  /// frame number `frame`.
-  void writeFrame(double time, int frame, const Particles& p, const CohesiveLinks& l, const FeModel* fe = nullptr);
+  /// Write the spheres and links (and the FE model and its bond links, if
+  /// any) at `time` as frame number `frame`.
+  void writeFrame(double time, int frame, const Particles& p, const CohesiveLinks& l, const FeModel* fe = nullptr,
+                  const BondLinks* bond = nullptr);
   /// Rewrite the index (after every frame, so it is valid if a run stops).
   void writeIndex() const;
   std::vector<std::string> files() const;
@@ -49,5 +51,10 @@ void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string
 /// force, torsion and the larger end bending moment (bars), von Mises
 /// stress (solids), equivalent plastic strain, broken (bars).
 void writeFeVtu(const FeModel& fe, const std::string& path);
+/// Bond links as lines from the DE centre to P_N on the bar. Cells: bar
+/// (part id), opening h - h0, slip u_S, normal force (tension > 0),
+/// tangential force along the bar, bond stress, largest slip so far, and
+/// whether the normal spring broke.
+void writeBondVtu(const Particles& p, const FeModel& fe, const BondLinks& b, const std::string& path);
 
 }  // namespace demix

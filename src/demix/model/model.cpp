@@ -44,9 +44,9 @@ void Model::attachFem(FeModel fe, const MicroMacroParams& m, double tanFriction)
   s_.feContact = std::make_unique<FeContact>(*s_.fe, p, std::move(c));
 }
 
-void Model::attachBond(const BondParams& params) {
+void Model::attachBond(const std::vector<BondParams>& laws) {
   if (!s_.fe) throw InputError("bond links need FE bars: attach the FE model first");
-  s_.bond = std::make_unique<BondLinks>(createBondLinks(*s_.fe, s_.particles, params));
+  s_.bond = std::make_unique<BondLinks>(createBondLinks(*s_.fe, s_.particles, laws));
   if (s_.feContact) s_.feContact->setBond(*s_.bond);
 }
 

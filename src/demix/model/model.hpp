@@ -54,7 +54,7 @@ class Model {
   void attachFem(FeModel fe, const MicroMacroParams& stiffness, double tanFriction);
   /// Steel-concrete bond links between the DEs and the FE bars
   /// (coupling/bond_links.hpp); after attachFem.
-  void attachBond(const BondParams& params);
+  void attachBond(const std::vector<BondParams>& laws);
   const BondLinks* bond() const { return s_.bond.get(); }
   /// Gravity on the DEs (the FE model has its own) [m/s^2].
   void setGravity(const Vec3& g) { s_.gravity = g; }

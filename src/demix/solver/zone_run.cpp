@@ -55,7 +55,11 @@ ZoneModel buildZoneModel(const Assembly& sample, const MicroMacroParams& materia
   for (const auto& w : L.platens) solver.addPlaten(w, material);
   solver.setGravity(L.gravity);
   if (fe) solver.attachFem(std::move(*fe), material, std::tan(L.feFrictionAngle));
-  if (L.fem.bond) solver.attachBond(bondParams(*L.fem.bond));
+  if (!L.fem.bonds.empty()) {
+    std::vector<BondParams> laws;
+    for (const FeBondSpec& spec : L.fem.bonds) laws.push_back(bondParams(spec));
+    solver.attachBond(laws);
+  }
   if (const BondLinks* b = solver.bond()) r.bondLinks = b->size();
   const TimeStepChoice step = solver.decideTimeStep(c.timeStep, c.timeStepSafety);
   r.timeStep = step.timeStep;

@@ -25,6 +25,28 @@ void readCalibrationSection(const Input& in, Scenario& s) {
   s.calibration.press = r.string("calibration.press", "");
   s.calibration.crackArea = r.number("calibration.crack_area", 0, 0, kInf, true);
   s.calibration.pull = r.string("calibration.pull", "");
+  auto& c = s.calibration;
+  c.interactionFactors = r.numbers("calibration.interaction_factors", 1, 10, true);
+  c.slipStiffnesses = r.numbers("calibration.slip_stiffnesses", 0, kInf, true);
+  c.pullDrive = r.string("calibration.pull_drive", "");
+  c.freeEnd = r.string("calibration.free_end", "");
+  c.bondedLength = r.number("calibration.bonded_length", 0, 0, kInf, true);
+  if (!c.interactionFactors.empty()) {
+    const toml::node* n = root.at_path("calibration.interaction_factors").node();
+    if (s.fem.bonds.empty()) r.fail(n, "calibration.interaction_factors", "the pull-out stage needs a [fem.bond] law");
+    if (!isNamed(s.fem.drives, c.pullDrive))
+      r.fail(root.at_path(c.pullDrive.empty() ? "calibration" : "calibration.pull_drive").node(), "calibration.pull_drive",
+             "name the [[fem.drive]] that pulls the bar" + (c.pullDrive.empty() ? "" : ": none is named '" + c.pullDrive + "'"));
+    if (!isNamed(s.fem.probes, c.freeEnd))
+      r.fail(root.at_path(c.freeEnd.empty() ? "calibration" : "calibration.free_end").node(), "calibration.free_end",
+             "name the [[fem.probe]] at the bar's free end" + (c.freeEnd.empty() ? "" : ": none is named '" + c.freeEnd + "'"));
+    if (!(c.bondedLength > 0))
+      r.fail(n, "calibration.bonded_length", "give the bonded length l_b [m]: tau = F / (pi phi l_b)");
+  } else {
+    for (const char* key : {"calibration.slip_stiffnesses", "calibration.pull_drive", "calibration.free_end",
+                            "calibration.bonded_length"})
+      if (r.has(key)) r.fail(root.at_path(key).node(), key, "belongs to the pull-out stage: give calibration.interaction_factors");
+  }
   if (L.test == LoadingTest::Zones && s.calibration.fractureEnergy > 0) {
     // xi on a notched sample: G_f = dissipated energy / the ligament's area.
     const toml::node* n = root.at_path("calibration.fracture_energy").node();

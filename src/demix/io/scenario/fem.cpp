@@ -150,38 +150,79 @@ void readFem(const Input& in, Scenario& s) {
     if (z.has("at")) p.at = z.vec3("at", Vec3::Zero());
     fem.probes.push_back(p);
   });
-  if (r.has("fem.bond")) {
-    r.markSection("fem.bond");
+  std::set<std::string> bonded;  // bars a law names
+  bool defaultLaw = false;       // a law without `bars`
+  std::vector<const toml::node*> lawNodes;
+  r.forOneOrEachTable("fem.bond", [&](Reader& z, const toml::node& el) {
     FeBondSpec b;
-    const std::string k = "fem.bond.";
-    b.interactionFactor = r.number(k + "interaction_factor", 1.5, 0, 100, true);
-    b.fck = r.number(k + "fck", 0, 0, kInf);
+    if (fem.bars.empty()) z.fail(&el, "bars", "bond links need a [[fem.bar]]");
+    if (z.has("bars")) {
+      const toml::array* list = el.as_table()->get("bars")->as_array();
+      z.markUsed("bars");
+      if (!list || list->empty()) z.fail(el.as_table()->get("bars"), "bars", "expected a list of bar names, like [\"top\"]");
+      for (const auto& x : *list) {
+        const std::string* name = x.as_string() ? &x.as_string()->get() : nullptr;
+        if (!name) z.fail(&x, "bars", "expected a list of bar names, like [\"top\"]");
+        if (!isNamed(fem.bars, *name)) z.fail(&x, "bars", "no [[fem.bar]] is named '" + *name + "'");
+        if (!bonded.insert(*name).second) z.fail(&x, "bars", "bar '" + *name + "' already has a bond law");
+        b.bars.push_back(*name);
+      }
+    } else {
+      if (defaultLaw) z.fail(&el, "bars", "two bond laws for every bar: name the bars of each with bars = [...]");
+      defaultLaw = true;
+    }
+    b.interactionFactor = z.number("interaction_factor", 1.5, 1, 10, true);  // D_int beyond the bar, within 10 radii
+    if (z.has("calibration")) {  // lambda_a and K_s identified on a pull-out (demix calibrate)
+      if (z.has("interaction_factor") || z.has("slip_stiffness"))
+        z.fail(&el, "calibration", "give interaction_factor and slip_stiffness or a calibration file, not both");
+      std::filesystem::path f(z.string("calibration", ""));
+      if (f.is_relative()) f = std::filesystem::path(in.path).parent_path() / f;
+      b.calibration = f.lexically_normal().string();
+      try {
+        readBondCalibration(b.calibration, b, calibrationPacking(s));
+      } catch (const InputError& e) {
+        z.fail(el.as_table()->get("calibration"), "calibration", e.what());
+      }
+    }
+    b.fck = z.number("fck", 0, 0, kInf);
     if (b.fck > 0) {
-      b.confined = r.string(k + "confinement", "confined", {"confined", "unconfined"}) == "confined";
-      b.goodBond = r.string(k + "condition", "good", {"good", "other"}) == "good";
-      b.clearRibSpacing = r.number(k + "clear_rib_spacing", b.confined ? 0 : 1e-2, 0, 1, true);
+      b.confined = z.string("confinement", "confined", {"confined", "unconfined"}) == "confined";
+      b.goodBond = z.string("condition", "good", {"good", "other"}) == "good";
+      b.clearRibSpacing = z.number("clear_rib_spacing", b.confined ? 0 : 1e-2, 0, 1, true);
     } else {
       for (const char* key : {"tau_max", "s1", "s2", "s3", "tau_f"})
-        if (!r.has(k + key))
-          r.fail(root.at_path("fem.bond").node(), k + key,
-                 "give fck (the fib MC2010 curve) or the envelope's tau_max, s1, s2, s3, tau_f");
-      b.tauMax = r.number(k + "tau_max", 0, 0, kInf, true);
-      b.s1 = r.number(k + "s1", 0, 0, 1, true);
-      b.s2 = r.number(k + "s2", 0, 0, 1, true);
-      b.s3 = r.number(k + "s3", 0, 0, 1, true);
-      b.alpha = r.number(k + "alpha", 0.4, 0, 1, true);
-      b.tauF = r.number(k + "tau_f", 0, 0, kInf);
+        if (!z.has(key)) z.fail(&el, key, "give fck (the fib MC2010 curve) or the envelope's tau_max, s1, s2, s3, tau_f");
+      b.tauMax = z.number("tau_max", 0, 0, kInf, true);
+      b.s1 = z.number("s1", 0, 0, 1, true);
+      b.s2 = z.number("s2", 0, 0, 1, true);
+      b.s3 = z.number("s3", 0, 0, 1, true);
+      b.alpha = z.number("alpha", 0.4, 0, 1, true);
+      b.tauF = z.number("tau_f", 0, 0, kInf);
+      if (!(b.s1 <= b.s2 && b.s2 <= b.s3)) z.fail(&el, "s2", "the slips must come in order: s1 <= s2 <= s3");
+      if (b.tauF > b.tauMax) z.fail(&el, "tau_f", "the residual bond stress tau_f cannot exceed tau_max");
     }
     for (const char* key : {"slip_stiffness", "normal_stiffness", "tensile_strength", "compressive_strength"})
-      if (!r.has(k + key))
-        r.fail(root.at_path("fem.bond").node(), k + key, "required: [Pa/m] for the stiffnesses, [Pa] for the strengths");
-    b.slipStiffness = r.number(k + "slip_stiffness", 0, 0, kInf, true);
-    b.normalStiffness = r.number(k + "normal_stiffness", 0, 0, kInf, true);
-    b.tensileStrength = r.number(k + "tensile_strength", 0, 0, kInf);
-    b.compressiveStrength = r.number(k + "compressive_strength", 0, 0, kInf, true);
-    b.within = r.box(k + "within");
-    if (fem.bars.empty()) r.fail(root.at_path("fem.bond").node(), "fem.bond", "bond links need a [[fem.bar]]");
-    fem.bond = b;
+      if (!z.has(key) && !(b.calibratedDiameter > 0 && key == std::string("slip_stiffness")))
+        z.fail(&el, key, "required: [Pa/m] for the stiffnesses, [Pa] for the strengths");
+    b.slipStiffness = z.number("slip_stiffness", b.slipStiffness, 0, kInf, true);
+    b.normalStiffness = z.number("normal_stiffness", 0, 0, kInf, true);
+    b.tensileStrength = z.number("tensile_strength", 0, 0, kInf);
+    b.compressiveStrength = z.number("compressive_strength", 0, 0, kInf, true);
+    b.within = z.box("within");
+    fem.bonds.push_back(b);
+    lawNodes.push_back(&el);
+  });
+  for (std::size_t l = 0; l < fem.bonds.size(); ++l) {  // an identified lambda_a belongs to a bar diameter
+    const FeBondSpec& b = fem.bonds[l];
+    if (!(b.calibratedDiameter > 0)) continue;
+    for (const auto& bar : fem.bars) {
+      const bool follows = b.bars.empty() ? !bonded.count(bar.name) : std::count(b.bars.begin(), b.bars.end(), bar.name) > 0;
+      if (follows && std::abs(bar.diameter - b.calibratedDiameter) > 0.01 * b.calibratedDiameter)
+        Reader(*lawNodes[l]->as_table(), in.path, root.at_path("fem.bond").is_table() ? std::string("fem.bond.") : fmt::format("fem.bond[{}].", l + 1))
+            .fail(lawNodes[l]->as_table()->get("calibration"), "calibration",
+                  fmt::format("{} was identified for a {:g} mm bar; bar '{}' is {:g} mm: give it a law of its own",
+                              b.calibration, 1e3 * b.calibratedDiameter, bar.name, 1e3 * bar.diameter));
+    }
   }
   if (!fem.empty() && L.test != LoadingTest::Zones)
     r.fail(root.at_path("fem").node(), "fem", "FE parts are used with loading.test = \"zones\"");

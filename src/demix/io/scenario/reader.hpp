@@ -45,6 +45,22 @@ class Reader {
     return v;
   }
 
+  /// A non-empty list of numbers, each in the range; empty if absent.
+  std::vector<double> numbers(const std::string& key, double lo, double hi, bool loOpen = false) {
+    const toml::node* n = take(key);
+    std::vector<double> out;
+    if (!n) return out;
+    const toml::array* a = n->as_array();
+    if (!a || a->empty()) fail(n, key, "expected a list of numbers, like [1.5, 2, 3]");
+    for (const auto& el : *a) {
+      const auto v = el.value<double>();
+      if (!v || !std::isfinite(*v) || (loOpen ? !(*v > lo) : !(*v >= lo)) || !(*v <= hi))
+        fail(&el, key, "expected numbers in " + range(lo, hi, loOpen, false));
+      out.push_back(*v);
+    }
+    return out;
+  }
+
   std::int64_t integer(const std::string& key, std::int64_t def, std::int64_t lo, std::int64_t hi) {
     const toml::node* n = take(key);
     if (!n) return def;
@@ -175,6 +191,18 @@ class Reader {
     return out;
   }
 
+  /// Calls f(reader, table node) for the table [key] (a reader prefixed
+  /// "key."), or for each table of the array [[key]].
+  template <class F>
+  void forOneOrEachTable(const std::string& key, F&& f) {
+    const toml::node* n = root_.at_path(key).node();
+    if (!n || !n->is_table()) return forEachTable(key, f);
+    Reader sub(*n->as_table(), file_, prefix_ + key + ".", overrides_);
+    f(sub, *n);
+    sub.rejectUnknown();
+    markTree(*n->as_table(), key);
+  }
+
   /// Mark a key as read (for arrays handled by the caller).
   void markUsed(const std::string& key) { used_.insert(key); }
 
@@ -199,6 +227,13 @@ class Reader {
     auto n = root_.at_path(key).node();
     if (n) used_.insert(key);
     return n;
+  }
+
+  void markTree(const toml::table& t, const std::string& key) {
+    used_.insert(key);
+    for (const auto& [k, v] : t)
+      if (auto sub = v.as_table()) markTree(*sub, key + "." + std::string(k.str()));
+      else used_.insert(key + "." + std::string(k.str()));
   }
 
   void walk(const toml::table& t, const std::string& prefix) const {

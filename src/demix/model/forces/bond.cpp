@@ -14,9 +14,10 @@ namespace {
 // Gershgorin bound of the bond springs alone, dt = sqrt(2 m / sum k).
 CriticalStep criticalStep(const Stores& s) {
   const BondLinks& b = *s.bond;
-  const double perArea = b.params.normalStiffness + b.params.slipStiffness;
   std::vector<double> onDe(s.particles.size(), 0.0), onNode(s.fe->nodes.size(), 0.0);
   for (std::size_t k = 0; k < b.size(); ++k) {
+    const BondParams& q = b.laws[std::size_t(b.lawOfPart[b.part[k]])];
+    const double perArea = q.normalStiffness + q.slipStiffness;
     onDe[b.de[k]] += perArea * b.area[k];
     for (int node : s.fe->beams.nodes[b.homeElement[k]]) onNode[node] += perArea * b.area[k];
   }
