@@ -10,7 +10,8 @@
 //    and 2 l_t (tie theory), the largest below the fib MC2010 s_r,max =
 //    2 (c + l_t) (EC2's is larger);
 //  - the bar's stress peaking at the cracks (Figs. 22-23) and the tie
-//    stiffer than the bare bar before yield (tension stiffening).
+//    stiffer than the bare bar before yield (tension stiffening: 20 % more
+//    force on average over 0.5 to 2.5 mm of elongation).
 // About 2 min on 2 cores.
 #include <gtest/gtest.h>
 
@@ -81,10 +82,14 @@ TEST_F(Tie, CracksStabiliseAtTheSpacingOfTheCodes) {
     EXPECT_GT(peak, 1.1 * least) << "crack at " << at[q];
   }
 
-  // Tension stiffening: at 2 mm of elongation, before yield, the tie
-  // carries 5 % more than the bare bar.
-  std::size_t k = 0;
-  while (k < n && c[2][k] - c[1][k] < 2e-3) ++k;
-  ASSERT_LT(k, n);
-  EXPECT_GT(c[0][k], 1.05 * bareBarForce(c[2][k] - c[1][k]));
+  // Tension stiffening: over elongations of 0.5 to 2.5 mm, before yield,
+  // the tie carries on average 20 % more than the bare bar (35 % when
+  // written; the cracks'
+  // saw teeth dip to it).
+  double tie = 0, bare = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double elongation = c[2][k] - c[1][k];
+    if (elongation >= 0.5e-3 && elongation <= 2.5e-3) tie += c[0][k], bare += bareBarForce(elongation);
+  }
+  EXPECT_GT(tie, 1.2 * bare);
 }

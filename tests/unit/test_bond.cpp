@@ -10,6 +10,7 @@
 #include <random>
 
 #include "demix/analysis/bar_gauges.hpp"
+#include "demix/calibration/bond_calibration.hpp"
 #include "demix/coupling/bond_law.hpp"
 #include "demix/coupling/bond_links.hpp"
 #include "demix/fem/fe_model.hpp"
@@ -349,4 +350,31 @@ TEST(BarProfile, StressAlongTheBarAndTheSlipOfItsLinks) {
   // Weighted by surface: the first link also stands for element 1's.
   EXPECT_NEAR(meanBondStress(b, 0), (2 * 2e6 + 4e6) / 3, 1e-6);
   EXPECT_EQ(bondedBars(b), std::vector<int>{0});
+}
+
+TEST(PullOutCurve, ErrorIsTheRmsOfTheBondStressMissOverTauMax) {
+  const BondSlipEnvelope law = confinedGood();  // s3 = 10 mm
+  BondSlipCurve exact, low, shifted;
+  for (int k = 0; k <= 4000; ++k) {
+    const double s = 12e-3 * k / 4000;
+    exact.slip.push_back(s), exact.stress.push_back(law(s));
+    low.slip.push_back(s), low.stress.push_back(0.9 * law(s));
+    shifted.slip.push_back(s), shifted.stress.push_back(law(s) + 0.05 * law.tauMax);
+  }
+  EXPECT_LT(curveError(exact, law), 2e-3);  // interpolation only, on the power rise
+  EXPECT_NEAR(curveError(shifted, law), 0.05, 1e-3);
+  // 0.1 tau(s) / tau_max in RMS over (0, s3], by hand on the same 200 slips.
+  double sum = 0;
+  for (int k = 1; k <= 200; ++k) sum += std::pow(0.1 * law(law.s3 * k / 200) / law.tauMax, 2);
+  EXPECT_NEAR(curveError(low, law), std::sqrt(sum / 200), 2e-3);
+  EXPECT_NEAR(exact.peakStress(), law.tauMax, 1e-6);
+  EXPECT_GE(exact.slipAtPeak(), law.s1);
+  // Points of no new slip are skipped; a test that stops short of s3 is refused.
+  BondSlipCurve back = exact;
+  back.slip.insert(back.slip.begin() + 10, 0.0), back.stress.insert(back.stress.begin() + 10, 0.0);
+  EXPECT_NEAR(curveError(back, law), curveError(exact, law), 1e-12);
+  BondSlipCurve shortCurve;
+  shortCurve.slip = {0, 1e-3, 5e-3};
+  shortCurve.stress = {0, 1e7, 1e7};
+  EXPECT_NE(test_support::errorOf([&] { curveError(shortCurve, law); }).find("short of s3 = 10 mm"), std::string::npos);
 }

@@ -1,5 +1,6 @@
 // Files: assembly round trip, VTK read back by VTK, scenario validation,
 // and the staging of output folders.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
@@ -482,4 +483,39 @@ TEST(Scenario, BondSectionGivesTheModelCodeCurveOrSaysWhatIsMissing) {
   EXPECT_NE(error("residual.toml", head + "[fem.bond]\n" + residual + stiff).find("key 'fem.bond.tau_f': the residual bond stress"),
             std::string::npos);
   fs::remove(p);
+}
+
+TEST(Scenario, BondLawReadsLambdaAFromAPullOutCalibration) {
+  // What demix calibrate's pull-out stage writes (its [bond] table).
+  const auto file = writeScenario("ha12-bond.toml",
+                                  "[material]\nalpha = 3.9\nbeta = 2.3\ngamma = 2.3\n[bond]\ninteraction_factor = 2.5\n"
+                                  "slip_stiffness = 3e11\ndiameter = 0.012\ncurve_error = 0.014\n"
+                                  "[packing]\ninteraction_range = 1.2\nradius_ratio = 3\n");
+  auto scenario = [](double diameter, const std::string& law) {
+    return fmt::format("[loading]\ntest = \"zones\"\nduration = 1e-3\n"
+                       "[[fem.material]]\nname = \"steel\"\ndensity = 7800\nyoung_modulus = 210e9\npoisson_ratio = 0.3\n"
+                       "[[fem.bar]]\nname = \"rebar\"\nmaterial = \"steel\"\ndiameter = {}\nelement_size = 0.01\n"
+                       "points = [[0, 0, 0], [0.1, 0, 0]]\n[fem.bond]\ncalibration = \"demix_io_ha12-bond.toml\"\nfck = 25e6\n"
+                       "clear_rib_spacing = 0.007\nnormal_stiffness = 2e11\ntensile_strength = 3e6\n"
+                       "compressive_strength = 60e6\n{}",
+                       diameter, law);
+  };
+  const auto ok = writeScenario("uses.toml", scenario(0.012, ""));
+  const Scenario s = loadScenario(ok.string());
+  ASSERT_EQ(s.fem.bonds.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.fem.bonds[0].interactionFactor, 2.5);
+  EXPECT_DOUBLE_EQ(s.fem.bonds[0].slipStiffness, 3e11);
+  EXPECT_DOUBLE_EQ(s.fem.bonds[0].calibratedDiameter, 0.012);
+  auto error = [&](const std::string& name, const std::string& text) {
+    auto f = writeScenario(name, text);
+    const std::string e = test_support::errorOf([&] { loadScenario(f.string()); });
+    fs::remove(f);
+    return e;
+  };
+  EXPECT_NE(error("thin.toml", scenario(0.008, "")).find("was identified for a 12 mm bar; bar 'rebar' is 8 mm"),
+            std::string::npos);
+  EXPECT_NE(error("both.toml", scenario(0.012, "interaction_factor = 2\n")).find("or a calibration file, not both"),
+            std::string::npos);
+  fs::remove(ok);
+  fs::remove(file);
 }
