@@ -49,6 +49,26 @@ def main():
     k = max(range(len(tau)), key=lambda i: tau[i])
     print(f"tau_max = {tau[k] / 1e6:.2f} MPa at a free-end slip of {slip[k] * 1e3:.3f} mm "
           f"(MC2010: {tau_max / 1e6:.2f} MPa from 1 to 2 mm)")
+    first = next(i for i in range(len(tau)) if tau[i] >= 0.95 * tau[k])
+    print(f"95 % of the peak at a free-end slip of {slip[first] * 1e3:.3f} mm")
+    # The curve error of demix calibrate: RMS of tau - tau_MC2010 over 200
+    # slips on (0, s3], over tau_max, on the points of growing slip.
+    pts = [(0.0, 0.0)]
+    for s_, t_ in zip(slip, tau):
+        if s_ > pts[-1][0]:
+            pts.append((s_, t_))
+    if pts[-1][0] >= args.s3:
+        total, j = 0.0, 1
+        for i in range(1, 201):
+            at = args.s3 * i / 200
+            while pts[j][0] < at:
+                j += 1
+            w = (at - pts[j - 1][0]) / (pts[j][0] - pts[j - 1][0])
+            miss = (1 - w) * pts[j - 1][1] + w * pts[j][1] - mc2010(at, tau_max, 1e-3, 2e-3, args.s3, 0.4 * tau_max)
+            total += (miss / tau_max) ** 2
+        print(f"curve error over 0 to s3 = {args.s3 * 1e3:g} mm: {100 * math.sqrt(total / 200):.2f} %")
+    else:
+        print(f"the free end reached {pts[-1][0] * 1e3:.2f} mm only, short of s3 = {args.s3 * 1e3:g} mm: no curve error")
     fig, ax = plt.subplots(figsize=(5.5, 3.8))
     ax.plot([s * 1e3 for s in slip], [t / 1e6 for t in tau], label="demix: F / (pi phi l_b)")
     grid = [i * max(slip + [args.s3 * 1.2]) / 200 for i in range(201)]

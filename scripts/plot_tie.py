@@ -101,8 +101,11 @@ def main():
     a1.set_ylabel(f"transverse cracks (opening >= {1e6 * bar['crack_min_width']:.0f} um)")
     a1.set_title("crack count: stabilised cracking")
     a2, a3 = ax[1]
-    times = sorted(profiles)
-    for t in times[1:]:
+    times = []
+    for t in sorted(profiles):  # the frames, and the end unless a frame is there
+        if t > 0 and (not times or t - times[-1] > 1e-6):
+            times.append(t)
+    for t in times:
         p = profiles[t]
         x = [1000 * float(r["position"]) for r in p]
         a2.plot(x, [float(r["axial_stress"]) / 1e6 for r in p], label=f"t = {1000 * t:.1f} ms", lw=1)

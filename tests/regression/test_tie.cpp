@@ -25,7 +25,7 @@ using demix::test_support::CommandResult;
 using demix::test_support::csvColumns;
 
 namespace {
-class Tie : public demix::test_support::CliTest {};
+class RcTie : public demix::test_support::CliTest {};
 
 constexpr double kDiameter = 0.012, kSide = 0.1, kBarLength = 1.25;
 constexpr double kSteelE = 210e9, kYield = 550e6, kHardening = 2e9;
@@ -37,7 +37,7 @@ double bareBarForce(double elongation) {
 }
 }  // namespace
 
-TEST_F(Tie, CracksStabiliseAtTheSpacingOfTheCodes) {
+TEST_F(RcTie, CracksStabiliseAtTheSpacingOfTheCodes) {
   CommandResult r = demix({"run", DEMIX_SOURCE_DIR "/examples/12-tie/tie.toml", "--set", "output.frames=0", "--set",
                            "output.plots=false", "--quiet", "-o", "out"});
   ASSERT_EQ(r.status, 0) << r.err;
