@@ -50,8 +50,8 @@ TEST(BondSlipEnvelope, UnconfinedAndOtherBondConditions) {
   EXPECT_DOUBLE_EQ(o.s3, 2.5e-3);
   auto msg = [](BondSlipEnvelope e) { return test_support::errorOf([&] { e.validate("bond.law"); }); };
   BondSlipEnvelope bad = confinedGood();
-  bad.s3 = bad.s2;
-  EXPECT_NE(msg(bad).find("0 < s1 <= s2 < s3"), std::string::npos);
+  bad.s3 = 0.5 * bad.s2;
+  EXPECT_NE(msg(bad).find("0 < s1 <= s2 <= s3"), std::string::npos);
   bad = confinedGood();
   bad.tauF = 2 * bad.tauMax;
   EXPECT_NE(msg(bad).find("tau_f"), std::string::npos);
@@ -93,6 +93,30 @@ TEST(BondSlipStress, SofteningIsKeptOnReloading) {
   const double tau = bondSlipStress(e, 1e15, 4.5e-3, st);
   EXPECT_DOUBLE_EQ(tau, e(st.maxSlip));
   EXPECT_LT(tau, e(4.5e-3));
+}
+
+TEST(BondSlipStress, SmoothBarSlidesAtItsFrictionBothWays) {
+  // MC2010, plain bar, good bond, fck = 25 MPa: tau_max = tau_f = 0.5 MPa
+  // from s1 = 0.01 mm (alpha = 0.5). Fig. 20's path on it, with k = 1e11
+  // Pa/m: out to 0.05 mm, back to -0.05 mm, out again to 0.1 mm.
+  const BondSlipEnvelope e = BondSlipEnvelope::modelCode2010Smooth(25e6, BondCondition::Good);
+  EXPECT_DOUBLE_EQ(e.tauMax, 0.5e6);
+  EXPECT_DOUBLE_EQ(e.tauF, 0.5e6);
+  EXPECT_NEAR(e(0.005e-3), 0.5e6 * std::sqrt(0.5), 1e-6);
+  EXPECT_DOUBLE_EQ(e(3e-3), 0.5e6);
+  EXPECT_DOUBLE_EQ(BondSlipEnvelope::modelCode2010Smooth(25e6, BondCondition::Other).tauMax, 0.25e6);
+  e.validate("smooth");  // s1 = s2 = s3 is a valid shape
+  const double k = 1e11;
+  BondSlipState st;
+  for (double s = 0; s <= 0.05e-3 + 1e-15; s += 0.001e-3) bondSlipStress(e, k, s, st);
+  EXPECT_DOUBLE_EQ(st.stress, 0.5e6);
+  // Back by 5 um: elastic, 0.5 MPa less; by 10 um it has reversed to -tau_f.
+  EXPECT_NEAR(bondSlipStress(e, k, 0.045e-3, st), 0.0, 1e-6);
+  EXPECT_NEAR(bondSlipStress(e, k, 0.040e-3, st), -0.5e6, 1e-3);
+  for (double s = 0.04e-3; s >= -0.05e-3 - 1e-15; s -= 0.001e-3) bondSlipStress(e, k, s, st);
+  EXPECT_NEAR(st.stress, -0.5e6, 1e-3);  // friction, as strong the other way
+  for (double s = -0.05e-3; s <= 0.1e-3 + 1e-15; s += 0.001e-3) bondSlipStress(e, k, s, st);
+  EXPECT_NEAR(st.stress, 0.5e6, 1e-3);
 }
 
 TEST(BondNormalForce, BrittleInTensionPlasticInCompression) {

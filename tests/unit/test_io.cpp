@@ -470,6 +470,12 @@ TEST(Scenario, BondSectionGivesTheModelCodeCurveOrSaysWhatIsMissing) {
   EXPECT_EQ(t.fem.bonds[0].bars, std::vector<std::string>{"top"});
   EXPECT_DOUBLE_EQ(t.fem.bonds[0].interactionFactor, 3);
   fs::remove(two);
+  // A smooth bar: its own MC2010 curve, without ribs or confinement.
+  auto smooth = writeScenario("smooth.toml", head + "[fem.bond]\nsurface = \"smooth\"\nfck = 25e6\n" + stiff);
+  EXPECT_TRUE(loadScenario(smooth.string()).fem.bonds[0].smooth);
+  fs::remove(smooth);
+  EXPECT_NE(error("ribs.toml", head + "[fem.bond]\nsurface = \"smooth\"\nfck = 25e6\nclear_rib_spacing = 0.007\n" + stiff)
+                .find("fem.bond.clear_rib_spacing': unknown"), std::string::npos);
   // Bad input, one clear message each.
   const std::string law = "[[fem.bond]]\nfck = 25e6\nclear_rib_spacing = 0.007\n" + stiff;
   EXPECT_NE(error("nobar.toml", head + "[[fem.bond]]\nbars = [\"bottom\"]\nfck = 25e6\nclear_rib_spacing = 0.007\n" + stiff)

@@ -28,6 +28,14 @@ BondSlipEnvelope BondSlipEnvelope::modelCode2010(double fck, BondConfinement con
   return e;
 }
 
+BondSlipEnvelope BondSlipEnvelope::modelCode2010Smooth(double fck, BondCondition condition) {
+  BondSlipEnvelope e;
+  e.tauMax = e.tauF = (condition == BondCondition::Good ? 0.1 : 0.05) * std::sqrt(fck / 1e6) * 1e6;
+  e.s1 = e.s2 = e.s3 = 0.01e-3;
+  e.alpha = 0.5;
+  return e;
+}
+
 double BondSlipEnvelope::operator()(double slip) const {
   const double s = std::abs(slip);
   if (s <= s1) return tauMax * std::pow(s / s1, alpha);
@@ -39,7 +47,7 @@ double BondSlipEnvelope::operator()(double slip) const {
 void BondSlipEnvelope::validate(const std::string& where) const {
   auto bad = [&](const std::string& what) { throw InputError(where + ": " + what); };
   if (!(tauMax > 0 && std::isfinite(tauMax))) bad("tau_max must be positive");
-  if (!(s1 > 0 && s1 <= s2 && s2 < s3 && std::isfinite(s3))) bad("the slips must satisfy 0 < s1 <= s2 < s3");
+  if (!(s1 > 0 && s1 <= s2 && s2 <= s3 && std::isfinite(s3))) bad("the slips must satisfy 0 < s1 <= s2 <= s3");
   if (!(tauF >= 0 && tauF <= tauMax)) bad("tau_f must lie in [0, tau_max]");
   if (!(alpha > 0 && alpha <= 1)) bad("alpha must lie in (0, 1]");
 }

@@ -13,11 +13,11 @@ namespace demix {
 enum class BondConfinement { Confined, Unconfined };  ///< pull-out failure / splitting (MC2010 Table 6.1-1)
 enum class BondCondition { Good, Other };              ///< casting position of the bar
 
-/// Bond stress tau against slip s of a ribbed bar: a power rise to tau_max
-/// at s1, a plateau to s2, a linear fall to tau_f at s3, then tau_f [Pa, m].
+/// Bond stress tau against slip s: a power rise to tau_max at s1, a
+/// plateau to s2, a linear fall to tau_f at s3, then tau_f [Pa, m].
 struct BondSlipEnvelope {
   double tauMax = 0;  ///< [Pa]
-  double s1 = 0, s2 = 0, s3 = 0;  ///< [m], 0 < s1 <= s2 < s3
+  double s1 = 0, s2 = 0, s3 = 0;  ///< [m], 0 < s1 <= s2 <= s3
   double alpha = 0.4;  ///< exponent of the rise [-]
   double tauF = 0;     ///< residual bond stress [Pa]
 
@@ -33,6 +33,11 @@ struct BondSlipEnvelope {
   /// of them recalled: check them against the code's Table 6.1-1.
   static BondSlipEnvelope modelCode2010(double fck, BondConfinement confinement, BondCondition condition,
                                         double clearRibSpacing);
+  /// The fib Model Code 2010 curve of a smooth (plain) bar, hot rolled:
+  /// tau_max = tau_f = 0.1 sqrt(fck) (good bond; 0.05 sqrt(fck) for other
+  /// conditions), s1 = s2 = s3 = 0.01 mm, alpha = 0.5: the adhesion is
+  /// gone at once and friction stays. Recalled, as the ribbed values are.
+  static BondSlipEnvelope modelCode2010Smooth(double fck, BondCondition condition);
   /// tau(|s|) [Pa].
   double operator()(double slip) const;
   /// Throws InputError naming `where` for a shape the law cannot follow.

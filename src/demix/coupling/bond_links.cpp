@@ -83,7 +83,9 @@ void BondLinks::archive(StateArchive& a) {
 BondParams bondParams(const FeBondSpec& spec) {
   BondParams b;
   b.interactionFactor = spec.interactionFactor;
-  if (spec.fck > 0) {
+  if (spec.fck > 0 && spec.smooth) {
+    b.envelope = BondSlipEnvelope::modelCode2010Smooth(spec.fck, spec.goodBond ? BondCondition::Good : BondCondition::Other);
+  } else if (spec.fck > 0) {
     b.envelope = BondSlipEnvelope::modelCode2010(spec.fck, spec.confined ? BondConfinement::Confined : BondConfinement::Unconfined,
                                                  spec.goodBond ? BondCondition::Good : BondCondition::Other,
                                                  spec.clearRibSpacing);

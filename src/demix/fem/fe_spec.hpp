@@ -62,6 +62,7 @@ struct FeBondSpec {
   double interactionFactor = 1.5;  ///< lambda_a [-]
   /// The bond-slip envelope: fib MC2010 from fck (> 0), or given point by point.
   double fck = 0;                  ///< [Pa]
+  bool smooth = false;             ///< a plain bar (its own MC2010 curve), not a ribbed one
   bool confined = true, goodBond = true;
   double clearRibSpacing = 0;      ///< s3 of the confined curve [m]
   double tauMax = 0, s1 = 0, s2 = 0, s3 = 0, alpha = 0.4, tauF = 0;  ///< [Pa], [m], [-], [Pa]

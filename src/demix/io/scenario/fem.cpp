@@ -186,9 +186,12 @@ void readFem(const Input& in, Scenario& s) {
     }
     b.fck = z.number("fck", 0, 0, kInf);
     if (b.fck > 0) {
-      b.confined = z.string("confinement", "confined", {"confined", "unconfined"}) == "confined";
+      b.smooth = z.string("surface", "ribbed", {"ribbed", "smooth"}) == "smooth";
       b.goodBond = z.string("condition", "good", {"good", "other"}) == "good";
-      b.clearRibSpacing = z.number("clear_rib_spacing", b.confined ? 0 : 1e-2, 0, 1, true);
+      if (!b.smooth) {  // a smooth bar's curve has neither
+        b.confined = z.string("confinement", "confined", {"confined", "unconfined"}) == "confined";
+        b.clearRibSpacing = z.number("clear_rib_spacing", b.confined ? 0 : 1e-2, 0, 1, true);
+      }
     } else {
       for (const char* key : {"tau_max", "s1", "s2", "s3", "tau_f"})
         if (!z.has(key)) z.fail(&el, key, "give fck (the fib MC2010 curve) or the envelope's tau_max, s1, s2, s3, tau_f");
