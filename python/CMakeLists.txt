@@ -6,5 +6,5 @@ target_compile_definitions(demix_python PRIVATE DEMIX_VERSION="${PROJECT_VERSION
 
 if(DEMIX_BUILD_TESTS)
   add_test(NAME python.pytest COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python.pytest PROPERTIES LABELS "python" ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OMP_WAIT_POLICY=PASSIVE")
+  set_tests_properties(python.pytest PROPERTIES LABELS "python" ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OMP_WAIT_POLICY=PASSIVE;DEMIX_BINARY=$<TARGET_FILE:demix_cli>")
 endif()

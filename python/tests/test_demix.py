@@ -1,6 +1,9 @@
 """The Python module against the command line's own behaviour: scenarios,
 a zone run stepped from Python, NumPy views, checkpoints, lab tests and
 the elastic calibration stage. Run by ctest (python.pytest)."""
+import os
+import subprocess
+
 import numpy as np
 import pytest
 
@@ -114,10 +117,17 @@ def test_run_with_a_callback_that_stops(zones):
 
 
 def test_a_checkpoint_restores_bit_for_bit(tmp_path, zones):
-    a = demix.build_model(zones)
+    # Gmsh numbers a box's mesh in an order that follows heap addresses, so
+    # two paddings of one scenario in one process may differ: both models
+    # are built from one packed assembly, as docs/python.md advises.
+    subprocess.run([os.environ["DEMIX_BINARY"], "pack", str(tmp_path / "zones.toml"), "-o", str(tmp_path / "packed"),
+                    "--quiet"], check=True)
+    packed = demix.load_scenario(str(tmp_path / "zones.toml"),
+                                 {"packing.assembly": '"' + str(tmp_path / "packed" / "assembly.dea") + '"'})
+    a = demix.build_model(packed)
     a.step(200)
     a.save_checkpoint(str(tmp_path / "a.h5"))
-    b = demix.build_model(zones)
+    b = demix.build_model(packed)
     b.load_checkpoint(str(tmp_path / "a.h5"))
     assert b.steps == 200
     a.step(300)

@@ -1,6 +1,11 @@
 // The steel-concrete bond laws of one link (coupling/bond_law.hpp) against
 // hand calculations.
 #include <gtest/gtest.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
 
 #include <cmath>
 
@@ -15,6 +20,7 @@
 #include "demix/coupling/bond_links.hpp"
 #include "demix/fem/fe_model.hpp"
 #include "demix/io/checkpoint.hpp"
+#include "demix/io/vtk_series.hpp"
 #include "demix/model/model.hpp"
 #include "support.hpp"
 
@@ -401,4 +407,33 @@ TEST(PullOutCurve, ErrorIsTheRmsOfTheBondStressMissOverTauMax) {
   shortCurve.slip = {0, 1e-3, 5e-3};
   shortCurve.stress = {0, 1e7, 1e7};
   EXPECT_NE(test_support::errorOf([&] { curveError(shortCurve, law); }).find("short of s3 = 10 mm"), std::string::npos);
+}
+
+TEST(BondVtu, LinksAreLinesFromTheDeToTheBarWithTheirState) {
+  BarAndSpheres s({Vec3(0, 0, 0), Vec3(0.03, 0, 0)}, {Vec3(0.005, 0.01, 0), Vec3(0.025, 0, 0.012)});
+  BondLinks b = createBondLinks(s.fe, s.p, bondParams());
+  b.slipNow = {1e-4, -2e-4};
+  b.slip[1].stress = -4e6, b.slip[1].maxSlip = 2e-4;
+  b.normal[0].broken = true;
+  const auto file = std::filesystem::temp_directory_path() / "demix_bond_links.vtu";
+  writeBondVtu(s.p, s.fe, b, file.string());
+  vtkNew<vtkXMLUnstructuredGridReader> r;
+  r->SetFileName(file.string().c_str());
+  r->Update();
+  vtkUnstructuredGrid* g = r->GetOutput();
+  ASSERT_EQ(g->GetNumberOfCells(), 2);
+  ASSERT_EQ(g->GetNumberOfPoints(), 4);
+  double p[3];
+  g->GetPoint(1, p);  // P_N of the first link, on the bar under its DE
+  EXPECT_NEAR(p[0], 0.005, 1e-12);
+  EXPECT_NEAR(p[1], 0.0, 1e-12);
+  for (const char* name : {"bar", "opening", "slip", "normal_force", "tangential_force", "bond_stress", "max_slip",
+                           "normal_broken"})
+    ASSERT_NE(g->GetCellData()->GetArray(name), nullptr) << name;
+  EXPECT_DOUBLE_EQ(g->GetCellData()->GetArray("slip")->GetTuple1(1), -2e-4);
+  EXPECT_DOUBLE_EQ(g->GetCellData()->GetArray("bond_stress")->GetTuple1(1), -4e6);
+  EXPECT_DOUBLE_EQ(g->GetCellData()->GetArray("tangential_force")->GetTuple1(1), -4e6 * b.area[1]);
+  EXPECT_EQ(g->GetCellData()->GetArray("normal_broken")->GetTuple1(0), 1);
+  EXPECT_NEAR(g->GetCellData()->GetArray("opening")->GetTuple1(0), 0.0, 1e-15);
+  std::filesystem::remove(file);
 }
