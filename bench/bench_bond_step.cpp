@@ -2,11 +2,14 @@
 // mesh 1 (Rmax 10.5 / Rmin 3.5 mm, ~21k DEs) with the concrete law, its
 // four rebars (2 HA12 at the bottom, 2 HA8 at the top, 30 mm cover, 1 cm
 // elements) as FE bars in contact with the DEs, with and without their
-// bond links, on 1 and 2 threads. The bond's share is the difference of
-// the two times over the time without it (the target: under 10 %).
+// bond links (the laws identified on the pull-outs), on 1 and 2 threads.
+// The bond's share is the difference of the two times over the time
+// without it (the target: under 10 %).
 //   ./build/bench/bench_bond_step
 #include <benchmark/benchmark.h>
 #include <omp.h>
+
+#include <string>
 
 #include "demix/coupling/bond_links.hpp"
 #include "demix/fem/fe_model.hpp"
@@ -36,8 +39,11 @@ demix::FeModel rebars() {
   steel.poisson = 0.3;
   steel.yield = 500e6;
   const int m = fe.addMaterial(steel, "bench");
-  for (double y : {0.04, 0.11}) fe.addBar("bottom", {demix::Vec3(0.01, y, 0.036), demix::Vec3(1.29, y, 0.036)}, 0.012, 0.01, m);
-  for (double y : {0.04, 0.11}) fe.addBar("top", {demix::Vec3(0.01, y, 0.166), demix::Vec3(1.29, y, 0.166)}, 0.008, 0.01, m);
+  for (int k : {0, 1}) {
+    const double y = k ? 0.11 : 0.04;
+    fe.addBar("bottom_" + std::to_string(k), {demix::Vec3(0.01, y, 0.036), demix::Vec3(1.29, y, 0.036)}, 0.012, 0.01, m);
+    fe.addBar("top_" + std::to_string(k), {demix::Vec3(0.01, y, 0.166), demix::Vec3(1.29, y, 0.166)}, 0.008, 0.01, m);
+  }
   return fe;
 }
 
@@ -53,15 +59,19 @@ void step(benchmark::State& state) {
   demix::Model m(std::move(p), std::move(l), {});
   m.enableContacts({elastic, 0.2679, 0.7e-3});
   m.attachFem(rebars(), elastic, 0.2679);
-  if (bonded) {
+  if (bonded) {  // the laws identified on the pull-outs (examples/11): lambda_a 2 for HA12, 4 for HA8
     demix::BondParams b;
     b.interactionFactor = 2.0;
+    b.bars = {"bottom_0", "bottom_1"};
     b.envelope = demix::BondSlipEnvelope::modelCode2010(25e6, demix::BondConfinement::Confined,
                                                         demix::BondCondition::Good, 7e-3);
     b.slipStiffness = b.normalStiffness = 2e11;
     b.tensileStrength = 3e6;
     b.compressiveStrength = 60e6;
-    m.attachBond({b});
+    demix::BondParams top = b;
+    top.interactionFactor = 4.0;
+    top.bars = {"top_0", "top_1"};
+    m.attachBond({b, top});
   }
   m.decideTimeStep(0, 0.5);
   m.run(20);  // warm up
