@@ -27,8 +27,11 @@ void BondReport::gauge(const Model& m) {
   const FeModel* fe = m.fem();
   if (!b || !fe) throw InputError("bond report: the model has no bond links");
   parts_ = bondedBars(*b);
-  if (parts_.size() != bars_.size())
-    throw InputError(fmt::format("bond report: {} bars named, {} carry bond links", bars_.size(), parts_.size()));
+  bool same = parts_.size() == bars_.size();
+  for (std::size_t k = 0; same && k < parts_.size(); ++k) same = fe->parts[std::size_t(parts_[k])].name == bars_[k];
+  if (!same)  // the series' columns were named from the scenario: they must be these bars
+    throw InputError(fmt::format("bond report: {} bars named, {} carry bond links, not the same", bars_.size(),
+                                 parts_.size()));
   const Particles& p = m.particles();
   // Slices one mean DE diameter long; the concrete within 10 bar diameters;
   // openings closer than two of the largest DEs' diameters are one crack.
