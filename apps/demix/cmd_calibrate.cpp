@@ -199,7 +199,12 @@ int calibratePullOut(const Scenario& s, const CommonArgs& args) {
   ZoneStage z(s, args, "pull-out",
               "test,interaction_factor,slip_stiffness,bond_links,peak_bond_stress,slip_at_peak,curve_error,steps");
   PullOutTest test{zoneLoading(s, z.controls), cal.pullDrive, cal.freeEnd, 0, cal.bondedLength};
-  const std::size_t law = pulledBarLaw(test);
+  std::size_t law = 0;
+  try {
+    law = pulledBarLaw(test);
+  } catch (const InputError& e) {
+    throw InputError(s.path + ": " + e.what());
+  }
   for (const auto& d : s.fem.drives)
     if (d.name == cal.pullDrive)
       for (const auto& b : s.fem.bars)

@@ -75,7 +75,6 @@ class RunOutputs {
       bond = std::make_unique<BondReport>(std::move(bars));
       profile_.open(dir.file("bar_profile.csv"), append ? std::ios::app : std::ios::trunc);
       if (!profile_) throw FileError(dir.file("bar_profile.csv").string() + ": cannot write");
-      profileHeader_ = !append;
     }
   }
   /// What a checkpoint keeps of the outputs: the lengths of series.csv and
@@ -93,17 +92,19 @@ class RunOutputs {
   }
 
   std::function<void(const Model&, int)> frameHook() {
-    if (!series_) return {};
+    if (!series_ && !bond) return {};
     return [this](const Model& solver, int frame) {
-      series_->writeFrame(solver.time(), frame, solver.particles(), solver.links(), solver.fem(), solver.bond());
+      if (series_)
+        series_->writeFrame(solver.time(), frame, solver.particles(), solver.links(), solver.fem(), solver.bond());
       writeProfile(solver);
     };
   }
-  /// bar_profile.csv at this time, once per time.
+  /// bar_profile.csv at this time, once per time; the header while the file
+  /// is empty (a restart may have cut it back to nothing).
   void writeProfile(const Model& solver) {
     if (!bond || solver.time() == profileTime_) return;
-    bond->writeProfile(solver, profile_, profileHeader_);
-    profileHeader_ = false;
+    profile_.flush();
+    bond->writeProfile(solver, profile_, fs::file_size(dir.file("bar_profile.csv")) == 0);
     profileTime_ = solver.time();
   }
   std::function<void(long, long)> progressHook() {
@@ -155,7 +156,6 @@ class RunOutputs {
     if (ec) throw InputError(file.string() + ": cannot go on with it (" + ec.message() + ")");
   }
   std::ofstream profile_;
-  bool profileHeader_ = false;
   double profileTime_ = -1;
   std::string stage_;
   bool tables_ = false;

@@ -166,3 +166,34 @@ TEST_F(Checkpoint, ARestartOfAnotherScenarioIsRefusedAndSaysWhatDiffers) {
   expectError(demix({"run", "lab.toml", "--checkpoint-every", "10steps", "-o", "lab"}), "are for zone runs");
   expectError(demix(brazilian({"--checkpoint-every", "often", "-o", "often"})), "--checkpoint-every often: expected");
 }
+
+TEST_F(Checkpoint, ARunWithBondLinksRestartsToTheSameBarFiles) {
+  // The pull-out (examples/11) for 1 ms, without frames: bar_profile.csv
+  // gets its rows at the end only, so the checkpoint saves it empty, and
+  // the restart must still write its header. Killed after a checkpoint,
+  // restarted: the same series, bar profile, peaks and state as a straight run.
+  const std::vector<std::string> pullOut = {"run", DEMIX_SOURCE_DIR "/examples/11-pull-out/ha12.toml", "--set",
+                                            "loading.duration=1e-3", "--set", "output.frames=0", "--set",
+                                            "output.plots=false", "--quiet", "--checkpoint-every", "1000steps"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = pullOut;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  ASSERT_EQ(demix(with({"-o", "straight"})).status, 0);
+  const pid_t pid = start(with({"-o", "killed"}));
+  const fs::path saved = waitForCheckpoint("killed");
+  ASSERT_FALSE(saved.empty());
+  kill(pid, SIGKILL);
+  wait(pid);
+  EXPECT_LT(demix::readCheckpointInfo(saved).step, 5000);  // of 5,421: halfway, not at the end
+  CommandResult r = demix(with({"--restart", saved.string()}));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(read("killed/bar_profile.csv"), read("straight/bar_profile.csv"));
+  EXPECT_EQ(read("killed/bar_profile.csv").rfind("time,bar,position,", 0), 0u);
+  EXPECT_EQ(read("killed/series.csv"), read("straight/series.csv"));
+  EXPECT_EQ(demix::checkpointDifference(dir_ / "straight/checkpoint.h5", dir_ / "killed/checkpoint.h5"), "");
+  const std::string a = read("straight/summary.json"), b = read("killed/summary.json");
+  const auto peak = [](const std::string& j) { return j.substr(j.find("\"peak_mean_bond_stress\""), 50); };
+  EXPECT_EQ(peak(a), peak(b));
+}

@@ -522,6 +522,13 @@ TEST(Scenario, BondLawReadsLambdaAFromAPullOutCalibration) {
             std::string::npos);
   EXPECT_NE(error("both.toml", scenario(0.012, "interaction_factor = 2\n")).find("or a calibration file, not both"),
             std::string::npos);
+  // A file of another packing, or out of range, is refused with its key.
+  writeScenario("ha12-bond.toml", "[bond]\ninteraction_factor = 2.5\nslip_stiffness = 3e11\ndiameter = 0.012\n"
+                                  "[packing]\ninteraction_range = 1.5\n");
+  EXPECT_NE(error("range.toml", scenario(0.012, "")).find("packing.interaction_range = 1.5"), std::string::npos);
+  writeScenario("ha12-bond.toml", "[bond]\ninteraction_factor = 20\nslip_stiffness = 3e11\ndiameter = 0.012\n");
+  EXPECT_NE(error("factor.toml", scenario(0.012, "")).find("key 'bond.interaction_factor': expected a value in (1, 10]"),
+            std::string::npos);
   fs::remove(ok);
   fs::remove(file);
 }

@@ -17,7 +17,7 @@ CrackGauge::CrackGauge(const FeModel& fe, int part, const Particles& p, double r
   const int first = bar.firstElement, last = first + bar.elementCount - 1;
   std::vector<double> start(std::size_t(bar.elementCount) + 1, 0.0);  // arc length at each element's first node
   for (int e = first; e <= last; ++e) start[std::size_t(e - first) + 1] = start[std::size_t(e - first)] + fe.beams.length0[e];
-  const int bins = std::max(1, int(std::ceil(start.back() / slice)));
+  const int bins = std::max(1, int(std::floor(start.back() / slice)));  // the remainder joins the last slice
   perBin_.assign(std::size_t(bins), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3& c = p.initialPosition[i];
@@ -46,9 +46,9 @@ std::vector<TransverseCrack> CrackGauge::cracks(const Particles& p) const {
     const int i = de_[k];
     u[std::size_t(bin_[k])] += (p.position[i] - p.initialPosition[i]).dot(tangent_[k]);
   }
-  std::vector<int> filled;
+  std::vector<int> filled;  // slices of 3 DEs or more: a mean of one or two is noise
   for (int b = 0; b < int(perBin_.size()); ++b)
-    if (perBin_[std::size_t(b)]) filled.push_back(b), u[std::size_t(b)] /= perBin_[std::size_t(b)];
+    if (perBin_[std::size_t(b)] >= 3) filled.push_back(b), u[std::size_t(b)] /= perBin_[std::size_t(b)];
   // Runs of opening jumps between neighbouring slices, leaving out the end
   // slices: the bar drags the concrete's face layer, which is no crack
   // across the member.

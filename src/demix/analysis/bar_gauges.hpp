@@ -24,7 +24,9 @@ struct TransverseCrack {
 /// closer than `merge` are one crack (one that zigzags or branches over a
 /// DE or two), its opening the sum of the jumps. A crack opens by
 /// `minWidth` or more. The slices at the concrete's two ends are left out:
-/// the bar drags the face layer, which is no crack across the member.
+/// the bar drags the face layer, which is no crack across the member; so
+/// are slices of fewer than 3 DEs. Made for straight bars: a DE in the
+/// outer wedge of a bend projects onto neither element and is not gauged.
 class CrackGauge {
  public:
   CrackGauge(const FeModel& fe, int part, const Particles& p, double reach, double slice, double merge, double minWidth);

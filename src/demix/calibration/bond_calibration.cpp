@@ -33,8 +33,8 @@ double curveError(const BondSlipCurve& curve, const BondSlipEnvelope& law) {
   double sum = 0;
   std::size_t j = 1;
   for (int k = 1; k <= kSlips; ++k) {
-    const double at = law.s3 * k / kSlips;
-    while (s[j] < at) ++j;  // s[j - 1] < at <= s[j]
+    const double at = k == kSlips ? law.s3 : law.s3 * k / kSlips;
+    while (j + 1 < s.size() && s[j] < at) ++j;  // s[j - 1] < at <= s[j]
     const double w = (at - s[j - 1]) / (s[j] - s[j - 1]);
     const double d = ((1 - w) * tau[j - 1] + w * tau[j] - law(at)) / law.tauMax;
     sum += d * d;
@@ -71,6 +71,9 @@ BondCalibration calibrateBond(const Assembly& sample, const MicroMacroParams& ma
   for (const auto& p : test.loading.fem.probes)
     if (p.name == test.freeEnd) probe.push_back(p);
   if (probe.empty()) throw InputError("calibration.free_end: no [[fem.probe]] is named '" + test.freeEnd + "'");
+  if (!(test.diameter > 0 && test.bondedLength > 0))
+    throw InputError("calibration.pull_drive: drive '" + test.pull + "' must pull a [[fem.bar]] bonded over "
+                     "calibration.bonded_length > 0");
   const double surface = std::numbers::pi * test.diameter * test.bondedLength;
 
   BondCalibration c;
@@ -96,6 +99,8 @@ BondCalibration calibrateBond(const Assembly& sample, const MicroMacroParams& ma
       step.peakStress = step.curve.peakStress();
       step.slipAtPeak = step.curve.slipAtPeak();
       step.error = curveError(step.curve, envelope);
+      if (!std::isfinite(step.error))
+        throw InputError(fmt::format("the pull-out with lambda_a = {:g} gave no finite curve error (the run went wrong)", factor));
       if (step.error < c.error) c.interactionFactor = factor, c.slipStiffness = stiffness, c.error = step.error;
       c.history.push_back(step);
       if (onStep) onStep(c.history.back());

@@ -16,7 +16,8 @@
 //
 // Link surface: the bar surface pi d L of each element is shared among the
 // links made on it in proportion to their DE's radius, and an element with
-// no link gives its surface to the nearest element that has some, so that
+// no link, between the bar's first and last linked elements, gives its
+// surface to the nearest element that has some (the earlier of two), so that
 // a bar's links together stand for its whole bonded surface, and a large DE
 // (which covers more of it) carries more.
 #include <array>

@@ -248,9 +248,9 @@ void PvdSeries::writeFrame(double time, int frame, const Particles& p, const Coh
     writeFeVtu(*fe, (dir_ / steel).string());
     entries_.push_back({time, 2, steel});
     if (bond) {
-      const std::string links = fmt::format("frames/bond_{:05d}.vtu", frame);
-      writeBondVtu(p, *fe, *bond, (dir_ / links).string());
-      entries_.push_back({time, 3, links});
+      const std::string bondFile = fmt::format("frames/bond_{:05d}.vtu", frame);
+      writeBondVtu(p, *fe, *bond, (dir_ / bondFile).string());
+      entries_.push_back({time, 3, bondFile});
     }
   }
   writeIndex();

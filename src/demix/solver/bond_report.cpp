@@ -29,9 +29,13 @@ void BondReport::gauge(const Model& m) {
   parts_ = bondedBars(*b);
   bool same = parts_.size() == bars_.size();
   for (std::size_t k = 0; same && k < parts_.size(); ++k) same = fe->parts[std::size_t(parts_[k])].name == bars_[k];
-  if (!same)  // the series' columns were named from the scenario: they must be these bars
-    throw InputError(fmt::format("bond report: {} bars named, {} carry bond links, not the same", bars_.size(),
-                                 parts_.size()));
+  if (!same) {  // the series' columns were named from the scenario: they must be these bars
+    std::string linked;
+    for (int part : parts_) linked += " '" + fe->parts[std::size_t(part)].name + "'";
+    std::string named;
+    for (const auto& n : bars_) named += " '" + n + "'";
+    throw InputError("bond report: the scenario bonds bars" + named + ", but bars" + linked + " carry bond links");
+  }
   const Particles& p = m.particles();
   // Slices one mean DE diameter long; the concrete within 10 bar diameters;
   // openings closer than two of the largest DEs' diameters are one crack.

@@ -155,7 +155,7 @@ void readFem(const Input& in, Scenario& s) {
   std::vector<const toml::node*> lawNodes;
   r.forOneOrEachTable("fem.bond", [&](Reader& z, const toml::node& el) {
     FeBondSpec b;
-    if (fem.bars.empty()) z.fail(&el, "bars", "bond links need a [[fem.bar]]");
+    if (fem.bars.empty()) r.fail(&el, "fem.bond", "bond links need a [[fem.bar]]");
     if (z.has("bars")) {
       const toml::array* list = el.as_table()->get("bars")->as_array();
       z.markUsed("bars");
@@ -176,7 +176,8 @@ void readFem(const Input& in, Scenario& s) {
       if (z.has("interaction_factor") || z.has("slip_stiffness"))
         z.fail(&el, "calibration", "give interaction_factor and slip_stiffness or a calibration file, not both");
       std::filesystem::path f(z.string("calibration", ""));
-      if (f.is_relative()) f = std::filesystem::path(in.path).parent_path() / f;
+      const bool fromSet = root.at_path("fem.bond").is_table() && in.given.count("fem.bond.calibration");
+      if (f.is_relative() && !fromSet) f = std::filesystem::path(in.path).parent_path() / f;  // as Input::pathKey
       b.calibration = f.lexically_normal().string();
       try {
         readBondCalibration(b.calibration, b, calibrationPacking(s));
