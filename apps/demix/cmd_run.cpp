@@ -237,6 +237,30 @@ std::string sameOverrides(const CommonArgs& args) {
   return o;
 }
 
+// Where a run's time went: per step, each part of the step (Model::
+// stepProfile) and the rest of the loop (samples, frames, checkpoints,
+// progress); and the link updates per second. One line on stderr.
+nlohmann::json stepTiming(const Model& m, double loopSeconds, std::size_t links) {
+  const Model::StepProfile p = m.stepProfile();
+  nlohmann::json parts = nlohmann::json::object();
+  double inSteps = 0;
+  std::string line;
+  const double steps = double(std::max(1L, p.steps));
+  for (const auto& [name, s] : p.seconds) inSteps += s;
+  const double rest = std::max(0.0, loopSeconds - inSteps);
+  for (const auto& [name, s] : p.seconds) {
+    parts[name] = s / steps;
+    if (s > 0.01 * loopSeconds) line += fmt::format(", {} {:.0f} %", name, 100 * s / loopSeconds);
+  }
+  parts["outputs_and_loop"] = rest / steps;
+  line += fmt::format(", outputs and loop {:.0f} %", loopSeconds > 0 ? 100 * rest / loopSeconds : 0.0);
+  fmt::print(stderr, "demix: {:.1f} s in the loop, {:.3g} ms a step{}\n", loopSeconds, 1e3 * loopSeconds / steps, line);
+  return {{"run_seconds", loopSeconds},
+          {"steps_timed", p.steps},
+          {"seconds_per_step", parts},
+          {"link_updates_per_second", loopSeconds > 0 ? double(links) * double(p.steps) / loopSeconds : 0.0}};
+}
+
 // A restart must run the scenario its checkpoint was written for.
 void checkSameScenario(const CommonArgs& args, const CheckpointInfo& saved) {
   const std::string now = fileText(args.scenario);
@@ -355,10 +379,14 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
   const ZoneLoading loading = zoneLoading(s, controls);
   ZoneRunResult r;
   std::optional<ZoneModel> model;
+  double loopSeconds = 0;
   try {
     if (!guarded(out, j, [&] {
           model.emplace(buildZoneModel(a, material, loading, controls, mesh.n_tets() ? &mesh : nullptr, hooks.note));
+          model->model.profileSteps(true);
+          const auto t0 = std::chrono::steady_clock::now();
           r = runZoneModel(*model, hooks);
+          loopSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           out.writeProfile(model->model);  // the final state
         }))
       return 4;
@@ -412,6 +440,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
                  {"links", r.links}};
   if (controls.fracture) j["result"].update(out.fragmentTables(r.fragments));
   if (out.bond) j["result"]["bars"] = out.bond->summary(model->model);
+  j["timing"] = stepTiming(model->model, loopSeconds, r.links);
   j["files"] = out.files();
   if (s.output.plots) j["files"].push_back("reactions.png");
   writeJson(j, out.dir.file("summary.json").string());

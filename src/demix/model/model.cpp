@@ -1,6 +1,7 @@
 #include "demix/model/model.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -201,15 +202,49 @@ void Model::updateReactions() {
 
 void Model::step() {
   if (!(s_.clock.timeStep > 0)) throw std::logic_error("Model::step before decideTimeStep");
-  for (const ForceContributor& c : forceContributors())
-    if (c.present(s_)) c.compute(s_);
+  using Clock = std::chrono::steady_clock;
+  const auto contributors = forceContributors();
+  Clock::time_point mark = profiling_ ? Clock::now() : Clock::time_point{};
+  auto lap = [&](std::size_t part) {  // the time since the last lap, to `part`
+    if (!profiling_) return;
+    const Clock::time_point now = Clock::now();
+    profile_[part] += std::chrono::duration<double>(now - mark).count();
+    mark = now;
+  };
+  for (std::size_t k = 0; k < contributors.size(); ++k)
+    if (contributors[k].present(s_)) {
+      contributors[k].compute(s_);
+      lap(k);
+    }
   gatherForces();
+  lap(contributors.size());
   prepareZones();
   integrate();
+  lap(contributors.size() + 1);
   if (s_.fe) s_.fe->integrate(s_.clock.time, s_.clock.timeStep);
   updateReactions();
+  lap(contributors.size() + 2);
   s_.clock.time += s_.clock.timeStep;
   ++s_.clock.steps;
+  profiledSteps_ += profiling_;
+}
+
+void Model::profileSteps(bool on) {
+  profiling_ = on;
+  if (profile_.empty()) profile_.assign(forceContributors().size() + 3, 0.0);
+}
+
+Model::StepProfile Model::stepProfile() const {
+  StepProfile p;
+  p.steps = profiledSteps_;
+  if (profile_.empty()) return p;
+  const auto contributors = forceContributors();
+  for (std::size_t k = 0; k < contributors.size(); ++k)
+    if (contributors[k].present(s_)) p.seconds.emplace_back(contributors[k].name, profile_[k]);
+  const char* rest[] = {"gather", "integrate", "fe_integrate"};
+  for (std::size_t k = 0; k < 3; ++k)
+    if (k < 2 || s_.fe) p.seconds.emplace_back(rest[k], profile_[contributors.size() + k]);
+  return p;
 }
 
 Energies Model::energies() const {

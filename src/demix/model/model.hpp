@@ -72,6 +72,17 @@ class Model {
   }
   Energies energies() const;
 
+  /// Wall time of the step's parts, from profileSteps(true) on: each force
+  /// contributor present (by name), the sum on the DEs ("gather"), the DEs'
+  /// integration with the zones ("integrate"), and the FE integration with
+  /// the reactions ("fe_integrate"). Timing does not change the results.
+  struct StepProfile {
+    std::vector<std::pair<std::string, double>> seconds;  ///< per part, summed over the steps [s]
+    long steps = 0;
+  };
+  void profileSteps(bool on);
+  StepProfile stepProfile() const;
+
   /// Every array of every store, for checkpoints (io/checkpoint). Loading
   /// expects a model built from the same scenario.
   void archive(StateArchive& a);
@@ -100,6 +111,9 @@ class Model {
   void updateReactions();
 
   Stores s_;
+  bool profiling_ = false;
+  std::vector<double> profile_;  ///< per contributor in table order, then gather, integrate, fe_integrate [s]
+  long profiledSteps_ = 0;
 };
 
 }  // namespace demix
