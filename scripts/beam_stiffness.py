@@ -11,8 +11,9 @@ over the deflection gives the stiffness K, and Timoshenko's simply
 supported beam under a midspan load, delta = F L^3 / (48 E I) + F L / (4
 kappa G A), kappa = 5/6, G = E / (2 (1 + nu)), gives E_eff = K (L^3 / (48
 I) + L (1 + nu) / (2 kappa A)). The head's displacement includes the local
-indentation under the loading line and over the supports, so E_eff is a
-lower bound of the packing's modulus in bending."""
+indentation under the loading line and over the supports; with the probes
+mid, over_left and over_right (series.csv), the deflection of the neutral
+axis at midspan from over the supports leaves it out."""
 import argparse
 import csv
 import pathlib
@@ -33,15 +34,18 @@ def main():
     tail = rows[len(rows) * 4 // 5:]
     force = sum(abs(float(r["head_fz"])) for r in tail) / len(tail)
     supports = sum(abs(float(r["left_fz"])) + abs(float(r["right_fz"])) for r in tail) / len(tail)
-    stiffness = force / args.deflection
     inertia = args.width * args.height ** 3 / 12
     area = args.width * args.height
     compliance = args.span ** 3 / (48 * inertia) + args.span * (1 + args.nu) / (2 * 5 / 6 * area)
-    young = stiffness * compliance
-    print(f"head force {force / 1e3:.2f} kN (supports {supports / 1e3:.2f} kN) at {args.deflection * 1e3:g} mm: "
-          f"K = {stiffness:.4g} N/m")
-    print(f"E_eff = {young / 1e9:.2f} GPa by Timoshenko beam theory, against {args.young / 1e9:g} GPa "
-          f"({100 * (young / args.young - 1):+.1f} %)")
+    print(f"head force {force / 1e3:.2f} kN (supports {supports / 1e3:.2f} kN)")
+    deflections = [("the head's displacement (with the indentation)", args.deflection)]
+    if "mid_uz" in rows[0]:  # the neutral axis at midspan, from over the supports
+        d = sum(-float(r["mid_uz"]) + 0.5 * (float(r["over_left_uz"]) + float(r["over_right_uz"])) for r in tail)
+        deflections.append(("the neutral axis' deflection (probes)", d / len(tail)))
+    for what, delta in deflections:
+        young = force / delta * compliance
+        print(f"{what}: {delta * 1e3:.4f} mm, K = {force / delta:.4g} N/m, E_eff = {young / 1e9:.2f} GPa by "
+              f"Timoshenko beam theory, against {args.young / 1e9:g} GPa ({100 * (young / args.young - 1):+.1f} %)")
 
 
 if __name__ == "__main__":

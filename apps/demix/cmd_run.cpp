@@ -347,9 +347,11 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
       csv.print(",{0}_ux,{0}_uy,{0}_uz", p.name);
       if (p.at) csv.print(",{0}_axial_force,{0}_bending_moment", p.name);
     }
+    for (const auto& p : s.output.probes) csv.print(",{0}_ux,{0}_uy,{0}_uz", p.name);
     if (out.bond) csv.print("{}", out.bond->columns());
     csv.print("\n");
   }
+  std::vector<std::vector<int>> probeDes;  // per [[output.probe]], its DEs: found on the first sample
   std::vector<FeProbe> probes;  // resolved on the first sample, once the FE model exists
   hooks.sample = [&](const Model& solver, const Energies& e) {
     csv.print("{:.9g},{:.9g},{:.9g},{:.9g}", solver.time(), e.kinetic, e.elastic, e.work);
@@ -367,6 +369,23 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
           csv.print(",{:.9g},{:.9g}", fe->beams.axialForce[p.element], std::max(m[0], m[1]));
         }
       }
+    }
+    const Particles& p = solver.particles();
+    if (probeDes.empty())
+      for (const auto& probe : s.output.probes) {
+        auto& des = probeDes.emplace_back();
+        for (std::size_t i = 0; i < p.size(); ++i)
+          if ((p.initialPosition[i].array() >= probe.within.lo.array()).all() &&
+              (p.initialPosition[i].array() <= probe.within.hi.array()).all())
+            des.push_back(int(i));
+        if (des.empty())
+          throw InputError(args.scenario + ": output.probe '" + probe.name + "': no DE has its centre in its box");
+      }
+    for (const auto& des : probeDes) {
+      Vec3 u = Vec3::Zero();
+      for (int i : des) u += p.position[i] - p.initialPosition[i];
+      u /= double(des.size());
+      csv.print(",{:.9g},{:.9g},{:.9g}", u.x(), u.y(), u.z());
     }
     if (out.bond) csv.print("{}", out.bond->sample(solver));
     csv.print("\n");
@@ -440,6 +459,8 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
                  {"links", r.links}};
   if (controls.fracture) j["result"].update(out.fragmentTables(r.fragments));
   if (out.bond) j["result"]["bars"] = out.bond->summary(model->model);
+  for (std::size_t k = 0; k < probeDes.size(); ++k)
+    j["result"]["probes"].push_back({{"name", s.output.probes[k].name}, {"particles", probeDes[k].size()}});
   j["timing"] = stepTiming(model->model, loopSeconds, r.links);
   j["files"] = out.files();
   if (s.output.plots) j["files"].push_back("reactions.png");

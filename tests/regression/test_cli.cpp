@@ -194,10 +194,19 @@ TEST_F(Cli, ZonesFromFacesAndMeshGroups) {
         column +
         "[[loading.zone]]\nname = \"base\"\ngroup = \"zmin\"\nthickness = 0.005\n"
         "[[loading.zone]]\nname = \"head\"\nface = \"zmax\"\nthickness = 0.005\ndisplacement = [0, 0, -1e-5]\n"
-        "components = \"z\"\nramp = 8e-5\n[output]\ndirectory = \"z\"\nframes = 0\n");
+        "components = \"z\"\nramp = 8e-5\n[output]\ndirectory = \"z\"\nframes = 0\n"
+        "[[output.probe]]\nname = \"top\"\nwithin = [[-1, -1, 0.07], [1, 1, 1]]\n"
+        "[[output.probe]]\nname = \"middle\"\nwithin = [[-1, -1, 0.035], [1, 1, 0.045]]\n");
   CommandResult r = demix("run z.toml");
   ASSERT_EQ(r.status, 0) << r.err;
   auto j = nlohmann::json::parse(std::ifstream(dir_ / "z/summary.json"));
+  // The probes: the DEs near the head went down with it (1e-5 m), those at
+  // mid-height about half as far.
+  ASSERT_EQ(j["result"]["probes"].size(), 2u);
+  EXPECT_GT(j["result"]["probes"][0]["particles"].get<int>(), 10);
+  const auto u = demix::test_support::csvColumns(dir_ / "z/series.csv", {"top_uz", "middle_uz"});
+  EXPECT_NEAR(u[0].back(), -1e-5, 0.3e-5);
+  EXPECT_NEAR(u[1].back() / u[0].back(), 0.5, 0.15);
   const auto& zones = j["result"]["zones"];
   ASSERT_EQ(zones.size(), 2u);
   // The base holds the column up, the head pushes it down: opposite axial forces.
@@ -216,6 +225,16 @@ TEST_F(Cli, ZonesFromFacesAndMeshGroups) {
   r = demix("run bad.toml");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("no physical group 'no_such_group'"), std::string::npos) << r.err;
+  // A probe without a box, one whose name is a zone's, one in no DE.
+  const std::string zone = "[[loading.zone]]\nname = \"base\"\nface = \"zmin\"\nthickness = 0.005\n";
+  write("bad.toml", column + zone + "[[output.probe]]\nname = \"p\"\n");
+  EXPECT_NE(demix("run bad.toml").err.find("key 'output.probe[1].within': give the box"), std::string::npos);
+  write("bad.toml", column + zone + "[[output.probe]]\nname = \"base\"\nwithin = [[0, 0, 0], [1, 1, 1]]\n");
+  EXPECT_NE(demix("run bad.toml").err.find("the name 'base' is used twice"), std::string::npos);
+  write("bad.toml", column + zone + "[[output.probe]]\nname = \"p\"\nwithin = [[5, 5, 5], [6, 6, 6]]\n");
+  r = demix("run bad.toml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("output.probe 'p': no DE has its centre in its box"), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, BrazilianWithFeStripsRunsInOneLoop) {

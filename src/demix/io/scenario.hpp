@@ -91,7 +91,15 @@ struct CalibrationSection {
   double bondedLength = 0;                 ///< l_b [m]
 };
 
+/// [[output.probe]]: the mean displacement of the DEs whose initial centre
+/// lies in a box, as series.csv columns <name>_ux, _uy, _uz (zone runs).
+struct DeProbeSpec {
+  std::string name;
+  Box3 within;
+};
+
 struct OutputSection {
+  std::vector<DeProbeSpec> probes;
   std::string directory = "demix-out";  ///< results folder (relative: to the scenario file's folder)
   bool vtk = true;                      ///< spheres.vtu, mesh.vtu; series of frames for runs
   bool plots = true;                    ///< PNG plots through matplotlib

@@ -13,6 +13,19 @@ void readOutput(const Input& in, Scenario& s) {
   s.output.plots = r.boolean("output.plots", true);
   s.output.frames = int(r.integer("output.frames", 10, 0, 100000));
   s.output.samples = int(r.integer("output.samples", 200, 1, 10000000));
+  r.forEachTable("output.probe", [&](Reader& z, const toml::node& el) {
+    DeProbeSpec p;
+    if (!z.has("name")) z.fail(&el, "name", "each probe needs a name");
+    p.name = z.string("name", "");
+    const bool taken = isNamed(s.output.probes, p.name) || isNamed(s.fem.probes, p.name) ||
+                       isNamed(s.loading.zones, p.name) || isNamed(s.fem.drives, p.name);
+    if (taken) z.fail(el.as_table()->get("name"), "name", "the name '" + p.name + "' is used twice in series.csv's columns");
+    if (!z.has("within")) z.fail(&el, "within", "give the box of the probe's DEs [[xmin, ymin, zmin], [xmax, ymax, zmax]] [m]");
+    p.within = *z.box("within");
+    if (s.loading.test != LoadingTest::Zones)
+      z.fail(&el, "name", "probes are for zone runs (loading.test = \"zones\"); a lab test reports its own strains");
+    s.output.probes.push_back(p);
+  });
 }
 
 }  // namespace demix::scenario_input
