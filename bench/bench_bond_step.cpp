@@ -11,25 +11,12 @@
 
 #include <string>
 
+#include "beam_assembly.hpp"
 #include "demix/coupling/bond_links.hpp"
 #include "demix/fem/fe_model.hpp"
-#include "demix/mesh/gmsh_mesher.hpp"
 #include "demix/model/model.hpp"
-#include "demix/packing/sphere_padder.hpp"
 
 namespace {
-
-const demix::Assembly& beam() {
-  static const demix::Assembly a = [] {
-    demix::ShapeSpec s;
-    s.size = {1.3, 0.15, 0.2};
-    demix::PaddingParams p;
-    p.rmax = 10.5e-3;
-    p.rmin = 3.5e-3;
-    return demix::padMesh(demix::meshShape(s, 4.0 * (p.rmin + p.rmax)), p);
-  }();
-  return a;
-}
 
 demix::FeModel rebars() {
   demix::FeModel fe;
@@ -52,7 +39,7 @@ void step(benchmark::State& state) {
   const int threads = int(state.range(1));
   omp_set_num_threads(threads);
   const demix::MicroMacroParams elastic{30e9, 0.2, 3.88, 2.27, 2.27};
-  demix::Particles p = demix::Particles::fromAssembly(beam(), 2400);
+  demix::Particles p = demix::Particles::fromAssembly(bench::beamMesh1(), 2400);
   demix::CohesiveLinks l = demix::createLinks(p, 1.2, elastic);
   demix::enableFracture(l, p, {5.8e6, 21.9e6, 0.2618, 5.8});
   for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] = demix::Vec3(1e-3 * (i % 7), -1e-3 * (i % 5), 1e-3 * (i % 3));

@@ -28,9 +28,8 @@
 #include <cmath>
 #include <vector>
 
-#include "demix/mesh/gmsh_mesher.hpp"
+#include "beam_assembly.hpp"
 #include "demix/model/model.hpp"
-#include "demix/packing/sphere_padder.hpp"
 
 namespace {
 
@@ -63,18 +62,6 @@ void triad(benchmark::State& state) {
   state.counters["GB_per_s"] = bandwidth / 1e9;
 }
 
-const demix::Assembly& beam() {
-  static const demix::Assembly a = [] {
-    demix::ShapeSpec s;
-    s.size = {1.3, 0.15, 0.2};
-    demix::PaddingParams p;
-    p.rmax = 10.5e-3;
-    p.rmin = 3.5e-3;
-    return demix::padMesh(demix::meshShape(s, 4.0 * (p.rmin + p.rmax)), p);
-  }();
-  return a;
-}
-
 // Bytes a link update moves, by the layout (see the header comment).
 double bytesPerLinkUpdate(const demix::CohesiveLinks& l, std::size_t des) {
   const double perLink = sizeof(l.ends[0]) + 2.0 * sizeof(l.state[0]) + sizeof(l.shareI[0]) +
@@ -92,7 +79,7 @@ void impact(benchmark::State& state) {
   const int threads = int(state.range(0));
   omp_set_num_threads(threads);
   const demix::MicroMacroParams elastic{30e9, 0.21, 3.88, 2.27, 2.27};  // examples/09's calibration
-  demix::Particles p = demix::Particles::fromAssembly(beam(), 2400);
+  demix::Particles p = demix::Particles::fromAssembly(bench::beamMesh1(), 2400);
   demix::CohesiveLinks l = demix::createLinks(p, 1.2, elastic);
   demix::enableFracture(l, p, {5.8e6, 21.86e6, 0.2618, 5.82});
   std::size_t struck = 0;
