@@ -11,7 +11,6 @@
 #include <memory>
 #include <numbers>
 #include <optional>
-#include <set>
 
 #include "commands.hpp"
 #include "common.hpp"
@@ -63,15 +62,9 @@ class RunOutputs {
         stage_(std::move(stage)) {
     if (s.output.vtk && controls.frames > 0) series_ = std::make_unique<PvdSeries>(dir.file(""), "dem");
     if (!s.fem.bonds.empty()) {
-      bool everyBar = false;  // a law that names no bar
-      std::set<std::string> named;
-      for (const auto& b : s.fem.bonds) {
-        everyBar |= b.bars.empty();
-        named.insert(b.bars.begin(), b.bars.end());
-      }
       std::vector<std::string> bars;  // in part order
       for (const auto& b : s.fem.bars)
-        if (everyBar || named.count(b.name)) bars.push_back(b.name);
+        if (s.fem.bondLawOf(b.name) >= 0) bars.push_back(b.name);
       bond = std::make_unique<BondReport>(std::move(bars));
       profile_.open(dir.file("bar_profile.csv"), append ? std::ios::app : std::ios::trunc);
       if (!profile_) throw FileError(dir.file("bar_profile.csv").string() + ": cannot write");

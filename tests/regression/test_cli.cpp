@@ -200,8 +200,10 @@ TEST_F(Cli, ZonesFromFacesAndMeshGroups) {
   CommandResult r = demix("run z.toml");
   ASSERT_EQ(r.status, 0) << r.err;
   auto j = nlohmann::json::parse(std::ifstream(dir_ / "z/summary.json"));
-  // The probes: the DEs near the head went down with it (1e-5 m), those at
-  // mid-height about half as far.
+  // The probes: the DEs near the head went down with it (1e-5 m; within 30
+  // %, as the probe's slab reaches 10 mm below the zone), those at
+  // mid-height about half as far (a column in uniform compression; +-0.15
+  // for the free ends' Poisson bulge and the ramp's end).
   ASSERT_EQ(j["result"]["probes"].size(), 2u);
   EXPECT_GT(j["result"]["probes"][0]["particles"].get<int>(), 10);
   const auto u = demix::test_support::csvColumns(dir_ / "z/series.csv", {"top_uz", "middle_uz"});

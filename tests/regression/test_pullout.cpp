@@ -29,6 +29,8 @@ TEST_F(PullOut, CalibrateFindsLambdaAOfTheModelCodeCurve) {
                            "calibration.interaction_factors=[1.5, 2]", "--quiet", "-o", "cal"});
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(std::ifstream(dir_ / "cal/summary.json"));
+  // The chosen curve within 3 % RMS of the law (1.36 % when written), and
+  // lambda_a = 1.5 at least twice as far (6.45 %): a choice, not a tie.
   EXPECT_EQ(j["interaction_factor"].get<double>(), 2.0);
   EXPECT_LT(j["curve_error"].get<double>(), 0.03);
   EXPECT_GT(j["tests"][0]["curve_error"].get<double>(), 2 * j["curve_error"].get<double>());

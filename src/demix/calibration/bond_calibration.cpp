@@ -46,15 +46,9 @@ std::size_t pulledBarLaw(const PullOutTest& test) {
   const FemSection& fem = test.loading.fem;
   auto drive = std::find_if(fem.drives.begin(), fem.drives.end(), [&](const auto& d) { return d.name == test.pull; });
   if (drive == fem.drives.end()) throw InputError("calibration.pull_drive: no [[fem.drive]] is named '" + test.pull + "'");
-  std::size_t fallback = fem.bonds.size();
-  for (std::size_t l = 0; l < fem.bonds.size(); ++l) {
-    const auto& bars = fem.bonds[l].bars;
-    if (std::find(bars.begin(), bars.end(), drive->part) != bars.end()) return l;
-    if (bars.empty()) fallback = l;
-  }
-  if (fallback == fem.bonds.size())
-    throw InputError("calibration.pull_drive: no bond law bonds bar '" + drive->part + "', which it pulls");
-  return fallback;
+  const int law = fem.bondLawOf(drive->part);
+  if (law < 0) throw InputError("calibration.pull_drive: no bond law bonds bar '" + drive->part + "', which it pulls");
+  return std::size_t(law);
 }
 
 BondCalibration calibrateBond(const Assembly& sample, const MicroMacroParams& material, const PullOutTest& test,

@@ -180,12 +180,8 @@ BondLinks createBondLinks(const FeModel& fe, const Particles& p, const std::vect
     for (int e = bar.firstElement; e < bar.firstElement + bar.elementCount; ++e)
       if (radiusSum[e] > 0) linked.push_back(e);
     for (int e = linked.front(); e <= linked.back(); ++e) {
-      const int next = *std::lower_bound(linked.begin(), linked.end(), e);
-      int to = next;
-      if (next != e) {
-        const int before = *(std::lower_bound(linked.begin(), linked.end(), e) - 1);
-        if (e - before <= next - e) to = before;
-      }
+      const auto next = std::lower_bound(linked.begin(), linked.end(), e);  // *next >= e; e > front if *next != e
+      const int to = *next == e || e - next[-1] > *next - e ? *next : next[-1];
       surface[to] += std::numbers::pi * 2 * bar.radius * fe.beams.length0[e];
     }
   }

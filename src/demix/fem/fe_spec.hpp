@@ -85,6 +85,17 @@ struct FemSection {
   double damping = 0;                         ///< mass-proportional on FE nodes [1/s]
   std::optional<double> contactFrictionAngle;  ///< DE-FE [rad]; default: material.contact_friction_angle
   bool empty() const { return bars.empty() && solids.empty(); }
+  /// The bond law (index into `bonds`) of the bar called `bar`: the one that
+  /// names it, else the one that names no bar; -1 if none bonds it.
+  int bondLawOf(const std::string& bar) const {
+    int fallback = -1;
+    for (std::size_t l = 0; l < bonds.size(); ++l) {
+      for (const auto& name : bonds[l].bars)
+        if (name == bar) return int(l);
+      if (bonds[l].bars.empty()) fallback = int(l);
+    }
+    return fallback;
+  }
 };
 
 }  // namespace demix

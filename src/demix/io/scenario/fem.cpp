@@ -220,7 +220,7 @@ void readFem(const Input& in, Scenario& s) {
     const FeBondSpec& b = fem.bonds[l];
     if (!(b.calibratedDiameter > 0)) continue;
     for (const auto& bar : fem.bars) {
-      const bool follows = b.bars.empty() ? !bonded.count(bar.name) : std::count(b.bars.begin(), b.bars.end(), bar.name) > 0;
+      const bool follows = fem.bondLawOf(bar.name) == int(l);
       if (follows && std::abs(bar.diameter - b.calibratedDiameter) > 0.01 * b.calibratedDiameter)
         Reader(*lawNodes[l]->as_table(), in.path, root.at_path("fem.bond").is_table() ? std::string("fem.bond.") : fmt::format("fem.bond[{}].", l + 1))
             .fail(lawNodes[l]->as_table()->get("calibration"), "calibration",
