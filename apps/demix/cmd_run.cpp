@@ -339,6 +339,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
     for (const auto& p : s.fem.probes) {
       csv.print(",{0}_ux,{0}_uy,{0}_uz", p.name);
       if (p.at) csv.print(",{0}_axial_force,{0}_bending_moment", p.name);
+      if (s.fem.isRigid(p.part)) csv.print(",{0}_fx,{0}_fy,{0}_fz", p.name);
     }
     for (const auto& p : s.output.probes) csv.print(",{0}_ux,{0}_uy,{0}_uz", p.name);
     if (out.bond) csv.print("{}", out.bond->columns());
@@ -360,6 +361,11 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
         if (p.element >= 0) {
           const auto& m = fe->beams.bendingMoment[p.element];
           csv.print(",{:.9g},{:.9g}", fe->beams.axialForce[p.element], std::max(m[0], m[1]));
+        }
+        if (const int b = fe->parts[p.part].body; b >= 0) {  // what touches the body: its force less its weight
+          const RigidBody& body = fe->bodies[b];
+          const Vec3 f = body.force - body.mass * fe->gravity;
+          csv.print(",{:.9g},{:.9g},{:.9g}", f.x(), f.y(), f.z());
         }
       }
     }

@@ -376,10 +376,10 @@ TEST_F(Cli, NotchedStageIdentifiesXi) {
         "[geometry]\nshape = \"notched_plate\"\nelement_size = 0.035\n[packing]\nrmin = 0.003\nrmax = 0.009\n"
         "[material]\ndensity = 2400\nyoung_modulus = 29e9\npoisson_ratio = 0.2\ncalibration = \"cal.toml\"\n"
         "tensile_strength = 3e6\ncohesion = 6e6\nfriction_angle = 15\ncontact_friction_angle = 15\nsoftening = 5\n"
-        "[loading]\ntest = \"zones\"\nduration = 8e-3\n"
+        "[loading]\ntest = \"zones\"\nduration = 9.8e-3\n"
         "[[loading.zone]]\nname = \"bottom\"\nface = \"ymin\"\nthickness = 0.018\n"
         "[[loading.zone]]\nname = \"top\"\nface = \"ymax\"\nthickness = 0.018\ndisplacement = [0, 8e-4, 0]\n"
-        "components = \"y\"\nramp = 8e-3\n"
+        "components = \"y\"\nramp = 9.8e-3\n"
         "[calibration]\nfracture_energy = 55\ncrack_area = 7.5e-3\npull = \"top\"\n"
         "[output]\ndirectory = \"t\"\nplots = false\nframes = 0\n");
   CommandResult c = demix("calibrate n.toml");

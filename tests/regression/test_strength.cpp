@@ -33,10 +33,13 @@ const StrengthCase& setup() {
     elastic.transits = 10;
     x.elastic = calibrateElastic(x.sample, t, elastic, DemControls{}).params;
     x.compression.strain = -5e-3;
-    x.compression.transits = 30;
+    // Ramps in P-wave transits of sqrt(E / rho): since the DEs weigh the
+    // concrete's mass (docs/dem.md), 1.22 x the transits of the lighter DEs
+    // before keep the same quasi-static pace (30 and 200 then).
+    x.compression.transits = 37;
     x.compression.stopAfterPeak = 0.7;
     x.tension.strain = 2e-3;  // twice the calibrate command's speed and travel
-    x.tension.transits = 200;
+    x.tension.transits = 245;
     const double deg = std::numbers::pi / 180;
     x.controls.fracture = ConcreteParams{6e6, 6e6, 15 * deg, 5};
     x.controls.contactFrictionAngle = 15 * deg;
@@ -56,7 +59,7 @@ TEST(Strength, CohesionForThirtyThreeMegapascals) {
   DemControls check = s.controls;
   check.fracture->cohesion = c.cohesion;
   LabTestSpec slower = s.compression;
-  slower.transits = 45;
+  slower.transits = 55;
   LabTestResult r = runLabTest(s.sample, s.elastic, slower, check);
   EXPECT_NEAR(std::abs(r.peakStress), 33e6, 0.05 * 33e6);
   EXPECT_GT(r.brokenLinks, r.links / 20);  // it did fail

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "demix/coupling/fe_contact.hpp"
+#include "demix/coupling/fe_setup.hpp"
 #include "demix/fem/fe_model.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
 #include "demix/model/model.hpp"
@@ -101,6 +102,23 @@ constexpr double kRadius = 5e-3;
 double contactStep() {
   const double m = 2400 * 4.0 / 3 * std::numbers::pi * std::pow(kRadius, 3);
   return 0.05 * std::sqrt(m / linkStiffness(concrete(), kRadius, kRadius, kRadius).normal);
+}
+
+TEST(FeProbe, NearestPicksTheNodeAtAPointAndBadProbesAreRefused) {
+  // A 1 m bar of 10 elements: the node nearest x = 0.52 is the one at 0.5.
+  FeModel fe;
+  const int mat = fe.addMaterial(steel(), "test");
+  fe.addBar("bar", {Vec3(0, 0, 0), Vec3(1, 0, 0)}, 0.02, 0.1, mat);
+  const auto probes = resolveProbes(fe, {{"mid", "bar", "nearest", Vec3(0.52, 0, 0.01)}});
+  ASSERT_EQ(probes[0].nodes.size(), 1u);
+  EXPECT_NEAR(fe.nodes.initialPosition[probes[0].nodes[0]].x(), 0.5, 1e-12);
+  EXPECT_GE(probes[0].element, 0);  // on a bar, `at` also picks the element
+  EXPECT_NE(test_support::errorOf([&] { resolveProbes(fe, {{"p", "bar", "nearest", std::nullopt}}); })
+                .find("fem.probe 'p': nodes = \"nearest\" needs the point 'at'"),
+            std::string::npos);
+  EXPECT_NE(test_support::errorOf([&] { resolveProbes(fe, {{"p", "nothing", "all", std::nullopt}}); })
+                .find("no FE part is named 'nothing'"),
+            std::string::npos);
 }
 
 TEST(FeContact, SphereOnRigidPlateGivesBackItsEnergy) {

@@ -178,6 +178,42 @@ Model vibratingSample(const Assembly& a) {
 }
 }  // namespace
 
+TEST(Particles, AssemblyWeighsDensityTimesItsMeshedVolume) {
+  // Two spheres, 1 and 2 mm, standing for 1.5 x their volume of concrete:
+  // each mass grows by 1.5, the total is rho V, and I stays 2/5 m R^2.
+  Assembly a;
+  a.add(Vec3(0, 0, 0), 1e-3, 1);
+  a.add(Vec3(3e-3, 0, 0), 2e-3, 1);
+  const double spheres = 4.0 / 3.0 * std::numbers::pi * (1e-9 + 8e-9);
+  a.volume = 1.5 * spheres;
+  EXPECT_DOUBLE_EQ(massScale(a), 1.5);
+  const Particles p = Particles::fromAssembly(a, 2400);
+  EXPECT_NEAR(p.mass[0] + p.mass[1], 2400 * a.volume, 1e-12 * 2400 * a.volume);
+  EXPECT_NEAR(p.mass[1] / p.mass[0], 8, 1e-12);
+  EXPECT_NEAR(p.inertia[1], 0.4 * p.mass[1] * 4e-6, 1e-15 * p.inertia[1]);
+  // Without a known volume the spheres are of density rho themselves.
+  a.volume = 0;
+  EXPECT_EQ(massScale(a), 1);
+  EXPECT_NEAR(Particles::fromAssembly(a, 2400).mass[0], 2400 * 4.0 / 3.0 * std::numbers::pi * 1e-9, 1e-18);
+}
+
+TEST(Particles, APaddedBoxWeighsWhatItsConcreteWeighs) {
+  // The figure: the padded assembly's mass is rho V_mesh within 0.5 %.
+  ShapeSpec s;
+  s.size = {0.06, 0.06, 0.06};
+  PaddingParams pp;
+  pp.rmin = 2.5e-3;
+  pp.rmax = 5e-3;
+  const TetMesh mesh = meshShape(s, 0.02);
+  const Assembly a = padMesh(mesh, pp);
+  const Particles p = Particles::fromAssembly(a, 2400);
+  double m = 0;
+  for (double mi : p.mass) m += mi;
+  EXPECT_NEAR(m, 2400 * mesh.volume(), 5e-3 * 2400 * mesh.volume());
+  EXPECT_NEAR(mesh.volume(), 0.06 * 0.06 * 0.06, 1e-9);
+  EXPECT_GT(massScale(a), 1.3);  // a padding fills well under 0.77
+}
+
 TEST(ExplicitLoop, FreeVibrationConservesEnergy) {
   // No damping, no load: kinetic + elastic stays constant over many periods
   // of the highest modes (2000 steps at half the critical step).

@@ -42,6 +42,7 @@ TEST(AssemblyFile, RoundTripIsExact) {
   a.add(Vec3(0.1 + 0.2, -1e-300, 1.0 / 3.0), 0.0035000000000000001, 1);
   a.add(Vec3(1.5e8, 2.5, -0.0), 1e-7, 0);
   a.add(Vec3(0.123456789012345678, 9.87654321e-5, 4), 0.0105, 42);
+  a.volume = a.sphereVolume() / 0.6;  // a padding's solid fraction, not a round number
   fs::path p = tmp("a.dea");
   saveAssembly(a, p.string());
   Assembly b = loadAssembly(p.string());
@@ -59,6 +60,17 @@ TEST(AssemblyFile, MalformedFilesNameTheLine) {
   EXPECT_NE(errorOf([&] { loadAssembly(p.string()); }).find(":3: expected 'x y z radius group'"), std::string::npos);
   std::ofstream(p) << "demix-assembly 1\ncount 1\n0 0 0 -0.1 1\n";
   EXPECT_NE(errorOf([&] { loadAssembly(p.string()); }).find("radius must be positive"), std::string::npos);
+  std::ofstream(p) << "demix-assembly 2\ncount 1\n0 0 0 0.1 1\n";
+  EXPECT_NE(errorOf([&] { loadAssembly(p.string()); }).find(":2: expected 'volume V'"), std::string::npos);
+  // A sphere of radius 0.1 (0.0042 m^3) cannot stand for a 1 m^3 padding.
+  std::ofstream(p) << "demix-assembly 2\n# comment\nvolume 1\ncount 1\n0 0 0 0.1 1\n";
+  EXPECT_NE(errorOf([&] { loadAssembly(p.string()); }).find(":3: the spheres fill 0.00419 of the volume 1 m^3"),
+            std::string::npos);
+  std::ofstream(p) << "demix-assembly 3\n";
+  EXPECT_NE(errorOf([&] { loadAssembly(p.string()); }).find("reads 1 and 2"), std::string::npos);
+  // Version 1 has no volume line: its volume is not known.
+  std::ofstream(p) << "demix-assembly 1\ncount 1\n0 0 0 0.1 1\n";
+  EXPECT_EQ(loadAssembly(p.string()).volume, 0);
   fs::remove(p);
   EXPECT_NE(errorOf([&] { loadAssembly("/no/such.dea"); }).find("not found"), std::string::npos);
 }

@@ -1,5 +1,6 @@
 #include "demix/coupling/fe_setup.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -42,14 +43,24 @@ std::vector<FeProbe> resolveProbes(const FeModel& fe, const std::vector<FeProbeS
     if (!part) throw InputError(where + ": key 'part': no FE part is named '" + sp.part + "'");
     FeProbe p;
     p.name = sp.name;
-    p.nodes = fe.nodesOf(*part, sp.nodes, where + ": key 'nodes'");
-    if (sp.at) {
-      if (part->kind != FePart::Kind::Bar) throw InputError(where + ": key 'at': element forces are probed on bars");
+    p.part = int(part - fe.parts.data());
+    if (sp.nodes == "nearest") {  // the one node nearest `at`: a deflection at a point
+      if (!sp.at) throw InputError(where + ": nodes = \"nearest\" needs the point 'at'");
+      const auto all = fe.nodesOf(*part, "all", where);
+      p.nodes = {*std::min_element(all.begin(), all.end(), [&](int a, int b) {
+        return (fe.nodes.initialPosition[a] - *sp.at).norm() < (fe.nodes.initialPosition[b] - *sp.at).norm();
+      })};
+    } else {
+      p.nodes = fe.nodesOf(*part, sp.nodes, where + ": key 'nodes'");
+    }
+    if (sp.at && part->kind == FePart::Kind::Bar) {
       double best = 1e300;
       for (int e = part->firstElement; e < part->firstElement + part->elementCount; ++e) {
         const Vec3 mid = 0.5 * (fe.nodes.initialPosition[fe.beams.nodes[e][0]] + fe.nodes.initialPosition[fe.beams.nodes[e][1]]);
         if ((mid - *sp.at).norm() < best) best = (mid - *sp.at).norm(), p.element = e;
       }
+    } else if (sp.at && sp.nodes != "nearest") {
+      throw InputError(where + ": key 'at': element forces are probed on bars (or give nodes = \"nearest\")");
     }
     out.push_back(std::move(p));
   }

@@ -15,6 +15,7 @@ FeModel buildFem(const FemSection& spec, const Particles& particles, const Vec3&
 struct FeProbe {
   std::string name;
   std::vector<int> nodes;
+  int part = -1;     ///< into FeModel::parts
   int element = -1;
   Vec3 meanDisplacement(const FeModel& fe) const;
 };

@@ -20,8 +20,15 @@ struct Particles {
   std::vector<int> group;             ///< mesh volume tag
 
   std::size_t size() const { return radius.size(); }
-  /// Spheres at rest; throws InputError if density <= 0.
+  /// Spheres at rest, of mass massScale(a) x density x 4/3 pi R^3 and
+  /// inertia 2/5 m R^2; throws InputError if density <= 0.
   static Particles fromAssembly(const Assembly& a, double density);
 };
+
+/// The factor that makes the DEs weigh what the concrete they stand for
+/// weighs: the meshed volume over the spheres' volume (1 / solid fraction),
+/// one factor for the whole assembly, so that mass stays proportional to
+/// R^3; 1 if the volume is not known (docs/dem.md, "Mass").
+double massScale(const Assembly& a);
 
 }  // namespace demix

@@ -85,6 +85,12 @@ struct FemSection {
   double damping = 0;                         ///< mass-proportional on FE nodes [1/s]
   std::optional<double> contactFrictionAngle;  ///< DE-FE [rad]; default: material.contact_friction_angle
   bool empty() const { return bars.empty() && solids.empty(); }
+  /// Whether the part called `name` is a rigid body.
+  bool isRigid(const std::string& name) const {
+    for (const auto& sd : solids)
+      if (sd.name == name) return sd.rigid;
+    return false;
+  }
   /// The bond law (index into `bonds`) of the bar called `bar`: the one that
   /// names it, else the one that names no bar; -1 if none bonds it.
   int bondLawOf(const std::string& bar) const {

@@ -17,10 +17,11 @@ namespace demix {
 
 namespace {
 constexpr const char* kMagic = "demix-assembly";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2 adds the meshed volume; 1 is still read
 constexpr double kHeavyOverlap = 0.5;   // centres closer than this x (R_I + R_J): an error
 constexpr double kMarkedOverlap = 0.95; // ... than this: a warning
 constexpr double kFarthest = 1e9;       // [m]: no structure lies farther from the origin
+constexpr double kLeastFraction = 0.3;  // a padding's solid fraction is about 0.6; far below: a wrong volume
 }  // namespace
 
 void checkOverlaps(const Assembly& a, const std::function<std::string(std::size_t)>& where) {
@@ -52,6 +53,8 @@ void checkOverlaps(const Assembly& a, const std::function<std::string(std::size_
 void saveAssembly(const Assembly& a, const std::string& path) {
   auto out = fmt::output_file(path);
   out.print("{} {}\n", kMagic, kVersion);
+  out.print("# the meshed volume the spheres fill [m^3] (0: not known); the DE masses come from it\n");
+  out.print("volume {}\n", a.volume);
   out.print("# spheres: x y z radius [m], group (physical volume tag)\n");
   out.print("count {}\n", a.size());
   for (std::size_t i = 0; i < a.size(); ++i)
@@ -71,14 +74,28 @@ Assembly loadAssembly(const std::string& path) {
     }
     return false;
   };
-  if (!next()) fail("empty file, expected '" + std::string(kMagic) + " 1'");
+  if (!next()) fail("empty file, expected '" + std::string(kMagic) + " 2'");
+  bool fileVersion1 = false;
   {
     std::istringstream h(line);
     std::string magic;
     int version = 0;
     h >> magic >> version;
-    if (magic != kMagic) fail("not a demix assembly file (expected first line '" + std::string(kMagic) + " 1')");
-    if (version != kVersion) fail("unsupported assembly file version " + std::to_string(version) + " (this demix reads 1)");
+    if (magic != kMagic) fail("not a demix assembly file (expected first line '" + std::string(kMagic) + " 2')");
+    if (version < 1 || version > kVersion)
+      fail("unsupported assembly file version " + std::to_string(version) + " (this demix reads 1 and 2)");
+    if (version == 1) fileVersion1 = true;
+  }
+  double volume = 0;
+  long volumeLine = 0;
+  if (!fileVersion1) {
+    if (!next()) fail("expected 'volume V'");
+    volumeLine = lineNo;
+    std::istringstream h(line);
+    std::string word;
+    h >> word >> volume;
+    if (word != "volume" || h.fail() || !(volume >= 0) || !std::isfinite(volume))
+      fail("expected 'volume V' with V >= 0 [m^3] (0: not known)");
   }
   if (!next()) fail("expected 'count N'");
   std::size_t count = 0;
@@ -124,6 +141,15 @@ Assembly loadAssembly(const std::string& path) {
     lineOf.push_back(lineNo);
   }
   if (next()) fail("more spheres than the announced count " + std::to_string(count));
+  if (volume > 0) {
+    const double fraction = a.sphereVolume() / volume;
+    lineNo = volumeLine;  // the message names the volume's line
+    if (!(fraction >= kLeastFraction && fraction <= 1))
+      fail(fmt::format("the spheres fill {:.3g} of the volume {:g} m^3, where a padding fills {} to 1; give the "
+                       "volume they were padded in (0: not known)",
+                       fraction, volume, kLeastFraction));
+  }
+  a.volume = volume;
   checkOverlaps(a, [&](std::size_t i) { return path + ":" + std::to_string(lineOf[i]); });
   return a;
 }

@@ -396,6 +396,7 @@ Assembly padMesh(const TetMesh& mesh, const PaddingParams& params, PaddingReport
   PaddingReport local;
   Padder padder(mesh, params, r);
   Assembly a = spatiallySorted(padder.run(local), mesh.bounds(), 2 * r.rmax);
+  a.volume = mesh.volume();
   if (report) *report = local;
   return a;
 }

@@ -6,6 +6,7 @@
 
 #include "demix/core/error.hpp"
 #include "demix/core/interrupt.hpp"
+#include "demix/dem/particles.hpp"
 #include "demix/io/assembly_file.hpp"
 #include "demix/io/summary.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
@@ -18,6 +19,14 @@ namespace {
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+// What the DEs weigh (docs/dem.md, "Mass"), for the summary.
+nlohmann::json massInfo(const Assembly& a, std::optional<double> density) {
+  const double scale = massScale(a);
+  nlohmann::json j = {{"scale", scale}, {"meshed_volume", a.volume}};
+  if (density) j["total"] = scale * *density * a.sphereVolume();
+  return j;
+}
 }  // namespace
 
 Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, nlohmann::json& info, const Note& say) {
@@ -27,6 +36,11 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
   if (!s.assemblyFile.empty()) {
     Assembly a = loadAssembly(s.assemblyFile);
     info["assembly"] = s.assemblyFile;
+    if (!(a.volume > 0))
+      note(fmt::format("warning: {}: the meshed volume is not known (a version 1 file), so the DEs weigh only "
+                       "their spheres, about 2/3 of the concrete; pack it again to weigh rho x V (docs/dem.md, Mass)",
+                       s.assemblyFile));
+    info["mass"] = massInfo(a, s.material.density);
     return a;
   }
   const double limit = maxMemoryGiB * double(1 << 30);
@@ -79,6 +93,7 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
                      {"stages", toJson(report)}};
   info["timing"] = {{"mesh_seconds", tMesh}, {"pad_seconds", tPad}};
   note(fmt::format("{} spheres in {:.2f} s", a.size(), tPad));
+  info["mass"] = massInfo(a, s.material.density);
   return a;
 }
 

@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""The histories of the RC beam under hard impact (seed Fig. 29) from a demix
+run of examples/13-beam-impact, against the test's residual deflection.
+
+    plot_impact.py RESULT_DIR [--residual 0.024] [--settle 0.005]
+
+Reads series.csv (the impactor probe's impactor_fz and impactor_uz, the
+midspan probes south_mid_uz and north_mid_uz on the bottom bars, the
+energies) and writes RESULT_DIR-impact.png beside the folder: the impact
+force, the midspan deflection with the measured 24 mm +-15 %, and the
+energies (what the impactor brought, kinetic, elastic, and the rest:
+dissipated). Prints the figures docs/validation.md quotes. The residual
+deflection is the mean over the last `--settle` seconds; the spread over
+that window says whether the beam has settled."""
+import argparse
+import csv
+import pathlib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+
+def main():
+    a = argparse.ArgumentParser()
+    a.add_argument("dir")
+    a.add_argument("--residual", type=float, default=0.024, help="measured residual deflection [m]")
+    a.add_argument("--settle", type=float, default=0.005, help="window at the end for the residual [s]")
+    args = a.parse_args()
+    d = pathlib.Path(args.dir)
+    with open(d / "series.csv") as f:
+        rows = list(csv.DictReader(f))
+    col = lambda k: [float(r[k]) for r in rows]
+    t = col("time")
+    force = col("impactor_fz")
+    deflection = [-0.5 * (s + n) for s, n in zip(col("south_mid_uz"), col("north_mid_uz"))]
+    head = [-u for u in col("impactor_uz")]
+    kinetic, elastic, work = col("kinetic_energy"), col("elastic_energy"), col("work")
+    e0 = kinetic[0] + elastic[0]  # the impactor's, as the run starts
+    dissipated = [e0 + w - k - e for k, e, w in zip(kinetic, elastic, work)]
+
+    peak = max(range(len(t)), key=lambda k: force[k])
+    late = [k for k in range(len(t)) if t[k] >= t[-1] - args.settle]
+    residual = sum(deflection[k] for k in late) / len(late)
+    spread = max(deflection[k] for k in late) - min(deflection[k] for k in late)
+    dmax = max(range(len(t)), key=lambda k: deflection[k])
+    # The contact ends when the force stays at zero: the last sample with force.
+    contact = [k for k in range(len(t)) if force[k] > 1e3]
+    impulse = sum(0.5 * (force[k] + force[k - 1]) * (t[k] - t[k - 1]) for k in range(1, len(t)))
+    print(f"peak impact force {force[peak] / 1e3:.0f} kN at {t[peak] * 1e3:.3f} ms; impulse {impulse:.0f} N s "
+          f"(impactor momentum {2 * e0 / 8.3:.0f} N s at 8.3 m/s)")
+    if contact:
+        print(f"contact from {t[contact[0]] * 1e3:.2f} to {t[contact[-1]] * 1e3:.2f} ms")
+    print(f"largest midspan deflection {deflection[dmax] * 1e3:.1f} mm at {t[dmax] * 1e3:.1f} ms; "
+          f"impactor travel {max(head) * 1e3:.1f} mm")
+    print(f"residual deflection {residual * 1e3:.1f} mm over the last {args.settle * 1e3:.0f} ms "
+          f"(spread {spread * 1e3:.2f} mm), test {args.residual * 1e3:.0f} mm: "
+          f"{(residual / args.residual - 1) * 100:+.0f} %")
+    print(f"energy: brought {e0:.0f} J + work {work[-1]:.0f} J; at the end kinetic {kinetic[-1]:.0f} J, "
+          f"elastic {elastic[-1]:.0f} J, dissipated {dissipated[-1]:.0f} J ({dissipated[-1] / (e0 + work[-1]) * 100:.0f} %)")
+
+    fig, ax = plt.subplots(3, 1, figsize=(7, 9), sharex=True)
+    ms = [x * 1e3 for x in t]
+    ax[0].plot(ms, [f / 1e3 for f in force], lw=0.8)
+    ax[0].set_ylabel("impact force [kN]")
+    ax[1].plot(ms, [x * 1e3 for x in deflection], label="midspan, bottom bars")
+    ax[1].plot(ms, [x * 1e3 for x in head], "--", lw=0.8, label="impactor travel")
+    ax[1].axhspan(0.85 * args.residual * 1e3, 1.15 * args.residual * 1e3, color="0.85",
+                  label=f"test: residual {args.residual * 1e3:.0f} mm +-15 %")
+    ax[1].set_ylabel("deflection [mm]")
+    ax[1].legend(fontsize=8)
+    ax[2].plot(ms, [e0 + w for w in work], "k:", label="brought (impactor + work)")
+    ax[2].plot(ms, kinetic, label="kinetic")
+    ax[2].plot(ms, elastic, label="elastic")
+    ax[2].plot(ms, dissipated, label="dissipated (the rest)")
+    ax[2].set_ylabel("energy [J]")
+    ax[2].set_xlabel("time [ms]")
+    ax[2].legend(fontsize=8)
+    for x in ax:
+        x.grid(alpha=0.3)
+    fig.suptitle(f"RC beam under impact: residual deflection {residual * 1e3:.1f} mm (test 24 mm)")
+    fig.tight_layout()
+    out = d.parent / (d.name + "-impact.png")
+    fig.savefig(out, dpi=120)
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
