@@ -52,6 +52,7 @@ add_library(demix
   demix/mesh/gmsh_mesher.cpp
   demix/mesh/tet_mesh.cpp
   demix/packing/metrics.cpp
+  demix/packing/resolution.cpp
   demix/packing/size_guard.cpp
   demix/packing/sphere_padder.cpp
   demix/io/assembly_file.cpp

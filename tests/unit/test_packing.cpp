@@ -7,6 +7,7 @@
 #include "demix/geometry/pair_search.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
 #include "demix/packing/metrics.hpp"
+#include "demix/packing/resolution.hpp"
 #include "demix/packing/sphere_padder.hpp"
 
 using namespace demix;
@@ -107,4 +108,28 @@ TEST(Padding, RealFiveMillimetreNotch) {
   }
   EXPECT_GT(flankBelow, 5u);
   EXPECT_GT(flankAbove, 5u);
+}
+
+TEST(Resolution, ThinnestPartOfBoxCylinderAndNotchedPlate) {
+  // A beam is as thin as its width, a cylinder the smaller of its diameter
+  // and length (the chords of a meshed circle fall short of the diameter by
+  // at most 1 - cos(pi / n) for n segments), a notched plate its thickness.
+  ShapeSpec beam;
+  beam.size = {1.3, 0.15, 0.2};
+  auto parts = thinnestParts(meshShape(beam, 0.05));
+  ASSERT_EQ(parts.size(), 1u);
+  EXPECT_NEAR(parts[0].thickness, 0.15, 1e-9);
+  EXPECT_EQ(parts[0].name, "concrete");
+  ShapeSpec cylinder;
+  cylinder.kind = ShapeKind::Cylinder;
+  cylinder.diameter = 0.16;
+  cylinder.length = 0.32;
+  EXPECT_NEAR(thinnestParts(meshShape(cylinder, 0.02))[0].thickness, 0.16, 0.03 * 0.16);
+  ShapeSpec plate;
+  plate.kind = ShapeKind::NotchedPlate;
+  EXPECT_NEAR(thinnestParts(meshShape(plate, 0.02))[0].thickness, 0.05, 1e-9);
+  // The warning names the volume and both figures; none at 15 Rmax.
+  const std::string w = resolutionWarning(parts, 0.0105 * 1.5);
+  EXPECT_NE(w.find("volume 'concrete' is 0.15 m thick where it is thinnest, 9.5 Rmax"), std::string::npos) << w;
+  EXPECT_EQ(resolutionWarning(parts, 0.01), "");
 }

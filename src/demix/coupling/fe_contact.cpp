@@ -200,9 +200,13 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
     const double R = p.radius[i];
     Touch best;
     int bestFeature = -1;
-    // A bonded pair touches through its bond's normal spring while that holds.
+    // A bonded pair's interface is its bond link while that holds: the bar
+    // pushes it only where the DE enters the steel (beyond its embedding),
+    // and without friction, the bond law being the whole interface shear.
+    // Without that push, a DE crushing its bond spring (perfectly plastic in
+    // compression) would pass through the bar.
     const bool bonded = groupBond_[g] >= 0 && !(*bondState_)[groupBond_[g]].broken;
-    for (int c = grp.first; !bonded && c < grp.first + grp.count; ++c) {
+    for (int c = grp.first; c < grp.first + grp.count; ++c) {
       const Feature& f = features_[candidates_[c]];
       if (f.element >= 0 && fe.beams.broken[f.element]) continue;  // a snapped bar leaves no cylinder behind
       Touch t;
@@ -231,7 +235,7 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
       }
       if (t.overlap > best.overlap) best = t, bestFeature = candidates_[c];
     }
-    if (bestFeature < 0 || best.overlap <= 0) {  // apart, or bonded
+    if (bestFeature < 0 || best.overlap <= 0) {  // apart
       shear_[g].setZero();
       force_[g].setZero();
       torque_[g].setZero();
@@ -254,7 +258,7 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
     Vec3& s = shear_[g];
     s -= s.dot(nrm) * nrm;
     s += params_.shearRatio * k * dt * vt;
-    const double limit = params_.tanFriction * fn, sn = s.norm();
+    const double limit = bonded ? 0.0 : params_.tanFriction * fn, sn = s.norm();
     if (sn > limit) s *= limit / sn;
     force_[g] = fn * nrm + s;
     torque_[g] = (-R * nrm).cross(force_[g]);

@@ -68,9 +68,10 @@ class FeContact {
   double energy() const;   ///< stored in the penalty springs [J]
   double maxOverlap() const;  ///< of the acting contacts [m]
   long rebuilds() const { return rebuilds_; }
-  /// A DE bonded to a bar (bond_links.hpp) does not touch that bar while
-  /// its bond's normal spring holds: that spring is its contact. Once the
-  /// link has broken, contact acts again. `bond` must outlive this.
+  /// A DE bonded to a bar (bond_links.hpp) touches that bar, while its
+  /// bond's normal spring holds, only where it enters the steel and without
+  /// friction: the bond link is its interface. Once the link has broken,
+  /// contact acts in full again. `bond` must outlive this.
   void setBond(const BondLinks& bond);
   /// The candidate list and every contact's history, for checkpoints.
   void archive(StateArchive& a);

@@ -10,6 +10,7 @@
 #include "demix/io/assembly_file.hpp"
 #include "demix/io/summary.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
+#include "demix/packing/resolution.hpp"
 #include "demix/packing/size_guard.hpp"
 #include "demix/packing/sphere_padder.hpp"
 
@@ -94,6 +95,12 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
   info["timing"] = {{"mesh_seconds", tMesh}, {"pad_seconds", tPad}};
   note(fmt::format("{} spheres in {:.2f} s", a.size(), tPad));
   info["mass"] = massInfo(a, s.material.density);
+  const auto parts = thinnestParts(mesh);
+  for (const VolumeThickness& v : parts)
+    info["resolution"].push_back({{"group", v.group}, {"name", v.name}, {"thickness", v.thickness},
+                                  {"rmax_across", v.thickness / radii.rmax}});
+  if (const std::string w = resolutionWarning(parts, radii.rmax); !w.empty())
+    note(fmt::format("warning: {}: {}", s.path, w));
   return a;
 }
 
