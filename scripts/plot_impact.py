@@ -2,7 +2,7 @@
 """The histories of the RC beam under hard impact (seed Fig. 29) from a demix
 run of examples/13-beam-impact, against the test's residual deflection.
 
-    plot_impact.py RESULT_DIR [--residual 0.024] [--settle 0.005]
+    plot_impact.py RESULT_DIR [--residual 0.024] [--settle 0.005] [--height 0.2]
 
 Reads series.csv (the impactor probe's impactor_fz and impactor_uz, the
 midspan probes south_mid_uz and north_mid_uz on the bottom bars, the
@@ -11,7 +11,10 @@ force, the midspan deflection with the measured 24 mm +-15 %, and the
 energies (what the impactor brought, kinetic, elastic, and the rest:
 dissipated). Prints the figures docs/validation.md quotes. The residual
 deflection is the mean over the last `--settle` seconds; the spread over
-that window says whether the beam has settled."""
+that window says whether the beam has settled. An impactor that travels
+more than the beam's height, or still moves down at the end, went through
+the beam: the script says so, and the residual deflection is then the
+bars', not a comparison with the test."""
 import argparse
 import csv
 import pathlib
@@ -27,6 +30,7 @@ def main():
     a.add_argument("dir")
     a.add_argument("--residual", type=float, default=0.024, help="measured residual deflection [m]")
     a.add_argument("--settle", type=float, default=0.005, help="window at the end for the residual [s]")
+    a.add_argument("--height", type=float, default=0.2, help="the beam's height [m]")
     args = a.parse_args()
     d = pathlib.Path(args.dir)
     with open(d / "series.csv") as f:
@@ -54,9 +58,17 @@ def main():
         print(f"contact from {t[contact[0]] * 1e3:.2f} to {t[contact[-1]] * 1e3:.2f} ms")
     print(f"largest midspan deflection {deflection[dmax] * 1e3:.1f} mm at {t[dmax] * 1e3:.1f} ms; "
           f"impactor travel {max(head) * 1e3:.1f} mm")
-    print(f"residual deflection {residual * 1e3:.1f} mm over the last {args.settle * 1e3:.0f} ms "
-          f"(spread {spread * 1e3:.2f} mm), test {args.residual * 1e3:.0f} mm: "
-          f"{(residual / args.residual - 1) * 100:+.0f} %")
+    head_speed = (head[late[-1]] - head[late[0]]) / max(t[late[-1]] - t[late[0]], 1e-12)  # down > 0
+    through = max(head) > args.height or head_speed > 0.5
+    if through:
+        print(f"the impactor went through the beam: it travelled {max(head) * 1e3:.0f} mm (beam {args.height * 1e3:.0f} mm "
+              f"high) and moves down at {head_speed:.2f} m/s at the end; the bars keep {residual * 1e3:.1f} mm, "
+              f"which is not the test's residual deflection")
+    else:
+        print(f"impactor speed at the end {head_speed:+.2f} m/s (down > 0)")
+        print(f"residual deflection {residual * 1e3:.1f} mm over the last {args.settle * 1e3:.0f} ms "
+              f"(spread {spread * 1e3:.2f} mm), test {args.residual * 1e3:.0f} mm: "
+              f"{(residual / args.residual - 1) * 100:+.0f} %")
     print(f"energy: brought {e0:.0f} J + work {work[-1]:.0f} J; at the end kinetic {kinetic[-1]:.0f} J, "
           f"elastic {elastic[-1]:.0f} J, dissipated {dissipated[-1]:.0f} J ({dissipated[-1] / (e0 + work[-1]) * 100:.0f} %)")
 
@@ -79,7 +91,8 @@ def main():
     ax[2].legend(fontsize=8)
     for x in ax:
         x.grid(alpha=0.3)
-    fig.suptitle(f"RC beam under impact: residual deflection {residual * 1e3:.1f} mm (test 24 mm)")
+    fig.suptitle("RC beam under impact: the impactor went through the beam" if through else
+                 f"RC beam under impact: residual deflection {residual * 1e3:.1f} mm (test {args.residual * 1e3:.0f} mm)")
     fig.tight_layout()
     out = d.parent / (d.name + "-impact.png")
     fig.savefig(out, dpi=120)

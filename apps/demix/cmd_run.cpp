@@ -458,6 +458,14 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
                  {"links", r.links}};
   if (controls.fracture) j["result"].update(out.fragmentTables(r.fragments));
   if (out.bond) j["result"]["bars"] = out.bond->summary(model->model);
+  if (const FeModel* fe = model->model.fem())
+    for (const FePart& part : fe->parts) {  // what each part weighs: a drop mass is checked here
+      double mass = 0;
+      if (part.body >= 0) mass = fe->bodies[part.body].mass;
+      else
+        for (int n = part.firstNode; n < part.firstNode + part.nodeCount; ++n) mass += fe->nodes.mass[n];
+      j["result"]["fe_parts"].push_back({{"name", part.name}, {"mass", mass}});
+    }
   for (std::size_t k = 0; k < probeDes.size(); ++k)
     j["result"]["probes"].push_back({{"name", s.output.probes[k].name}, {"particles", probeDes[k].size()}});
   j["timing"] = stepTiming(model->model, loopSeconds, r.links);

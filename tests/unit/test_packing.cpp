@@ -128,8 +128,11 @@ TEST(Resolution, ThinnestPartOfBoxCylinderAndNotchedPlate) {
   ShapeSpec plate;
   plate.kind = ShapeKind::NotchedPlate;
   EXPECT_NEAR(thinnestParts(meshShape(plate, 0.02))[0].thickness, 0.05, 1e-9);
-  // The warning names the volume and both figures; none at 15 Rmax.
-  const std::string w = resolutionWarning(parts, 0.0105 * 1.5);
-  EXPECT_NE(w.find("volume 'concrete' is 0.15 m thick where it is thinnest, 9.5 Rmax"), std::string::npos) << w;
-  EXPECT_EQ(resolutionWarning(parts, 0.01), "");
+  // The warning names the volume and both figures: the beam's mesh 1 is
+  // 14.3 Rmax wide, below the 19 of the study; none at 20 Rmax.
+  const std::string w = resolutionWarning(parts, 0.0105);
+  EXPECT_NE(w.find("volume 'concrete' is 0.15 m thick where it is thinnest, 14.3 Rmax: below 19 Rmax"),
+            std::string::npos)
+      << w;
+  EXPECT_EQ(resolutionWarning(parts, 0.0075), "");
 }

@@ -27,7 +27,7 @@ std::vector<VolumeThickness> thinnestParts(const TetMesh& mesh, std::size_t maxF
 
 /// Below this many Rmax across its thinnest part, a member's stiffness
 /// depends on its thickness by more than 5 % (docs/validation.md).
-inline constexpr double kConvergedRmaxAcross = 14;
+inline constexpr double kConvergedRmaxAcross = 19;
 
 /// A warning line for each volume thinner than kConvergedRmaxAcross x rmax
 /// ("" if none), naming the volume, its thickness in m and in Rmax.
