@@ -56,11 +56,9 @@ PackingMetrics computeMetrics(const Assembly& a, const TetMesh* mesh, const Metr
   if (a.size() == 0) return m;
   m.rmin = *std::min_element(a.radius.begin(), a.radius.end());
   m.rmax = *std::max_element(a.radius.begin(), a.radius.end());
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    m.rmean += a.radius[i];
-    m.sphereVolume += 4.0 / 3.0 * kPi * std::pow(a.radius[i], 3);
-  }
+  for (double r : a.radius) m.rmean += r;
   m.rmean /= double(a.size());
+  m.sphereVolume = a.sphereVolume();
 
   // Radius histogram over [rmin, rmax] of the assembly.
   m.histogram.assign(o.radiusBins, 0);

@@ -3,8 +3,8 @@
 // identified on one sample transfer to a member only when it is many DEs
 // thick: on thin parts the packing's wall layer, with fewer links, weighs
 // more and the member comes out too soft (docs/validation.md, "Resolution
-// of a member"). `pack` and `run` report the figure and warn below what that
-// study showed converged.
+// of a member"). `pack`, `run` and `calibrate` report the figure and warn
+// below what that study showed converged.
 #include <string>
 #include <vector>
 
