@@ -78,11 +78,12 @@ TEST(Strength, TensileSplittingCapsTheCompressiveStrength) {
 TEST(Strength, FractureEnergyNeedsASeparatedSample) {
   LabTestResult r;
   r.peakStress = 3e6;
-  r.stress = 1e4;
+  r.meanStressAtEnd = 1e4;
+  r.stress = 0.3e6;  // a half ringing at the last sample: the mean is what counts
   r.dissipated = 2.0;
   r.area = 0.01;
   EXPECT_DOUBLE_EQ(fractureEnergy(r), 200.0);
-  r.stress = 0.5e6;  // still carrying a sixth of the peak
+  r.meanStressAtEnd = 0.5e6;  // still carrying a sixth of the peak
   EXPECT_THROW(fractureEnergy(r), InputError);
 }
 

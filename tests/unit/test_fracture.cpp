@@ -8,6 +8,7 @@
 #include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
 #include "demix/dem/laws/concrete_link.hpp"
+#include "demix/dem/link_laws.hpp"
 #include "demix/model/model.hpp"
 #include "support.hpp"
 
@@ -150,6 +151,81 @@ TEST(ConcreteLink, TwoSpheresShearedApartBreakInShear) {
   EXPECT_EQ(s.links().fracture.n_broken(), 1u);
   EXPECT_EQ(s.links().fracture.n_broken(kBrokenInShear), 1u);
   EXPECT_EQ(s.links().fracture.n_broken(kBrokenInTension), 0u);
+}
+
+TEST(ConcreteLink, ABrokenLinkBearsFromItsInitialDistanceUntilItOpens) {
+  // Two spheres of 1 mm linked 2.1 mm apart (range 1.1): J pressed 10 um
+  // closer, then moved sideways until the link fails in shear.
+  Assembly a;
+  a.add(Vec3(0, 0, 0), 1e-3, 1);
+  a.add(Vec3(2.1e-3, 0, 0), 1e-3, 1);
+  Particles p = Particles::fromAssembly(a, 2400);
+  CohesiveLinks l = createLinks(p, 1.1, {30e9, 0.2, 4.0, 1.0, 1.0});
+  ASSERT_EQ(l.size(), 1u);
+  enableFracture(l, p, {3e6, 6e6, 0.26, 5}, {}, std::atan(0.5));
+  const double dt = 1e-7, kn = l.state[0].kn;
+  p.position[1] = Vec3(2.09e-3, 0, 0);
+  p.velocity[1] = Vec3(0, 1, 0);  // 0.1 um of shear per step
+  int steps = 0;
+  for (; steps < 2000 && !l.fracture.broken[0]; ++steps) {
+    updateConcreteLinks(l, p, dt);
+    p.position[1] += dt * p.velocity[1];
+  }
+  ASSERT_EQ(l.fracture.broken[0], kBrokenInShear);
+  EXPECT_EQ(l.fracture.bearing[0], 1);
+  // Still 10 um inside D_init (the spheres are 90 um apart): it pushes back
+  // with K_N x 10 um, and slides at tan(Phi_c) |F_n|.
+  for (int k = 0; k < 400; ++k) {
+    p.position[1] += dt * p.velocity[1];
+    updateConcreteLinks(l, p, dt);
+  }
+  const double d = (p.position[1] - p.position[0]).norm();
+  EXPECT_NEAR(l.forces[0].normalForce, -kn * (2.1e-3 - d), 1e-9 * kn * 1e-5);
+  EXPECT_NEAR(l.state[0].shearForce.norm(), 0.5 * kn * (2.1e-3 - d), 1e-6 * kn * 1e-5);
+  // Opened past D_init: no force, and it never bears again from D_init.
+  p.velocity[1].setZero();
+  p.position[1] = Vec3(2.11e-3, 0, 0);
+  updateConcreteLinks(l, p, dt);
+  EXPECT_EQ(l.forces[0].normalForce, 0.0);
+  EXPECT_EQ(l.fracture.bearing[0], 0);
+  p.position[1] = Vec3(2.05e-3, 0, 0);
+  updateConcreteLinks(l, p, dt);
+  EXPECT_EQ(l.forces[0].normalForce, 0.0) << "apart at R_I + R_J: the contact list's business";
+  // Broken in tension, a link never bears.
+  EXPECT_EQ(l.fracture.n_broken(kBrokenInTension), 0u);
+}
+
+TEST(Contact, ABearingBrokenLinkIsTheOnlyForceOfItsPair) {
+  // A broken link made 2.1 mm apart, its spheres now 1.9995 mm apart:
+  // inside R_I + R_J = 2 mm too. Bearing, the link pushes from D_init and the
+  // contact list stays silent; no longer bearing, only the contact acts,
+  // from R_I + R_J.
+  for (bool bearing : {true, false}) {
+    Assembly a;
+    a.add(Vec3(0, 0, 0), 1e-3, 1);
+    a.add(Vec3(2.1e-3, 0, 0), 1e-3, 1);
+    Particles p = Particles::fromAssembly(a, 2400);
+    const MicroMacroParams m{30e9, 0.2, 3.8, 2.8, 2.8};
+    CohesiveLinks l = createLinks(p, 1.1, m);
+    enableFracture(l, p, {3e6, 6e6, 0.26, 5});
+    l.fracture.broken.assign(1, kBrokenInShear);
+    l.fracture.bearing.assign(1, bearing);
+    p.position[1] = Vec3(1.9995e-3, 0, 0);
+    const double kLink = l.state[0].kn, kContact = linkStiffness(m, 1e-3, 1e-3, 2e-3).normal;
+    Model s = withStep(Model(std::move(p), std::move(l), {}), 1e-9);
+    s.enableContacts({m, 0.0, 2e-4});
+    s.step();
+    const double linkForce = s.links().forces[0].normalForce;
+    double contactForce = 0;
+    for (const auto& f : s.contacts()->forces) contactForce += f.normalForce;
+    if (bearing) {
+      EXPECT_NEAR(linkForce, -kLink * 0.1005e-3, 1e-6 * kLink * 0.1e-3);
+      EXPECT_EQ(contactForce, 0.0);
+    } else {
+      EXPECT_EQ(linkForce, 0.0);
+      EXPECT_NEAR(contactForce, -kContact * 0.5e-6, 1e-3 * kContact * 0.5e-6);
+    }
+  }
 }
 
 TEST(Fragments, HandMadeGraphs) {

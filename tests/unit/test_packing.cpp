@@ -2,6 +2,8 @@
 // within tolerance, deterministic; and the real 5 mm notch.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "demix/core/error.hpp"
 #include "demix/geometry/domain.hpp"
 #include "demix/geometry/pair_search.hpp"
@@ -58,6 +60,32 @@ TEST(Padding, DeterministicForASeedAndDifferentAcrossSeeds) {
   p.seed = 2;
   Assembly c = padMesh(mesh, p);
   EXPECT_FALSE(a == c);
+}
+
+TEST(Padding, RegularSizesFillTheRangeWithoutPilingAtRmax) {
+  // The beam's mesh 1 radii on a 0.15 x 0.15 x 0.3 m prism. Greedy padding
+  // piles 7 % of its spheres in the top 5 % of the range (10 % on the beam); regular
+  // padding spreads them, and the same volume takes more, smaller spheres
+  // (the beam's mesh 1: 24,154 against 21,125, the seed's 24,677).
+  ShapeSpec box;
+  box.size = Vec3(0.15, 0.15, 0.3);
+  TetMesh mesh = meshShape(box, 0.056);
+  PaddingParams p;
+  p.rmin = 0.0035;
+  p.rmax = 0.0105;
+  auto topShare = [&](const Assembly& a) {
+    const double top = p.rmax - 0.05 * (p.rmax - p.rmin);
+    return double(std::count_if(a.radius.begin(), a.radius.end(), [&](double r) { return r >= top; })) / a.size();
+  };
+  const Assembly greedy = padMesh(mesh, p);
+  p.regularSizes = true;
+  const Assembly regular = padMesh(mesh, p);
+  expectValidPacking(regular, mesh, {p.rmin, p.rmax}, p.overlapTolerance);
+  EXPECT_GT(topShare(greedy), 0.06);
+  EXPECT_LT(topShare(regular), 0.03) << topShare(regular);
+  EXPECT_GT(double(regular.size()), 1.08 * double(greedy.size()));
+  EXPECT_GT(computeMetrics(regular, &mesh, {}).solidFraction, 0.62);
+  EXPECT_TRUE(regular == padMesh(mesh, p)) << "deterministic";
 }
 
 TEST(Padding, DefaultRadiiFollowTheMesh) {

@@ -46,14 +46,15 @@ StrengthCalibration calibrateCohesion(const Assembly& sample, const MicroMacroPa
 }
 
 double fractureEnergy(const LabTestResult& r) {
-  // Separated: the load is gone (5 % of the peak). Not "two fragments": DEs
+  // Separated: the load is gone (5 % of the peak, on average over the end of
+  // the run: the halves ring freely once apart). Not "two fragments": DEs
   // on the rough crack faces can stay linked to both sides, their links
   // turning like pin joints as the crack opens, so the link graph may stay
   // connected while the sample carries nothing.
-  if (std::abs(r.stress) > 0.05 * std::abs(r.peakStress))
-    throw InputError(fmt::format("the tension test did not separate the sample (stress at the end {:.0f} % of the "
-                                 "peak): raise calibration.fracture_strain",
-                                 100 * std::abs(r.stress) / std::max(std::abs(r.peakStress), 1e-30)));
+  if (std::abs(r.meanStressAtEnd) > 0.05 * std::abs(r.peakStress))
+    throw InputError(fmt::format("the tension test did not separate the sample (mean stress over the end of the run "
+                                 "{:.0f} % of the peak): raise calibration.fracture_strain",
+                                 100 * std::abs(r.meanStressAtEnd) / std::max(std::abs(r.peakStress), 1e-30)));
   return r.dissipated / r.area;
 }
 

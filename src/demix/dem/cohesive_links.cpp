@@ -48,18 +48,21 @@ std::size_t LinkFracture::n_broken(LinkBreak how) const {
   return std::size_t(std::count(broken.begin(), broken.end(), std::uint8_t(how)));
 }
 
-void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& c, const StrainRateLaw& rate) {
+void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& c, const StrainRateLaw& rate,
+                    double contactFriction) {
   validate(c);
   validate(rate);
   l.law = LinkLaw::Concrete;
   LinkFracture& f = l.fracture;
   f.tanFriction = std::tan(c.frictionAngle);
+  f.tanContactFriction = std::tan(contactFriction);
   f.softening = c.softening;
   const std::size_t n = l.size();
   f.tensileForce.resize(n);
   f.cohesionForce.resize(n);
   f.maxStretch.assign(n, 0.0);
   f.broken.assign(n, 0);
+  f.bearing.assign(n, 0);
   f.rate = rate;
   f.filteredRate.assign(rate.enabled ? n : 0, 0.0);
   for (std::size_t k = 0; k < n; ++k) {

@@ -26,11 +26,17 @@ enum class LinkLaw : std::uint8_t {
 /// Strength and history of the links under the concrete law.
 struct LinkFracture {
   double tanFriction = 0;            ///< tan(Phi_i) [-]
+  double tanContactFriction = 0;     ///< tan(Phi_c): a broken link that bears slides at this [-]
   double softening = 0;              ///< xi [-]
   std::vector<double> tensileForce;  ///< S_int T per link [N]
   std::vector<double> cohesionForce; ///< S_int C0 per link [N]
   std::vector<double> maxStretch;    ///< history of the softening branch [m]
   std::vector<std::uint8_t> broken;  ///< a LinkBreak: not kIntact once broken, for ever
+  /// 1 while a broken link's DEs stay closer than D_init: the link then acts
+  /// as a frictional contact from its own initial distance (the linked
+  /// interaction becomes a contact, seed Fig. 7). Once it opens past D_init
+  /// it is 0 for ever, and the pair touches only at R_I + R_J (dem/contacts).
+  std::vector<std::uint8_t> bearing;
   StrainRateLaw rate;                ///< off unless given
   std::vector<double> filteredRate;  ///< IIR-filtered normal strain rate per link [1/s]
   std::size_t n_broken() const;           ///< in either way
@@ -57,8 +63,9 @@ struct CohesiveLinks {
 /// Link every pair with centre distance < range x (R_I + R_J), stiffness from Eq. (1).
 CohesiveLinks createLinks(const Particles& p, double range, const MicroMacroParams& params);
 
-/// Switch the links to the concrete law (Eqs. (2)-(5)) with these strengths.
+/// Switch the links to the concrete law (Eqs. (2)-(5)) with these strengths;
+/// a broken link that bears slides at tan(contactFriction) (Phi_c, rad).
 void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& strength,
-                    const StrainRateLaw& rate = {});
+                    const StrainRateLaw& rate = {}, double contactFriction = 0);
 
 }  // namespace demix

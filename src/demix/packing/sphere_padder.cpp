@@ -66,7 +66,7 @@ class Padder {
  public:
   Padder(const TetMesh& mesh, const PaddingParams& p, RadiusRange r)
       : mesh_(mesh), params_(p), rmin_(r.rmin), rmax_(r.rmax), tol_(p.overlapTolerance), domain_(mesh),
-        grid_(mesh.bounds(), 2 * r.rmax) {}
+        grid_(mesh.bounds(), 2 * r.rmax), sizes_{p.seed * 0xd1b54a32d192ed03ULL + 0x5eed} {}
 
   Assembly run(PaddingReport& report) {
     placeOnNodes();
@@ -135,6 +135,11 @@ class Padder {
     return true;
   }
 
+  // The radius a rule asks for: above rmax, a regular packing draws one in
+  // [rmin, rmax] (one stream, in placement order: deterministic).
+  double drawn() { return rmin_ + (rmax_ - rmin_) * sizes_.uniform(); }
+  double wanted(double r) { return params_.regularSizes && r > rmax_ ? drawn() : r; }
+
   // --- 1. nodes, 2. edges ------------------------------------------------
 
   void placeOnNodes() {
@@ -148,7 +153,7 @@ class Padder {
     nodeSphere_.assign(mesh_.n_nodes(), -1);
     for (std::size_t n = 0; n < mesh_.n_nodes(); ++n) {
       if ((n & 1023) == 0) checkInterrupt();
-      if (placeShrinking(mesh_.nodes[n], 0.25 * shortest[n])) nodeSphere_[n] = int(out_.size()) - 1;
+      if (placeShrinking(mesh_.nodes[n], wanted(0.25 * shortest[n]))) nodeSphere_[n] = int(out_.size()) - 1;
     }
   }
 
@@ -168,11 +173,12 @@ class Padder {
         double gap = l - out_.radius[sa] - out_.radius[sb];
         r = 0.5 * gap;
         if (r < rmin_) continue;
-        r = std::min(r, rmax_);
+        // Greedy: tangent to both; regular: the edge's L / 8, as SpherePadder++.
+        r = params_.regularSizes ? std::min(r, wanted((mesh_.nodes[a] - mesh_.nodes[b]).norm() / 8)) : std::min(r, rmax_);
         c = A + dir * (out_.radius[sa] + 0.5 * gap);
       } else {
         c = 0.5 * (mesh_.nodes[a] + mesh_.nodes[b]);
-        r = (mesh_.nodes[a] - mesh_.nodes[b]).norm() / 8;
+        r = wanted((mesh_.nodes[a] - mesh_.nodes[b]).norm() / 8);
       }
       placeShrinking(c, r);
     }
@@ -257,23 +263,26 @@ class Padder {
         return true;
       }
     if (!largeVoid) return false;
+    // A void larger than rmax: a sphere tangent to three constraints, of
+    // radius rmax (greedy) or drawn in [rmin, rmax] (regular).
+    const double r3 = params_.regularSizes ? drawn() : rmax_;
     std::array<Vec3, 2> centre;
     double bestD = 1e300;
     Vec3 best;
     for (std::size_t a = 0; a < k; ++a)
       for (std::size_t b = a + 1; b < k; ++b)
         for (std::size_t c = b + 1; c < k; ++c) {
-          int n = tangentSphere3({near_[a].t, near_[b].t, near_[c].t}, rmax_, centre);
+          int n = tangentSphere3({near_[a].t, near_[b].t, near_[c].t}, r3, centre);
           for (int s = 0; s < n; ++s) {
             double d = (centre[s] - x).norm();
-            if (d < bestD && d < reach && clearOfNeighbours(centre[s], rmax_) && fits(centre[s], rmax_)) {
+            if (d < bestD && d < reach && clearOfNeighbours(centre[s], r3) && fits(centre[s], r3)) {
               bestD = d;
               best = centre[s];
             }
           }
         }
     if (bestD < 1e300) {
-      insert(best, rmax_);
+      insert(best, r3);
       return true;
     }
     return false;
@@ -338,6 +347,7 @@ class Padder {
   std::vector<Neighbour> near_;
   std::vector<SphereFit> fits_;
   std::vector<std::pair<double, int>> faces_;
+  SplitMix64 sizes_;
 };
 
 }  // namespace

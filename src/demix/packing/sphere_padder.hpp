@@ -18,6 +18,11 @@ struct PaddingParams {
   double overlapTolerance = 1e-4;  ///< allowed overlap / (R_i + R_j) [-]
   std::uint64_t seed = 1;          ///< random stream of the void filling
   int maxFillPasses = 12;          ///< void-filling passes at most
+  /// false: every rule takes the largest radius it can, clamped to
+  /// [rmin, rmax] (piles at both bounds). true: a rule whose radius would
+  /// exceed rmax draws one uniformly in [rmin, rmax] instead, and edge spheres
+  /// take L / 8 as SpherePadder++ does: a regular distribution, more DEs.
+  bool regularSizes = false;
 };
 
 /// Radii actually used, after deriving them from the mesh when not given.

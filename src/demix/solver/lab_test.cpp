@@ -97,6 +97,8 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     return 0.5 * (top.reaction[spec.shearDirection] - bottom.reaction[spec.shearDirection]) / top.area;
   };
   LoopHooks hooks;
+  double endSum = 0;
+  long endCount = 0;
   hooks.sample = [&](const Model& solver, const Energies& e) {
     const double ratio = e.kinetic / std::max(e.elastic, 1e-30);
     if (solver.time() > 0.5 * ramp) r.maxKineticToElastic = std::max(r.maxKineticToElastic, ratio);
@@ -106,6 +108,7 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
       r.peakStress = stress;
       r.strainAtPeak = nominal;
     }
+    if (solver.time() >= 0.9 * total) endSum += stress, ++endCount;
     if (obs.sample) obs.sample(solver, {nominal, stress, e});
   };
   hooks.frame = obs.frame;
@@ -120,6 +123,7 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     for (int i : z.members) interior[i] = 0;
   r.fit = fitStrain(solver.particles(), interior);
   r.stress = stressNow(solver);
+  r.meanStressAtEnd = endCount ? endSum / double(endCount) : r.stress;
   r.area = solver.zones()[1].area;
   const Energies e = solver.energies();
   r.dissipated = e.work - e.elastic - e.kinetic;

@@ -91,6 +91,7 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
                      {"rmax", radii.rmax},
                      {"seed", s.packing.seed},
                      {"overlap_tolerance", s.packing.overlapTolerance},
+                     {"size_distribution", s.packing.regularSizes ? "regular" : "greedy"},
                      {"stages", toJson(report)}};
   info["timing"] = {{"mesh_seconds", tMesh}, {"pad_seconds", tPad}};
   note(fmt::format("{} spheres in {:.2f} s", a.size(), tPad));

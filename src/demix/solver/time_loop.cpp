@@ -35,9 +35,9 @@ DemSetup prepareDem(const Assembly& sample, const MicroMacroParams& material, co
   TimeStepEstimate crit = criticalTimeStep(p, l);
   std::optional<ContactParams> contacts;
   if (c.fracture) {
-    enableFracture(l, p, *c.fracture, c.strainRate);
     if (!(c.contactFrictionAngle >= 0 && c.contactFrictionAngle < 1.5707963267948966))
       throw InputError("material.contact_friction_angle must lie in [0, 90) deg");
+    enableFracture(l, p, *c.fracture, c.strainRate, c.contactFrictionAngle);
     double rmin = 1e300;
     for (double r : p.radius) rmin = std::min(rmin, r);
     contacts = ContactParams{material, std::tan(c.contactFrictionAngle), 0.2 * rmin};

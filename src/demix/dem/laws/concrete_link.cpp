@@ -28,6 +28,7 @@ void validate(const StrainRateLaw& law) {
 
 }  // namespace demix
 
+#include "demix/dem/contacts.hpp"
 #include "demix/dem/link_laws.hpp"
 
 namespace demix {
@@ -42,14 +43,17 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
   const Vec3* v = p.velocity.data();
   const Vec3* w = p.angularVelocity.data();
   LinkFracture& f = l.fracture;
-  const double xi = f.softening, tanPhi = f.tanFriction;
+  const double xi = f.softening, tanPhi = f.tanFriction, tanContact = f.tanContactFriction;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const int i = ends[k][0], j = ends[k][1];
     if (f.broken[k]) {
-      out[k] = LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
+      // A broken link bears as a contact from D_init while it stays closed.
+      out[k] = f.bearing[k] ? contactForce(state[k], share[k], tanContact, x[i], x[j], v[i], v[j], w[i], w[j], dt)
+                            : LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
+      if (out[k].normalForce == 0) f.bearing[k] = 0;
       continue;
     }
-    const int i = ends[k][0], j = ends[k][1];
     const LinkGeometry g = updateShear(state[k], share[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
     double dif = 1.0;  // strengths raised at high strain rates (off by default)
     if (f.rate.enabled) {
@@ -64,7 +68,11 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
     if (r.ruptured || sheared) {
       f.broken[k] = sheared ? kBrokenInShear : kBrokenInTension;  // for ever: the pair may touch again as a contact
       state[k].shearForce.setZero();
-      out[k] = LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
+      // Broken in shear under compression, it goes on bearing (its normal
+      // force unchanged, the shear force then limited by Coulomb).
+      const bool closed = r.force < 0;
+      f.bearing[k] = closed;
+      out[k] = closed ? linkForces(g, r.force, state[k].shearForce) : LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
       continue;
     }
     out[k] = linkForces(g, r.force, state[k].shearForce);

@@ -3,7 +3,9 @@
 // elastic up to the tensile limit S_int T, linear softening of slope
 // -K_N / xi down to rupture at D_max = D_init + (1 + xi) S_int T / K_N,
 // Mohr-Coulomb limit on the shear force; once broken the link never comes
-// back (the pair may then touch as a frictional contact). Pure functions.
+// back as a link: broken under compression it bears as a frictional
+// contact from D_init until it opens (dem/cohesive_links.hpp, bearing).
+// Pure functions.
 #include <cmath>
 
 namespace demix {

@@ -22,6 +22,7 @@ void readPacking(const Input& in, Scenario& s) {
   p.overlapTolerance = r.number("packing.overlap_tolerance", 1e-4, 0, 0.1, true);
   p.seed = std::uint64_t(r.integer("packing.seed", 1, 0, std::numeric_limits<std::int64_t>::max()));
   p.maxFillPasses = int(r.integer("packing.max_fill_passes", 12, 1, 1000));
+  p.regularSizes = r.string("packing.size_distribution", "greedy", {"greedy", "regular"}) == "regular";
   s.interactionRange = r.number("packing.interaction_range", 1.2, 1.0, 3.0);
   if (r.has("packing.assembly")) s.assemblyFile = in.pathKey("packing.assembly");
 }

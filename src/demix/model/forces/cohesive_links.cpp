@@ -41,6 +41,7 @@ void archiveLinks(Stores& s, StateArchive& a) {
   a.constant("cohesion_force", f.cohesionForce);
   a.array("max_stretch", f.maxStretch);
   a.array("broken", f.broken);
+  a.array("bearing", f.bearing);
   a.array("filtered_rate", f.filteredRate);
 }
 

@@ -21,7 +21,8 @@ void compute(Stores& s) {
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const int link = c.link[k];
-    if (link >= 0 && !(fracture && l.fracture.broken[link])) {  // the link still holds the pair
+    // The link still holds the pair, or, broken, still bears from D_init.
+    if (link >= 0 && !(fracture && l.fracture.broken[link] && !l.fracture.bearing[link])) {
       c.forces[k] = LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
       continue;
     }
