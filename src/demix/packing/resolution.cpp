@@ -92,7 +92,8 @@ std::string resolutionWarning(const std::vector<VolumeThickness>& parts, double 
                        "stiffness still depends on the thickness by more than 5 %, so parameters identified on "
                        "another sample do not carry over (docs/validation.md, \"Resolution of a member\"); use "
                        "smaller DEs there",
-                       out.empty() ? "" : "\n", which, v.thickness, across, kConvergedRmaxAcross);
+                       out.empty() ? "" : "\n", which, v.thickness, std::floor(10 * across) / 10,  // 18.99: 18.9, not 19.0
+                       kConvergedRmaxAcross);
   }
   return out;
 }
