@@ -85,6 +85,9 @@ std::string resolutionWarning(const std::vector<VolumeThickness>& parts, double 
   for (const VolumeThickness& v : parts) {
     const double across = v.thickness / rmax;
     if (across >= kConvergedRmaxAcross) continue;
+    // Rounded to 0.1, but never up to the threshold itself (18.99: 18.9, not 19.0).
+    double shown = std::round(10 * across) / 10;
+    if (shown >= kConvergedRmaxAcross) shown = std::floor(10 * across) / 10;
     const std::string which = !v.name.empty() ? "volume '" + v.name + "'"
                               : v.group != 0  ? fmt::format("volume {}", v.group)
                                               : std::string("the volume");
@@ -92,8 +95,7 @@ std::string resolutionWarning(const std::vector<VolumeThickness>& parts, double 
                        "stiffness still depends on the thickness by more than 5 %, so parameters identified on "
                        "another sample do not carry over (docs/validation.md, \"Resolution of a member\"); use "
                        "smaller DEs there",
-                       out.empty() ? "" : "\n", which, v.thickness, std::floor(10 * across) / 10,  // 18.99: 18.9, not 19.0
-                       kConvergedRmaxAcross);
+                       out.empty() ? "" : "\n", which, v.thickness, shown, kConvergedRmaxAcross);
   }
   return out;
 }
