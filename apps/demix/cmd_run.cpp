@@ -332,6 +332,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
     };
   if (!restart) {
     csv.print("time,kinetic_energy,elastic_energy,work");
+    if (s.material.tensileStrength) csv.print(",fracture_energy,friction_energy");
     for (const auto& z : s.loading.zones) csv.print(",{0}_fx,{0}_fy,{0}_fz", z.name);
     for (const auto& w : s.loading.platens) csv.print(",{0}_fx,{0}_fy,{0}_fz", w.name);
     for (const auto& d : s.fem.drives) csv.print(",{0}_fx,{0}_fy,{0}_fz", d.name);
@@ -349,6 +350,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
   std::vector<FeProbe> probes;  // resolved on the first sample, once the FE model exists
   hooks.sample = [&](const Model& solver, const Energies& e) {
     csv.print("{:.9g},{:.9g},{:.9g},{:.9g}", solver.time(), e.kinetic, e.elastic, e.work);
+    if (solver.links().canBreak()) csv.print(",{:.9g},{:.9g}", e.fracture, e.friction);
     for (const auto& z : solver.zones()) csv.print(",{:.9g},{:.9g},{:.9g}", z.reaction.x(), z.reaction.y(), z.reaction.z());
     for (const auto& w : solver.platens()) csv.print(",{:.9g},{:.9g},{:.9g}", w.reaction.x(), w.reaction.y(), w.reaction.z());
     if (const FeModel* fe = solver.fem()) {
@@ -450,6 +452,8 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
                  {"kinetic_energy", r.energies.kinetic},
                  {"elastic_energy", r.energies.elastic},
                  {"work", r.energies.work},
+                 {"fracture_energy", r.energies.fracture},
+                 {"friction_energy", r.energies.friction},
                  {"time_step", r.timeStep},
                  {"critical_time_step", r.criticalTimeStep},
                  {"steps", r.steps},
@@ -498,12 +502,16 @@ int run(const CommonArgs& args) {
   Assembly a = obtainAssembly(s, args, mesh, info);
 
   auto& csv = out.csv;
-  csv.print("time,nominal_strain,stress,kinetic_energy,elastic_energy,work,kinetic_to_elastic\n");
+  const bool fracture = controls.fracture.has_value();
+  csv.print("time,nominal_strain,stress,kinetic_energy,elastic_energy,work,kinetic_to_elastic{}\n",
+            fracture ? ",fracture_energy,friction_energy" : "");
   LabObserver obs;
   obs.sample = [&](const Model& solver, const LabSample& x) {
-    csv.print("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g}\n", solver.time(), x.nominalStrain, x.stress,
+    csv.print("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g}", solver.time(), x.nominalStrain, x.stress,
               x.energy.kinetic, x.energy.elastic, x.energy.work,
               x.energy.elastic > 0 ? x.energy.kinetic / x.energy.elastic : 0.0);
+    if (fracture) csv.print(",{:.9g},{:.9g}", x.energy.fracture, x.energy.friction);
+    csv.print("\n");
   };
   obs.frame = out.frameHook();
   obs.progress = out.progressHook();

@@ -307,7 +307,8 @@ TEST_F(Cli, BrazilianStageIdentifiesT) {
   std::ifstream csv(dir_ / "run/series.csv");
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "time,kinetic_energy,elastic_energy,work,top_fx,top_fy,top_fz,bottom_fx,bottom_fy,bottom_fz");
+  EXPECT_EQ(line, "time,kinetic_energy,elastic_energy,work,fracture_energy,friction_energy,top_fx,top_fy,top_fz,bottom_fx,"
+                  "bottom_fy,bottom_fz");
   double p = 0;
   while (std::getline(csv, line)) {
     std::vector<double> v;

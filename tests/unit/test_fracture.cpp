@@ -132,6 +132,12 @@ TEST(ConcreteLink, TwoSpheresPulledApartBreakAtDmax) {
   EXPECT_EQ(s.links().fracture.broken[0], kBrokenInTension);
   s.run(10);
   EXPECT_EQ(s.links().forces[0].normalForce, 0.0);  // never comes back
+  // It dissipated its whole triangle, (1 + xi) (S_int T)^2 / (2 K_N), and
+  // the work of the zones is all accounted for.
+  const double ft = s.links().fracture.tensileForce[0], kn = s.links().state[0].kn;
+  const Energies e = s.energies();
+  EXPECT_NEAR(e.fracture, 6 * ft * ft / (2 * kn), 1e-3 * e.fracture);
+  EXPECT_NEAR(e.work - e.kinetic - e.elastic - e.fracture, 0.0, 0.01 * e.work);
 }
 
 TEST(ConcreteLink, TwoSpheresShearedApartBreakInShear) {
@@ -348,13 +354,20 @@ TEST(Contact, CoulombCapsTheShearForce) {
   const Vec3 xi(0, 0, 0), xj(1.99e-3, 0, 0);  // overlap 10 um: F_n = -1000 N
   const Vec3 z = Vec3::Zero();
   LinkForces f{};
-  for (int k = 0; k < 100; ++k) f = contactForce(st, 0.5, 0.5, xi, xj, z, Vec3(0, 1, 0), z, z, 1e-6);
+  double slid = 0;
+  for (int k = 0; k < 100; ++k) f = contactForce(st, 0.5, 0.5, xi, xj, z, Vec3(0, 1, 0), z, z, 1e-6, slid);
   EXPECT_NEAR(f.normalForce, -1000, 1e-6);
   EXPECT_NEAR(st.shearForce.norm(), 500, 1e-9);  // tan(Phi_c) |F_n|
+  // 100 um of tangential travel, 25 of them elastic (500 N / K_S): 75 steps
+  // of 1 um slid at 500 N, each losing the trial's 520 N less 500 N of
+  // spring energy: 75 x (520^2 - 500^2) / (2 K_S).
+  EXPECT_NEAR(slid, 75 * (520.0 * 520 - 500.0 * 500) / (2 * 2e7), 1e-9);
+  const double beforeParting = slid;
   // Apart: no force, and the history is forgotten.
-  f = contactForce(st, 0.5, 0.5, xi, Vec3(2.5e-3, 0, 0), z, z, z, z, 1e-6);
+  f = contactForce(st, 0.5, 0.5, xi, Vec3(2.5e-3, 0, 0), z, z, z, z, 1e-6, slid);
   EXPECT_EQ(f.normalForce, 0.0);
   EXPECT_EQ(st.shearForce.norm(), 0.0);
+  EXPECT_NEAR(slid - beforeParting, 500.0 * 500 / (2 * 2e7), 1e-12) << "the shear spring's energy, lost on parting";
 }
 
 TEST(Platen, PushesASphereAndReportsTheReaction) {

@@ -63,6 +63,8 @@ void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& 
   f.maxStretch.assign(n, 0.0);
   f.broken.assign(n, 0);
   f.bearing.assign(n, 0);
+  f.fractureWork.assign(n, 0.0);
+  f.frictionWork.assign(n, 0.0);
   f.rate = rate;
   f.filteredRate.assign(rate.enabled ? n : 0, 0.0);
   for (std::size_t k = 0; k < n; ++k) {

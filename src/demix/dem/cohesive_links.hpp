@@ -37,6 +37,11 @@ struct LinkFracture {
   /// interaction becomes a contact, seed Fig. 7). Once it opens past D_init
   /// it is 0 for ever, and the pair touches only at R_I + R_J (dem/contacts).
   std::vector<std::uint8_t> bearing;
+  /// Energy each link has dissipated by fracture: its softening (beyond
+  /// the secant it would unload along), and what it held when it broke [J].
+  std::vector<double> fractureWork;
+  /// Energy each broken link has dissipated sliding as a bearing contact [J].
+  std::vector<double> frictionWork;
   StrainRateLaw rate;                ///< off unless given
   std::vector<double> filteredRate;  ///< IIR-filtered normal strain rate per link [1/s]
   std::size_t n_broken() const;           ///< in either way

@@ -10,6 +10,12 @@ std::size_t Contacts::n_active() const {
   return std::size_t(std::count_if(forces.begin(), forces.end(), [](const LinkForces& f) { return f.normalForce < 0; }));
 }
 
+double Contacts::frictionEnergy() const {
+  double e = frictionWorkBefore;
+  for (double w : frictionWork) e += w;  // in list order: the same sum on any thread count
+  return e;
+}
+
 void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& links, bool force) {
   if (!force && !c.positionAtBuild.empty()) {
     double max2 = 0;
@@ -42,6 +48,8 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
     while (old < c.pairs.size() && c.pairs[old] < kept[k]) ++old;
     if (old < c.pairs.size() && c.pairs[old] == kept[k]) state[k].shearForce = c.state[old].shearForce;
   }
+  c.frictionWorkBefore = c.frictionEnergy();
+  c.frictionWork.assign(kept.size(), 0.0);
   c.pairs = std::move(kept);
   c.link = std::move(linkOf);
   c.state = std::move(state);

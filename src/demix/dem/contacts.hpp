@@ -24,11 +24,14 @@ struct Contacts {
   std::vector<LinkState> state;           ///< K_N, K_S, R_I + R_J, shear history
   std::vector<double> shareI;             ///< R_I / (R_I + R_J)
   std::vector<LinkForces> forces;
+  std::vector<double> frictionWork;       ///< dissipated by each pair's sliding since the list was built [J]
+  double frictionWorkBefore = 0;          ///< by the pairs of earlier lists [J]
   std::vector<int> adjacencyStart, adjacency;  ///< per particle, as for links
   std::vector<Vec3> positionAtBuild;
   long builds = 0;
 
   std::size_t size() const { return pairs.size(); }
+  double frictionEnergy() const;  ///< dissipated by sliding since the start [J]
   /// Pairs touching now (force non-zero).
   std::size_t n_active() const;
 };
@@ -39,12 +42,16 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
 
 /// Contact force: F_n = -K_N overlap (repulsive), incremental shear capped
 /// by Coulomb, |F_s| <= tan(Phi_c) |F_n|; zero and history reset when the
-/// pair is apart.
+/// pair is apart. What the shear spring loses, to sliding (its energy at
+/// the trial force less that at the limit) or with the history on parting,
+/// is added to `slid`.
 inline LinkForces contactForce(LinkState& s, double shareI, double tanFriction, const Vec3& xi, const Vec3& xj,
-                               const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj, double dt) {
+                               const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj, double dt,
+                               double& slid) {
   const double d = (xj - xi).norm();
   const double overlap = s.restLength - d;
   if (overlap <= 0) {
+    if (s.ks > 0) slid += 0.5 * s.shearForce.squaredNorm() / s.ks;
     s.shearForce.setZero();
     return {0.0, Vec3::Zero(), Vec3::Zero()};
   }
@@ -52,7 +59,10 @@ inline LinkForces contactForce(LinkState& s, double shareI, double tanFriction, 
   const double fn = -s.kn * overlap;
   const double limit = tanFriction * (-fn);
   const double fs = s.shearForce.norm();
-  if (fs > limit) s.shearForce *= limit / fs;  // sliding
+  if (fs > limit) {  // sliding by (fs - limit) / K_S
+    if (s.ks > 0) slid += 0.5 * (fs * fs - limit * limit) / s.ks;
+    s.shearForce *= limit / fs;
+  }
   return linkForces(g, fn, s.shearForce);
 }
 

@@ -259,6 +259,12 @@ Energies Model::energies() const {
   for (const ForceContributor& c : forceContributors())
     if (c.energy && c.present(s_)) e.elastic += c.energy(s_);
   e.work = s_.work;
+  if (s_.links.canBreak()) {
+    const LinkFracture& f = s_.links.fracture;
+    e.fracture = deterministicSum(f.fractureWork.size(), [&](std::size_t k) { return f.fractureWork[k]; });
+    e.friction = deterministicSum(f.frictionWork.size(), [&](std::size_t k) { return f.frictionWork[k]; });
+  }
+  if (s_.contacts) e.friction += s_.contacts->frictionEnergy();
   if (s_.gravity.squaredNorm() > 0)  // the work of constant gravity: its potential energy lost
     e.work += deterministicSum(p.size(), [&](std::size_t i) {
       return p.mass[i] * s_.gravity.dot(p.position[i] - p.initialPosition[i]);

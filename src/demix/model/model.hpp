@@ -24,6 +24,8 @@ struct Energies {
   double kinetic = 0;  ///< of the DEs outside zones, translation + rotation, velocities at t - dt/2 [J]
   double elastic = 0;  ///< stored in the links, contacts and FE parts [J]
   double work = 0;     ///< done by the imposed zones, platens, FE drives and gravity since t = 0 [J]
+  double fracture = 0; ///< dissipated by the links' softening and rupture since t = 0 [J]
+  double friction = 0; ///< dissipated by sliding DE-DE contacts (broken links bearing included) [J]
   double feKinetic = 0, feStrain = 0;  ///< parts of the above from the FE model [J]
 };
 

@@ -49,7 +49,8 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
     const int i = ends[k][0], j = ends[k][1];
     if (f.broken[k]) {
       // A broken link bears as a contact from D_init while it stays closed.
-      out[k] = f.bearing[k] ? contactForce(state[k], share[k], tanContact, x[i], x[j], v[i], v[j], w[i], w[j], dt)
+      out[k] = f.bearing[k] ? contactForce(state[k], share[k], tanContact, x[i], x[j], v[i], v[j], w[i], w[j], dt,
+                                           f.frictionWork[k])
                             : LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
       if (out[k].normalForce == 0) f.bearing[k] = 0;
       continue;
@@ -61,12 +62,19 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
       f.filteredRate[k] = filterRate(f.filteredRate[k], sample, f.rate.filter);
       dif = dynamicIncreaseFactor(f.rate, f.filteredRate[k]);
     }
-    const NormalResponse r = concreteNormalForce(state[k].kn, dif * f.tensileForce[k], xi,
-                                                 g.length - state[k].restLength, f.maxStretch[k]);
+    const double stretch = g.length - state[k].restLength, tensileForce = dif * f.tensileForce[k];
+    const NormalResponse r = concreteNormalForce(state[k].kn, tensileForce, xi, stretch, f.maxStretch[k]);
+    if (r.maxStretch > f.maxStretch[k])
+      f.fractureWork[k] += softeningDissipation(state[k].kn, tensileForce, xi, f.maxStretch[k], r.maxStretch);
     f.maxStretch[k] = r.maxStretch;
     const bool sheared = !r.ruptured && shearRupture(state[k].shearForce.norm(), r.force, dif * f.cohesionForce[k], tanPhi);
     if (r.ruptured || sheared) {
       f.broken[k] = sheared ? kBrokenInShear : kBrokenInTension;  // for ever: the pair may touch again as a contact
+      // Lost with the link: its shear spring, and its normal spring in
+      // tension (in compression the link bears on, and keeps it).
+      const double ks = state[k].ks;
+      f.fractureWork[k] += (ks > 0 ? 0.5 * state[k].shearForce.squaredNorm() / ks : 0.0) +
+                           (r.force > 0 ? 0.5 * r.force * r.force / secantStiffness(state[k].kn, tensileForce, xi, f.maxStretch[k]) : 0.0);
       state[k].shearForce.setZero();
       // Broken in shear under compression, it goes on bearing (its normal
       // force unchanged, the shear force then limited by Coulomb).

@@ -6,6 +6,7 @@
 // back as a link: broken under compression it bears as a frictional
 // contact from D_init until it opens (dem/cohesive_links.hpp, bearing).
 // Pure functions.
+#include <algorithm>
 #include <cmath>
 
 namespace demix {
@@ -49,6 +50,30 @@ inline NormalResponse concreteNormalForce(double kn, double tensileForce, double
   if (s <= elastic && maxStretch <= elastic) return {kn * s, maxStretch, false};
   if (s >= maxStretch) return {envelope(s), s, false};
   return {envelope(maxStretch) * s / maxStretch, maxStretch, false};  // secant unload / reload
+}
+
+/// Stiffness of the line the link unloads along: K_N until it softens, then
+/// the secant through the origin and its point of largest stretch (0 at
+/// rupture). Its stored energy is F_n^2 / (2 k_secant).
+inline double secantStiffness(double kn, double tensileForce, double xi, double maxStretch) {
+  const double elastic = tensileForce / kn, rupture = (1 + xi) * elastic;
+  if (maxStretch <= elastic) return kn;
+  if (maxStretch >= rupture) return 0.0;
+  return kn / xi * (rupture - maxStretch) / maxStretch;
+}
+
+/// What the softening dissipates as the largest stretch goes from kappa0 to
+/// kappa1 along the envelope: the area between the envelope and the two
+/// secants, F(k0) k1 / 2 - F(k1) k0 / 2 (piecewise linear envelope: exact
+/// within a branch). The whole triangle, (1 + xi) (S_int T)^2 / (2 K_N), at
+/// rupture.
+inline double softeningDissipation(double kn, double tensileForce, double xi, double kappa0, double kappa1) {
+  const double elastic = tensileForce / kn, rupture = (1 + xi) * elastic;
+  auto envelope = [&](double x) { return x <= elastic ? kn * x : x >= rupture ? 0.0 : kn / xi * (rupture - x); };
+  kappa0 = std::max(kappa0, elastic);
+  kappa1 = std::min(kappa1, rupture);
+  if (kappa1 <= kappa0) return 0.0;
+  return 0.5 * (envelope(kappa0) * kappa1 - envelope(kappa1) * kappa0);
 }
 
 /// Shear criterion, Eq. (2), with F_n positive in tension: the link fails in

@@ -42,6 +42,8 @@ void archiveLinks(Stores& s, StateArchive& a) {
   a.array("max_stretch", f.maxStretch);
   a.array("broken", f.broken);
   a.array("bearing", f.bearing);
+  a.array("fracture_work", f.fractureWork);
+  a.array("friction_work", f.frictionWork);
   a.array("filtered_rate", f.filteredRate);
 }
 
@@ -57,7 +59,19 @@ const ForceContributor kCohesiveLinks{
     },
     [](const Stores& s) {
       const CohesiveLinks& l = s.links;
-      return deterministicSum(l.size(), [&](std::size_t k) { return linkEnergy(l.state[k], l.forces[k].normalForce); });
+      if (!l.canBreak())
+        return deterministicSum(l.size(), [&](std::size_t k) { return linkEnergy(l.state[k], l.forces[k].normalForce); });
+      // A softened link holds what its secant gives back: F_n^2 / (2 k_secant).
+      const LinkFracture& f = l.fracture;
+      return deterministicSum(l.size(), [&](std::size_t k) {
+        const LinkState& st = l.state[k];
+        const double fn = l.forces[k].normalForce;
+        const double shear = st.ks > 0 ? 0.5 * st.shearForce.squaredNorm() / st.ks : 0.0;
+        if (f.broken[k] || fn <= 0 || f.maxStretch[k] <= 0) return 0.5 * fn * fn / st.kn + shear;
+        const double dif = f.rate.enabled ? dynamicIncreaseFactor(f.rate, f.filteredRate[k]) : 1.0;
+        const double ksec = secantStiffness(st.kn, dif * f.tensileForce[k], f.softening, f.maxStretch[k]);
+        return (ksec > 0 ? 0.5 * fn * fn / ksec : 0.0) + shear;
+      });
     },
     [](const Stores& s) {
       const TimeStepEstimate t = criticalTimeStep(s.particles, s.links);

@@ -27,7 +27,7 @@ void compute(Stores& s) {
       continue;
     }
     const int i = c.pairs[k][0], j = c.pairs[k][1];
-    c.forces[k] = contactForce(c.state[k], c.shareI[k], tanPhi, x[i], x[j], v[i], v[j], w[i], w[j], dt);
+    c.forces[k] = contactForce(c.state[k], c.shareI[k], tanPhi, x[i], x[j], v[i], v[j], w[i], w[j], dt, c.frictionWork[k]);
   }
 }
 
@@ -38,6 +38,8 @@ void archive(Stores& s, StateArchive& a) {
   a.array("state", c.state);
   a.array("share_i", c.shareI);
   a.array("forces", c.forces);
+  a.array("friction_work", c.frictionWork);
+  a.value("friction_work_before", c.frictionWorkBefore);
   a.array("adjacency_start", c.adjacencyStart);
   a.array("adjacency", c.adjacency);
   a.array("position_at_build", c.positionAtBuild);
