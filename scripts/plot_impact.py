@@ -9,7 +9,8 @@ midspan probes south_mid_uz and north_mid_uz on the bottom bars, the
 energies) and writes RESULT_DIR-impact.png beside the folder: the impact
 force, the midspan deflection with the measured 24 mm +-15 %, and the
 energies (what the impactor brought, kinetic, elastic, and the rest:
-dissipated). Prints the figures docs/validation.md quotes. The residual
+dissipated, and of it the links' fracture and the DE-DE friction when the
+run has them). Prints the figures docs/validation.md quotes. The residual
 deflection is the mean over the last `--settle` seconds; the spread over
 that window says whether the beam has settled. An impactor that travels
 more than the beam's height, or still moves down at the end, went through
@@ -43,6 +44,14 @@ def main():
     kinetic, elastic, work = col("kinetic_energy"), col("elastic_energy"), col("work")
     e0 = kinetic[0] + elastic[0]  # the impactor's, as the run starts
     dissipated = [e0 + w - k - e for k, e, w in zip(kinetic, elastic, work)]
+    # The mechanisms counted; what is left is the integration's error (and
+    # the J2 solids' plasticity, not counted yet).
+    fracture = col("fracture_energy") if "fracture_energy" in rows[0] else None
+    friction = col("friction_energy") if "friction_energy" in rows[0] else None
+    zero = [0.0] * len(rows)
+    fe_friction = col("fe_friction_energy") if "fe_friction_energy" in rows[0] else zero
+    plastic = col("fe_plastic_energy") if "fe_plastic_energy" in rows[0] else zero
+    bond = col("bond_energy") if "bond_energy" in rows[0] else zero
 
     peak = max(range(len(t)), key=lambda k: force[k])
     late = [k for k in range(len(t)) if t[k] >= t[-1] - args.settle]
@@ -71,6 +80,11 @@ def main():
               f"{(residual / args.residual - 1) * 100:+.0f} %")
     print(f"energy: brought {e0:.0f} J + work {work[-1]:.0f} J; at the end kinetic {kinetic[-1]:.0f} J, "
           f"elastic {elastic[-1]:.0f} J, dissipated {dissipated[-1]:.0f} J ({dissipated[-1] / (e0 + work[-1]) * 100:.0f} %)")
+    if fracture and friction:
+        rest = dissipated[-1] - fracture[-1] - friction[-1] - fe_friction[-1] - plastic[-1] - bond[-1]
+        print(f"dissipated: fracture of the links {fracture[-1]:.0f} J, DE-DE friction {friction[-1]:.0f} J, "
+              f"DE-FE friction {fe_friction[-1]:.0f} J, steel plasticity {plastic[-1]:.0f} J, bond {bond[-1]:.0f} J; "
+              f"not accounted for {rest:.0f} J ({rest / (e0 + work[-1]) * 100:.1f} % of what was brought)")
 
     fig, ax = plt.subplots(3, 1, figsize=(7, 9), sharex=True)
     ms = [x * 1e3 for x in t]
@@ -85,7 +99,13 @@ def main():
     ax[2].plot(ms, [e0 + w for w in work], "k:", label="brought (impactor + work)")
     ax[2].plot(ms, kinetic, label="kinetic")
     ax[2].plot(ms, elastic, label="elastic")
-    ax[2].plot(ms, dissipated, label="dissipated (the rest)")
+    ax[2].plot(ms, dissipated, label="dissipated (all but kinetic and elastic)")
+    if fracture and friction:
+        ax[2].plot(ms, fracture, "--", label="of it: fracture of the links")
+        ax[2].plot(ms, friction, "--", label="of it: DE-DE friction")
+        ax[2].plot(ms, fe_friction, "--", label="of it: DE-FE friction")
+        ax[2].plot(ms, plastic, "--", label="of it: steel plasticity")
+        ax[2].plot(ms, bond, "--", label="of it: bond")
     ax[2].set_ylabel("energy [J]")
     ax[2].set_xlabel("time [ms]")
     ax[2].legend(fontsize=8)

@@ -336,7 +336,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
     for (const auto& z : s.loading.zones) csv.print(",{0}_fx,{0}_fy,{0}_fz", z.name);
     for (const auto& w : s.loading.platens) csv.print(",{0}_fx,{0}_fy,{0}_fz", w.name);
     for (const auto& d : s.fem.drives) csv.print(",{0}_fx,{0}_fy,{0}_fz", d.name);
-    if (!s.fem.empty()) csv.print(",fe_kinetic_energy,fe_strain_energy");
+    if (!s.fem.empty()) csv.print(",fe_kinetic_energy,fe_strain_energy,fe_plastic_energy,fe_friction_energy,bond_energy");
     for (const auto& p : s.fem.probes) {
       csv.print(",{0}_ux,{0}_uy,{0}_uz", p.name);
       if (p.at) csv.print(",{0}_axial_force,{0}_bending_moment", p.name);
@@ -355,7 +355,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
     for (const auto& w : solver.platens()) csv.print(",{:.9g},{:.9g},{:.9g}", w.reaction.x(), w.reaction.y(), w.reaction.z());
     if (const FeModel* fe = solver.fem()) {
       for (const auto& d : fe->drives) csv.print(",{:.9g},{:.9g},{:.9g}", d.reaction.x(), d.reaction.y(), d.reaction.z());
-      csv.print(",{:.9g},{:.9g}", e.feKinetic, e.feStrain);
+      csv.print(",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}", e.feKinetic, e.feStrain, e.fePlastic, e.feFriction, e.bond);
       if (probes.empty() && !s.fem.probes.empty()) probes = resolveProbes(*fe, s.fem.probes);
       for (const FeProbe& p : probes) {
         const Vec3 u = p.meanDisplacement(*fe);

@@ -314,8 +314,8 @@ TEST_F(Cli, BrazilianStageIdentifiesT) {
     std::vector<double> v;
     std::istringstream row(line);
     for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
-    ASSERT_EQ(v.size(), 10u);
-    p = std::max(p, 0.5 * (std::hypot(v[4], v[5], v[6]) + std::hypot(v[7], v[8], v[9])));
+    ASSERT_EQ(v.size(), 12u);
+    p = std::max(p, 0.5 * (std::hypot(v[6], v[7], v[8]) + std::hypot(v[9], v[10], v[11])));
   }
   const double measured = j["splitting_strength_measured"].get<double>();
   EXPECT_NEAR(2 * p / (3.141592653589793 * 0.16 * 0.04), measured, 1e-7 * measured);

@@ -112,9 +112,12 @@ double fractureEnergy(const ZoneRunResult& r, const std::string& pull, double cr
   const auto z = std::find(r.zoneNames.begin(), r.zoneNames.end(), pull);
   if (z == r.zoneNames.end()) throw InputError("calibration.pull: no [[loading.zone]] is named '" + pull + "'");
   const std::size_t k = std::size_t(z - r.zoneNames.begin());
-  const double end = r.reactions[k].norm(), peak = r.peakReactions[k];
-  if (end > 0.05 * peak)  // as in the lab test: the link graph may stay connected through pin-jointed DEs
-    throw InputError(fmt::format("the notched sample did not come apart (force of zone '{}' at the end {:.0f} N, "
+  // As in the lab test: the load gone on average over the end (the pieces
+  // ring), whatever the link graph, which pin-jointed DEs may keep connected.
+  const double end = k < r.meanReactionsAtEnd.size() ? r.meanReactionsAtEnd[k] : r.reactions[k].norm();
+  const double peak = r.peakReactions[k];
+  if (end > 0.05 * peak)
+    throw InputError(fmt::format("the notched sample did not come apart (force of zone '{}' over the end {:.0f} N, "
                                  "{:.0f} % of its peak {:.0f} N): pull it further (its displacement, or "
                                  "loading.duration)",
                                  pull, end, 100 * end / std::max(peak, 1e-30), peak));

@@ -78,6 +78,8 @@ void BondLinks::archive(StateArchive& a) {
   a.array("node_force", nodeForce);
   a.array("slip", slipNow);
   a.array("normal_force", normalForce);
+  a.array("opening", openingNow);
+  a.array("work", work);
 }
 
 BondParams bondParams(const FeBondSpec& spec) {
@@ -196,6 +198,8 @@ BondLinks createBondLinks(const FeModel& fe, const Particles& p, const std::vect
   b.nodeForce.assign(n, {Vec3::Zero(), Vec3::Zero()});
   b.slipNow.assign(n, 0.0);
   b.normalForce.assign(n, 0.0);
+  b.openingNow.assign(n, 0.0);
+  b.work.assign(n, 0.0);
   b.deStart.assign(p.size() + 1, 0);
   for (int i : b.de) ++b.deStart[i + 1];
   for (std::size_t i = 0; i < p.size(); ++i) b.deStart[i + 1] += b.deStart[i];
@@ -227,6 +231,7 @@ void computeBondForces(BondLinks& b, const Particles& p, FeModel& fe) {
     const double dist = offset.norm();
     const Vec3 nrm = dist > 1e-12 * length ? Vec3(offset / dist) : Vec3(t.unitOrthogonal());
     const double A = b.area[k];
+    const double tauOld = b.slip[k].stress, fnOld = b.normalForce[k];
     const double fn = bondNormalForce(q.normalStiffness * A, q.tensileStrength * A, q.compressiveStrength * A,
                                       dist - b.restDistance[k], b.normal[k]);
     const double fs = -bondSlipStress(q.envelope, q.slipStiffness, u, b.slip[k]) * A;  // on the DE, along t
@@ -236,14 +241,24 @@ void computeBondForces(BondLinks& b, const Particles& p, FeModel& fe) {
     const Vec3 pair = (dist * fs / length) * nrm;
     b.forceOnDe[k] = onDe;
     b.nodeForce[k] = {-(1 - xi) * onDe - pair, -xi * onDe + pair};
+    const double opening = dist - b.restDistance[k];
+    b.work[k] += 0.5 * (tauOld + b.slip[k].stress) * A * (u - b.slipNow[k]) +
+                 0.5 * (fnOld + fn) * (opening - b.openingNow[k]);
     b.slipNow[k] = u;
     b.normalForce[k] = fn;
+    b.openingNow[k] = opening;
   }
   for (std::ptrdiff_t k = 0; k < n; ++k) {  // in link order: the same sums on any thread count
     const auto& nodes = fe.beams.nodes[b.element[k]];
     fe.nodes.force[nodes[0]] += b.nodeForce[k][0];
     fe.nodes.force[nodes[1]] += b.nodeForce[k][1];
   }
+}
+
+double bondDissipation(const BondLinks& b) {
+  double w = 0;
+  for (double x : b.work) w += x;
+  return w - bondEnergy(b);
 }
 
 double bondEnergy(const BondLinks& b) {

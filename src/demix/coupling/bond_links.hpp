@@ -65,6 +65,8 @@ struct BondLinks {
   std::vector<Vec3> forceOnDe;                 ///< [N]
   std::vector<std::array<Vec3, 2>> nodeForce;  ///< on the nodes of `element` [N]
   std::vector<double> slipNow, normalForce;    ///< u_S [m], F_N positive in tension [N]
+  std::vector<double> openingNow;              ///< h - h0 [m]
+  std::vector<double> work;                    ///< done on the link since the start (trapezoids) [J]
   /// Per DE, its links in CSR form (increasing link order).
   std::vector<int> deStart, deLinks;
 
@@ -90,5 +92,8 @@ void computeBondForces(BondLinks& b, const Particles& p, FeModel& fe);
 
 /// Energy stored in the links' springs [J] (elastic parts).
 double bondEnergy(const BondLinks& b);
+/// Energy the links have dissipated: the work done on them less what they
+/// store [J].
+double bondDissipation(const BondLinks& b);
 
 }  // namespace demix

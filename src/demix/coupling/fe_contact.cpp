@@ -164,10 +164,12 @@ void FeContact::rebuild(const Particles& p, const FeModel& fe) {
     else if (ka < kb) ++a;
     else ++b;
   }
+  slidBefore_ = frictionEnergy();
   groups_ = std::move(groups);
   candidates_ = std::move(candidates);
   shear_ = std::move(shear);
   const std::size_t n = groups_.size();
+  slid_.assign(n, 0.0);
   force_.assign(n, Vec3::Zero());
   torque_.assign(n, Vec3::Zero());
   overlap_.assign(n, 0.0);
@@ -235,7 +237,9 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
       }
       if (t.overlap > best.overlap) best = t, bestFeature = candidates_[c];
     }
-    if (bestFeature < 0 || best.overlap <= 0) {  // apart
+    if (bestFeature < 0 || best.overlap <= 0) {  // apart: the shear spring's energy is lost
+      if (stiffness_[g] > 0 && params_.shearRatio > 0)
+        slid_[g] += 0.5 * shear_[g].squaredNorm() / (params_.shearRatio * stiffness_[g]);
       shear_[g].setZero();
       force_[g].setZero();
       torque_[g].setZero();
@@ -259,7 +263,10 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
     s -= s.dot(nrm) * nrm;
     s += params_.shearRatio * k * dt * vt;
     const double limit = bonded ? 0.0 : params_.tanFriction * fn, sn = s.norm();
-    if (sn > limit) s *= limit / sn;
+    if (sn > limit) {
+      if (params_.shearRatio > 0) slid_[g] += 0.5 * (sn * sn - limit * limit) / (params_.shearRatio * k);
+      s *= limit / sn;
+    }
     force_[g] = fn * nrm + s;
     torque_[g] = (-R * nrm).cross(force_[g]);
     overlap_[g] = best.overlap;
@@ -279,6 +286,12 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
       if (f.count == 2) fe.nodes.moment[f.nodes[c]] += weight_[g][c] * moment;
     }
   }
+}
+
+double FeContact::frictionEnergy() const {
+  double e = slidBefore_;
+  for (double w : slid_) e += w;
+  return e;
 }
 
 std::size_t FeContact::active() const {
@@ -348,6 +361,8 @@ void FeContact::archive(StateArchive& a) {
   a.array("force", force_);
   a.array("torque", torque_);
   a.array("overlap", overlap_);
+  a.array("friction_work", slid_);
+  a.value("friction_work_before", slidBefore_);
   a.array("stiffness", stiffness_);
   a.array("feature", feature_);
   a.array("weight", weight_);

@@ -66,6 +66,9 @@ class FeContact {
   std::size_t candidates() const { return groups_.size(); }
   std::size_t active() const;
   double energy() const;   ///< stored in the penalty springs [J]
+  /// Dissipated by friction since the start: what the shear springs lost to
+  /// sliding (trial less limit) and on parting [J]. Summed in group order.
+  double frictionEnergy() const;
   double maxOverlap() const;  ///< of the acting contacts [m]
   long rebuilds() const { return rebuilds_; }
   /// A DE bonded to a bar (bond_links.hpp) touches that bar, while its
@@ -96,6 +99,8 @@ class FeContact {
   std::vector<int> candidates_;      // feature ids, by group
   std::vector<int> deStart_;         // CSR: groups of DE i
   std::vector<Vec3> shear_;          // per group: tangential force history
+  std::vector<double> slid_;         // per group: friction work since the last rebuild
+  double slidBefore_ = 0;            // friction work of the groups of earlier lists
   std::vector<Vec3> force_, torque_; // per group: on the DE
   std::vector<double> overlap_;      // per group (0: apart)
   std::vector<double> stiffness_;    // per group: the penalty that acted

@@ -75,6 +75,7 @@ void BeamElements::add(int a, int b, const FeNodes& n, int mat, int sec, int prt
   bendingMoment.push_back({0, 0});
   plasticStrain.push_back(0);
   energy.push_back(0);
+  plasticWork.push_back(0);
   nodeForce.push_back({Vec3::Zero(), Vec3::Zero()});
   nodeMoment.push_back({Vec3::Zero(), Vec3::Zero()});
 }
@@ -118,7 +119,7 @@ void computeBeamForces(BeamElements& e, const FeNodes& n, const std::vector<FeMa
     };
     const Vec3 ra = local(ta), rb = local(tb);
     const double axial = (l - L0) / L0;
-    double fAxial = 0, fa[3] = {0, 0, 0}, fb[3] = {0, 0, 0}, plastic = 0;
+    double fAxial = 0, fa[3] = {0, 0, 0}, fb[3] = {0, 0, 0}, plastic = 0, fibreEnergy = 0, plasticWork = 0;
     bool breaks = false;
     FibreState* state = e.fibres.data() + e.fibreStart[k];
     const std::size_t nf = sec.area.size();
@@ -131,7 +132,12 @@ void computeBeamForces(BeamElements& e, const FeNodes& n, const std::vector<FeMa
         FibreState& s = state[g * nf + f];
         const double strain = axial - sec.y[f] * kv - sec.z[f] * kw;
         if (mat.failureStrain > 0 && std::abs(strain) > mat.failureStrain) breaks = true;
+        const double before = s.plasticStrain;
         const double sigma = fibreStress(mat, strain, s) * sec.area[f];
+        // Per fibre and Gauss point, a volume kW L0 A: sigma A (d eps_p) kW L0
+        // dissipated, sigma^2 A / (2 E) kW L0 stored.
+        plasticWork += kW[g] * L0 * sigma * (s.plasticStrain - before);
+        fibreEnergy += kW[g] * L0 * 0.5 * sigma * sigma / (mat.young * sec.area[f]);
         N += sigma;
         Mv -= sigma * sec.y[f];
         Mw -= sigma * sec.z[f];
@@ -155,8 +161,12 @@ void computeBeamForces(BeamElements& e, const FeNodes& n, const std::vector<FeMa
     e.torsion[k] = T;
     e.bendingMoment[k] = {std::hypot(fa[1], fa[2]), std::hypot(fb[1], fb[2])};
     e.plasticStrain[k] = plastic;
-    e.energy[k] = 0.5 * (fAxial * (l - L0) + fa[0] * ra[0] + fa[1] * ra[1] + fa[2] * ra[2] + fb[0] * rb[0] +
-                         fb[1] * rb[1] + fb[2] * rb[2]);
+    // Elastic: the quadratic form of the element's forces; plastic: what the
+    // fibres store (the forces' form would count the plastic strain too).
+    e.energy[k] = mat.plastic() ? fibreEnergy + 0.5 * T * (rb[0] - ra[0])
+                                : 0.5 * (fAxial * (l - L0) + fa[0] * ra[0] + fa[1] * ra[1] + fa[2] * ra[2] +
+                                         fb[0] * rb[0] + fb[1] * rb[1] + fb[2] * rb[2]);
+    e.plasticWork[k] += plasticWork;
     if (breaks) e.broken[k] = 1;  // from the next step on: the bar has snapped here
   }
 }

@@ -41,7 +41,8 @@ struct BeamElements {
   std::vector<double> torsion;              ///< [N m]
   std::vector<std::array<double, 2>> bendingMoment;  ///< |M| at the two ends [N m]
   std::vector<double> plasticStrain;        ///< largest |fibre plastic strain| [-]
-  std::vector<double> energy;               ///< f . q / 2: strain energy if elastic [J]
+  std::vector<double> energy;               ///< elastic strain energy (f . q / 2 if the material is elastic) [J]
+  std::vector<double> plasticWork;          ///< dissipated by its fibres' plastic flow since the start [J]
   std::vector<std::array<Vec3, 2>> nodeForce, nodeMoment;  ///< internal, on each end
 
   std::size_t size() const { return nodes.size(); }

@@ -35,6 +35,7 @@ void FeModel::archive(StateArchive& a) {
     a.array("bending_moment", beams.bendingMoment);
     a.array("plastic_strain", beams.plasticStrain);
     a.array("energy", beams.energy);
+    a.array("plastic_work", beams.plasticWork);
     a.array("node_force", beams.nodeForce);
     a.array("node_moment", beams.nodeMoment);
   }

@@ -59,6 +59,7 @@ struct NodeDrive {
 
 struct FeEnergies {
   double kinetic = 0, strain = 0, work = 0;  ///< [J]; work of drives and gravity
+  double plastic = 0;  ///< dissipated by the bars' plastic flow [J] (not yet the J2 solids')
 };
 
 class FeModel {

@@ -273,6 +273,9 @@ Energies Model::energies() const {
     const FeEnergies f = s_.fe->energies();
     e.feKinetic = f.kinetic;
     e.feStrain = f.strain + s_.feContact->energy();
+    e.feFriction = s_.feContact->frictionEnergy();
+    e.fePlastic = f.plastic;
+    if (s_.bond) e.bond = bondDissipation(*s_.bond);
     e.kinetic += f.kinetic;
     e.work += f.work;
   }

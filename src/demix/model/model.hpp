@@ -26,6 +26,9 @@ struct Energies {
   double work = 0;     ///< done by the imposed zones, platens, FE drives and gravity since t = 0 [J]
   double fracture = 0; ///< dissipated by the links' softening and rupture since t = 0 [J]
   double friction = 0; ///< dissipated by sliding DE-DE contacts (broken links bearing included) [J]
+  double feFriction = 0;  ///< dissipated by sliding DE-FE contacts [J]
+  double bond = 0;        ///< dissipated by the steel-concrete bond links [J]
+  double fePlastic = 0;   ///< dissipated by the bars' plasticity [J]
   double feKinetic = 0, feStrain = 0;  ///< parts of the above from the FE model [J]
 };
 

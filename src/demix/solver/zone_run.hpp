@@ -18,6 +18,9 @@ struct ZoneRunResult {
   std::vector<std::size_t> zoneSizes;   ///< DEs per zone
   std::vector<Vec3> reactions;          ///< final force of each zone on the sample [N]
   std::vector<double> peakReactions;    ///< largest |force| of each zone over the run [N]
+  /// |mean force| of each zone over the last tenth of the samples: what is
+  /// left once the free ringing of the pieces averages out [N]
+  std::vector<double> meanReactionsAtEnd;
   std::vector<Vec3> travels;            ///< final travel of each zone's force-driven components [m]
   std::vector<Platen> platens;          ///< with their final and peak reactions
   Energies energies;                    ///< at the end
