@@ -332,7 +332,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
     };
   if (!restart) {
     csv.print("time,kinetic_energy,elastic_energy,work");
-    if (s.material.tensileStrength) csv.print(",fracture_energy,friction_energy");
+    if (controls.fracture) csv.print(",fracture_energy,friction_energy");
     for (const auto& z : s.loading.zones) csv.print(",{0}_fx,{0}_fy,{0}_fz", z.name);
     for (const auto& w : s.loading.platens) csv.print(",{0}_fx,{0}_fy,{0}_fz", w.name);
     for (const auto& d : s.fem.drives) csv.print(",{0}_fx,{0}_fy,{0}_fz", d.name);
@@ -350,7 +350,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
   std::vector<FeProbe> probes;  // resolved on the first sample, once the FE model exists
   hooks.sample = [&](const Model& solver, const Energies& e) {
     csv.print("{:.9g},{:.9g},{:.9g},{:.9g}", solver.time(), e.kinetic, e.elastic, e.work);
-    if (solver.links().canBreak()) csv.print(",{:.9g},{:.9g}", e.fracture, e.friction);
+    if (controls.fracture) csv.print(",{:.9g},{:.9g}", e.fracture, e.friction);
     for (const auto& z : solver.zones()) csv.print(",{:.9g},{:.9g},{:.9g}", z.reaction.x(), z.reaction.y(), z.reaction.z());
     for (const auto& w : solver.platens()) csv.print(",{:.9g},{:.9g},{:.9g}", w.reaction.x(), w.reaction.y(), w.reaction.z());
     if (const FeModel* fe = solver.fem()) {

@@ -63,10 +63,12 @@ TEST(Padding, DeterministicForASeedAndDifferentAcrossSeeds) {
 }
 
 TEST(Padding, RegularSizesFillTheRangeWithoutPilingAtRmax) {
-  // The beam's mesh 1 radii on a 0.15 x 0.15 x 0.3 m prism. Greedy padding
-  // piles 7 % of its spheres in the top 5 % of the range (10 % on the beam); regular
-  // padding spreads them, and the same volume takes more, smaller spheres
-  // (the beam's mesh 1: 24,154 against 21,125, the seed's 24,677).
+  // The beam's mesh 1 radii on a 0.15 x 0.15 x 0.3 m prism, measured
+  // 2026-12-20: greedy padding puts 7.1 % of its 3,754 spheres in the top
+  // 5 % of the range, regular padding 1.1 % of its 4,722 (1.26 times as
+  // many), at a solid fraction of 0.623 (0.647 on the beam). The bounds below
+  // leave room for other meshers' round-off; on the beam's mesh 1 the counts
+  // are 24,154 against 21,125, the seed's 24,677.
   ShapeSpec box;
   box.size = Vec3(0.15, 0.15, 0.3);
   TetMesh mesh = meshShape(box, 0.056);

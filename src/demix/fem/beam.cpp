@@ -121,6 +121,7 @@ void computeBeamForces(BeamElements& e, const FeNodes& n, const std::vector<FeMa
     const double axial = (l - L0) / L0;
     double fAxial = 0, fa[3] = {0, 0, 0}, fb[3] = {0, 0, 0}, plastic = 0, fibreEnergy = 0, plasticWork = 0;
     bool breaks = false;
+    const bool plasticMaterial = mat.plastic();
     FibreState* state = e.fibres.data() + e.fibreStart[k];
     const std::size_t nf = sec.area.size();
     for (int g = 0; g < BeamElements::kGauss; ++g) {
@@ -134,10 +135,12 @@ void computeBeamForces(BeamElements& e, const FeNodes& n, const std::vector<FeMa
         if (mat.failureStrain > 0 && std::abs(strain) > mat.failureStrain) breaks = true;
         const double before = s.plasticStrain;
         const double sigma = fibreStress(mat, strain, s) * sec.area[f];
-        // Per fibre and Gauss point, a volume kW L0 A: sigma A (d eps_p) kW L0
-        // dissipated, sigma^2 A / (2 E) kW L0 stored.
-        plasticWork += kW[g] * L0 * sigma * (s.plasticStrain - before);
-        fibreEnergy += kW[g] * L0 * 0.5 * sigma * sigma / (mat.young * sec.area[f]);
+        if (plasticMaterial) {
+          // Per fibre and Gauss point, a volume kW L0 A: sigma A (d eps_p) kW L0
+          // dissipated, sigma^2 A / (2 E) kW L0 stored.
+          plasticWork += kW[g] * L0 * sigma * (s.plasticStrain - before);
+          fibreEnergy += kW[g] * L0 * 0.5 * sigma * sigma / (mat.young * sec.area[f]);
+        }
         N += sigma;
         Mv -= sigma * sec.y[f];
         Mw -= sigma * sec.z[f];
@@ -163,7 +166,7 @@ void computeBeamForces(BeamElements& e, const FeNodes& n, const std::vector<FeMa
     e.plasticStrain[k] = plastic;
     // Elastic: the quadratic form of the element's forces; plastic: what the
     // fibres store (the forces' form would count the plastic strain too).
-    e.energy[k] = mat.plastic() ? fibreEnergy + 0.5 * T * (rb[0] - ra[0])
+    e.energy[k] = plasticMaterial ? fibreEnergy + 0.5 * T * (rb[0] - ra[0])
                                 : 0.5 * (fAxial * (l - L0) + fa[0] * ra[0] + fa[1] * ra[1] + fa[2] * ra[2] +
                                          fb[0] * rb[0] + fb[1] * rb[1] + fb[2] * rb[2]);
     e.plasticWork[k] += plasticWork;

@@ -97,8 +97,7 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     return 0.5 * (top.reaction[spec.shearDirection] - bottom.reaction[spec.shearDirection]) / top.area;
   };
   LoopHooks hooks;
-  double endSum = 0;
-  long endCount = 0;
+  TrailingMean<double> endStress(std::size_t(c.samples / 10), 0.0);
   hooks.sample = [&](const Model& solver, const Energies& e) {
     const double ratio = e.kinetic / std::max(e.elastic, 1e-30);
     if (solver.time() > 0.5 * ramp) r.maxKineticToElastic = std::max(r.maxKineticToElastic, ratio);
@@ -108,7 +107,7 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
       r.peakStress = stress;
       r.strainAtPeak = nominal;
     }
-    if (solver.time() >= 0.9 * total) endSum += stress, ++endCount;
+    endStress.add(stress);
     if (obs.sample) obs.sample(solver, {nominal, stress, e});
   };
   hooks.frame = obs.frame;
@@ -123,7 +122,7 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     for (int i : z.members) interior[i] = 0;
   r.fit = fitStrain(solver.particles(), interior);
   r.stress = stressNow(solver);
-  r.meanStressAtEnd = endCount ? endSum / double(endCount) : r.stress;
+  r.meanStressAtEnd = endStress.mean();
   r.area = solver.zones()[1].area;
   const Energies e = solver.energies();
   r.dissipated = e.work - e.elastic - e.kinetic;

@@ -32,8 +32,8 @@ struct LabTestResult {
   double poissonRatio = 0;   ///< -eps_lateral / eps_axial (uniaxial) [-]
   double shearModulus = 0;   ///< tau / (2 eps_xz) (shear) [Pa]
   double stress = 0;         ///< axial (or shear) stress from the zone reactions [Pa]
-  /// Its mean over the samples of the last tenth of the run: what is left
-  /// of the load once the free vibrations (nothing damps them) average out [Pa]
+  /// Its mean over the last tenth of the samples: what is left of the load
+  /// once the free vibrations (nothing damps them) average out [Pa]
   double meanStressAtEnd = 0;
   double strain = 0;         ///< fitted axial strain (or engineering shear strain) [-]
   double kineticToElastic = 0;     ///< at the end of the run [-]

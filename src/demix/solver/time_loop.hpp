@@ -1,15 +1,41 @@
 #pragma once
 // Advancing a Model over many steps with what every run needs: samples
 // for time series, ParaView frames, progress, and the instability check.
+#include <algorithm>
 #include <functional>
 #include <string>
 #include <optional>
+#include <vector>
 
 #include "demix/dem/time_step.hpp"
 #include "demix/packing/assembly.hpp"
 #include "demix/model/model.hpp"
 
 namespace demix {
+
+/// Mean of the last `window` values added (a ring, filled once): the load
+/// left at the end of a run, once the free ringing of its pieces, which
+/// nothing damps, averages out.
+template <class T>
+class TrailingMean {
+ public:
+  TrailingMean(std::size_t window, const T& zero) : window_(std::max<std::size_t>(1, window)), zero_(zero) {}
+  void add(const T& v) {
+    if (values_.size() < window_) values_.push_back(v);
+    else values_[added_ % window_] = v;
+    ++added_;
+  }
+  T mean() const {
+    T sum = zero_;
+    for (const T& v : values_) sum += v;
+    return values_.empty() ? zero_ : T(sum / double(values_.size()));
+  }
+
+ private:
+  std::size_t window_, added_ = 0;
+  T zero_;
+  std::vector<T> values_;
+};
 
 /// Controls shared by every DEM run.
 struct DemControls {

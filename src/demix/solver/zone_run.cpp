@@ -101,24 +101,15 @@ ZoneRunResult runZoneModel(ZoneModel& z, const LoopHooks& hooks) {
       return r.stoppedAfterPeak || (hooks.stop && hooks.stop());
     };
   }
-  // The zones' forces over the last tenth of the samples (a ring of them).
-  const std::size_t window = std::size_t(std::max(1, c.samples / 10));
-  std::vector<std::vector<Vec3>> recent(solver.zones().size());
-  std::size_t sampled = 0;
+  // The zones' forces over the last tenth of the samples.
+  std::vector<TrailingMean<Vec3>> recent(solver.zones().size(),
+                                         TrailingMean<Vec3>(std::size_t(c.samples / 10), Vec3::Zero()));
   h.sample = [&](const Model& m, const Energies& e) {
-    for (std::size_t q = 0; q < recent.size(); ++q) {
-      if (recent[q].size() < window) recent[q].push_back(m.zones()[q].reaction);
-      else recent[q][sampled % window] = m.zones()[q].reaction;
-    }
-    ++sampled;
+    for (std::size_t q = 0; q < recent.size(); ++q) recent[q].add(m.zones()[q].reaction);
     if (hooks.sample) hooks.sample(m, e);
   };
   r.steps = runSteps(solver, r.steps, c.samples, c.frames, h, z.initialEnergy, &counters);
-  for (const auto& q : recent) {
-    Vec3 sum = Vec3::Zero();
-    for (const Vec3& f : q) sum += f;
-    r.meanReactionsAtEnd.push_back(q.empty() ? 0.0 : sum.norm() / double(q.size()));
-  }
+  for (const auto& q : recent) r.meanReactionsAtEnd.push_back(q.mean().norm());
   if (hooks.checkpoint) hooks.checkpoint(solver, counters);  // the final state
   if (const FeModel* m = solver.fem()) {
     for (const NodeDrive& d : m->drives) r.drives.push_back({d.name, d.reaction, d.peakForce});

@@ -72,10 +72,8 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
       f.broken[k] = sheared ? kBrokenInShear : kBrokenInTension;  // for ever: the pair may touch again as a contact
       // Lost with the link: its shear spring, and its normal spring in
       // tension (in compression the link bears on, and keeps it).
-      const double ks = state[k].ks;
       const double ksec = secantStiffness(state[k].kn, tensileForce, xi, f.maxStretch[k]);
-      f.fractureWork[k] += (ks > 0 ? 0.5 * state[k].shearForce.squaredNorm() / ks : 0.0) +
-                           (r.force > 0 && ksec > 0 ? 0.5 * r.force * r.force / ksec : 0.0);
+      f.fractureWork[k] += linkEnergy(state[k], 0.0) + (r.force > 0 && ksec > 0 ? 0.5 * r.force * r.force / ksec : 0.0);
       state[k].shearForce.setZero();
       // Broken in shear under compression, it goes on bearing (its normal
       // force unchanged, the shear force then limited by Coulomb).

@@ -41,6 +41,13 @@ struct NormalResponse {
 /// D_max by unloading only); secant unloading also dissipates no energy
 /// on an unload-reload cycle. In compression (s < 0) the link is elastic
 /// with its full stiffness: cracks closed carry compression.
+/// The tensile envelope for a stretch x >= 0: K_N x up to S_int T, then
+/// Eq. (5)'s K_N / xi (D_max - D), zero from D_max on.
+inline double concreteEnvelope(double kn, double tensileForce, double xi, double x) {
+  const double elastic = tensileForce / kn, rupture = (1 + xi) * elastic;  // Eq. (4)
+  return x <= elastic ? kn * x : x >= rupture ? 0.0 : kn / xi * (rupture - x);
+}
+
 inline NormalResponse concreteNormalForce(double kn, double tensileForce, double xi, double s, double maxStretch) {
   const double elastic = tensileForce / kn;       // stretch at the peak
   const double rupture = (1 + xi) * elastic;      // D_max - D_init, Eq. (4)
@@ -56,10 +63,8 @@ inline NormalResponse concreteNormalForce(double kn, double tensileForce, double
 /// the secant through the origin and its point of largest stretch (0 at
 /// rupture). Its stored energy is F_n^2 / (2 k_secant).
 inline double secantStiffness(double kn, double tensileForce, double xi, double maxStretch) {
-  const double elastic = tensileForce / kn, rupture = (1 + xi) * elastic;
-  if (maxStretch <= elastic) return kn;
-  if (maxStretch >= rupture) return 0.0;
-  return kn / xi * (rupture - maxStretch) / maxStretch;
+  if (maxStretch <= tensileForce / kn) return kn;
+  return concreteEnvelope(kn, tensileForce, xi, maxStretch) / maxStretch;
 }
 
 /// What the softening dissipates as the largest stretch goes from kappa0 to
@@ -69,11 +74,11 @@ inline double secantStiffness(double kn, double tensileForce, double xi, double 
 /// rupture.
 inline double softeningDissipation(double kn, double tensileForce, double xi, double kappa0, double kappa1) {
   const double elastic = tensileForce / kn, rupture = (1 + xi) * elastic;
-  auto envelope = [&](double x) { return x <= elastic ? kn * x : x >= rupture ? 0.0 : kn / xi * (rupture - x); };
   kappa0 = std::max(kappa0, elastic);
   kappa1 = std::min(kappa1, rupture);
   if (kappa1 <= kappa0) return 0.0;
-  return 0.5 * (envelope(kappa0) * kappa1 - envelope(kappa1) * kappa0);
+  return 0.5 * (concreteEnvelope(kn, tensileForce, xi, kappa0) * kappa1 -
+                concreteEnvelope(kn, tensileForce, xi, kappa1) * kappa0);
 }
 
 /// Shear criterion, Eq. (2), with F_n positive in tension: the link fails in

@@ -66,11 +66,10 @@ const ForceContributor kCohesiveLinks{
       return deterministicSum(l.size(), [&](std::size_t k) {
         const LinkState& st = l.state[k];
         const double fn = l.forces[k].normalForce;
-        const double shear = st.ks > 0 ? 0.5 * st.shearForce.squaredNorm() / st.ks : 0.0;
-        if (f.broken[k] || fn <= 0 || f.maxStretch[k] <= 0) return 0.5 * fn * fn / st.kn + shear;
+        if (f.broken[k] || fn <= 0 || f.maxStretch[k] <= 0) return linkEnergy(st, fn);
         const double dif = f.rate.enabled ? dynamicIncreaseFactor(f.rate, f.filteredRate[k]) : 1.0;
         const double ksec = secantStiffness(st.kn, dif * f.tensileForce[k], f.softening, f.maxStretch[k]);
-        return (ksec > 0 ? 0.5 * fn * fn / ksec : 0.0) + shear;
+        return linkEnergy(st, 0.0) + (ksec > 0 ? 0.5 * fn * fn / ksec : 0.0);
       });
     },
     [](const Stores& s) {
