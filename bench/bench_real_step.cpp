@@ -8,7 +8,9 @@
 // the concrete law, contacts and their search, struck at 8.3 m/s (the
 // seed's impactor speed) by the DEs under a 100 x 150 mm patch of its top,
 // so that links break and contacts form during the timed steps. Each run
-// times the same 1,500 steps from the same start, on 1 and 2 threads.
+// times the same 1,500 steps from the same start, on 1 and 2 threads,
+// without and with the strain-rate law of examples/13-beam-impact (rate 0
+// and 1), which the impact runs use.
 //
 // The memory traffic of a link update is counted from the layout: the
 // link's own arrays, streamed by the link law (read, and written back where
@@ -77,11 +79,14 @@ double bytesPerLinkUpdate(const demix::CohesiveLinks& l, std::size_t des) {
 
 void impact(benchmark::State& state) {
   const int threads = int(state.range(0));
+  const bool rateLaw = state.range(1) != 0;
   omp_set_num_threads(threads);
   const demix::MicroMacroParams elastic{30e9, 0.21, 3.88, 2.27, 2.27};  // examples/09's calibration
   demix::Particles p = demix::Particles::fromAssembly(bench::beamMesh1(), 2400);
   demix::CohesiveLinks l = demix::createLinks(p, 1.2, elastic);
-  demix::enableFracture(l, p, {5.8e6, 21.86e6, 0.2618, 5.82});
+  demix::StrainRateLaw law;  // fitted to CEB-FIP (docs/validation.md)
+  if (rateLaw) law = {true, 1e-5, 30, 0.03, 1.0 / 3, 0.01};
+  demix::enableFracture(l, p, {5.8e6, 21.86e6, 0.2618, 5.82}, law, 0.2618);
   std::size_t struck = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const demix::Vec3& x = p.position[i];
@@ -115,5 +120,5 @@ void impact(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(triad)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(impact)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1500);
+BENCHMARK(impact)->ArgNames({"threads", "rate"})->ArgsProduct({{1, 2}, {0, 1}})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(1500);
 BENCHMARK_MAIN();

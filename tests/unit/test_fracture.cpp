@@ -74,6 +74,20 @@ TEST(ConcreteLink, RuptureAtDmax) {
   EXPECT_FALSE(concreteNormalForce(kn, ft, xi, 0.999 * dmax, 2e-6).ruptured);
 }
 
+TEST(ConcreteLink, ALinkSoftenedPastTodaysRuptureIsBroken) {
+  // Softened to 7 um at a strain-rate factor of 1.5 (D_max 9 um), then the
+  // factor falls to 1 (D_max 6 um): today's envelope at 7 um is -20 N, so
+  // the link has broken, wherever it is now, rather than pushing its DEs
+  // apart. Softened to 5 um only, it holds (20 N on today's envelope).
+  EXPECT_FALSE(concreteNormalForce(kn, ft, xi, 4e-6, 5e-6).ruptured);
+  for (double s : {-1e-6, 1e-6, 5e-6}) {
+    const NormalResponse r = concreteNormalForce(kn, ft, xi, s, 7e-6);
+    EXPECT_TRUE(r.ruptured) << s;
+    EXPECT_EQ(r.force, 0.0) << s;
+    EXPECT_EQ(r.maxStretch, 7e-6) << s;
+  }
+}
+
 TEST(ConcreteLink, SecantUnloadingAndReloading) {
   // Largest stretch 3.5 um at 50 N: unloading to 1.75 um gives 25 N, reloading
   // follows the same line, and past 3.5 um the envelope again.

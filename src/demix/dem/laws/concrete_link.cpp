@@ -56,18 +56,25 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
       continue;
     }
     const LinkGeometry g = updateShear(state[k], share[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
+    const double stretch = g.length - state[k].restLength, shear = state[k].shearForce.norm();
     double dif = 1.0;  // strengths raised at high strain rates (off by default)
     if (f.rate.enabled) {
       const double sample = (v[j] - v[i]).dot(g.normal) / state[k].restLength;
       f.filteredRate[k] = filterRate(f.filteredRate[k], sample, f.rate.filter);
-      dif = dynamicIncreaseFactor(f.rate, f.filteredRate[k]);
+      // The factor (>= 1) only raises the strengths: a link within its
+      // static limits is elastic whatever the rate, and the same bits come
+      // out without it. Only the links beyond them pay its log and exp.
+      const double staticLimit = f.tensileForce[k] / state[k].kn;
+      if (stretch > staticLimit || f.maxStretch[k] > staticLimit ||
+          shearRupture(shear, state[k].kn * stretch, f.cohesionForce[k], tanPhi))
+        dif = dynamicIncreaseFactor(f.rate, f.filteredRate[k]);
     }
-    const double stretch = g.length - state[k].restLength, tensileForce = dif * f.tensileForce[k];
+    const double tensileForce = dif * f.tensileForce[k];
     const NormalResponse r = concreteNormalForce(state[k].kn, tensileForce, xi, stretch, f.maxStretch[k]);
     if (r.maxStretch > f.maxStretch[k])
       f.fractureWork[k] += softeningDissipation(state[k].kn, tensileForce, xi, f.maxStretch[k], r.maxStretch);
     f.maxStretch[k] = r.maxStretch;
-    const bool sheared = !r.ruptured && shearRupture(state[k].shearForce.norm(), r.force, dif * f.cohesionForce[k], tanPhi);
+    const bool sheared = !r.ruptured && shearRupture(shear, r.force, dif * f.cohesionForce[k], tanPhi);
     if (r.ruptured || sheared) {
       f.broken[k] = sheared ? kBrokenInShear : kBrokenInTension;  // for ever: the pair may touch again as a contact
       // Lost with the link: its shear spring, and its normal spring in

@@ -52,6 +52,9 @@ inline NormalResponse concreteNormalForce(double kn, double tensileForce, double
   const double elastic = tensileForce / kn;       // stretch at the peak
   const double rupture = (1 + xi) * elastic;      // D_max - D_init, Eq. (4)
   if (s >= rupture) return {0.0, rupture, true};
+  // A link softened further than its strength now allows (the strain-rate
+  // factor fell since) has nothing left: its envelope there is zero.
+  if (maxStretch >= rupture) return {0.0, maxStretch, true};
   if (s <= 0) return {kn * s, maxStretch, false};
   auto envelope = [&](double x) { return x <= elastic ? kn * x : kn / xi * (rupture - x); };  // Eq. (5)
   if (s <= elastic && maxStretch <= elastic) return {kn * s, maxStretch, false};
