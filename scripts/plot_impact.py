@@ -44,8 +44,7 @@ def main():
     kinetic, elastic, work = col("kinetic_energy"), col("elastic_energy"), col("work")
     e0 = kinetic[0] + elastic[0]  # the impactor's, as the run starts
     dissipated = [e0 + w - k - e for k, e, w in zip(kinetic, elastic, work)]
-    # The mechanisms counted; what is left is the integration's error (and
-    # the J2 solids' plasticity, not counted yet).
+    # The mechanisms counted; what is left is the integration's error.
     fracture = col("fracture_energy") if "fracture_energy" in rows[0] else None
     friction = col("friction_energy") if "friction_energy" in rows[0] else None
     zero = [0.0] * len(rows)

@@ -314,6 +314,11 @@ TEST(Solid, BarUnderTensionYields) {
   double plastic = 0;
   for (const J2State& s : fe.solids.state) plastic = std::max(plastic, s.equivalentPlastic);
   EXPECT_GT(plastic, 0.5 * (eps - fy / 210e9));
+  // Plastic work by hand, for a uniform uniaxial flow to eps_p at
+  // sigma = fy + H eps_p (H = E E_t / (E - E_t)): V (fy eps_p + H eps_p^2 / 2).
+  const double H = 210e9 * Et / (210e9 - Et), flow = (expected / (0.02 * 0.02) - fy) / H;
+  const double byHand = 0.1 * 0.02 * 0.02 * (fy * flow + 0.5 * H * flow * flow);
+  EXPECT_NEAR(fe.energies().plastic, byHand, 0.05 * byHand);
 }
 
 TEST(Solid, FreeElasticVibrationConservesEnergy) {

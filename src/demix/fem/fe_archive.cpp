@@ -43,6 +43,7 @@ void FeModel::archive(StateArchive& a) {
     ArchiveGroup g(a, "solids");
     a.expectSize("count", solids.size());
     a.array("state", solids.state);
+    a.array("plastic_work", solids.plasticWork);
     a.array("stress", solids.stress);
     a.array("node_force", solids.nodeForce);
   }

@@ -368,6 +368,7 @@ FeEnergies FeModel::energies() const {
     const double bulk = m.young / (3 * (1 - 2 * m.poisson));
     e.strain += solids.volume0[k] * (0.5 * p * p / bulk + 0.25 * dev.squaredNorm() / m.shearModulus());
   }
+  for (double w : solids.plasticWork) e.plastic += w;
   for (std::size_t k = 0; k < beams.size(); ++k) e.strain += beams.energy[k], e.plastic += beams.plasticWork[k];
   e.work = work_;
   return e;

@@ -59,7 +59,7 @@ struct NodeDrive {
 
 struct FeEnergies {
   double kinetic = 0, strain = 0, work = 0;  ///< [J]; work of drives and gravity
-  double plastic = 0;  ///< dissipated by the bars' plastic flow [J] (not yet the J2 solids')
+  double plastic = 0;  ///< the plastic work of the bars' fibres and of the J2 solids [J]
 };
 
 class FeModel {

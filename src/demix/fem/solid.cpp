@@ -40,6 +40,7 @@ void SolidElements::add(const std::array<int, 4>& t, const FeNodes& n, int mat, 
   material.push_back(mat);
   part.push_back(prt);
   state.emplace_back();
+  plasticWork.push_back(0);
   stress.push_back(Mat3::Zero());
   nodeForce.push_back({Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
 }
@@ -54,7 +55,10 @@ void computeSolidForces(SolidElements& e, const FeNodes& n, const std::vector<Fe
     const Mat3 R = polarRotation(F);
     const Mat3 RtF = R.transpose() * F;
     const Mat3 strain = 0.5 * (RtF + RtF.transpose()) - Mat3::Identity();
-    const Mat3 sigma = j2Stress(materials[e.material[k]], strain, e.state[k]);
+    const FeMaterial& m = materials[e.material[k]];
+    const Mat3 flowBefore = e.state[k].plasticStrain;
+    const Mat3 sigma = j2Stress(m, strain, e.state[k]);
+    if (m.plastic()) e.plasticWork[k] += e.volume0[k] * sigma.cwiseProduct(e.state[k].plasticStrain - flowBefore).sum();
     e.stress[k] = R * sigma * R.transpose();
     // Internal forces on corners 1-3: V0 P Dm^-T, corner 0 balances them.
     const Mat3 H = e.volume0[k] * (R * sigma) * e.inverseShape[k].transpose();

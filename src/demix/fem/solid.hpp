@@ -17,6 +17,7 @@ struct SolidElements {
   std::vector<int> material;
   std::vector<int> part;
   std::vector<J2State> state;
+  std::vector<double> plasticWork;  ///< V0 sigma : d eps_p summed over the steps [J]
   // Results of the last force computation:
   std::vector<Mat3> stress;                  ///< Cauchy (small strain): R sigma R^T [Pa]
   std::vector<std::array<Vec3, 4>> nodeForce;  ///< internal, per corner [N]
