@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# The whole impact case of issue 19, in one command: the concrete identified
+# on the beam's DE sizes, the strain-rate law fitted to CEB-FIP, the 40 ms
+# impact on the seed's two DE meshes with both, their figures, and the
+# sensitivity table at 5 ms (strain-rate law on and off, mesh 1 and 2,
+# lambda_a, contact friction). Writes results/13-beam-impact/case/
+# (table.md, *-impact.png, *-plug.png). About 1 h 20 min on 2 cores
+# (README.md); `--quick` runs every stage for 5 ms only (about 20 min).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+here="$root/examples/13-beam-impact"
+out="$root/results/13-beam-impact/case"
+demix="$root/build/demix"
+python="${DEMIX_PYTHON:-/usr/bin/python3}"
+duration=40e-3
+if [[ "${1:-}" == "--quick" ]]; then duration=5e-3; fi
+[[ -x "$demix" ]] || { echo "run.sh: $demix not found: build demix first (scripts/build.sh)" >&2; exit 1; }
+mkdir -p "$out"
+
+# 1. The concrete on the beam's DE sizes, and the strain-rate law.
+"$demix" calibrate "$here/identify.toml" -o "$out/calibration"
+"$python" "$root/scripts/fit_strain_rate.py" -o "$out/strain-rate" --demix "$demix"
+sets=(--set "material.calibration=\"$out/calibration/calibration.toml\"")
+while IFS= read -r kv; do sets+=(--set "$kv"); done < <("$python" - "$out/strain-rate/fit.toml" <<'EOF'
+import sys, tomllib
+with open(sys.argv[1], "rb") as f:
+    for k, v in tomllib.load(f).items():  # the four material.strain_rate_* keys
+        print(f"material.{k}={v!r}".replace("'", '"'))
+EOF
+)
+
+# 2. The impact on mesh 1 and mesh 2.
+mesh2=(--set packing.rmin=0.0026 --set packing.rmax=0.0079)
+"$demix" run "$here/impact.toml" "${sets[@]}" --set "loading.duration=$duration" -o "$out/mesh1"
+"$demix" run "$here/impact.toml" "${sets[@]}" "${mesh2[@]}" --set "loading.duration=$duration" -o "$out/mesh2"
+
+# 3. The sensitivity runs, 5 ms each on mesh 1.
+short=(--set loading.duration=5e-3)
+"$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set "material.strain_rate_slopes=[0.0, 0.0]" -o "$out/rate-off"
+"$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set material.contact_friction_angle=30 \
+  --set fem.contact_friction_angle=30 -o "$out/friction-30"
+# lambda_a is read from the pull-outs' bond files: copies with another value.
+for lam in 1.5 3; do
+  scenario="$out/impact-lambda-$lam.toml"
+  "$python" - "$here/impact.toml" "$root/examples/11-pull-out" "$out" "$lam" "$scenario" <<'EOF'
+import pathlib, re, sys
+base, bonds, out, lam, scenario = sys.argv[1:]
+text = pathlib.Path(base).read_text()
+for bar in ("ha12", "ha8"):
+    copy = pathlib.Path(out) / f"{bar}-bond-lambda-{lam}.toml"
+    copy.write_text(re.sub(r"(?m)^interaction_factor = \S+", f"interaction_factor = {lam}",
+                           (pathlib.Path(bonds) / f"{bar}-bond.toml").read_text()))
+    text = text.replace(f'calibration = "../11-pull-out/{bar}-bond.toml"', f'calibration = "{copy}"')
+text = text.replace('directory = "../../results/13-beam-impact/impact-mesh1"', f'directory = "{out}/lambda-{lam}"')
+pathlib.Path(scenario).write_text(text)
+EOF
+  "$demix" run "$scenario" "${sets[@]}" "${short[@]}" -o "$out/lambda-$lam"
+done
+
+# 4. Figures and the table.
+for run in mesh1 mesh2; do
+  "$python" "$root/scripts/plot_impact.py" "$out/$run" | tee "$out/$run.txt"
+  "$python" "$root/scripts/plug_angle.py" "$out/$run" --out "$out/$run-plug.png" | tee -a "$out/$run.txt"
+done
+{
+  echo "At 5 ms:"
+  echo
+  "$python" "$root/scripts/impact_table.py" --at 5e-3 "mesh 1=$out/mesh1" "mesh 2=$out/mesh2" \
+    "strain-rate law off=$out/rate-off" "contact friction 30 deg=$out/friction-30" \
+    "lambda_a 1.5=$out/lambda-1.5" "lambda_a 3=$out/lambda-3"
+  echo
+  echo "At the end:"
+  echo
+  "$python" "$root/scripts/impact_table.py" --at "$duration" "mesh 1=$out/mesh1" "mesh 2=$out/mesh2"
+} | tee "$out/table.md"
