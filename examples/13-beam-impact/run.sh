@@ -2,8 +2,8 @@
 # The whole impact case of issue 19, in one command: the concrete identified
 # on the beam's DE sizes, the strain-rate law fitted to CEB-FIP, the 40 ms
 # impact on the seed's two DE meshes with both, their figures, and the
-# sensitivity table at 5 ms (strain-rate law on and off, mesh 1 and 2,
-# lambda_a, contact friction). Writes results/13-beam-impact/case/
+# sensitivity table at 5 ms (strain-rate law on, off and on CEB-FIP MC90's
+# tension curve, mesh 1 and 2, lambda_a, contact friction). Writes results/13-beam-impact/case/
 # (table.md, *-impact.png, *-plug.png). About 1 h 20 min on 2 cores
 # (README.md); `--quick` runs every stage for 5 ms only (about 20 min).
 set -euo pipefail
@@ -36,7 +36,12 @@ mesh2=(--set packing.rmin=0.0026 --set packing.rmax=0.0079)
 
 # 3. The sensitivity runs, 5 ms each on mesh 1.
 short=(--set loading.duration=5e-3)
-"$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set "material.strain_rate_slopes=[0.0, 0.0]" -o "$out/rate-off"
+"$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set "material.strain_rate_slopes=[0.0, 0.0]" \
+  --set "material.cohesion_strain_rate_slopes=[0.0, 0.0]" -o "$out/rate-off"
+# T on CEB-FIP MC90's tension curve instead of Malvar & Ross's: one law for T and C0, as first fitted.
+mc90=(--set material.strain_rate_break=30 --set "material.strain_rate_slopes=[0.03, 0.3333333333333333]"
+      --set material.cohesion_strain_rate_break=30 --set "material.cohesion_strain_rate_slopes=[0.03, 0.3333333333333333]")
+"$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" "${mc90[@]}" -o "$out/rate-mc90"
 "$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set material.contact_friction_angle=30 \
   --set fem.contact_friction_angle=30 -o "$out/friction-30"
 # lambda_a is read from the pull-outs' bond files: copies with another value.
@@ -66,7 +71,7 @@ done
   echo "At 5 ms:"
   echo
   "$python" "$root/scripts/impact_table.py" --at 5e-3 "mesh 1=$out/mesh1" "mesh 2=$out/mesh2" \
-    "strain-rate law off=$out/rate-off" "contact friction 30 deg=$out/friction-30" \
+    "strain-rate law off=$out/rate-off" "T on CEB-FIP MC90=$out/rate-mc90" "contact friction 30 deg=$out/friction-30" \
     "lambda_a 1.5=$out/lambda-1.5" "lambda_a 3=$out/lambda-3"
   echo
   echo "At the end:"

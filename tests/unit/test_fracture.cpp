@@ -373,9 +373,10 @@ TEST(Contact, CoulombCapsTheShearForce) {
   EXPECT_NEAR(f.normalForce, -1000, 1e-6);
   EXPECT_NEAR(st.shearForce.norm(), 500, 1e-9);  // tan(Phi_c) |F_n|
   // 100 um of tangential travel, 25 of them elastic (500 N / K_S): 75 steps
-  // of 1 um slid at 500 N, each losing the trial's 520 N less 500 N of
-  // spring energy: 75 x (520^2 - 500^2) / (2 K_S).
-  EXPECT_NEAR(slid, 75 * (520.0 * 520 - 500.0 * 500) / (2 * 2e7), 1e-9);
+  // of 1 um slid at 500 N, 37.5 mJ (the trial's 520 N is never stored: its
+  // energy less the limit's, 38.25 mJ, would count 2 % too much here, and
+  // far more in fast sliding).
+  EXPECT_NEAR(slid, 75 * 500.0 * 1e-6, 1e-9);
   const double beforeParting = slid;
   // Apart: no force, and the history is forgotten.
   f = contactForce(st, 0.5, 0.5, xi, Vec3(2.5e-3, 0, 0), z, z, z, z, 1e-6, slid);
@@ -431,6 +432,16 @@ TEST(StrainRate, BilinearFactorInLogLog) {
   EXPECT_NEAR(dynamicIncreaseFactor(law, 100.0), std::pow(10.0, 0.1) * std::pow(10.0, 0.5), 1e-12);
   law.enabled = false;
   EXPECT_DOUBLE_EQ(dynamicIncreaseFactor(law, 100.0), 1.0);
+  // C0 with a break and slopes of its own, T unchanged.
+  law.enabled = true;
+  law.cohesionOwn = true;
+  law.cohesionBreakRate = 2.0;
+  law.cohesionSlopeLow = 0.3;
+  law.cohesionSlopeHigh = 0.0;
+  EXPECT_NEAR(cohesionIncreaseFactor(law, 100.0), std::pow(2.0, 0.3), 1e-12);
+  EXPECT_NEAR(dynamicIncreaseFactor(law, 100.0), std::pow(10.0, 0.1) * std::pow(10.0, 0.5), 1e-12);
+  law.cohesionOwn = false;
+  EXPECT_EQ(cohesionIncreaseFactor(law, 100.0), dynamicIncreaseFactor(law, 100.0));
   // The IIR filter follows a step input geometrically: after n steps 1 - (1 - a)^n.
   double r = 0;
   for (int k = 0; k < 10; ++k) r = filterRate(r, 1.0, 0.2);

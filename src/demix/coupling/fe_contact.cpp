@@ -264,7 +264,7 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
     s += params_.shearRatio * k * dt * vt;
     const double limit = bonded ? 0.0 : params_.tanFriction * fn, sn = s.norm();
     if (sn > limit) {
-      if (params_.shearRatio > 0) slid_[g] += 0.5 * (sn * sn - limit * limit) / (params_.shearRatio * k);
+      if (params_.shearRatio > 0) slid_[g] += limit * (sn - limit) / (params_.shearRatio * k);  // force x slip
       s *= limit / sn;
     }
     force_[g] = fn * nrm + s;

@@ -42,9 +42,9 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
 
 /// Contact force: F_n = -K_N overlap (repulsive), incremental shear capped
 /// by Coulomb, |F_s| <= tan(Phi_c) |F_n|; zero and history reset when the
-/// pair is apart. What the shear spring loses, to sliding (its energy at
-/// the trial force less that at the limit) or with the history on parting,
-/// is added to `slid`.
+/// pair is apart. What the shear spring loses, to sliding (the limit force
+/// times the slip, limit (|F_trial| - limit) / K_S) or with the history on
+/// parting, is added to `slid`.
 inline LinkForces contactForce(LinkState& s, double shareI, double tanFriction, const Vec3& xi, const Vec3& xj,
                                const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj, double dt,
                                double& slid) {
@@ -60,7 +60,7 @@ inline LinkForces contactForce(LinkState& s, double shareI, double tanFriction, 
   const double limit = tanFriction * (-fn);
   const double fs = s.shearForce.norm();
   if (fs > limit) {  // sliding by (fs - limit) / K_S
-    if (s.ks > 0) slid += 0.5 * (fs * fs - limit * limit) / s.ks;
+    if (s.ks > 0) slid += limit * (fs - limit) / s.ks;
     s.shearForce *= limit / fs;
   }
   return linkForces(g, fn, s.shearForce);

@@ -23,6 +23,10 @@ void validate(const StrainRateLaw& law) {
   if (!(law.breakRate > law.threshold))
     throw InputError("material.strain_rate_break must be larger than material.strain_rate_threshold");
   if (!(law.slopeLow >= 0 && law.slopeHigh >= 0)) throw InputError("material.strain_rate_slopes must not be negative");
+  if (law.cohesionOwn && !(law.cohesionBreakRate > law.threshold))
+    throw InputError("material.cohesion_strain_rate_break must be larger than material.strain_rate_threshold");
+  if (law.cohesionOwn && !(law.cohesionSlopeLow >= 0 && law.cohesionSlopeHigh >= 0))
+    throw InputError("material.cohesion_strain_rate_slopes must not be negative");
   if (!(law.filter > 0 && law.filter <= 1)) throw InputError("material.strain_rate_filter must lie in (0, 1]");
 }
 
@@ -55,36 +59,44 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
       if (out[k].normalForce == 0) f.bearing[k] = 0;
       continue;
     }
+    const double forceBefore = out[k].normalForce;  // F_n at t - dt
     const LinkGeometry g = updateShear(state[k], share[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
     const double stretch = g.length - state[k].restLength, shear = state[k].shearForce.norm();
-    double dif = 1.0;  // strengths raised at high strain rates (off by default)
+    double dif = 1.0, difC = 1.0;  // T and C0 raised at high strain rates (off by default)
     if (f.rate.enabled) {
       const double sample = (v[j] - v[i]).dot(g.normal) / state[k].restLength;
       f.filteredRate[k] = filterRate(f.filteredRate[k], sample, f.rate.filter);
-      // The factor (>= 1) only raises the strengths: a link within its
+      // The factors (>= 1) only raise the strengths: a link within its
       // static limits is elastic whatever the rate, and the same bits come
-      // out without it. Only the links beyond them pay its log and exp.
+      // out without them. Only the links beyond them pay their log and exp.
       const double staticLimit = f.tensileForce[k] / state[k].kn;
       if (stretch > staticLimit || f.maxStretch[k] > staticLimit ||
-          shearRupture(shear, state[k].kn * stretch, f.cohesionForce[k], tanPhi))
+          shearRupture(shear, state[k].kn * stretch, f.cohesionForce[k], tanPhi)) {
         dif = dynamicIncreaseFactor(f.rate, f.filteredRate[k]);
+        difC = f.rate.cohesionOwn ? cohesionIncreaseFactor(f.rate, f.filteredRate[k]) : dif;
+      }
     }
     const double tensileForce = dif * f.tensileForce[k];
     const NormalResponse r = concreteNormalForce(state[k].kn, tensileForce, xi, stretch, f.maxStretch[k]);
-    if (r.maxStretch > f.maxStretch[k])
-      f.fractureWork[k] += softeningDissipation(state[k].kn, tensileForce, xi, f.maxStretch[k], r.maxStretch);
     f.maxStretch[k] = r.maxStretch;
-    const bool sheared = !r.ruptured && shearRupture(shear, r.force, dif * f.cohesionForce[k], tanPhi);
-    if (r.ruptured || sheared) {
+    const bool sheared = !r.ruptured && shearRupture(shear, r.force, difC * f.cohesionForce[k], tanPhi);
+    const bool broken = r.ruptured || sheared, closed = r.force < 0;
+    // Broken in shear under compression, a link goes on bearing (its normal
+    // force unchanged, the shear force then limited by Coulomb).
+    const double forceAfter = broken && !closed ? 0.0 : r.force;
+    if (r.maxStretch > 0 || broken) {
+      // What the normal spring dissipated over the step: its work less the
+      // change of what it holds, F s / 2 on every branch of the secant law,
+      // gives (F(t - dt) s(t) - F(t) s(t - dt)) / 2, with s(t - dt) from
+      // x(t - dt) = x(t) - dt v(t - dt/2). Exact for a linear softening,
+      // and it also counts what a change of the strain-rate factor moves.
+      const double before = ((x[j] - dt * v[j]) - (x[i] - dt * v[i])).norm() - state[k].restLength;
+      f.fractureWork[k] += 0.5 * (forceBefore * stretch - forceAfter * before);
+    }
+    if (broken) {
       f.broken[k] = sheared ? kBrokenInShear : kBrokenInTension;  // for ever: the pair may touch again as a contact
-      // Lost with the link: its shear spring, and its normal spring in
-      // tension (in compression the link bears on, and keeps it).
-      const double ksec = secantStiffness(state[k].kn, tensileForce, xi, f.maxStretch[k]);
-      f.fractureWork[k] += linkEnergy(state[k], 0.0) + (r.force > 0 && ksec > 0 ? 0.5 * r.force * r.force / ksec : 0.0);
+      f.fractureWork[k] += linkEnergy(state[k], 0.0);  // the shear spring, lost with the link
       state[k].shearForce.setZero();
-      // Broken in shear under compression, it goes on bearing (its normal
-      // force unchanged, the shear force then limited by Coulomb).
-      const bool closed = r.force < 0;
       f.bearing[k] = closed;
       out[k] = closed ? linkForces(g, r.force, state[k].shearForce) : LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
       continue;

@@ -70,20 +70,6 @@ inline double secantStiffness(double kn, double tensileForce, double xi, double 
   return concreteEnvelope(kn, tensileForce, xi, maxStretch) / maxStretch;
 }
 
-/// What the softening dissipates as the largest stretch goes from kappa0 to
-/// kappa1 along the envelope: the area between the envelope and the two
-/// secants, F(k0) k1 / 2 - F(k1) k0 / 2 (piecewise linear envelope: exact
-/// within a branch). The whole triangle, (1 + xi) (S_int T)^2 / (2 K_N), at
-/// rupture.
-inline double softeningDissipation(double kn, double tensileForce, double xi, double kappa0, double kappa1) {
-  const double elastic = tensileForce / kn, rupture = (1 + xi) * elastic;
-  kappa0 = std::max(kappa0, elastic);
-  kappa1 = std::min(kappa1, rupture);
-  if (kappa1 <= kappa0) return 0.0;
-  return 0.5 * (concreteEnvelope(kn, tensileForce, xi, kappa0) * kappa1 -
-                concreteEnvelope(kn, tensileForce, xi, kappa1) * kappa0);
-}
-
 /// Shear criterion, Eq. (2), with F_n positive in tension: the link fails in
 /// shear when |F_s| > S_int C0 - tan(Phi_i) F_n (compression raises the limit).
 inline bool shearRupture(double shearForce, double normalForce, double cohesionForce, double tanFriction) {

@@ -1,6 +1,9 @@
 // [material]: read now so that mistakes surface before any long work.
 #include "demix/io/scenario/reader.hpp"
 
+#include <tuple>
+#include <utility>
+
 namespace demix::scenario_input {
 
 void readMaterial(const Input& in, Scenario& s) {
@@ -44,20 +47,33 @@ void readMaterial(const Input& in, Scenario& s) {
     if (law.breakRate <= law.threshold)
       r.fail(root.at_path("material.strain_rate_break").node(), "material.strain_rate_break",
              "must be larger than strain_rate_threshold");
-    const toml::node* sn = root.at_path("material.strain_rate_slopes").node();
-    r.markUsed("material.strain_rate_slopes");
-    const toml::array* arr = sn->as_array();
-    std::optional<double> low, high;
-    if (arr && arr->size() == 2) {
-      low = (*arr)[0].value<double>();
-      high = (*arr)[1].value<double>();
-    }
-    auto slope = [](const std::optional<double>& x) { return x && *x >= 0 && std::isfinite(*x); };
-    if (!slope(low) || !slope(high))
-      r.fail(sn, "material.strain_rate_slopes", "expected two finite, non-negative slopes [low, high] of log(DIF) against log(rate)");
-    law.slopeLow = *low;
-    law.slopeHigh = *high;
+    auto twoSlopes = [&](const char* key) {
+      const toml::node* sn = root.at_path(key).node();
+      r.markUsed(key);
+      const toml::array* arr = sn->as_array();
+      std::optional<double> low, high;
+      if (arr && arr->size() == 2) {
+        low = (*arr)[0].value<double>();
+        high = (*arr)[1].value<double>();
+      }
+      auto slope = [](const std::optional<double>& x) { return x && *x >= 0 && std::isfinite(*x); };
+      if (!slope(low) || !slope(high))
+        r.fail(sn, key, "expected two finite, non-negative slopes [low, high] of log(DIF) against log(rate)");
+      return std::pair{*low, *high};
+    };
+    std::tie(law.slopeLow, law.slopeHigh) = twoSlopes("material.strain_rate_slopes");
     law.filter = r.number("material.strain_rate_filter", 0.01, 0, 1, true);
+    if (r.allOrNone({"material.cohesion_strain_rate_break", "material.cohesion_strain_rate_slopes"},
+                    "C0's own strain-rate law needs cohesion_strain_rate_break and cohesion_strain_rate_slopes")) {
+      law.cohesionOwn = true;
+      law.cohesionBreakRate = r.number("material.cohesion_strain_rate_break", 10, 0, kInf, true);
+      if (law.cohesionBreakRate <= law.threshold)
+        r.fail(root.at_path("material.cohesion_strain_rate_break").node(), "material.cohesion_strain_rate_break",
+               "must be larger than strain_rate_threshold");
+      const auto [low, high] = twoSlopes("material.cohesion_strain_rate_slopes");
+      law.cohesionSlopeLow = low;
+      law.cohesionSlopeHigh = high;
+    }
   }
   if (!m.calibration.empty()) {
     try {
