@@ -377,12 +377,19 @@ TEST(Contact, CoulombCapsTheShearForce) {
   // energy less the limit's, 38.25 mJ, would count 2 % too much here, and
   // far more in fast sliding).
   EXPECT_NEAR(slid, 75 * 500.0 * 1e-6, 1e-9);
+  // The normal force halves (overlap 5 um): the spring goes from 500 N to
+  // the new limit of 250 N, through a trial of 520 N, and gives up what it
+  // held on the way: (500 + 250) (520 - 250) / (2 K_S).
+  const double steady = slid;
+  f = contactForce(st, 0.5, 0.5, xi, Vec3(1.995e-3, 0, 0), z, Vec3(0, 1, 0), z, z, 1e-6, slid);
+  EXPECT_NEAR(st.shearForce.norm(), 250, 1e-9);
+  EXPECT_NEAR(slid - steady, (500.0 + 250) * (520 - 250) / (2 * 2e7), 1e-9);
   const double beforeParting = slid;
   // Apart: no force, and the history is forgotten.
   f = contactForce(st, 0.5, 0.5, xi, Vec3(2.5e-3, 0, 0), z, z, z, z, 1e-6, slid);
   EXPECT_EQ(f.normalForce, 0.0);
   EXPECT_EQ(st.shearForce.norm(), 0.0);
-  EXPECT_NEAR(slid - beforeParting, 500.0 * 500 / (2 * 2e7), 1e-12) << "the shear spring's energy, lost on parting";
+  EXPECT_NEAR(slid - beforeParting, 250.0 * 250 / (2 * 2e7), 1e-12) << "the shear spring's energy, lost on parting";
 }
 
 TEST(Platen, PushesASphereAndReportsTheReaction) {

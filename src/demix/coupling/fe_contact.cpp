@@ -260,11 +260,13 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
     const double k = std::min(params_.stiffness[i], 0.25 * std::min(p.mass[i], f.mass) / (dt * dt));
     const double fn = k * best.overlap;
     Vec3& s = shear_[g];
+    const double before = s.norm();
     s -= s.dot(nrm) * nrm;
     s += params_.shearRatio * k * dt * vt;
     const double limit = bonded ? 0.0 : params_.tanFriction * fn, sn = s.norm();
     if (sn > limit) {
-      if (params_.shearRatio > 0) slid_[g] += limit * (sn - limit) / (params_.shearRatio * k);  // force x slip
+      if (params_.shearRatio > 0)  // as for the DE contacts (dem/contacts.hpp)
+        slid_[g] += 0.5 * (before + limit) * (sn - limit) / (params_.shearRatio * k);
       s *= limit / sn;
     }
     force_[g] = fn * nrm + s;

@@ -42,9 +42,12 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
 
 /// Contact force: F_n = -K_N overlap (repulsive), incremental shear capped
 /// by Coulomb, |F_s| <= tan(Phi_c) |F_n|; zero and history reset when the
-/// pair is apart. What the shear spring loses, to sliding (the limit force
-/// times the slip, limit (|F_trial| - limit) / K_S) or with the history on
-/// parting, is added to `slid`.
+/// pair is apart. What the shear spring loses, to sliding or with the
+/// history on parting, is added to `slid`. Sliding dissipates the step's
+/// work less the change of what the spring holds, with the force taken as
+/// the mean of the step's two ends (as for the links' normal springs):
+/// (|F_before| + limit) (|F_trial| - limit) / (2 K_S), the limit times the
+/// slip when sliding steadily, more when the limit falls.
 inline LinkForces contactForce(LinkState& s, double shareI, double tanFriction, const Vec3& xi, const Vec3& xj,
                                const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj, double dt,
                                double& slid) {
@@ -55,12 +58,13 @@ inline LinkForces contactForce(LinkState& s, double shareI, double tanFriction, 
     s.shearForce.setZero();
     return {0.0, Vec3::Zero(), Vec3::Zero()};
   }
+  const double before = s.shearForce.norm();
   const LinkGeometry g = updateShear(s, shareI, xi, xj, vi, vj, wi, wj, dt);
   const double fn = -s.kn * overlap;
   const double limit = tanFriction * (-fn);
   const double fs = s.shearForce.norm();
   if (fs > limit) {  // sliding by (fs - limit) / K_S
-    if (s.ks > 0) slid += limit * (fs - limit) / s.ks;
+    if (s.ks > 0) slid += 0.5 * (before + limit) * (fs - limit) / s.ks;
     s.shearForce *= limit / fs;
   }
   return linkForces(g, fn, s.shearForce);
