@@ -24,7 +24,7 @@ sets=(--set "material.calibration=\"$out/calibration/calibration.toml\"")
 while IFS= read -r kv; do sets+=(--set "$kv"); done < <("$python" - "$out/strain-rate/fit.toml" <<'EOF'
 import sys, tomllib
 with open(sys.argv[1], "rb") as f:
-    for k, v in tomllib.load(f).items():  # the four material.strain_rate_* keys
+    for k, v in tomllib.load(f).items():  # the material.*strain_rate_* keys
         print(f"material.{k}={v!r}".replace("'", '"'))
 EOF
 )
