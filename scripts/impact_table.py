@@ -51,10 +51,11 @@ def figures(d: pathlib.Path, at: float, centre: float):
     }
     try:
         _, x0, radius, damage = plug_angle.read_frame(d, None)
-        edges = plug_angle.plug_edges(x0, radius, damage, centre, 0.5, 8, 0.3)
+        edges = plug_angle.plug_edges(x0, radius, damage, centre, plug_angle.THRESHOLD, plug_angle.BINS,
+                                      plug_angle.HALF_SPAN)
         angles = []
         for side in (-1, +1):
-            found = [(z, r) for z, r in edges[side] if r is not None and r != float("inf")]
+            found = plug_angle.measured(edges, side)
             angles.append(plug_angle.fit(found)[2] if len(found) >= 3 else float("nan"))
         out["angles"] = angles
     except SystemExit:

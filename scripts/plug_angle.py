@@ -68,6 +68,14 @@ def plug_edges(x0, radius, damage, centre, threshold, bins, half_span):
     return edges
 
 
+THRESHOLD, BINS, HALF_SPAN = 0.5, 8, 0.3  # the defaults of the command line
+
+
+def measured(edges, side):
+    """The (z, edge) of a side's depth bins that have an edge inside the span."""
+    return [(z, r) for z, r in edges[side] if r is not None and r != float("inf")]
+
+
 def fit(points):
     """Least squares r = a + b z; the crack's angle from the beam's axis."""
     z = np.array([p[0] for p in points])
@@ -83,9 +91,9 @@ def main():
     p.add_argument("dir")
     p.add_argument("--frame", type=int, default=None, help="frame number (the last by default)")
     p.add_argument("--centre", type=float, default=0.65, help="x of the impact axis [m]")
-    p.add_argument("--threshold", type=float, default=0.5, help="damage below which a DE is outside the plug")
-    p.add_argument("--bins", type=int, default=8, help="depth bins over the beam's height")
-    p.add_argument("--half-span", type=float, default=0.3, help="farthest distance from the axis searched: keep it inside the supports [m]")
+    p.add_argument("--threshold", type=float, default=THRESHOLD, help="damage below which a DE is outside the plug")
+    p.add_argument("--bins", type=int, default=BINS, help="depth bins over the beam's height")
+    p.add_argument("--half-span", type=float, default=HALF_SPAN, help="farthest distance from the axis searched: keep it inside the supports [m]")
     p.add_argument("--out", type=pathlib.Path, default=None, help="draw the damage and the cracks in this PNG")
     a = p.parse_args()
     path, x0, radius, damage = read_frame(pathlib.Path(a.dir), a.frame)
@@ -93,7 +101,7 @@ def main():
     print(f"{path}: damage threshold {a.threshold}, {a.bins} depth bins")
     lines = {}
     for side, name in ((-1, "west"), (+1, "east")):
-        found = [(z, r) for z, r in edges[side] if r is not None and r != float("inf")]
+        found = measured(edges, side)
         print(f"  {name}: edge at " + ", ".join(f"z {1e3 * z:.0f} mm: {1e3 * r:.0f} mm" for z, r in found))
         for what, test in (("no damage", lambda r: r is None), ("damaged out to the span searched", lambda r: r == float("inf"))):
             left = [z for z, r in edges[side] if test(r)]

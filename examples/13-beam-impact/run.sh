@@ -56,7 +56,6 @@ for bar in ("ha12", "ha8"):
     copy.write_text(re.sub(r"(?m)^interaction_factor = \S+", f"interaction_factor = {lam}",
                            (pathlib.Path(bonds) / f"{bar}-bond.toml").read_text()))
     text = text.replace(f'calibration = "../11-pull-out/{bar}-bond.toml"', f'calibration = "{copy}"')
-text = text.replace('directory = "../../results/13-beam-impact/impact-mesh1"', f'directory = "{out}/lambda-{lam}"')
 pathlib.Path(scenario).write_text(text)
 EOF
   "$demix" run "$scenario" "${sets[@]}" "${short[@]}" -o "$out/lambda-$lam"
