@@ -3,7 +3,7 @@
 # on the beam's DE sizes, the strain-rate law fitted to CEB-FIP, the 40 ms
 # impact on the seed's two DE meshes with both, their figures, and the
 # sensitivity table at 5 ms (strain-rate law on, off and on CEB-FIP MC90's
-# tension curve, mesh 1 and 2, lambda_a, contact friction). Writes results/13-beam-impact/case/
+# tension curve, mesh 1 and 2, lambda_a, contact friction, rolling resistance). Writes results/13-beam-impact/case/
 # (table.md, *-impact.png, *-plug.png). About 1 h 20 min on 2 cores
 # (README.md); `--quick` runs every stage for 5 ms only (about 20 min).
 set -euo pipefail
@@ -44,6 +44,8 @@ mc90=(--set material.strain_rate_break=30 --set "material.strain_rate_slopes=[0.
 "$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" "${mc90[@]}" -o "$out/rate-mc90"
 "$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set material.contact_friction_angle=30 \
   --set fem.contact_friction_angle=30 -o "$out/friction-30"
+# No rolling resistance: its cap at zero.
+"$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set material.rolling_friction=0 -o "$out/rolling-off"
 # lambda_a is read from the pull-outs' bond files: copies with another value.
 for lam in 1.5 3; do
   scenario="$out/impact-lambda-$lam.toml"
@@ -71,7 +73,7 @@ done
   echo
   "$python" "$root/scripts/impact_table.py" --at 5e-3 "mesh 1=$out/mesh1" "mesh 2=$out/mesh2" \
     "strain-rate law off=$out/rate-off" "T on CEB-FIP MC90=$out/rate-mc90" "contact friction 30 deg=$out/friction-30" \
-    "lambda_a 1.5=$out/lambda-1.5" "lambda_a 3=$out/lambda-3"
+    "rolling resistance off=$out/rolling-off" "lambda_a 1.5=$out/lambda-1.5" "lambda_a 3=$out/lambda-3"
   echo
   echo "At the end:"
   echo

@@ -280,3 +280,29 @@ TEST(StrainFit, RecoversAnAffineField) {
   EXPECT_LT((f.gradient - G).norm(), 1e-12);
   EXPECT_LT((f.strain - 0.5 * (G + G.transpose())).norm(), 1e-12);
 }
+
+TEST(CriticalStep, RollingResistanceCountsAsIfEveryLinkHadBroken) {
+  // Two linked spheres, 1 and 2 mm. Without rolling the small one's
+  // rotation sets the step through its shear spring, k_s a_I (a_I + a_J);
+  // rolling adds beta_r K_S Rbar^2 to that row.
+  Assembly a;
+  a.add(Vec3(0, 0, 0), 1e-3, 1);
+  a.add(Vec3(3e-3, 0, 0), 2e-3, 1);
+  const Particles p = Particles::fromAssembly(a, 2400);
+  CohesiveLinks l = createLinks(p, 1.2, concrete());
+  ASSERT_EQ(l.size(), 1u);
+  const LinkState& s = l.state[0];
+  const double ai = l.shareI[0] * s.restLength, aj = s.restLength - ai;
+  auto rotational = [&](double k) { return 2.0 / std::sqrt(2.0 * k / p.inertia[0]); };
+  enableFracture(l, p, {3e6, 6e6, 0.26, 5});
+  const TimeStepEstimate plain = criticalTimeStep(p, l);
+  const double spring = s.ks * ai * (ai + aj);
+  EXPECT_LE(plain.critical, rotational(spring) * (1 + 1e-12));
+  enableFracture(l, p, {3e6, 6e6, 0.26, 5}, {}, 0.26, RollingParams{2, 0.3});
+  const TimeStepEstimate rolling = criticalTimeStep(p, l);
+  const double rbar = 2 * 1e-3 * 2e-3 / 3e-3;
+  EXPECT_TRUE(rolling.rotational);
+  EXPECT_EQ(rolling.particle, 0);
+  EXPECT_NEAR(rolling.critical, rotational(spring + 2 * s.ks * rbar * rbar), 1e-12 * rolling.critical);
+  EXPECT_LT(rolling.critical, plain.critical);
+}

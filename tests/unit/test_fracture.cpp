@@ -323,7 +323,7 @@ TEST(Fragments, ThreeLinkCorePeelsPinJointedChains) {
 }
 
 namespace {
-Model collidingPair(double v, double tanPhi, bool linkedAndBroken) {
+Model collidingPair(double v, double tanPhi, bool linkedAndBroken, RollingParams rolling = {}) {
   Assembly a;
   a.add(Vec3(0, 0, 0), 1e-3, 1);
   a.add(Vec3(2.1e-3, 0, 0), 1e-3, 1);
@@ -337,7 +337,7 @@ Model collidingPair(double v, double tanPhi, bool linkedAndBroken) {
   const double kn = linkStiffness(m, 1e-3, 1e-3, 2e-3).normal;
   const double dt = 0.1 * std::sqrt(p.mass[0] / kn);
   Model s = withStep(Model(std::move(p), std::move(l), {}), dt);
-  s.enableContacts({m, tanPhi, 2e-4});
+  s.enableContacts({m, tanPhi, 2e-4, rolling});
   return s;
 }
 }  // namespace
@@ -390,6 +390,70 @@ TEST(Contact, CoulombCapsTheShearForce) {
   EXPECT_EQ(f.normalForce, 0.0);
   EXPECT_EQ(st.shearForce.norm(), 0.0);
   EXPECT_NEAR(slid - beforeParting, 250.0 * 250 / (2 * 2e7), 1e-12) << "the shear spring's energy, lost on parting";
+}
+
+TEST(Rolling, ASpringOnTheRelativeRollingCappedByTheNormalForce) {
+  // k_r = 2 N m/rad, Rbar = 1 mm, eta_r = 0.5, |F_n| = 1000 N: the cap is
+  // 0.5 N m. J rolls at 1 rad/s about y, steps of 1 ms: 2 mN m a step.
+  const double kr = 2, rbar = 1e-3, eta = 0.5, dt = 1e-3;
+  const Vec3 n(1, 0, 0), z = Vec3::Zero();
+  Vec3 m = z;
+  double slid = 0;
+  for (int k = 0; k < 100; ++k) updateRolling(m, kr, rbar, eta, 1000, n, z, Vec3(0, 1, 0), dt, slid);
+  EXPECT_NEAR(m.y(), 0.2, 1e-12) << "elastic: k_r times 0.1 rad, turning I the way J rolls";
+  EXPECT_EQ(slid, 0.0);
+  for (int k = 0; k < 200; ++k) updateRolling(m, kr, rbar, eta, 1000, n, z, Vec3(0, 1, 0), dt, slid);
+  EXPECT_NEAR(m.norm(), 0.5, 1e-12) << "capped at eta_r Rbar |F_n|";
+  // 0.3 rad rolled, 0.25 of it elastic: 0.05 rad at the cap's 0.5 N m.
+  EXPECT_NEAR(slid, 0.5 * 0.05, 1e-9);
+  // The twist about the normal is free, and a rigid spin of the pair
+  // carries the moment along without changing it.
+  const double steady = slid;
+  updateRolling(m, kr, rbar, eta, 1000, n, Vec3(3, 0, 0), Vec3(7, 0, 0), dt, slid);
+  EXPECT_NEAR(m.norm(), 0.5, 1e-12);
+  EXPECT_EQ(slid, steady);
+  // The normal force halves: from 0.5 N m through a trial of about 0.502
+  // down to the new cap of 0.25 N m.
+  const Vec3 before = m;
+  updateRolling(m, kr, rbar, eta, 500, n, z, Vec3(0, 1, 0), dt, slid);
+  const double trial = (before + kr * dt * Vec3(0, 1, 0)).norm();
+  EXPECT_NEAR(m.norm(), 0.25, 1e-12);
+  EXPECT_NEAR(slid - steady, (0.5 + 0.25) * (trial - 0.25) / (2 * kr), 1e-12);
+  // Apart: forgotten, with what it held.
+  const double held = slid;
+  updateRolling(m, kr, rbar, eta, 0, n, z, Vec3(0, 1, 0), dt, slid);
+  EXPECT_EQ(m.norm(), 0.0);
+  EXPECT_NEAR(slid - held, 0.25 * 0.25 / (2 * kr), 1e-15);
+  EXPECT_DOUBLE_EQ(rollingRadius(1e-3, 1e-3), 1e-3);
+  EXPECT_DOUBLE_EQ(rollingStiffness({2, 0.5}, 1e6, 1e-3, 3e-3), 2 * 1e6 * 1.5e-3 * 1.5e-3);
+  EXPECT_THROW(validate(RollingParams{0, 0.3}), InputError);
+}
+
+TEST(Rolling, ResistsTheRollingOfTwoSpheresThatCollide) {
+  // J spins as the pair collides head on. The moments are M on I and -M on
+  // J, so the pair's angular momentum (spins and orbits) stays; the energy
+  // goes into the springs and the frictions, counted.
+  double spinAfter[2] = {0, 0};
+  for (int c = 0; c < 2; ++c) {
+    const double eta = c ? 0.5 : 0.0;
+    Model s = collidingPair(0.1, std::tan(0.26), false, RollingParams{eta > 0 ? 1.0 : 0.0, eta});
+    Particles& p = s.particles();
+    p.angularVelocity[1] = Vec3(0, 0, 500);
+    auto momentum = [&] {
+      Vec3 l = Vec3::Zero();
+      for (int i = 0; i < 2; ++i) l += p.inertia[i] * p.angularVelocity[i] + p.position[i].cross(p.mass[i] * p.velocity[i]);
+      return l;
+    };
+    const Vec3 l0 = momentum();
+    const double e0 = s.energies().kinetic;
+    for (int k = 0; k < 20000; ++k) s.step();
+    const auto e = s.energies();
+    EXPECT_NEAR((momentum() - l0).norm(), 0.0, 1e-9 * l0.norm()) << "eta " << eta;
+    EXPECT_NEAR(e.kinetic + e.elastic + e.friction, e0, 0.02 * e0) << "eta " << eta;
+    spinAfter[c] = p.angularVelocity[1].z();
+    if (eta > 0) EXPECT_GT(e.friction, 0.01 * e0) << "rolled against the cap";
+  }
+  EXPECT_LT(spinAfter[1], spinAfter[0]) << "rolling resistance took more of J's spin";
 }
 
 TEST(Platen, PushesASphereAndReportsTheReaction) {

@@ -172,6 +172,12 @@ TEST(Scenario, MistakesNameFileLineAndKey) {
       {"[calibration]\nfracture_energy = 100\n", ":2: key 'calibration.fracture_energy': identifying T, C0 or xi needs"},
       {"[calibration]\nfracture_strain = 0\n", ":2: key 'calibration.fracture_strain': expected a value in (0, 0.1]"},
       {"[geometry\n", ":1: not valid TOML"},
+      {"[material]\nrolling_stiffness = 1\n", "rolling resistance needs rolling_stiffness and rolling_friction"},
+      {"[material]\nrolling_stiffness = 1\nrolling_friction = 0.3\n",
+       ":2: key 'material.rolling_stiffness': rolling resistance acts between DEs that touch without a link"},
+      {"[material]\ntensile_strength = 3e6\ncohesion = 6e6\nfriction_angle = 15\ncontact_friction_angle = 15\n"
+       "softening = 5\nrolling_stiffness = 0\nrolling_friction = 0.3\n",
+       ":7: key 'material.rolling_stiffness': expected a value in (0, inf]"},
   };
   for (const auto& c : cases) {
     auto p = writeScenario("bad.toml", c.text);
@@ -207,6 +213,23 @@ TEST(Scenario, ACalibrationIsRefusedOnAnotherPacking) {
   // --set names itself.
   e = errorOf([&] { loadScenario(tmp("on_same.toml").string(), {"packing.interaction_range=1.4"}); });
   EXPECT_NE(e.find("this scenario has 1.4"), std::string::npos) << e;
+}
+
+TEST(Scenario, AnIdentifiedStrengthThatReplacesAnotherIsSaid) {
+  writeScenario("cal_c0.toml", "[material]\nalpha = 4\nbeta = 3\ngamma = 3\ncohesion = 12e6\n");
+  const std::string fracture =
+      "[material]\ncalibration = \"demix_io_cal_c0.toml\"\ntensile_strength = 3e6\nfriction_angle = 15\n"
+      "contact_friction_angle = 15\nsoftening = 5\n";
+  auto p = writeScenario("c0_same.toml", fracture + "cohesion = 12e6\n");
+  Scenario same = loadScenario(p.string());
+  EXPECT_TRUE(same.warnings.empty());
+  // A --set (or the file's own value) that the calibration overrides.
+  Scenario set = loadScenario(p.string(), {"material.cohesion=20e6"});
+  EXPECT_DOUBLE_EQ(*set.material.cohesion, 12e6);
+  ASSERT_EQ(set.warnings.size(), 1u);
+  EXPECT_NE(set.warnings[0].find(p.string() + ": material.cohesion = 2e+07 is replaced by 1.2e+07, identified in"),
+            std::string::npos)
+      << set.warnings[0];
 }
 
 TEST(Scenario, MeshFileIsResolvedBesideTheScenario) {

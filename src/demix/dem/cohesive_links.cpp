@@ -49,9 +49,10 @@ std::size_t LinkFracture::n_broken(LinkBreak how) const {
 }
 
 void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& c, const StrainRateLaw& rate,
-                    double contactFriction) {
+                    double contactFriction, const RollingParams& rolling) {
   validate(c);
   validate(rate);
+  validate(rolling);
   l.law = LinkLaw::Concrete;
   LinkFracture& f = l.fracture;
   f.tanFriction = std::tan(c.frictionAngle);
@@ -67,6 +68,8 @@ void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& 
   f.frictionWork.assign(n, 0.0);
   f.rate = rate;
   f.filteredRate.assign(rate.enabled ? n : 0, 0.0);
+  f.rolling = rolling;
+  f.rollingMoment.assign(rolling.enabled() ? n : 0, Vec3::Zero());
   for (std::size_t k = 0; k < n; ++k) {
     const double r = std::min(p.radius[l.ends[k][0]], p.radius[l.ends[k][1]]);
     const double area = std::numbers::pi * r * r;  // S_int

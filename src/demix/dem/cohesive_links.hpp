@@ -8,6 +8,7 @@
 
 #include "demix/dem/laws/concrete_link.hpp"
 #include "demix/dem/laws/elastic_link.hpp"
+#include "demix/dem/laws/rolling.hpp"
 #include "demix/dem/laws/strain_rate.hpp"
 #include "demix/dem/particles.hpp"
 
@@ -44,6 +45,8 @@ struct LinkFracture {
   std::vector<double> frictionWork;
   StrainRateLaw rate;                ///< off unless given
   std::vector<double> filteredRate;  ///< IIR-filtered normal strain rate per link [1/s]
+  RollingParams rolling;             ///< a bearing link's rolling resistance; off unless given
+  std::vector<Vec3> rollingMoment;   ///< per link while it bears (empty when off): M on I [N m]
   std::size_t n_broken() const;           ///< in either way
   std::size_t n_broken(LinkBreak how) const;
 };
@@ -69,8 +72,9 @@ struct CohesiveLinks {
 CohesiveLinks createLinks(const Particles& p, double range, const MicroMacroParams& params);
 
 /// Switch the links to the concrete law (Eqs. (2)-(5)) with these strengths;
-/// a broken link that bears slides at tan(contactFriction) (Phi_c, rad).
+/// a broken link that bears slides at tan(contactFriction) (Phi_c, rad)
+/// and resists rolling as `rolling` says (dem/laws/rolling.hpp).
 void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& strength,
-                    const StrainRateLaw& rate = {}, double contactFriction = 0);
+                    const StrainRateLaw& rate = {}, double contactFriction = 0, const RollingParams& rolling = {});
 
 }  // namespace demix

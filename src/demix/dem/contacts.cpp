@@ -38,6 +38,7 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
   // New states; shear history carried over for pairs already listed (both lists sorted).
   std::vector<LinkState> state(kept.size());
   std::vector<double> share(kept.size());
+  std::vector<Vec3> rolling(c.params.rolling.enabled() ? kept.size() : 0, Vec3::Zero());
   std::size_t old = 0;
   for (std::size_t k = 0; k < kept.size(); ++k) {
     auto [i, j] = kept[k];
@@ -46,7 +47,10 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
     state[k] = {s.normal, s.shear, sum, Vec3::Zero()};
     share[k] = p.radius[i] / sum;
     while (old < c.pairs.size() && c.pairs[old] < kept[k]) ++old;
-    if (old < c.pairs.size() && c.pairs[old] == kept[k]) state[k].shearForce = c.state[old].shearForce;
+    if (old < c.pairs.size() && c.pairs[old] == kept[k]) {
+      state[k].shearForce = c.state[old].shearForce;
+      if (!rolling.empty() && old < c.rolling.size()) rolling[k] = c.rolling[old];
+    }
   }
   c.frictionWorkBefore = c.frictionEnergy();
   c.frictionWork.assign(kept.size(), 0.0);
@@ -54,6 +58,7 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
   c.link = std::move(linkOf);
   c.state = std::move(state);
   c.shareI = std::move(share);
+  c.rolling = std::move(rolling);
   c.forces.assign(c.pairs.size(), LinkForces{0.0, Vec3::Zero(), Vec3::Zero()});
   c.adjacencyStart.assign(p.size() + 1, 0);
   for (auto [i, j] : c.pairs) {

@@ -15,6 +15,7 @@ struct ContactParams {
   MicroMacroParams stiffness;  ///< Eq. (1) with D = R_I + R_J
   double tanFriction = 0;      ///< tan(Phi_c) [-]
   double skin = 0;             ///< Verlet margin [m]
+  RollingParams rolling;       ///< off unless given (dem/laws/rolling.hpp)
 };
 
 struct Contacts {
@@ -24,6 +25,7 @@ struct Contacts {
   std::vector<LinkState> state;           ///< K_N, K_S, R_I + R_J, shear history
   std::vector<double> shareI;             ///< R_I / (R_I + R_J)
   std::vector<LinkForces> forces;
+  std::vector<Vec3> rolling;              ///< rolling moment on I per pair (empty when off) [N m]
   std::vector<double> frictionWork;       ///< dissipated by each pair's sliding since the list was built [J]
   double frictionWorkBefore = 0;          ///< by the pairs of earlier lists [J]
   std::vector<int> adjacencyStart, adjacency;  ///< per particle, as for links
@@ -34,6 +36,10 @@ struct Contacts {
   double frictionEnergy() const;  ///< dissipated by sliding since the start [J]
   /// Pairs touching now (force non-zero).
   std::size_t n_active() const;
+  /// k_r of pair k (0 with rolling off).
+  double rollingStiffness(std::size_t k, const Particles& p) const {
+    return demix::rollingStiffness(params.rolling, state[k].ks, p.radius[pairs[k][0]], p.radius[pairs[k][1]]);
+  }
 };
 
 /// Rebuild the candidate list if needed; keeps the shear history of the

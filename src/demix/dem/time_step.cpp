@@ -17,6 +17,13 @@ TimeStepEstimate criticalTimeStep(const Particles& p, const CohesiveLinks& l) {
     // A rotation of I moves its lever end by a_i theta, coupled to J's rotation.
     kr[i] += s.ks * ai * (ai + aj);
     kr[j] += s.ks * aj * (ai + aj);
+    // Broken, the pair may resist rolling too: a spring between the two
+    // rotations, whose row in the stiffness matrix sums to 2 k_r.
+    if (l.canBreak() && l.fracture.rolling.enabled()) {
+      const double k = rollingStiffness(l.fracture.rolling, s.ks, p.radius[i], p.radius[j]);
+      kr[i] += k;
+      kr[j] += k;
+    }
   }
   TimeStepEstimate best{1e300, -1, false};
   for (std::size_t i = 0; i < p.size(); ++i) {

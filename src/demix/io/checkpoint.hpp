@@ -14,7 +14,7 @@
 namespace demix {
 
 inline constexpr const char* kCheckpointFormat = "demix-checkpoint";
-inline constexpr int kCheckpointVersion = 1;
+inline constexpr int kCheckpointVersion = 2;  // 2: rolling resistance's moments
 
 struct CheckpointInfo {
   std::string demixVersion;

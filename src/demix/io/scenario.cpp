@@ -151,7 +151,8 @@ bool nonNegative(double v) { return v >= 0; }
 
 }  // namespace
 
-void readCalibration(const std::string& path, MaterialSection& into, const CalibrationPacking& packing) {
+void readCalibration(const std::string& path, MaterialSection& into, const CalibrationPacking& packing,
+                     std::vector<std::string>* warnings) {
   const CalibrationReader file(path);
   for (auto [key, field] : {std::pair{"material.alpha", &into.alpha}, {"material.beta", &into.beta},
                             {"material.gamma", &into.gamma}})
@@ -161,9 +162,20 @@ void readCalibration(const std::string& path, MaterialSection& into, const Calib
   auto strength = [&](const char* key) {
     return file.number(std::string("material.") + key, nonNegative, "expected a finite, non-negative number");
   };
-  if (auto c0 = strength("cohesion"); c0 && into.tensileStrength) into.cohesion = *c0;
-  if (auto xi = strength("softening"); xi && into.tensileStrength) into.softening = *xi;
-  if (auto t = strength("tensile_strength"); t && into.tensileStrength) into.tensileStrength = *t;
+  // A value the scenario (or --set) gives and the file replaces is said, so
+  // that a change that cannot take effect does not pass unnoticed.
+  auto replace = [&](const char* key, std::optional<double>& field) {
+    const auto identified = strength(key);
+    if (!identified || !into.tensileStrength) return;
+    if (warnings && field && std::abs(*field - *identified) > 1e-9 * std::abs(*identified))
+      warnings->push_back(fmt::format("material.{} = {:g} is replaced by {:g}, identified in {} (remove "
+                                      "material.calibration to choose it)",
+                                      key, *field, *identified, path));
+    field = *identified;
+  };
+  replace("cohesion", into.cohesion);
+  replace("softening", into.softening);
+  replace("tensile_strength", into.tensileStrength);
 }
 
 void readBondCalibration(const std::string& path, FeBondSpec& into, const CalibrationPacking& packing) {

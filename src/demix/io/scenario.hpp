@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "demix/dem/laws/rolling.hpp"
 #include "demix/dem/laws/strain_rate.hpp"
 #include "demix/fem/fe_spec.hpp"
 #include "demix/loading/platen.hpp"
@@ -37,6 +38,7 @@ struct MaterialSection {
   std::optional<double> contactFrictionAngle;  ///< Phi_c [rad] (given in degrees)
   std::optional<double> softening;             ///< xi [-]
   StrainRateLaw strainRate;                    ///< strain_rate_*: off unless all four are given
+  RollingParams rolling;                       ///< rolling_stiffness, rolling_friction: off unless both are given
 };
 
 struct DemSection {
@@ -143,7 +145,10 @@ CalibrationPacking calibrationPacking(const Scenario& s);
 /// written by `demix calibrate`. InputError if its [packing] table records an
 /// interaction range or radius ratio other than `packing`'s: its parameters
 /// do not transfer. A file without that table (older, or written by hand) is read.
-void readCalibration(const std::string& path, MaterialSection& into, const CalibrationPacking& packing = {});
+/// An identified strength replaces the scenario's; where they differ, a line
+/// saying so is added to `warnings` (when given).
+void readCalibration(const std::string& path, MaterialSection& into, const CalibrationPacking& packing = {},
+                     std::vector<std::string>* warnings = nullptr);
 /// Read lambda_a and the slip stiffness (and the bar diameter they belong
 /// to) from the [bond] table of a pull-out calibration file; InputError as
 /// for readCalibration.

@@ -139,6 +139,7 @@ DemControls demControls(const Scenario& s) {
     c.fracture = ConcreteParams{*m.tensileStrength, *m.cohesion, *m.frictionAngle, *m.softening};
     c.contactFrictionAngle = *m.contactFrictionAngle;
     c.strainRate = m.strainRate;
+    c.rolling = m.rolling;
     try {
       validate(*c.fracture);
     } catch (const InputError& e) {

@@ -37,10 +37,10 @@ DemSetup prepareDem(const Assembly& sample, const MicroMacroParams& material, co
   if (c.fracture) {
     if (!(c.contactFrictionAngle >= 0 && c.contactFrictionAngle < 1.5707963267948966))
       throw InputError("material.contact_friction_angle must lie in [0, 90) deg");
-    enableFracture(l, p, *c.fracture, c.strainRate, c.contactFrictionAngle);
+    enableFracture(l, p, *c.fracture, c.strainRate, c.contactFrictionAngle, c.rolling);
     double rmin = 1e300;
     for (double r : p.radius) rmin = std::min(rmin, r);
-    contacts = ContactParams{material, std::tan(c.contactFrictionAngle), 0.2 * rmin};
+    contacts = ContactParams{material, std::tan(c.contactFrictionAngle), 0.2 * rmin, c.rolling};
   }
   return {std::move(p), std::move(l), crit, contacts};
 }

@@ -48,6 +48,7 @@ struct DemControls {
   std::optional<ConcreteParams> fracture;  ///< concrete law; elastic links without it
   double contactFrictionAngle = 0;         ///< Phi_c [rad], with fracture
   StrainRateLaw strainRate;                ///< with fracture; off by default
+  RollingParams rolling;                   ///< of broken links and contacts; off by default
 };
 
 /// Spheres at rest and their links; the Model decides the time step once

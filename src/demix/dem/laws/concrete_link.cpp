@@ -1,4 +1,5 @@
 #include "demix/dem/laws/concrete_link.hpp"
+#include "demix/dem/laws/rolling.hpp"
 #include "demix/dem/laws/strain_rate.hpp"
 
 #include <numbers>
@@ -30,6 +31,14 @@ void validate(const StrainRateLaw& law) {
   if (!(law.filter > 0 && law.filter <= 1)) throw InputError("material.strain_rate_filter must lie in (0, 1]");
 }
 
+void validate(const RollingParams& p) {
+  auto bad = [](double v) { return !(v >= 0 && std::isfinite(v)); };
+  if (bad(p.stiffness)) throw InputError("material.rolling_stiffness must be finite and not negative");
+  if (bad(p.friction)) throw InputError("material.rolling_friction must be finite and not negative");
+  if (p.friction > 0 && !(p.stiffness > 0))
+    throw InputError("material.rolling_friction needs a positive material.rolling_stiffness");
+}
+
 }  // namespace demix
 
 #include "demix/dem/contacts.hpp"
@@ -48,6 +57,7 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
   const Vec3* w = p.angularVelocity.data();
   LinkFracture& f = l.fracture;
   const double xi = f.softening, tanPhi = f.tanFriction, tanContact = f.tanContactFriction;
+  const bool rolling = !f.rollingMoment.empty();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const int i = ends[k][0], j = ends[k][1];
@@ -57,6 +67,12 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
                                            f.frictionWork[k])
                             : LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
       if (out[k].normalForce == 0) f.bearing[k] = 0;
+      if (rolling && (f.bearing[k] || f.rollingMoment[k] != Vec3::Zero())) {
+        const double ri = p.radius[i], rj = p.radius[j];
+        updateRolling(f.rollingMoment[k], rollingStiffness(f.rolling, state[k].ks, ri, rj), rollingRadius(ri, rj),
+                      f.rolling.friction, -out[k].normalForce, (x[j] - x[i]).normalized(), w[i], w[j], dt,
+                      f.frictionWork[k]);
+      }
       continue;
     }
     const double forceBefore = out[k].normalForce;  // F_n at t - dt

@@ -75,9 +75,19 @@ void readMaterial(const Input& in, Scenario& s) {
       law.cohesionSlopeHigh = high;
     }
   }
+  if (r.allOrNone({"material.rolling_stiffness", "material.rolling_friction"},
+                  "rolling resistance needs rolling_stiffness and rolling_friction")) {
+    if (!m.tensileStrength)
+      r.fail(root.at_path("material.rolling_stiffness").node(), "material.rolling_stiffness",
+             "rolling resistance acts between DEs that touch without a link: give the concrete law's keys too");
+    m.rolling.stiffness = r.number("material.rolling_stiffness", 0, 0, kInf, true);
+    m.rolling.friction = r.number("material.rolling_friction", 0, 0, kInf);
+  }
   if (!m.calibration.empty()) {
     try {
-      readCalibration(m.calibration, m, calibrationPacking(s));
+      std::vector<std::string> replaced;
+      readCalibration(m.calibration, m, calibrationPacking(s), &replaced);
+      for (const std::string& w : replaced) s.warnings.push_back(path + ": " + w);
     } catch (const InputError& e) {  // named from the scenario's side too: which key brought the file in
       r.fail(root.at_path("material.calibration").node(), "material.calibration", e.what());
     }

@@ -22,8 +22,19 @@ void addPairForces(std::size_t begin, std::size_t end, const int* start, const i
     }
 }
 
-namespace {
+void addPairMoments(std::size_t begin, std::size_t end, const int* start, const int* adj, const Vec3* moment,
+                    Vec3* T) {
+  for (std::size_t i = begin; i < end; ++i)
+    for (int e = start[i]; e < start[i + 1]; ++e) {
+      const Vec3& m = moment[adj[e] >> 1];
+      if (adj[e] & 1)
+        T[i] -= m;
+      else
+        T[i] += m;
+    }
+}
 
+namespace {
 
 void archiveLinks(Stores& s, StateArchive& a) {
   CohesiveLinks& l = s.links;
@@ -45,6 +56,9 @@ void archiveLinks(Stores& s, StateArchive& a) {
   a.array("fracture_work", f.fractureWork);
   a.array("friction_work", f.frictionWork);
   a.array("filtered_rate", f.filteredRate);
+  a.array("rolling_moment", f.rollingMoment);
+  if (a.loading() && f.rollingMoment.size() != (f.rolling.enabled() ? l.size() : 0))
+    a.fail("rolling_moment", "the saved rolling resistance differs from the scenario's (material.rolling_*)");
 }
 
 }  // namespace
@@ -56,6 +70,8 @@ const ForceContributor kCohesiveLinks{
     [](const Stores& s, std::size_t b, std::size_t e, Vec3* F, Vec3* T) {
       const CohesiveLinks& l = s.links;
       addPairForces(b, e, l.adjacencyStart.data(), l.adjacency.data(), l.forces.data(), l.shareI.data(), F, T);
+      if (!l.fracture.rollingMoment.empty())
+        addPairMoments(b, e, l.adjacencyStart.data(), l.adjacency.data(), l.fracture.rollingMoment.data(), T);
     },
     [](const Stores& s) {
       const CohesiveLinks& l = s.links;
@@ -66,7 +82,14 @@ const ForceContributor kCohesiveLinks{
       return deterministicSum(l.size(), [&](std::size_t k) {
         const LinkState& st = l.state[k];
         const double fn = l.forces[k].normalForce;
-        if (f.broken[k] || fn <= 0 || f.maxStretch[k] <= 0) return linkEnergy(st, fn);
+        if (f.broken[k]) {
+          const auto [i, j] = l.ends[k];
+          const double kr = f.rollingMoment.empty()
+                                ? 0.0
+                                : rollingStiffness(f.rolling, st.ks, s.particles.radius[i], s.particles.radius[j]);
+          return linkEnergy(st, fn) + (kr > 0 ? rollingEnergy(f.rollingMoment[k], kr) : 0.0);
+        }
+        if (fn <= 0 || f.maxStretch[k] <= 0) return linkEnergy(st, fn);
         const double dif = f.rate.enabled ? dynamicIncreaseFactor(f.rate, f.filteredRate[k]) : 1.0;
         const double ksec = secantStiffness(st.kn, dif * f.tensileForce[k], f.softening, f.maxStretch[k]);
         return linkEnergy(st, 0.0) + (ksec > 0 ? 0.5 * fn * fn / ksec : 0.0);

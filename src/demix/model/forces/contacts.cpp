@@ -17,7 +17,7 @@ void compute(Stores& s) {
   const Vec3* v = p.velocity.data();
   const Vec3* w = p.angularVelocity.data();
   const double dt = s.clock.timeStep, tanPhi = c.params.tanFriction;
-  const bool fracture = l.canBreak();
+  const bool fracture = l.canBreak(), rolling = !c.rolling.empty();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const int link = c.link[k];
@@ -28,6 +28,10 @@ void compute(Stores& s) {
     }
     const int i = c.pairs[k][0], j = c.pairs[k][1];
     c.forces[k] = contactForce(c.state[k], c.shareI[k], tanPhi, x[i], x[j], v[i], v[j], w[i], w[j], dt, c.frictionWork[k]);
+    if (rolling)
+      updateRolling(c.rolling[k], c.rollingStiffness(std::size_t(k), p), rollingRadius(p.radius[i], p.radius[j]),
+                    c.params.rolling.friction, -c.forces[k].normalForce, (x[j] - x[i]).normalized(), w[i], w[j], dt,
+                    c.frictionWork[k]);
   }
 }
 
@@ -38,6 +42,9 @@ void archive(Stores& s, StateArchive& a) {
   a.array("state", c.state);
   a.array("share_i", c.shareI);
   a.array("forces", c.forces);
+  a.array("rolling", c.rolling);
+  if (a.loading() && c.rolling.size() != (c.params.rolling.enabled() ? c.pairs.size() : 0))
+    a.fail("rolling", "the saved rolling resistance differs from the scenario's (material.rolling_*)");
   a.array("friction_work", c.frictionWork);
   a.value("friction_work_before", c.frictionWorkBefore);
   a.array("adjacency_start", c.adjacencyStart);
@@ -55,10 +62,14 @@ const ForceContributor kContacts{
     [](const Stores& s, std::size_t b, std::size_t e, Vec3* F, Vec3* T) {
       const Contacts& c = *s.contacts;
       addPairForces(b, e, c.adjacencyStart.data(), c.adjacency.data(), c.forces.data(), c.shareI.data(), F, T);
+      if (!c.rolling.empty()) addPairMoments(b, e, c.adjacencyStart.data(), c.adjacency.data(), c.rolling.data(), T);
     },
     [](const Stores& s) {
       const Contacts& c = *s.contacts;
-      return deterministicSum(c.size(), [&](std::size_t k) { return linkEnergy(c.state[k], c.forces[k].normalForce); });
+      return deterministicSum(c.size(), [&](std::size_t k) {
+        const double rolling = c.rolling.empty() ? 0.0 : rollingEnergy(c.rolling[k], c.rollingStiffness(k, s.particles));
+        return linkEnergy(c.state[k], c.forces[k].normalForce) + rolling;
+      });
     },
     nullptr,  // contact springs are as stiff as the links, which set the step
     archive,

@@ -26,4 +26,9 @@ extern const ForceContributor kGravity;        // gravity.cpp
 void addPairForces(std::size_t begin, std::size_t end, const int* start, const int* adjacency, const LinkForces* f,
                    const double* shareI, Vec3* F, Vec3* T);
 
+/// Add to T[i] the pure moments M on I, -M on J, of the same lists (rolling
+/// resistance), in the same order.
+void addPairMoments(std::size_t begin, std::size_t end, const int* start, const int* adjacency, const Vec3* moment,
+                    Vec3* T);
+
 }  // namespace demix::forces
