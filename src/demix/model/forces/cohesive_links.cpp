@@ -7,31 +7,33 @@
 
 namespace demix::forces {
 
-void addPairForces(std::size_t begin, std::size_t end, const int* start, const int* adj, const LinkForces* f,
-                   const double* shareI, Vec3* F, Vec3* T) {
+namespace {
+// One pass over each particle's list; the moments, when there are, with it.
+template <bool kMoments>
+void gatherPairs(std::size_t begin, std::size_t end, const int* start, const int* adj, const LinkForces* f,
+                 const double* shareI, const Vec3* moment, Vec3* F, Vec3* T) {
   for (std::size_t i = begin; i < end; ++i)
     for (int e = start[i]; e < start[i + 1]; ++e) {
       const int k = adj[e] >> 1;
       if (adj[e] & 1) {
         F[i] -= f[k].forceOnI;
         T[i] += (1.0 - shareI[k]) * f[k].couple;
+        if constexpr (kMoments) T[i] -= moment[k];
       } else {
         F[i] += f[k].forceOnI;
         T[i] += shareI[k] * f[k].couple;
+        if constexpr (kMoments) T[i] += moment[k];
       }
     }
 }
+}  // namespace
 
-void addPairMoments(std::size_t begin, std::size_t end, const int* start, const int* adj, const Vec3* moment,
-                    Vec3* T) {
-  for (std::size_t i = begin; i < end; ++i)
-    for (int e = start[i]; e < start[i + 1]; ++e) {
-      const Vec3& m = moment[adj[e] >> 1];
-      if (adj[e] & 1)
-        T[i] -= m;
-      else
-        T[i] += m;
-    }
+void addPairForces(std::size_t begin, std::size_t end, const int* start, const int* adj, const LinkForces* f,
+                   const double* shareI, const Vec3* moment, Vec3* F, Vec3* T) {
+  if (moment)
+    gatherPairs<true>(begin, end, start, adj, f, shareI, moment, F, T);
+  else
+    gatherPairs<false>(begin, end, start, adj, f, shareI, nullptr, F, T);
 }
 
 namespace {
@@ -69,9 +71,9 @@ const ForceContributor kCohesiveLinks{
     [](Stores& s) { linkLaw(s.links.law).update(s.links, s.particles, s.clock.timeStep); },
     [](const Stores& s, std::size_t b, std::size_t e, Vec3* F, Vec3* T) {
       const CohesiveLinks& l = s.links;
-      addPairForces(b, e, l.adjacencyStart.data(), l.adjacency.data(), l.forces.data(), l.shareI.data(), F, T);
-      if (!l.fracture.rollingMoment.empty())
-        addPairMoments(b, e, l.adjacencyStart.data(), l.adjacency.data(), l.fracture.rollingMoment.data(), T);
+      const auto& rolling = l.fracture.rollingMoment;
+      addPairForces(b, e, l.adjacencyStart.data(), l.adjacency.data(), l.forces.data(), l.shareI.data(),
+                    rolling.empty() ? nullptr : rolling.data(), F, T);
     },
     [](const Stores& s) {
       const CohesiveLinks& l = s.links;

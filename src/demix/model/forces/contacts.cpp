@@ -61,8 +61,8 @@ const ForceContributor kContacts{
     compute,
     [](const Stores& s, std::size_t b, std::size_t e, Vec3* F, Vec3* T) {
       const Contacts& c = *s.contacts;
-      addPairForces(b, e, c.adjacencyStart.data(), c.adjacency.data(), c.forces.data(), c.shareI.data(), F, T);
-      if (!c.rolling.empty()) addPairMoments(b, e, c.adjacencyStart.data(), c.adjacency.data(), c.rolling.data(), T);
+      addPairForces(b, e, c.adjacencyStart.data(), c.adjacency.data(), c.forces.data(), c.shareI.data(),
+                    c.rolling.empty() ? nullptr : c.rolling.data(), F, T);
     },
     [](const Stores& s) {
       const Contacts& c = *s.contacts;

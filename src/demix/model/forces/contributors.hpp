@@ -23,12 +23,9 @@ extern const ForceContributor kGravity;        // gravity.cpp
 /// Add to F[i], T[i] for i in [begin, end) what pair interactions listed in
 /// CSR form (entries pair * 2 + side, side 1 when the particle is J) exert,
 /// in the fixed order of each particle's list: links and contacts share it.
+/// `moment` (or null): pure moments per pair, M on I and -M on J (rolling
+/// resistance), gathered in the same pass.
 void addPairForces(std::size_t begin, std::size_t end, const int* start, const int* adjacency, const LinkForces* f,
-                   const double* shareI, Vec3* F, Vec3* T);
-
-/// Add to T[i] the pure moments M on I, -M on J, of the same lists (rolling
-/// resistance), in the same order.
-void addPairMoments(std::size_t begin, std::size_t end, const int* start, const int* adjacency, const Vec3* moment,
-                    Vec3* T);
+                   const double* shareI, const Vec3* moment, Vec3* F, Vec3* T);
 
 }  // namespace demix::forces
