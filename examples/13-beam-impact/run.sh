@@ -4,8 +4,8 @@
 # impact on the seed's two DE meshes with both, their figures, and the
 # sensitivity table at 5 ms (strain-rate law on, off and on CEB-FIP MC90's
 # tension curve, mesh 1 and 2, lambda_a, contact friction, rolling resistance). Writes results/13-beam-impact/case/
-# (table.md, *-impact.png, *-plug.png). About 1 h 20 min on 2 cores
-# (README.md); `--quick` runs every stage for 5 ms only (about 20 min).
+# (table.md, *-impact.png, *-plug.png). About 2 h 15 min on 2 cores
+# (README.md); `--quick` runs every stage for 5 ms only (about 30 min).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/13-beam-impact"
