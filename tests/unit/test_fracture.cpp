@@ -1,14 +1,17 @@
 // The concrete link law, branch by branch, and the fragment detector.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <functional>
 #include <memory>
 #include <numbers>
+#include <random>
 
 #include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
 #include "demix/dem/laws/concrete_link.hpp"
 #include "demix/dem/link_laws.hpp"
+#include "demix/dem/time_step.hpp"
 #include "demix/model/model.hpp"
 #include "support.hpp"
 
@@ -454,6 +457,45 @@ TEST(Rolling, ResistsTheRollingOfTwoSpheresThatCollide) {
     if (eta > 0) EXPECT_GT(e.friction, 0.01 * e0) << "rolled against the cap";
   }
   EXPECT_LT(spinAfter[1], spinAfter[0]) << "rolling resistance took more of J's spin";
+}
+
+TEST(Rolling, SameBitsOnOneAndTwoThreads) {
+  // A 4 x 4 x 4 heap of pressed spheres, every link broken, shaken and spun:
+  // the contacts roll against each other and the run is the same bit for bit.
+  auto runWith = [](int threads) {
+    omp_set_num_threads(threads);
+    Assembly a;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j)
+        for (int k = 0; k < 4; ++k) a.add(Vec3(i, j, k) * 1.99e-3, 1e-3, 1);
+    Particles p = Particles::fromAssembly(a, 2400);
+    const MicroMacroParams m{30e9, 0.2, 3.8, 2.8, 2.8};
+    CohesiveLinks l = createLinks(p, 1.0, m);
+    const RollingParams rolling{1.0, 0.3};
+    enableFracture(l, p, {3e6, 6e6, 0.26, 5}, {}, 0.26, rolling);
+    l.fracture.broken.assign(l.size(), 1);
+    std::mt19937 rng(3);
+    std::normal_distribution<double> g(0, 0.05);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.velocity[i] = Vec3(g(rng), g(rng), g(rng));
+      p.angularVelocity[i] = Vec3(g(rng), g(rng), g(rng)) / 1e-3;
+    }
+    const double dt = 0.5 * criticalTimeStep(p, l).critical;
+    Model s = withStep(Model(std::move(p), std::move(l), {}), dt);
+    s.enableContacts({m, std::tan(0.26), 2e-4, rolling});
+    s.run(2000);
+    std::vector<double> out;
+    for (const Vec3& x : s.particles().position) out.insert(out.end(), x.data(), x.data() + 3);
+    for (const Vec3& w : s.particles().angularVelocity) out.insert(out.end(), w.data(), w.data() + 3);
+    out.push_back(s.energies().friction);
+    return out;
+  };
+  const int before = omp_get_max_threads();
+  const auto one = runWith(1), two = runWith(2);
+  omp_set_num_threads(before);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "entry " << i;
+  EXPECT_GT(one.back(), 0.0) << "they slid and rolled";
 }
 
 TEST(Platen, PushesASphereAndReportsTheReaction) {
