@@ -1,7 +1,12 @@
 #pragma once
 // Small helpers shared by the test programs.
+#include <omp.h>
+
 #include <functional>
 #include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
 
 #include "demix/core/error.hpp"
 #include "demix/model/model.hpp"
@@ -22,6 +27,16 @@ inline std::string errorOf(const std::function<void()>& f) {
 inline Model withStep(Model m, double dt) {
   m.decideTimeStep(dt, 1.0);
   return m;
+}
+
+/// `run(threads)` on one thread and on two, and the numbers each gives
+/// back: they must be the same bit for bit (the OpenMP rule of DESIGN.md).
+inline void expectSameBitsOnOneAndTwoThreads(const std::function<std::vector<double>(int)>& run) {
+  const int before = omp_get_max_threads();
+  const std::vector<double> one = run(1), two = run(2);
+  omp_set_num_threads(before);
+  ASSERT_EQ(one.size(), two.size());
+  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "entry " << i;
 }
 
 }  // namespace demix::test_support

@@ -231,9 +231,5 @@ TEST(FeContact, SameBitsOnOneAndTwoThreads) {
     for (const Vec3& x : s.fem()->nodes.position) out.insert(out.end(), x.data(), x.data() + 3);
     return out;
   };
-  const int before = omp_get_max_threads();
-  const auto one = runWith(1), two = runWith(2);
-  omp_set_num_threads(before);
-  ASSERT_EQ(one.size(), two.size());
-  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "entry " << i;
+  test_support::expectSameBitsOnOneAndTwoThreads(runWith);
 }

@@ -490,12 +490,8 @@ TEST(Rolling, SameBitsOnOneAndTwoThreads) {
     out.push_back(s.energies().friction);
     return out;
   };
-  const int before = omp_get_max_threads();
-  const auto one = runWith(1), two = runWith(2);
-  omp_set_num_threads(before);
-  ASSERT_EQ(one.size(), two.size());
-  for (std::size_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], two[i]) << "entry " << i;
-  EXPECT_GT(one.back(), 0.0) << "they slid and rolled";
+  test_support::expectSameBitsOnOneAndTwoThreads(runWith);
+  EXPECT_GT(runWith(2).back(), 0.0) << "they slid and rolled";
 }
 
 TEST(Platen, PushesASphereAndReportsTheReaction) {
