@@ -7,6 +7,7 @@ namespace demix {
 
 TimeStepEstimate criticalTimeStep(const Particles& p, const CohesiveLinks& l) {
   std::vector<double> kt(p.size(), 0.0), kr(p.size(), 0.0);
+  const bool rolling = l.canBreak() && l.fracture.rolling.enabled();
   for (std::size_t k = 0; k < l.size(); ++k) {
     auto [i, j] = l.ends[k];
     const LinkState& s = l.state[k];
@@ -19,7 +20,7 @@ TimeStepEstimate criticalTimeStep(const Particles& p, const CohesiveLinks& l) {
     kr[j] += s.ks * aj * (ai + aj);
     // Broken, the pair may resist rolling too: a spring between the two
     // rotations, whose row in the stiffness matrix sums to 2 k_r.
-    if (l.canBreak() && l.fracture.rolling.enabled()) {
+    if (rolling) {
       const double k = rollingStiffness(l.fracture.rolling, s.ks, p.radius[i], p.radius[j]);
       kr[i] += k;
       kr[j] += k;

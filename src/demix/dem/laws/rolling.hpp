@@ -7,9 +7,8 @@
 // relative rolling, k_r = beta_r K_S Rbar^2, capped by
 // |M| <= eta_r Rbar |F_n|, with Rbar = 2 R_I R_J / (R_I + R_J). The
 // twist about the normal is left free. Off unless both are given (and
-// eta_r > 0); intact
-// links never carry it (their stiffness is what the calibration fits).
-// Pure functions.
+// eta_r > 0); intact links never carry it (their stiffness is what the
+// calibration fits). Pure functions.
 #include <cmath>
 
 #include "demix/core/vec3.hpp"
@@ -63,7 +62,7 @@ inline void updateRolling(Vec3& moment, double kr, double rbar, double eta, doub
   const double limit = eta * rbar * compression, trial = m.norm();
   if (trial > limit) {
     slid += 0.5 * (before + limit) * (trial - limit) / kr;
-    m *= trial > 0 ? limit / trial : 0.0;
+    m *= limit / trial;  // trial > limit >= 0
   }
   moment = m;
 }

@@ -28,7 +28,8 @@ void compute(Stores& s) {
     }
     const int i = c.pairs[k][0], j = c.pairs[k][1];
     c.forces[k] = contactForce(c.state[k], c.shareI[k], tanPhi, x[i], x[j], v[i], v[j], w[i], w[j], dt, c.frictionWork[k]);
-    if (rolling)
+    // A pair apart with no moment left has nothing to update (most candidates).
+    if (rolling && (c.forces[k].normalForce < 0 || c.rolling[k] != Vec3::Zero()))
       updateRolling(c.rolling[k], c.rollingStiffness(std::size_t(k), p), rollingRadius(p.radius[i], p.radius[j]),
                     c.params.rolling.friction, -c.forces[k].normalForce, (x[j] - x[i]).normalized(), w[i], w[j], dt,
                     c.frictionWork[k]);
