@@ -18,6 +18,7 @@ add_library(demix
   demix/dem/link_laws.cpp
   demix/dem/particles.cpp
   demix/dem/time_step.cpp
+  demix/fem/bar_contact.cpp
   demix/fem/beam.cpp
   demix/fem/fe_archive.cpp
   demix/fem/fe_model.cpp
@@ -31,6 +32,7 @@ add_library(demix
   demix/loading/zones.cpp
   demix/model/model.cpp
   demix/model/forces/cohesive_links.cpp
+  demix/model/forces/bar_contact.cpp
   demix/model/forces/bond.cpp
   demix/model/forces/contacts.cpp
   demix/model/forces/fe_contact.cpp

@@ -1,11 +1,13 @@
 // FE steel: the fibre law, the corotational beam and the corotational tet
 // against classical solutions. Tolerances are stated beside each check.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "demix/core/error.hpp"
+#include "demix/fem/bar_contact.hpp"
 #include "demix/fem/fe_model.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
 #include "support.hpp"
@@ -438,4 +440,176 @@ TEST(Tie, WeldSnapsTheBarEndWithoutStrainAndRejectsItsOwnPart) {
   EXPECT_NE(test_support::errorOf([&] { fe.tie(fe.parts[bar].firstNode + 3, fe.parts[bar], 1, "fem.tie 'bar'"); })
                 .find("its own part"),
             std::string::npos);
+}
+
+// FE-FE contact: bar nodes against a rigid block's faces (fem/bar_contact.hpp).
+namespace {
+
+TetMesh block(const Vec3& lo, const Vec3& size) {
+  ShapeSpec s;
+  s.kind = ShapeKind::Box;
+  s.size = size;
+  TetMesh m = meshShape(s, 0.01);
+  for (Vec3& x : m.nodes) x += lo;
+  return m;
+}
+
+// A 12 mm bar from x = 0 to 0.1 m in 10 mm elements, and a rigid steel
+// block 50 mm long above its middle, its lower face at z = r - `overlap`
+// (meshed once: Gmsh's mesh may differ from one thread count to another).
+FeModel barUnderBlock(double overlap, double blockDensity = 7800) {
+  static const TetMesh mesh = block(Vec3(0.025, -0.02, 0.0), Vec3(0.05, 0.04, 0.02));
+  TetMesh m = mesh;
+  for (Vec3& x : m.nodes) x.z() += 0.006 - overlap;
+  FeModel fe = straightBar(0.1, 0.012, 10);
+  FeMaterial b = steel();
+  b.name = "block";
+  b.density = blockDensity;
+  fe.addSolid("block", m, fe.addMaterial(b, "test"), true);
+  return fe;
+}
+
+// Move a part's nodes by dz: into contact after the contact was set up
+// with the part apart (an overlap at the start would not count).
+void lower(FeModel& fe, const FePart& p, double dz) {
+  for (int i = p.firstNode; i < p.firstNode + p.nodeCount; ++i) fe.nodes.position[i].z() -= dz;
+}
+
+Vec3 sumOfForces(const FeModel& fe, const FePart& p) {
+  Vec3 f = Vec3::Zero();
+  for (int i = p.firstNode; i < p.firstNode + p.nodeCount; ++i) f += fe.nodes.force[i];
+  return f;
+}
+
+// Per node: E* l, with E* = E / (2 (1 - nu^2)) of two equal steels and l the
+// element length 0.01 m: 210e9 / 1.82 x 0.01 = 1.1538e9 N/m.
+constexpr double kLineStiffness = 210e9 / (2 * (1 - 0.09)) * 0.01;
+
+}  // namespace
+
+TEST(BarContact, ABlockPressedOnABarGivesTheLineContactForce) {
+  // The block's face is 10 um into the five nodes at x = 30 ... 70 mm:
+  // each takes -k 10 um along z, the block the sum, +5 k 10 um; the
+  // springs hold 5 k (10 um)^2 / 2.
+  const double overlap = 1e-5;
+  FeModel fe = barUnderBlock(-1e-6);
+  BarContact contact(fe, std::tan(0.3));
+  lower(fe, fe.parts[1], 1e-6 + overlap);
+  for (Vec3& f : fe.nodes.force) f.setZero();
+  contact.compute(fe, 1e-7);
+  ASSERT_EQ(contact.active(), 5u);
+  EXPECT_NEAR(contact.stiffness(0), kLineStiffness / 2, 1e-6 * kLineStiffness);  // an end node: half an element
+  const double fn = kLineStiffness * overlap;
+  for (int i = 0; i <= 10; ++i) {
+    const Vec3 f = fe.nodes.force[i];
+    const double expected = (i >= 3 && i <= 7) ? -fn : 0.0;
+    EXPECT_NEAR(f.z(), expected, 1e-9 * fn) << "node " << i;
+    EXPECT_NEAR(f.x(), 0, 1e-9 * fn);
+  }
+  EXPECT_NEAR(sumOfForces(fe, fe.parts[1]).z(), 5 * fn, 1e-9 * fn);
+  EXPECT_NEAR(contact.energy(), 5 * 0.5 * kLineStiffness * overlap * overlap, 1e-9 * fn * overlap);
+}
+
+TEST(BarContact, SlidingIsCappedByCoulombAndTurnsTheBar) {
+  // The block slides along +x at 100 m/s for one step of 0.1 us: the trial
+  // shear K_T dt v = 0.8235 k 1e-5 (K_T / k = 2 (1 - nu) / (2 - nu) = 1.4
+  // / 1.7) is above tan(0.3) k 1e-5 = 0.3093 k 1e-5, so each node takes
+  // the Coulomb limit along +x, and the moment (0, r limit, 0) of that
+  // force at its surface (arm r e_z). What the cap took is friction work:
+  // (0 + limit)(trial - limit) / (2 K_T) per node.
+  const double overlap = 1e-5, dt = 1e-7, v = 100;
+  FeModel fe = barUnderBlock(-1e-6);
+  BarContact contact(fe, std::tan(0.3));
+  lower(fe, fe.parts[1], 1e-6 + overlap);
+  fe.setVelocity(fe.parts[1], Vec3(v, 0, 0));
+  for (Vec3& f : fe.nodes.force) f.setZero();
+  contact.compute(fe, dt);
+  const double fn = kLineStiffness * overlap, limit = std::tan(0.3) * fn;
+  const double kt = 1.4 / 1.7 * kLineStiffness, trial = kt * dt * v;
+  ASSERT_GT(trial, limit);
+  for (int i = 3; i <= 7; ++i) {
+    EXPECT_NEAR(fe.nodes.force[i].x(), limit, 1e-9 * fn) << "node " << i;
+    EXPECT_NEAR(fe.nodes.moment[i].y(), 0.006 * limit, 1e-9 * fn * 0.006);
+  }
+  EXPECT_NEAR(contact.frictionEnergy(), 5 * 0.5 * limit * (trial - limit) / kt, 1e-9 * fn * overlap);
+}
+
+TEST(BarContact, AStartingOverlapDoesNotPush) {
+  // The block starts 10 um into five nodes: no force, until it moves 4 um
+  // further in, and then only for those 4 um.
+  FeModel fe = barUnderBlock(1e-5);
+  BarContact contact(fe, 0.0);
+  for (Vec3& f : fe.nodes.force) f.setZero();
+  contact.compute(fe, 1e-7);
+  EXPECT_EQ(contact.active(), 0u);
+  lower(fe, fe.parts[1], 4e-6);
+  contact.compute(fe, 1e-7);
+  EXPECT_EQ(contact.active(), 5u);
+  EXPECT_NEAR(fe.nodes.force[5].z(), -kLineStiffness * 4e-6, 1e-6 * kLineStiffness * 4e-6);
+}
+
+namespace {
+// A free 2 kg rigid block falls at 1 m/s on a free bar, no gravity, no
+// friction. Back: the total momentum, the kinetic energy at t (m v(t -
+// dt/2) . v(t + dt/2) / 2) + strain + penalty, largest departure from the
+// start, and every position and velocity (for the thread check).
+struct BlockOnBar {
+  Vec3 momentum0, momentum;
+  double worstEnergy = 0, blockVz = 0;
+  std::vector<double> state;
+};
+Vec3 momentumOf(const FeModel& fe) {
+  Vec3 m = Vec3::Zero();
+  for (std::size_t i = 0; i < fe.nodes.size(); ++i)
+    if (fe.nodes.body[i] < 0) m += fe.nodes.mass[i] * fe.nodes.velocity[i];
+  for (const RigidBody& b : fe.bodies) m += b.mass * b.velocity;
+  return m;
+}
+BlockOnBar dropBlockOnBar() {
+  FeModel fe = barUnderBlock(-1e-6, 2.0 / (0.05 * 0.04 * 0.02));
+  fe.setVelocity(fe.parts[1], Vec3(0, 0, -1));
+  BarContact contact(fe, 0.0);
+  const double dt = 0.2 * fe.criticalTimeStep();
+  BlockOnBar r;
+  r.momentum0 = momentumOf(fe);
+  const double e0 = 0.5 * fe.bodies[0].mass;
+  for (long s = 0; s < long(2e-3 / dt); ++s) {
+    const std::vector<Vec3> v = fe.nodes.velocity, w = fe.nodes.angularVelocity;
+    const Vec3 vb = fe.bodies[0].velocity;
+    fe.computeForces();
+    contact.compute(fe, dt);
+    fe.integrate(fe.time(), dt);
+    double kinetic = 0.5 * fe.bodies[0].mass * vb.dot(fe.bodies[0].velocity);
+    for (std::size_t i = 0; i < fe.nodes.size(); ++i)
+      if (fe.nodes.body[i] < 0)
+        kinetic += 0.5 * fe.nodes.mass[i] * v[i].dot(fe.nodes.velocity[i]) +
+                   0.5 * fe.nodes.rotaryInertia[i] * w[i].dot(fe.nodes.angularVelocity[i]);
+    const double e = kinetic + fe.energies().strain + contact.energy();
+    r.worstEnergy = std::max(r.worstEnergy, std::abs(e - e0) / e0);
+  }
+  r.momentum = momentumOf(fe);
+  r.blockVz = fe.bodies[0].velocity.z();
+  for (std::size_t i = 0; i < fe.nodes.size(); ++i) {
+    const Vec3 x = fe.nodes.position[i], v = fe.nodes.velocity[i];
+    r.state.insert(r.state.end(), {x.x(), x.y(), x.z(), v.x(), v.y(), v.z()});
+  }
+  return r;
+}
+}  // namespace
+
+TEST(BarContact, ABlockFallingOnAFreeBarKeepsMomentumAndEnergy) {
+  // Momentum to round-off; the energy within 0.1 % at every step (3e-5
+  // measured); the block slowed by more than 1 % (a rigid 0.088 kg bar
+  // would take it to 0.92 m/s; this one bends, and keeps vibrating).
+  const BlockOnBar r = dropBlockOnBar();
+  EXPECT_LT((r.momentum - r.momentum0).norm(), 1e-12 * 2.0);
+  EXPECT_LT(r.worstEnergy, 1e-3);
+  EXPECT_GT(r.blockVz, -0.99);
+}
+
+TEST(BarContact, SameBitsOnOneAndTwoThreads) {
+  test_support::expectSameBitsOnOneAndTwoThreads([](int threads) {
+    omp_set_num_threads(threads);
+    return dropBlockOnBar().state;
+  });
 }

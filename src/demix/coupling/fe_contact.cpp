@@ -6,42 +6,11 @@
 #include "demix/core/error.hpp"
 #include "demix/coupling/bond_links.hpp"
 #include "demix/geometry/cell_grid.hpp"
+#include "demix/geometry/primitives.hpp"
 
 namespace demix {
 
 namespace {
-// Closest point of triangle abc to p, as barycentric weights (Ericson,
-// Real-Time Collision Detection, 5.1.5).
-std::array<double, 3> closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return {1, 0, 0};
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return {0, 1, 0};
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    const double v = d1 / (d1 - d3);
-    return {1 - v, v, 0};
-  }
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return {0, 0, 1};
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    const double w = d2 / (d2 - d6);
-    return {1 - w, 0, w};
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    return {0, 1 - w, w};
-  }
-  const double denom = 1 / (va + vb + vc);
-  const double v = vb * denom, w = vc * denom;
-  return {1 - v - w, v, w};
-}
-
 struct Touch {
   double overlap = -1e300;
   Vec3 normal{Vec3::Zero()};  // from the FE feature to the DE centre
@@ -224,7 +193,7 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
         t.arm = f.radius * t.normal;
       } else {
         const Vec3 a = xn[f.nodes[0]], b = xn[f.nodes[1]], cc = xn[f.nodes[2]];
-        t.weight = closestOnTriangle(x, a, b, cc);
+        t.weight = closestWeightsOnTriangle(x, a, b, cc);
         const Vec3 q = t.weight[0] * a + t.weight[1] * b + t.weight[2] * cc;
         const Vec3 outward = (b - a).cross(cc - a).normalized();
         const Vec3 d = x - q;

@@ -14,7 +14,7 @@
 namespace demix {
 
 inline constexpr const char* kCheckpointFormat = "demix-checkpoint";
-inline constexpr int kCheckpointVersion = 2;  // 2: rolling resistance's moments
+inline constexpr int kCheckpointVersion = 3;  // 2: rolling resistance's moments; 3: FE-FE contact
 
 struct CheckpointInfo {
   std::string demixVersion;

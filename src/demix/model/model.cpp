@@ -8,6 +8,7 @@
 #include "demix/core/error.hpp"
 #include "demix/coupling/bond_links.hpp"
 #include "demix/coupling/fe_contact.hpp"
+#include "demix/fem/bar_contact.hpp"
 #include "demix/fem/fe_model.hpp"
 #include "demix/model/deterministic_sum.hpp"
 
@@ -43,6 +44,8 @@ void Model::attachFem(FeModel fe, const MicroMacroParams& m, double tanFriction)
   c.shearRatio = unit.shear / unit.normal;
   c.tanFriction = tanFriction;
   s_.feContact = std::make_unique<FeContact>(*s_.fe, p, std::move(c));
+  auto bars = std::make_unique<BarContact>(*s_.fe, tanFriction);
+  if (bars->present()) s_.barContact = std::move(bars);
 }
 
 void Model::attachBond(const std::vector<BondParams>& laws) {
@@ -274,6 +277,10 @@ Energies Model::energies() const {
     e.feKinetic = f.kinetic;
     e.feStrain = f.strain + s_.feContact->energy();
     e.feFriction = s_.feContact->frictionEnergy();
+    if (s_.barContact) {
+      e.feStrain += s_.barContact->energy();
+      e.feFriction += s_.barContact->frictionEnergy();
+    }
     e.fePlastic = f.plastic;
     if (s_.bond) e.bond = bondDissipation(*s_.bond);
     e.kinetic += f.kinetic;

@@ -26,7 +26,7 @@ struct Energies {
   double work = 0;     ///< done by the imposed zones, platens, FE drives and gravity since t = 0 [J]
   double fracture = 0; ///< dissipated by the links' softening and rupture since t = 0 [J]
   double friction = 0; ///< dissipated by sliding DE-DE contacts (broken links bearing included) [J]
-  double feFriction = 0;  ///< dissipated by sliding DE-FE contacts [J]
+  double feFriction = 0;  ///< dissipated by sliding DE-FE and FE-FE contacts [J]
   double bond = 0;        ///< dissipated by the steel-concrete bond links [J]
   double fePlastic = 0;   ///< dissipated by the bars' plasticity [J]
   double feKinetic = 0, feStrain = 0;  ///< parts of the above from the FE model [J]
@@ -101,6 +101,7 @@ class Model {
   FeModel* fem() { return s_.fe.get(); }
   const FeModel* fem() const { return s_.fe.get(); }
   const FeContact* feContact() const { return s_.feContact.get(); }
+  const BarContact* barContact() const { return s_.barContact.get(); }  ///< null: no bar can touch a surface
   const Vec3& gravity() const { return s_.gravity; }
   double time() const { return s_.clock.time; }
   double timeStep() const { return s_.clock.timeStep; }

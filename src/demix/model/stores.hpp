@@ -17,6 +17,7 @@ namespace demix {
 
 class FeModel;
 class FeContact;
+class BarContact;
 struct BondLinks;
 
 /// Simulated time and steps.
@@ -34,6 +35,7 @@ struct Stores {
   std::vector<Platen> platens;
   std::unique_ptr<FeModel> fe;          ///< steel and other FE parts
   std::unique_ptr<FeContact> feContact; ///< between the DEs and the FE parts
+  std::unique_ptr<BarContact> barContact; ///< between the FE bars and the other FE parts
   std::unique_ptr<BondLinks> bond;      ///< steel-concrete bond between the DEs and the FE bars
   Vec3 gravity{Vec3::Zero()};           ///< on the DEs [m/s^2] (the FE model has its own)
   Clock clock;

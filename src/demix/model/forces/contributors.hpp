@@ -17,6 +17,7 @@ extern const ForceContributor kContacts;       // contacts.cpp
 extern const ForceContributor kPlatens;        // platens.cpp
 extern const ForceContributor kFeInternal;     // fe_internal.cpp
 extern const ForceContributor kFeContact;      // fe_contact.cpp
+extern const ForceContributor kBarContact;     // bar_contact.cpp
 extern const ForceContributor kBond;          // bond.cpp
 extern const ForceContributor kGravity;        // gravity.cpp
 

@@ -11,6 +11,7 @@ const ForceContributor* const kTable[] = {
     &forces::kPlatens,        // rigid loading plates
     &forces::kFeInternal,     // FE bars, solids, rigid bodies: internal forces and gravity on the nodes
     &forces::kFeContact,      // DE-FE unilateral contact
+    &forces::kBarContact,     // FE-FE: bars against solids and rigid bodies
     &forces::kBond,           // steel-concrete bond links, seed Eqs. (6)-(7)
     &forces::kGravity,        // on the DEs
 };
