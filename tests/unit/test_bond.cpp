@@ -267,6 +267,42 @@ TEST(BondLinks, ASlipAlongTheBarGivesTheBondStressOfTheLaw) {
   EXPECT_NEAR(b.forceOnDe[0].y(), 0.0, 1e-9);
 }
 
+TEST(BondLinks, ALinkBrokenInTensionKeepsItsShearUntilItsDeLeaves) {
+  // The DE slides 0.5 mm along the bar (a bond stress tau(0.5 mm)), then
+  // is pulled away 1 um, past F_t = 3 MPa A over K_N = 1e13 Pa/m (0.3 um):
+  // the normal spring breaks, the shear spring stays (the seed's two
+  // independent laws). Moved beyond D_int = 3 x 6 mm of the axis, the DE
+  // has left the bar: no force is left, even as it slides on, and what the
+  // shear spring held is dissipated (the work done, nothing stored).
+  BarAndSpheres s({Vec3(0, 0, 0), Vec3(0.1, 0, 0)}, {Vec3(0.0498, 0.008, 0)});
+  const BondParams q = bondParams();
+  BondLinks b = createBondLinks(s.fe, s.p, q);
+  ASSERT_EQ(b.size(), 1u);
+  for (int step = 1; step <= 50; ++step) {
+    s.p.position[0].x() = 0.0498 + step * 1e-5;
+    computeBondForces(b, s.p, s.fe);
+  }
+  const double fs = q.envelope(0.5e-3) * b.area[0];
+  s.p.position[0].y() += 1e-6;
+  computeBondForces(b, s.p, s.fe);
+  EXPECT_TRUE(b.normal[0].broken);
+  EXPECT_NEAR(b.forceOnDe[0].x(), -fs, 1e-6 * fs);
+  const double held = 0.5 * fs * fs / (q.slipStiffness * b.area[0]);
+  EXPECT_NEAR(bondEnergy(b), held, 1e-6 * held);
+  const double workBefore = bondDissipation(b) + bondEnergy(b);
+  s.p.position[0].y() = 0.0181;  // D_int = 18 mm
+  computeBondForces(b, s.p, s.fe);
+  EXPECT_EQ(b.forceOnDe[0], Vec3::Zero());
+  EXPECT_EQ(bondEnergy(b), 0.0);
+  for (int step = 51; step <= 60; ++step) {
+    s.p.position[0] = Vec3(0.0498 + step * 1e-5, step % 2 ? 0.01 : 0.02, 0);  // back within D_int too: gone for good
+    computeBondForces(b, s.p, s.fe);
+    EXPECT_EQ(b.forceOnDe[0], Vec3::Zero());
+    EXPECT_EQ(b.nodeForce[0][0], Vec3::Zero());
+  }
+  EXPECT_NEAR(bondDissipation(b), workBefore, 1e-9 * workBefore);
+}
+
 namespace {
 // A 0.1 m bar through a block of DEs 8 mm apart, its ends pulled apart:
 // the bond is the only thing holding the bar to the concrete.

@@ -74,6 +74,7 @@ void BondLinks::archive(StateArchive& a) {
     if (offset.size() != size() || broken.size() != size()) a.fail("broken", "one entry per link expected");
     for (std::size_t k = 0; k < normal.size(); ++k) normal[k] = {offset[k], broken[k] != 0};
   }
+  a.array("released", released);
   a.array("force_on_de", forceOnDe);
   a.array("node_force", nodeForce);
   a.array("slip", slipNow);
@@ -194,6 +195,7 @@ BondLinks createBondLinks(const FeModel& fe, const Particles& p, const std::vect
   }
   b.slip.assign(n, {});
   b.normal.assign(n, {});
+  b.released.assign(n, 0);
   b.forceOnDe.assign(n, Vec3::Zero());
   b.nodeForce.assign(n, {Vec3::Zero(), Vec3::Zero()});
   b.slipNow.assign(n, 0.0);
@@ -213,6 +215,11 @@ void computeBondForces(BondLinks& b, const Particles& p, FeModel& fe) {
   const auto n = std::ptrdiff_t(b.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
+    if (b.released[k]) {  // gone for good (below)
+      b.forceOnDe[k].setZero();
+      b.nodeForce[k] = {Vec3::Zero(), Vec3::Zero()};
+      continue;
+    }
     const FePart& bar = fe.parts[b.part[k]];
     const BondParams& q = b.laws[std::size_t(b.lawOfPart[b.part[k]])];
     const Vec3& c = p.position[b.de[k]];
@@ -234,7 +241,18 @@ void computeBondForces(BondLinks& b, const Particles& p, FeModel& fe) {
     const double tauOld = b.slip[k].stress, fnOld = b.normalForce[k];
     const double fn = bondNormalForce(q.normalStiffness * A, q.tensileStrength * A, q.compressiveStrength * A,
                                       dist - b.restDistance[k], b.normal[k]);
-    const double fs = -bondSlipStress(q.envelope, q.slipStiffness, u, b.slip[k]) * A;  // on the DE, along t
+    // Broken in tension, a link keeps its shear spring while its DE stays
+    // within D_int of the axis (the seed keeps the two laws independent,
+    // and the pull-outs' bond depends on it). A DE beyond D_int has left the
+    // bar: the link goes for good, what its shear spring held is
+    // dissipated, and the DE-FE contact takes over. Kept, it tied DEs
+    // flung half a metre away in the beam's impact to the bar.
+    if (b.normal[k].broken && dist > q.interactionFactor * bar.radius) {
+      b.released[k] = 1;
+      b.slip[k].stress = 0;
+    }
+    const double fs =  // on the DE, along t
+        b.released[k] ? 0.0 : -bondSlipStress(q.envelope, q.slipStiffness, u, b.slip[k]) * A;
     const Vec3 onDe = -fn * nrm + fs * t;
     // The bar takes -onDe at P_N by the lever rule, and the pair R_n = -R_m
     // = (h F_S / L) n that balances the moment of F_S about the axis.

@@ -21,6 +21,7 @@
 // a bar's links together stand for its whole bonded surface, and a large DE
 // (which covers more of it) carries more.
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -61,6 +62,7 @@ struct BondLinks {
   std::vector<double> area;            ///< bar surface it stands for [m^2]
   std::vector<BondSlipState> slip;
   std::vector<BondNormalState> normal;
+  std::vector<std::uint8_t> released;  ///< gone for good: broken in tension, its DE beyond D_int
   // Results of the last update, per link.
   std::vector<Vec3> forceOnDe;                 ///< [N]
   std::vector<std::array<Vec3, 2>> nodeForce;  ///< on the nodes of `element` [N]
