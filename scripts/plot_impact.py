@@ -84,6 +84,10 @@ def main():
         print(f"dissipated: fracture of the links {fracture[-1]:.0f} J, DE-DE friction {friction[-1]:.0f} J, "
               f"DE-FE friction {fe_friction[-1]:.0f} J, steel plasticity {plastic[-1]:.0f} J, bond {bond[-1]:.0f} J; "
               f"not accounted for {rest:.0f} J ({rest / (e0 + work[-1]) * 100:.1f} % of what was brought)")
+        share = [(dissipated[k] - fracture[k] - friction[k] - fe_friction[k] - plastic[k] - bond[k]) / (e0 + work[k])
+                 for k in range(len(t))]
+        worst = max(range(len(t)), key=lambda k: abs(share[k]))
+        print(f"largest share not accounted for over the run: {share[worst] * 100:+.1f} % at {t[worst] * 1e3:.1f} ms")
 
     fig, ax = plt.subplots(3, 1, figsize=(7, 9), sharex=True)
     ms = [x * 1e3 for x in t]

@@ -55,9 +55,11 @@ BarContact::Touch BarContact::deepest(const FeModel& fe, const Pair& pr, const V
   Touch best;
   for (std::size_t f = 0; f < s.faces.size(); ++f) {
     const Vec3 a = xn[s.faces[f][0]], b = xn[s.faces[f][1]], c = xn[s.faces[f][2]];
+    if (((x.array() + r) < a.array().min(b.array()).min(c.array())).any() ||
+        ((x.array() - r) > a.array().max(b.array()).max(c.array())).any())
+      continue;  // the face's box is out of reach: most are, and this costs less than its normal
     const Vec3 outward = (b - a).cross(c - a).normalized();
-    // One-sided (a face acts on a node in front of it), and no closer than
-    // its plane: most faces are out of reach on this test alone.
+    // One-sided (a face acts on a node in front of it), and no closer than its plane.
     const double height = (x - a).dot(outward);
     if (height <= 1e-12 * r || height >= r) continue;
     const std::array<double, 3> w = closestWeightsOnTriangle(x, a, b, c);
