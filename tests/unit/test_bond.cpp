@@ -451,6 +451,7 @@ TEST(BondVtu, LinksAreLinesFromTheDeToTheBarWithTheirState) {
   b.slipNow = {1e-4, -2e-4};
   b.slip[1].stress = -4e6, b.slip[1].maxSlip = 2e-4;
   b.normal[0].broken = true;
+  b.released[0] = 1;
   const auto file = std::filesystem::temp_directory_path() / "demix_bond_links.vtu";
   writeBondVtu(s.p, s.fe, b, file.string());
   vtkNew<vtkXMLUnstructuredGridReader> r;
@@ -464,12 +465,14 @@ TEST(BondVtu, LinksAreLinesFromTheDeToTheBarWithTheirState) {
   EXPECT_NEAR(p[0], 0.005, 1e-12);
   EXPECT_NEAR(p[1], 0.0, 1e-12);
   for (const char* name : {"bar", "opening", "slip", "normal_force", "tangential_force", "bond_stress", "max_slip",
-                           "normal_broken"})
+                           "normal_broken", "released"})
     ASSERT_NE(g->GetCellData()->GetArray(name), nullptr) << name;
   EXPECT_DOUBLE_EQ(g->GetCellData()->GetArray("slip")->GetTuple1(1), -2e-4);
   EXPECT_DOUBLE_EQ(g->GetCellData()->GetArray("bond_stress")->GetTuple1(1), -4e6);
   EXPECT_DOUBLE_EQ(g->GetCellData()->GetArray("tangential_force")->GetTuple1(1), -4e6 * b.area[1]);
   EXPECT_EQ(g->GetCellData()->GetArray("normal_broken")->GetTuple1(0), 1);
+  EXPECT_EQ(g->GetCellData()->GetArray("released")->GetTuple1(0), 1);
+  EXPECT_EQ(g->GetCellData()->GetArray("released")->GetTuple1(1), 0);
   EXPECT_NEAR(g->GetCellData()->GetArray("opening")->GetTuple1(0), 0.0, 1e-15);
   std::filesystem::remove(file);
 }

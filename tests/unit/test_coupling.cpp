@@ -5,11 +5,14 @@
 #include <omp.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include "demix/coupling/fe_contact.hpp"
 #include "demix/coupling/fe_setup.hpp"
+#include "demix/fem/bar_contact.hpp"
 #include "demix/fem/fe_model.hpp"
+#include "demix/io/checkpoint.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
 #include "demix/model/model.hpp"
 #include "support.hpp"
@@ -232,4 +235,53 @@ TEST(FeContact, SameBitsOnOneAndTwoThreads) {
     return out;
   };
   test_support::expectSameBitsOnOneAndTwoThreads(runWith);
+}
+
+namespace {
+// A rigid steel block falling at 1 m/s onto a free 12 mm bar (FE-FE
+// contact), and one DE far from both, in one Model.
+Model blockOnBarModel() {
+  static const TetMesh block = box(Vec3(0.025, -0.02, 0.006 + 2e-6), Vec3(0.05, 0.04, 0.02), 0.01);
+  Assembly a;
+  a.add(Vec3(0.05, 0.2, 0), kRadius, 1);
+  Particles p = Particles::fromAssembly(a, 2400);
+  CohesiveLinks l = createLinks(p, 1.2, concrete());
+  Model m(std::move(p), std::move(l), {});
+  FeModel fe;
+  const int mat = fe.addMaterial(steel(), "test");
+  fe.addBar("bar", {Vec3(0, 0, 0), Vec3(0.1, 0, 0)}, 0.012, 0.01, mat);
+  fe.addSolid("block", block, mat, true);
+  fe.setVelocity(fe.parts[1], Vec3(0, 0, -1));
+  m.attachFem(std::move(fe), concrete(), std::tan(0.3));
+  m.decideTimeStep(0, 0.5);
+  return m;
+}
+}  // namespace
+
+TEST(BarContact, InAModelItCountsInTheEnergiesAndRestartsBitForBit) {
+  // Checkpointed while the block presses on the bar, the run goes on the
+  // same bit for bit from the file; and the penalty's energy is in the
+  // Model's balance: kinetic + elastic within 2 % of what the block
+  // brought, where the penalty holds 11 % of it.
+  const auto dir = std::filesystem::temp_directory_path() / "demix_bar_contact_checkpoint";
+  std::filesystem::create_directories(dir);
+  auto archive = [](Model& m) { return [&m](StateArchive& a) { ArchiveGroup g(a, "model"); m.archive(a); }; };
+  Model a = blockOnBarModel();
+  ASSERT_NE(a.barContact(), nullptr);
+  const double brought = total(a.energies());
+  long steps = 0;
+  while (a.barContact()->active() == 0 && steps < 1000) a.run(1), ++steps;
+  a.run(5);
+  ASSERT_GT(a.barContact()->active(), 0u);
+  const Energies during = a.energies();
+  EXPECT_GT(a.barContact()->energy(), 0.05 * brought);   // 11 % of it then
+  EXPECT_NEAR(total(during), brought, 0.02 * brought);    // 0.9 % off: kinetic at t - dt/2
+  writeCheckpoint(dir / "bars.h5", {"test", "bars", "", "", a.steps(), a.time()}, archive(a));
+  a.run(300);
+  Model b = blockOnBarModel();
+  readCheckpoint(dir / "bars.h5", archive(b));
+  b.run(300);
+  EXPECT_EQ(a.fem()->nodes.position, b.fem()->nodes.position);
+  EXPECT_EQ(a.fem()->nodes.velocity, b.fem()->nodes.velocity);
+  std::filesystem::remove_all(dir);
 }

@@ -203,6 +203,7 @@ void writeBondVtu(const Particles& p, const FeModel& fe, const BondLinks& b, con
   auto stress = namedArray<vtkDoubleArray>("bond_stress", n);
   auto maxSlip = namedArray<vtkDoubleArray>("max_slip", n);
   auto broken = namedArray<vtkIntArray>("normal_broken", n);
+  auto released = namedArray<vtkIntArray>("released", n);
   vtkNew<vtkCellArray> cells;
   for (std::size_t k = 0; k < n; ++k) {
     const auto& e = fe.beams.nodes[b.element[k]];
@@ -222,11 +223,13 @@ void writeBondVtu(const Particles& p, const FeModel& fe, const BondLinks& b, con
     stress->SetValue(id, b.slip[k].stress);
     maxSlip->SetValue(id, b.slip[k].maxSlip);
     broken->SetValue(id, b.normal[k].broken);
+    released->SetValue(id, b.released[k]);
   }
   vtkNew<vtkUnstructuredGrid> g;
   g->SetPoints(pts);
   g->SetCells(VTK_LINE, cells);
-  for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{bar, opening, slip, normal, tangential, stress, maxSlip, broken})
+  for (vtkDataArray* a :
+       std::initializer_list<vtkDataArray*>{bar, opening, slip, normal, tangential, stress, maxSlip, broken, released})
     g->GetCellData()->AddArray(a);
   write(g, path);
 }
