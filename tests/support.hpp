@@ -29,6 +29,15 @@ inline Model withStep(Model m, double dt) {
   return m;
 }
 
+/// What a checkpoint of `m` holds (its group "model"), for writeCheckpoint
+/// and readCheckpoint.
+inline std::function<void(StateArchive&)> modelArchive(Model& m) {
+  return [&m](StateArchive& a) {
+    ArchiveGroup g(a, "model");
+    m.archive(a);
+  };
+}
+
 /// `run(threads)` on one thread and on two, and the numbers each gives
 /// back: they must be the same bit for bit (the OpenMP rule of DESIGN.md).
 inline void expectSameBitsOnOneAndTwoThreads(const std::function<std::vector<double>(int)>& run) {

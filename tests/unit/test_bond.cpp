@@ -331,15 +331,15 @@ Model bondedBlock() {
 TEST(BondLinks, InAModelTheyPullTheConcreteAndRestartBitForBit) {
   const auto dir = std::filesystem::temp_directory_path() / "demix_bond_checkpoint";
   std::filesystem::create_directories(dir);
-  auto archive = [](Model& m) { return [&m](StateArchive& a) { ArchiveGroup g(a, "model"); m.archive(a); }; };
+  using test_support::modelArchive;
   auto runWith = [&](int threads) {
     omp_set_num_threads(threads);
     Model a = bondedBlock();
     a.run(400);
-    writeCheckpoint(dir / "bond.h5", {"test", "bond", "", "", a.steps(), a.time()}, archive(a));
+    writeCheckpoint(dir / "bond.h5", {"test", "bond", "", "", a.steps(), a.time()}, modelArchive(a));
     a.run(400);
     Model b = bondedBlock();
-    readCheckpoint(dir / "bond.h5", archive(b));
+    readCheckpoint(dir / "bond.h5", modelArchive(b));
     b.run(400);
     EXPECT_EQ(a.particles().position, b.particles().position);
     EXPECT_EQ(a.fem()->nodes.position, b.fem()->nodes.position);

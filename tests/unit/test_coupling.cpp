@@ -265,7 +265,7 @@ TEST(BarContact, InAModelItCountsInTheEnergiesAndRestartsBitForBit) {
   // brought, where the penalty holds 11 % of it.
   const auto dir = std::filesystem::temp_directory_path() / "demix_bar_contact_checkpoint";
   std::filesystem::create_directories(dir);
-  auto archive = [](Model& m) { return [&m](StateArchive& a) { ArchiveGroup g(a, "model"); m.archive(a); }; };
+  using test_support::modelArchive;
   Model a = blockOnBarModel();
   ASSERT_NE(a.barContact(), nullptr);
   const double brought = total(a.energies());
@@ -276,10 +276,10 @@ TEST(BarContact, InAModelItCountsInTheEnergiesAndRestartsBitForBit) {
   const Energies during = a.energies();
   EXPECT_GT(a.barContact()->energy(), 0.05 * brought);   // 11 % of it then
   EXPECT_NEAR(total(during), brought, 0.02 * brought);    // 0.9 % off: kinetic at t - dt/2
-  writeCheckpoint(dir / "bars.h5", {"test", "bars", "", "", a.steps(), a.time()}, archive(a));
+  writeCheckpoint(dir / "bars.h5", {"test", "bars", "", "", a.steps(), a.time()}, modelArchive(a));
   a.run(300);
   Model b = blockOnBarModel();
-  readCheckpoint(dir / "bars.h5", archive(b));
+  readCheckpoint(dir / "bars.h5", modelArchive(b));
   b.run(300);
   EXPECT_EQ(a.fem()->nodes.position, b.fem()->nodes.position);
   EXPECT_EQ(a.fem()->nodes.velocity, b.fem()->nodes.velocity);

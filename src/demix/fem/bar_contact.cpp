@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "demix/geometry/primitives.hpp"
 
@@ -147,16 +148,10 @@ double BarContact::energy() const {
   return e;
 }
 
-double BarContact::frictionEnergy() const {
-  double e = 0;
-  for (double w : slid_) e += w;
-  return e;
-}
+double BarContact::frictionEnergy() const { return std::accumulate(slid_.begin(), slid_.end(), 0.0); }
 
 double BarContact::maxOverlap() const {
-  double m = 0;
-  for (double o : overlap_) m = std::max(m, o);
-  return m;
+  return overlap_.empty() ? 0.0 : std::max(0.0, *std::max_element(overlap_.begin(), overlap_.end()));
 }
 
 void BarContact::archive(StateArchive& a) {
