@@ -150,10 +150,6 @@ double BarContact::energy() const {
 
 double BarContact::frictionEnergy() const { return std::accumulate(slid_.begin(), slid_.end(), 0.0); }
 
-double BarContact::maxOverlap() const {
-  return overlap_.empty() ? 0.0 : std::max(0.0, *std::max_element(overlap_.begin(), overlap_.end()));
-}
-
 void BarContact::archive(StateArchive& a) {
   a.expectSize("pairs", pairs_.size());
   a.array("shear", shear_);

@@ -41,7 +41,6 @@ class BarContact {
   std::size_t active() const;
   double energy() const;          ///< stored in the penalty springs [J]
   double frictionEnergy() const;  ///< dissipated by sliding since the start [J]
-  double maxOverlap() const;      ///< of the acting pairs [m]
   double stiffness(std::size_t pair) const { return pairs_[pair].stiffness; }  ///< normal, before the cap [N/m]
   void archive(StateArchive& a);
 
