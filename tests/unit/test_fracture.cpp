@@ -366,6 +366,59 @@ TEST(Contact, HeadOnCollisionGivesBackItsEnergy) {
   }
 }
 
+TEST(ContactDamping, TheDampingRatioGivesTheRestitutionAsked) {
+  EXPECT_EQ(contactDampingRatio(1.0), 0.0);
+  EXPECT_EQ(clippedRestitution(0.0), 1.0);
+  for (double e : {0.2, 0.5, 0.9}) EXPECT_NEAR(clippedRestitution(contactDampingRatio(e)), e, 1e-12);
+  // Light damping: t_c -> pi / omega_0, e -> exp(-pi zeta).
+  EXPECT_NEAR(clippedRestitution(1e-4), std::exp(-std::numbers::pi * 1e-4), 1e-7);
+  // zeta = 1 / 2: omega = sqrt(3) / 2, omega t_c = pi - atan2(sqrt(3) / 2, 1 / 2) = 2 pi / 3, so
+  // e = exp(-2 pi / (3 sqrt(3))) |cos(2 pi / 3) - sin(2 pi / 3) / sqrt(3)| = exp(-2 pi / (3 sqrt(3))).
+  EXPECT_NEAR(clippedRestitution(0.5), std::exp(-2 * std::numbers::pi / (3 * std::sqrt(3.0))), 1e-14);
+  EXPECT_NEAR(minContactRestitution(), 0.137, 1e-3) << "zeta = 0.99";
+}
+
+TEST(ContactDamping, AHeadOnCollisionReboundsWithTheRestitutionAndCountsWhatItLost) {
+  // Two 1 mm DEs meet at 0.1 m/s each, as a new contact (never linked, 0.1
+  // um apart) and as a broken link that bears from D_init. The step is
+  // 0.002 sqrt(m / K_N): about 1,100 steps in the contact. The dashpot's
+  // work is counted with the velocities at t - dt/2, an O(dt) error on it.
+  for (bool bearingLink : {false, true}) {
+    for (double e : {0.3, 0.7}) {
+      Assembly a;
+      a.add(Vec3(0, 0, 0), 1e-3, 1);
+      a.add(Vec3(bearingLink ? 2.1e-3 : 2.0001e-3, 0, 0), 1e-3, 1);
+      Particles p = Particles::fromAssembly(a, 2400);
+      const double mass = p.mass[0];
+      const MicroMacroParams m{30e9, 0.2, 3.8, 2.8, 2.8};
+      CohesiveLinks l = createLinks(p, bearingLink ? 1.1 : 1.0, m);
+      ASSERT_EQ(l.size(), bearingLink ? 1u : 0u);
+      const double zeta = contactDampingRatio(e);
+      enableFracture(l, p, {3e6, 6e6, 0.26, 5}, {}, 0.26, {}, zeta);
+      if (bearingLink) {  // broken, and 0.1 nm inside D_init: it bears
+        l.fracture.broken.assign(l.size(), kBrokenInShear);
+        l.fracture.bearing.assign(l.size(), 1);
+        p.position[1].x() -= 1e-10;
+      }
+      p.velocity[0] = Vec3(0.1, 0, 0);
+      p.velocity[1] = Vec3(-0.1, 0, 0);
+      const double kn = linkStiffness(m, 1e-3, 1e-3, bearingLink ? 2.1e-3 : 2e-3).normal;
+      Model s = withStep(Model(std::move(p), std::move(l), {}), 0.002 * std::sqrt(mass / kn));
+      s.enableContacts({m, std::tan(0.26), 2e-4, {}, zeta});
+      const double e0 = s.energies().kinetic;
+      for (int k = 0; k < 3000; ++k) s.step();
+      const auto& v = s.particles().velocity;
+      ASSERT_LT(v[0].x(), 0) << "they met and parted";
+      ASSERT_GT((s.particles().position[1] - s.particles().position[0]).norm(), bearingLink ? 2.1e-3 : 2e-3);
+      EXPECT_NEAR(-v[0].x() / 0.1, e, 0.005) << "bearing link " << bearingLink;
+      EXPECT_NEAR(v[0].x() + v[1].x(), 0.0, 1e-15) << "momentum";
+      const auto en = s.energies();
+      EXPECT_NEAR(en.kinetic, e * e * e0, 0.01 * e0);
+      EXPECT_NEAR(en.kinetic + en.friction, e0, 0.002 * e0) << "what the dashpot took is counted";
+    }
+  }
+}
+
 TEST(Contact, CoulombCapsTheShearForce) {
   LinkState st{1e8, 2e7, 2e-3, Vec3::Zero()};
   const Vec3 xi(0, 0, 0), xj(1.99e-3, 0, 0);  // overlap 10 um: F_n = -1000 N
@@ -461,7 +514,8 @@ TEST(Rolling, ResistsTheRollingOfTwoSpheresThatCollide) {
 
 TEST(Rolling, SameBitsOnOneAndTwoThreads) {
   // A 4 x 4 x 4 heap of pressed spheres, every link broken, shaken and spun:
-  // the contacts roll against each other and the run is the same bit for bit.
+  // the contacts roll against each other, damped (e = 0.5), and the run is
+  // the same bit for bit.
   auto runWith = [](int threads) {
     omp_set_num_threads(threads);
     Assembly a;
@@ -472,7 +526,8 @@ TEST(Rolling, SameBitsOnOneAndTwoThreads) {
     const MicroMacroParams m{30e9, 0.2, 3.8, 2.8, 2.8};
     CohesiveLinks l = createLinks(p, 1.0, m);
     const RollingParams rolling{1.0, 0.3};
-    enableFracture(l, p, {3e6, 6e6, 0.26, 5}, {}, 0.26, rolling);
+    const double zeta = contactDampingRatio(0.5);
+    enableFracture(l, p, {3e6, 6e6, 0.26, 5}, {}, 0.26, rolling, zeta);
     l.fracture.broken.assign(l.size(), 1);
     std::mt19937 rng(3);
     std::normal_distribution<double> g(0, 0.05);
@@ -482,7 +537,7 @@ TEST(Rolling, SameBitsOnOneAndTwoThreads) {
     }
     const double dt = 0.5 * criticalTimeStep(p, l).critical;
     Model s = withStep(Model(std::move(p), std::move(l), {}), dt);
-    s.enableContacts({m, std::tan(0.26), 2e-4, rolling});
+    s.enableContacts({m, std::tan(0.26), 2e-4, rolling, zeta});
     s.run(2000);
     std::vector<double> out;
     for (const Vec3& x : s.particles().position) out.insert(out.end(), x.data(), x.data() + 3);

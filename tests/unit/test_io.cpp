@@ -178,6 +178,14 @@ TEST(Scenario, MistakesNameFileLineAndKey) {
       {"[material]\ntensile_strength = 3e6\ncohesion = 6e6\nfriction_angle = 15\ncontact_friction_angle = 15\n"
        "softening = 5\nrolling_stiffness = 0\nrolling_friction = 0.3\n",
        ":7: key 'material.rolling_stiffness': expected a value in (0, inf]"},
+      {"[material]\ncontact_restitution = 0.5\n",
+       ":2: key 'material.contact_restitution': the contact damping acts between DEs that touch without a link"},
+      {"[material]\ntensile_strength = 3e6\ncohesion = 6e6\nfriction_angle = 15\ncontact_friction_angle = 15\n"
+       "softening = 5\ncontact_restitution = 0.1\n",
+       ":7: key 'material.contact_restitution': expected at least 0.138: a dashpot that never pulls"},
+      {"[material]\ntensile_strength = 3e6\ncohesion = 6e6\nfriction_angle = 15\ncontact_friction_angle = 15\n"
+       "softening = 5\ncontact_restitution = 1.5\n",
+       ":7: key 'material.contact_restitution': expected a value in [0, 1], got 1.5"},
   };
   for (const auto& c : cases) {
     auto p = writeScenario("bad.toml", c.text);

@@ -49,7 +49,7 @@ std::size_t LinkFracture::n_broken(LinkBreak how) const {
 }
 
 void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& c, const StrainRateLaw& rate,
-                    double contactFriction, const RollingParams& rolling) {
+                    double contactFriction, const RollingParams& rolling, double contactDampingRatio) {
   validate(c);
   validate(rate);
   validate(rolling);
@@ -57,6 +57,7 @@ void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& 
   LinkFracture& f = l.fracture;
   f.tanFriction = std::tan(c.frictionAngle);
   f.tanContactFriction = std::tan(contactFriction);
+  f.contactDampingRatio = contactDampingRatio;
   f.softening = c.softening;
   const std::size_t n = l.size();
   f.tensileForce.resize(n);

@@ -28,6 +28,7 @@ enum class LinkLaw : std::uint8_t {
 struct LinkFracture {
   double tanFriction = 0;            ///< tan(Phi_i) [-]
   double tanContactFriction = 0;     ///< tan(Phi_c): a broken link that bears slides at this [-]
+  double contactDampingRatio = 0;    ///< zeta of its normal dashpot (dem/laws/contact_damping.hpp); 0: none
   double softening = 0;              ///< xi [-]
   std::vector<double> tensileForce;  ///< S_int T per link [N]
   std::vector<double> cohesionForce; ///< S_int C0 per link [N]
@@ -73,8 +74,10 @@ CohesiveLinks createLinks(const Particles& p, double range, const MicroMacroPara
 
 /// Switch the links to the concrete law (Eqs. (2)-(5)) with these strengths;
 /// a broken link that bears slides at tan(contactFriction) (Phi_c, rad)
-/// and resists rolling as `rolling` says (dem/laws/rolling.hpp).
+/// and resists rolling as `rolling` says (dem/laws/rolling.hpp), with a
+/// normal dashpot of damping ratio `contactDampingRatio` (0: none).
 void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& strength,
-                    const StrainRateLaw& rate = {}, double contactFriction = 0, const RollingParams& rolling = {});
+                    const StrainRateLaw& rate = {}, double contactFriction = 0, const RollingParams& rolling = {},
+                    double contactDampingRatio = 0);
 
 }  // namespace demix

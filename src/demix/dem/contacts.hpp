@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "demix/dem/cohesive_links.hpp"
+#include "demix/dem/laws/contact_damping.hpp"
 
 namespace demix {
 
@@ -16,6 +17,7 @@ struct ContactParams {
   double tanFriction = 0;      ///< tan(Phi_c) [-]
   double skin = 0;             ///< Verlet margin [m]
   RollingParams rolling;       ///< off unless given (dem/laws/rolling.hpp)
+  double dampingRatio = 0;     ///< zeta of the normal dashpot (dem/laws/contact_damping.hpp); 0: none
 };
 
 struct Contacts {
@@ -54,9 +56,14 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
 /// the mean of the step's two ends (as for the links' normal springs):
 /// (|F_before| + limit) (|F_trial| - limit) / (2 K_S), the limit times the
 /// slip when sliding steadily, more when the limit falls.
+/// With a damping ratio zeta > 0 (and the pair's reduced mass), a normal
+/// dashpot acts beside the spring (dem/laws/contact_damping.hpp): it is in
+/// `forceOnI`, not in `normalForce`, which stays the spring's (what the
+/// energy, the Coulomb and rolling caps and "touching" read). Its work
+/// over the step, F_d v_n dt >= 0, is added to `slid`.
 inline LinkForces contactForce(LinkState& s, double shareI, double tanFriction, const Vec3& xi, const Vec3& xj,
                                const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj, double dt,
-                               double& slid) {
+                               double& slid, double dampingRatio = 0, double reducedMass = 0) {
   const double d = (xj - xi).norm();
   const double overlap = s.restLength - d;
   if (overlap <= 0) {
@@ -73,7 +80,17 @@ inline LinkForces contactForce(LinkState& s, double shareI, double tanFriction, 
     if (s.ks > 0) slid += 0.5 * (before + limit) * (fs - limit) / s.ks;
     s.shearForce *= limit / fs;
   }
-  return linkForces(g, fn, s.shearForce);
+  LinkForces out = linkForces(g, fn, s.shearForce);
+  if (dampingRatio > 0) {
+    const double vn = (vj - vi).dot(g.normal);
+    const double fd = dashpotForce(dampingRatio, reducedMass, s.kn, fn, vn);
+    out.forceOnI += fd * g.normal;
+    slid += fd * vn * dt;
+  }
+  return out;
 }
+
+/// m_I m_J / (m_I + m_J) [kg].
+inline double reducedMass(double mi, double mj) { return mi * mj / (mi + mj); }
 
 }  // namespace demix

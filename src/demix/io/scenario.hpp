@@ -39,6 +39,7 @@ struct MaterialSection {
   std::optional<double> softening;             ///< xi [-]
   StrainRateLaw strainRate;                    ///< strain_rate_*: off unless all four are given
   RollingParams rolling;                       ///< rolling_stiffness, rolling_friction: off unless both are given
+  double contactRestitution = 1;               ///< e of the contacts' normal dashpot [-]; 1: none
 };
 
 struct DemSection {

@@ -140,6 +140,7 @@ DemControls demControls(const Scenario& s) {
     c.contactFrictionAngle = *m.contactFrictionAngle;
     c.strainRate = m.strainRate;
     c.rolling = m.rolling;
+    c.contactRestitution = m.contactRestitution;
     try {
       validate(*c.fracture);
     } catch (const InputError& e) {

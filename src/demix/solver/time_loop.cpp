@@ -37,10 +37,13 @@ DemSetup prepareDem(const Assembly& sample, const MicroMacroParams& material, co
   if (c.fracture) {
     if (!(c.contactFrictionAngle >= 0 && c.contactFrictionAngle < 1.5707963267948966))
       throw InputError("material.contact_friction_angle must lie in [0, 90) deg");
-    enableFracture(l, p, *c.fracture, c.strainRate, c.contactFrictionAngle, c.rolling);
+    if (!(c.contactRestitution >= minContactRestitution() && c.contactRestitution <= 1))
+      throw InputError("material.contact_restitution must lie in [" + std::to_string(minContactRestitution()) + ", 1]");
+    const double zeta = contactDampingRatio(c.contactRestitution);
+    enableFracture(l, p, *c.fracture, c.strainRate, c.contactFrictionAngle, c.rolling, zeta);
     double rmin = 1e300;
     for (double r : p.radius) rmin = std::min(rmin, r);
-    contacts = ContactParams{material, std::tan(c.contactFrictionAngle), 0.2 * rmin, c.rolling};
+    contacts = ContactParams{material, std::tan(c.contactFrictionAngle), 0.2 * rmin, c.rolling, zeta};
   }
   return {std::move(p), std::move(l), crit, contacts};
 }

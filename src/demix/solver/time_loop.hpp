@@ -49,6 +49,7 @@ struct DemControls {
   double contactFrictionAngle = 0;         ///< Phi_c [rad], with fracture
   StrainRateLaw strainRate;                ///< with fracture; off by default
   RollingParams rolling;                   ///< of broken links and contacts; off by default
+  double contactRestitution = 1;           ///< of their normal dashpot (dem/laws/contact_damping.hpp); 1: none
 };
 
 /// Spheres at rest and their links; the Model decides the time step once

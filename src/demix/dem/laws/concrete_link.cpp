@@ -56,7 +56,9 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
   const Vec3* v = p.velocity.data();
   const Vec3* w = p.angularVelocity.data();
   LinkFracture& f = l.fracture;
+  const double* m = p.mass.data();
   const double xi = f.softening, tanPhi = f.tanFriction, tanContact = f.tanContactFriction;
+  const double zeta = f.contactDampingRatio;
   const bool rolling = !f.rollingMoment.empty();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
@@ -64,7 +66,7 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
     if (f.broken[k]) {
       // A broken link bears as a contact from D_init while it stays closed.
       out[k] = f.bearing[k] ? contactForce(state[k], share[k], tanContact, x[i], x[j], v[i], v[j], w[i], w[j], dt,
-                                           f.frictionWork[k])
+                                           f.frictionWork[k], zeta, zeta > 0 ? reducedMass(m[i], m[j]) : 0.0)
                             : LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
       if (out[k].normalForce == 0) f.bearing[k] = 0;
       if (rolling && (f.bearing[k] || f.rollingMoment[k] != Vec3::Zero())) {

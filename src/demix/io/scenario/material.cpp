@@ -1,8 +1,11 @@
 // [material]: read now so that mistakes surface before any long work.
 #include "demix/io/scenario/reader.hpp"
 
+#include <cmath>
 #include <tuple>
 #include <utility>
+
+#include "demix/dem/laws/contact_damping.hpp"
 
 namespace demix::scenario_input {
 
@@ -82,6 +85,17 @@ void readMaterial(const Input& in, Scenario& s) {
              "rolling resistance acts between DEs that touch without a link: give the concrete law's keys too");
     m.rolling.stiffness = r.number("material.rolling_stiffness", 0, 0, kInf, true);
     m.rolling.friction = r.number("material.rolling_friction", 0, 0, kInf);
+  }
+  if (r.has("material.contact_restitution")) {
+    const toml::node* node = root.at_path("material.contact_restitution").node();
+    if (!m.tensileStrength)
+      r.fail(node, "material.contact_restitution",
+             "the contact damping acts between DEs that touch without a link: give the concrete law's keys too");
+    m.contactRestitution = r.number("material.contact_restitution", 1, 0, 1);
+    if (m.contactRestitution < minContactRestitution())
+      r.fail(node, "material.contact_restitution",
+             fmt::format("expected at least {:.3f}", std::ceil(1000 * minContactRestitution()) / 1000) +
+                 ": a dashpot that never pulls rebounds at no less, even critically damped (docs/fracture.md)");
   }
   if (!m.calibration.empty()) {
     try {

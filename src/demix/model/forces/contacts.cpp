@@ -16,7 +16,8 @@ void compute(Stores& s) {
   const Vec3* x = p.position.data();
   const Vec3* v = p.velocity.data();
   const Vec3* w = p.angularVelocity.data();
-  const double dt = s.clock.timeStep, tanPhi = c.params.tanFriction;
+  const double* m = p.mass.data();
+  const double dt = s.clock.timeStep, tanPhi = c.params.tanFriction, zeta = c.params.dampingRatio;
   const bool fracture = l.canBreak(), rolling = !c.rolling.empty();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
@@ -27,7 +28,8 @@ void compute(Stores& s) {
       continue;
     }
     const int i = c.pairs[k][0], j = c.pairs[k][1];
-    c.forces[k] = contactForce(c.state[k], c.shareI[k], tanPhi, x[i], x[j], v[i], v[j], w[i], w[j], dt, c.frictionWork[k]);
+    c.forces[k] = contactForce(c.state[k], c.shareI[k], tanPhi, x[i], x[j], v[i], v[j], w[i], w[j], dt, c.frictionWork[k],
+                               zeta, zeta > 0 ? reducedMass(m[i], m[j]) : 0.0);
     // A pair apart with no moment left has nothing to update (most candidates).
     if (rolling && (c.forces[k].normalForce < 0 || c.rolling[k] != Vec3::Zero()))
       updateRolling(c.rolling[k], c.rollingStiffness(std::size_t(k), p), rollingRadius(p.radius[i], p.radius[j]),
