@@ -18,8 +18,10 @@ double Contacts::frictionEnergy() const {
 
 void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& links, bool force) {
   if (!force && !c.positionAtBuild.empty()) {
-    double max2 = 0;
-    for (std::size_t i = 0; i < p.size(); ++i)
+    double max2 = 0;  // a maximum: the same on any number of threads
+    const auto n = std::ptrdiff_t(p.size());
+#pragma omp parallel for schedule(static) reduction(max : max2)
+    for (std::ptrdiff_t i = 0; i < n; ++i)
       max2 = std::max(max2, (p.position[i] - c.positionAtBuild[i]).squaredNorm());
     if (4 * max2 < c.params.skin * c.params.skin) return;
   }
@@ -52,10 +54,13 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
       if (!rolling.empty() && old < c.rolling.size()) rolling[k] = c.rolling[old];
     }
   }
+  std::vector<std::uint8_t> live(kept.size());
+  for (std::size_t k = 0; k < kept.size(); ++k) live[k] = pairActsAsContact(links, linkOf[k]);
   c.frictionWorkBefore = c.frictionEnergy();
   c.frictionWork.assign(kept.size(), 0.0);
   c.pairs = std::move(kept);
   c.link = std::move(linkOf);
+  c.live = std::move(live);
   c.state = std::move(state);
   c.shareI = std::move(share);
   c.rolling = std::move(rolling);

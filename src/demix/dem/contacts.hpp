@@ -5,6 +5,7 @@
 // when some DE has moved more than skin / 2 since the last build. Linked
 // pairs stay in the list and act only once their link is broken.
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "demix/dem/cohesive_links.hpp"
@@ -24,6 +25,11 @@ struct Contacts {
   ContactParams params;
   std::vector<std::array<int, 2>> pairs;  ///< candidates (I < J), sorted
   std::vector<int> link;                  ///< the link joining the pair, or -1
+  /// 1 where the pair acts as a contact: no link, or its link broken and no
+  /// longer bearing. Never back to 0 (a link does not heal, nor bear
+  /// again), so a pair at 0 has kept the zero force of the list's build:
+  /// the force loop and the gather skip it.
+  std::vector<std::uint8_t> live;
   std::vector<LinkState> state;           ///< K_N, K_S, R_I + R_J, shear history
   std::vector<double> shareI;             ///< R_I / (R_I + R_J)
   std::vector<LinkForces> forces;
@@ -43,6 +49,12 @@ struct Contacts {
     return demix::rollingStiffness(params.rolling, state[k].ks, p.radius[pairs[k][0]], p.radius[pairs[k][1]]);
   }
 };
+
+/// A pair acts as a contact unless its link (-1: none) holds it, or,
+/// broken, still bears from D_init.
+inline bool pairActsAsContact(const CohesiveLinks& links, int link) {
+  return link < 0 || (links.canBreak() && links.fracture.broken[link] && !links.fracture.bearing[link]);
+}
 
 /// Rebuild the candidate list if needed; keeps the shear history of the
 /// pairs that stay. Allocates when it rebuilds (not at every step).

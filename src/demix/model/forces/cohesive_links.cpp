@@ -9,12 +9,16 @@ namespace demix::forces {
 
 namespace {
 // One pass over each particle's list; the moments, when there are, with it.
-template <bool kMoments>
+// A masked-out pair is skipped: its force and moment are zero, and adding
+// +0 changes no sum (none can be -0, as each starts at +0).
+template <bool kMoments, bool kMasked>
 void gatherPairs(std::size_t begin, std::size_t end, const int* start, const int* adj, const LinkForces* f,
-                 const double* shareI, const Vec3* moment, Vec3* F, Vec3* T) {
+                 const double* shareI, const Vec3* moment, const std::uint8_t* live, Vec3* F, Vec3* T) {
   for (std::size_t i = begin; i < end; ++i)
     for (int e = start[i]; e < start[i + 1]; ++e) {
       const int k = adj[e] >> 1;
+      if constexpr (kMasked)
+        if (!live[k]) continue;
       if (adj[e] & 1) {
         F[i] -= f[k].forceOnI;
         T[i] += (1.0 - shareI[k]) * f[k].couple;
@@ -29,11 +33,15 @@ void gatherPairs(std::size_t begin, std::size_t end, const int* start, const int
 }  // namespace
 
 void addPairForces(std::size_t begin, std::size_t end, const int* start, const int* adj, const LinkForces* f,
-                   const double* shareI, const Vec3* moment, Vec3* F, Vec3* T) {
-  if (moment)
-    gatherPairs<true>(begin, end, start, adj, f, shareI, moment, F, T);
+                   const double* shareI, const Vec3* moment, Vec3* F, Vec3* T, const std::uint8_t* live) {
+  if (moment && live)
+    gatherPairs<true, true>(begin, end, start, adj, f, shareI, moment, live, F, T);
+  else if (moment)
+    gatherPairs<true, false>(begin, end, start, adj, f, shareI, moment, nullptr, F, T);
+  else if (live)
+    gatherPairs<false, true>(begin, end, start, adj, f, shareI, nullptr, live, F, T);
   else
-    gatherPairs<false>(begin, end, start, adj, f, shareI, nullptr, F, T);
+    gatherPairs<false, false>(begin, end, start, adj, f, shareI, nullptr, nullptr, F, T);
 }
 
 namespace {

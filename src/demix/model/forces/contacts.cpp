@@ -18,14 +18,16 @@ void compute(Stores& s) {
   const Vec3* w = p.angularVelocity.data();
   const double* m = p.mass.data();
   const double dt = s.clock.timeStep, tanPhi = c.params.tanFriction, zeta = c.params.dampingRatio;
-  const bool fracture = l.canBreak(), rolling = !c.rolling.empty();
+  const bool rolling = !c.rolling.empty();
+  if (c.live.size() != c.size()) c.live.assign(c.size(), 0);  // after a restart: set below
+  std::uint8_t* live = c.live.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
-    const int link = c.link[k];
-    // The link still holds the pair, or, broken, still bears from D_init.
-    if (link >= 0 && !(fracture && l.fracture.broken[link] && !l.fracture.bearing[link])) {
-      c.forces[k] = LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
-      continue;
+    // The link still holds the pair, or, broken, still bears from D_init:
+    // the force stays the zero of the list's build (Contacts::live).
+    if (!live[k]) {
+      if (!pairActsAsContact(l, c.link[k])) continue;
+      live[k] = 1;
     }
     const int i = c.pairs[k][0], j = c.pairs[k][1];
     c.forces[k] = contactForce(c.state[k], c.shareI[k], tanPhi, x[i], x[j], v[i], v[j], w[i], w[j], dt, c.frictionWork[k],
@@ -65,7 +67,7 @@ const ForceContributor kContacts{
     [](const Stores& s, std::size_t b, std::size_t e, Vec3* F, Vec3* T) {
       const Contacts& c = *s.contacts;
       addPairForces(b, e, c.adjacencyStart.data(), c.adjacency.data(), c.forces.data(), c.shareI.data(),
-                    c.rolling.empty() ? nullptr : c.rolling.data(), F, T);
+                    c.rolling.empty() ? nullptr : c.rolling.data(), F, T, c.live.data());
     },
     [](const Stores& s) {
       const Contacts& c = *s.contacts;

@@ -25,8 +25,9 @@ extern const ForceContributor kGravity;        // gravity.cpp
 /// CSR form (entries pair * 2 + side, side 1 when the particle is J) exert,
 /// in the fixed order of each particle's list: links and contacts share it.
 /// `moment` (or null): pure moments per pair, M on I and -M on J (rolling
-/// resistance), gathered in the same pass.
+/// resistance), gathered in the same pass. `live` (or null): 0 for pairs
+/// whose force and moment are zero, skipped without reading them.
 void addPairForces(std::size_t begin, std::size_t end, const int* start, const int* adjacency, const LinkForces* f,
-                   const double* shareI, const Vec3* moment, Vec3* F, Vec3* T);
+                   const double* shareI, const Vec3* moment, Vec3* F, Vec3* T, const std::uint8_t* live = nullptr);
 
 }  // namespace demix::forces
