@@ -13,9 +13,12 @@ dissipated, and of it the links' fracture and the DE-DE friction when the
 run has them). Prints the figures docs/validation.md quotes. The residual
 deflection is the mean over the last `--settle` seconds; the spread over
 that window says whether the beam has settled. An impactor that travels
-more than the beam's height, or still moves down at the end, went through
-the beam: the script says so, and the residual deflection is then the
-bars', not a comparison with the test."""
+more than the beam's height went through the beam; bars that still move by more
+than 1 mm over that window, or an impactor that keeps more than 1 % of
+the energy it brought, have not settled. The script says so, and the
+bars' deflection is then not a residual deflection to set against the
+test. A settled beam whose impactor still sinks into its crushed top is
+said too."""
 import argparse
 import csv
 import pathlib
@@ -67,13 +70,20 @@ def main():
     print(f"largest midspan deflection {deflection[dmax] * 1e3:.1f} mm at {t[dmax] * 1e3:.1f} ms; "
           f"impactor travel {max(head) * 1e3:.1f} mm")
     head_speed = (head[late[-1]] - head[late[0]]) / max(t[late[-1]] - t[late[0]], 1e-12)  # down > 0
-    through = max(head) > args.height or head_speed > 0.5
+    through = max(head) > args.height
+    # Settled: the bars move by less than 1 mm over the last window, and the
+    # impactor keeps less than 1 % of the energy it brought (at 8.3 m/s).
+    settled = spread < 1e-3 and (head_speed / 8.3) ** 2 < 0.01
     if through:
         print(f"the impactor went through the beam: it travelled {max(head) * 1e3:.0f} mm (beam {args.height * 1e3:.0f} mm "
-              f"high) and moves down at {head_speed:.2f} m/s at the end; the bars keep {residual * 1e3:.1f} mm, "
-              f"which is not the test's residual deflection")
+              f"high); the bars keep {residual * 1e3:.1f} mm, which is not the test's residual deflection")
+    elif not settled:
+        print(f"the beam has not settled: the bars moved {spread * 1e3:.1f} mm over the last {args.settle * 1e3:.0f} ms, "
+              f"to {residual * 1e3:.1f} mm on average, and the impactor moves down at {head_speed:.2f} m/s "
+              f"({(head_speed / 8.3) ** 2 * 100:.1f} % of the energy it brought)")
     else:
-        print(f"impactor speed at the end {head_speed:+.2f} m/s (down > 0)")
+        print(f"impactor speed at the end {head_speed:+.2f} m/s (down > 0)" +
+              (f": it still sinks into the crushed top, {(max(head) - residual) * 1e3:.0f} mm into the beam" if head_speed > 0.1 else ""))
         print(f"residual deflection {residual * 1e3:.1f} mm over the last {args.settle * 1e3:.0f} ms "
               f"(spread {spread * 1e3:.2f} mm), test {args.residual * 1e3:.0f} mm: "
               f"{(residual / args.residual - 1) * 100:+.0f} %")
@@ -115,6 +125,7 @@ def main():
     for x in ax:
         x.grid(alpha=0.3)
     fig.suptitle("RC beam under impact: the impactor went through the beam" if through else
+                 f"RC beam under impact: not settled, the bars at {residual * 1e3:.1f} mm at the end" if not settled else
                  f"RC beam under impact: residual deflection {residual * 1e3:.1f} mm (test {args.residual * 1e3:.0f} mm)")
     fig.tight_layout()
     out = d.parent / (d.name + "-impact.png")

@@ -44,6 +44,8 @@ nlohmann::json materialJson(const MicroMacroParams& m, const DemControls& c) {
     j["friction_angle"] = f->frictionAngle * deg;
     j["contact_friction_angle"] = c.contactFrictionAngle * deg;
     j["softening"] = f->softening;
+    j["contact_restitution"] = c.contactRestitution;
+    if (c.rolling.enabled()) j["rolling_stiffness"] = c.rolling.stiffness, j["rolling_friction"] = c.rolling.friction;
   }
   return j;
 }
@@ -248,10 +250,12 @@ nlohmann::json stepTiming(const Model& m, double loopSeconds, std::size_t links)
   parts["outputs_and_loop"] = rest / steps;
   line += fmt::format(", outputs and loop {:.0f} %", loopSeconds > 0 ? 100 * rest / loopSeconds : 0.0);
   fmt::print(stderr, "demix: {:.1f} s in the loop, {:.3g} ms a step{}\n", loopSeconds, 1e3 * loopSeconds / steps, line);
-  return {{"run_seconds", loopSeconds},
-          {"steps_timed", p.steps},
-          {"seconds_per_step", parts},
-          {"link_updates_per_second", loopSeconds > 0 ? double(links) * double(p.steps) / loopSeconds : 0.0}};
+  nlohmann::json j = {{"run_seconds", loopSeconds},
+                      {"steps_timed", p.steps},
+                      {"seconds_per_step", parts},
+                      {"link_updates_per_second", loopSeconds > 0 ? double(links) * double(p.steps) / loopSeconds : 0.0}};
+  if (m.contacts()) j["contact_list_builds"] = m.contacts()->builds;  // each a serial pair search
+  return j;
 }
 
 // A restart must run the scenario its checkpoint was written for.

@@ -3,7 +3,8 @@
 # on the beam's DE sizes, the strain-rate law fitted to CEB-FIP, the 40 ms
 # impact on the seed's two DE meshes with both, their figures, and the
 # sensitivity table at 5 ms (strain-rate law on, off and on CEB-FIP MC90's
-# tension curve, mesh 1 and 2, lambda_a, contact friction, rolling resistance). Writes results/13-beam-impact/case/
+# tension curve, mesh 1 and 2, lambda_a, contact friction, contact damping,
+# rolling resistance). Writes results/13-beam-impact/case/
 # (table.md, *-impact.png, *-plug.png). About 2 h 15 min on 2 cores
 # (README.md); `--quick` runs every stage for 5 ms only (about 30 min).
 set -euo pipefail
@@ -44,6 +45,8 @@ mc90=(--set material.strain_rate_break=30 --set "material.strain_rate_slopes=[0.
 "$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" "${mc90[@]}" -o "$out/rate-mc90"
 "$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set material.contact_friction_angle=30 \
   --set fem.contact_friction_angle=30 -o "$out/friction-30"
+# Damped contacts: fragments that rebound at half the speed they met.
+"$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set material.contact_restitution=0.5 -o "$out/restitution-0.5"
 # No rolling resistance: its cap at zero.
 "$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set material.rolling_friction=0 -o "$out/rolling-off"
 # lambda_a is read from the pull-outs' bond files: copies with another value.
@@ -73,7 +76,8 @@ done
   echo
   "$python" "$root/scripts/impact_table.py" --at 5e-3 "mesh 1=$out/mesh1" "mesh 2=$out/mesh2" \
     "strain-rate law off=$out/rate-off" "T on CEB-FIP MC90=$out/rate-mc90" "contact friction 30 deg=$out/friction-30" \
-    "rolling resistance off=$out/rolling-off" "lambda_a 1.5=$out/lambda-1.5" "lambda_a 3=$out/lambda-3"
+    "contact restitution 0.5=$out/restitution-0.5" "rolling resistance off=$out/rolling-off" \
+    "lambda_a 1.5=$out/lambda-1.5" "lambda_a 3=$out/lambda-3"
   echo
   echo "At the end:"
   echo
