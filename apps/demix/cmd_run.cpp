@@ -45,7 +45,10 @@ nlohmann::json materialJson(const MicroMacroParams& m, const DemControls& c) {
     j["contact_friction_angle"] = c.contactFrictionAngle * deg;
     j["softening"] = f->softening;
     j["contact_restitution"] = c.contactRestitution;
-    if (c.rolling.enabled()) j["rolling_stiffness"] = c.rolling.stiffness, j["rolling_friction"] = c.rolling.friction;
+    if (c.rolling.enabled()) {
+      j["rolling_stiffness"] = c.rolling.stiffness;
+      j["rolling_friction"] = c.rolling.friction;
+    }
   }
   return j;
 }

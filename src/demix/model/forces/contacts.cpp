@@ -19,7 +19,6 @@ void compute(Stores& s) {
   const double* m = p.mass.data();
   const double dt = s.clock.timeStep, tanPhi = c.params.tanFriction, zeta = c.params.dampingRatio;
   const bool rolling = !c.rolling.empty();
-  if (c.live.size() != c.size()) c.live.assign(c.size(), 0);  // after a restart: set below
   std::uint8_t* live = c.live.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
@@ -54,6 +53,7 @@ void archive(Stores& s, StateArchive& a) {
   a.value("friction_work_before", c.frictionWorkBefore);
   a.array("adjacency_start", c.adjacencyStart);
   a.array("adjacency", c.adjacency);
+  if (a.loading()) c.live.assign(c.pairs.size(), 0);  // not saved: the force loop sets it again
   a.array("position_at_build", c.positionAtBuild);
   a.value("builds", c.builds);
 }
