@@ -77,7 +77,9 @@ add_library(demix
 )
 target_include_directories(demix PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(demix PRIVATE ${GMSH_INCLUDE_DIR})
-target_compile_options(demix PRIVATE -Wall -Wextra)
+# No math function of ours reads errno: sqrt is then one instruction,
+# without a branch to the library for negative arguments (the same bits).
+target_compile_options(demix PRIVATE -Wall -Wextra -fno-math-errno)
 target_compile_definitions(demix PRIVATE DEMIX_VERSION="${PROJECT_VERSION}")
 target_link_libraries(demix
   PUBLIC Eigen3::Eigen
