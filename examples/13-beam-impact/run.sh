@@ -5,8 +5,8 @@
 # sensitivity table at 5 ms (strain-rate law on, off and on CEB-FIP MC90's
 # tension curve, mesh 1 and 2, lambda_a, contact friction, contact damping,
 # rolling resistance). Writes results/13-beam-impact/case/
-# (table.md, *-impact.png, *-plug.png). About 2 h 15 min on 2 cores
-# (README.md); `--quick` runs every stage for 5 ms only (about 30 min).
+# (table.md, *-impact.png, *-plug.png). About 1 h 5 min on 2 cores
+# (README.md); `--quick` runs every stage for 5 ms only (about 25 min).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/13-beam-impact"
@@ -30,7 +30,7 @@ with open(sys.argv[1], "rb") as f:
 EOF
 )
 
-# 2. The impact on mesh 1 and mesh 2.
+# 2. The impact on mesh 1 and mesh 2, each until settled or 40 ms.
 mesh2=(--set packing.rmin=0.0026 --set packing.rmax=0.0079)
 "$demix" run "$here/impact.toml" "${sets[@]}" --set "loading.duration=$duration" -o "$out/mesh1"
 "$demix" run "$here/impact.toml" "${sets[@]}" "${mesh2[@]}" --set "loading.duration=$duration" -o "$out/mesh2"
@@ -43,10 +43,13 @@ short=(--set loading.duration=5e-3)
 mc90=(--set material.strain_rate_break=30 --set "material.strain_rate_slopes=[0.03, 0.3333333333333333]"
       --set material.cohesion_strain_rate_break=30 --set "material.cohesion_strain_rate_slopes=[0.03, 0.3333333333333333]")
 "$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" "${mc90[@]}" -o "$out/rate-mc90"
-"$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set material.contact_friction_angle=30 \
-  --set fem.contact_friction_angle=30 -o "$out/friction-30"
-# Damped contacts: fragments that rebound at half the speed they met.
-"$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set material.contact_restitution=0.5 -o "$out/restitution-0.5"
+# The contact friction at 30 deg, and at Phi_i's 15 deg, instead of YADE's 38.66.
+for phi in 30 15; do
+  "$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set material.contact_friction_angle=$phi \
+    --set fem.contact_friction_angle=$phi -o "$out/friction-$phi"
+done
+# Undamped contacts: fragments that rebound at the speed they met.
+"$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set material.contact_restitution=1 -o "$out/restitution-1"
 # No rolling resistance: its cap at zero.
 "$demix" run "$here/impact.toml" "${sets[@]}" "${short[@]}" --set material.rolling_friction=0 -o "$out/rolling-off"
 # lambda_a is read from the pull-outs' bond files: copies with another value.
@@ -77,7 +80,7 @@ done
   echo
   "$python" "$root/scripts/impact_table.py" --at 5e-3 "mesh 1=$out/mesh1" "mesh 2=$out/mesh2" \
     "strain-rate law off=$out/rate-off" "T on CEB-FIP MC90=$out/rate-mc90" "contact friction 30 deg=$out/friction-30" \
-    "contact restitution 0.5=$out/restitution-0.5" "rolling resistance off=$out/rolling-off" \
+    "contact friction 15 deg=$out/friction-15" "contact restitution 1=$out/restitution-1" "rolling resistance off=$out/rolling-off" \
     "lambda_a 1.5=$out/lambda-1.5" "lambda_a 3=$out/lambda-3"
   echo
   echo "At the end:"
