@@ -270,6 +270,32 @@ TEST(ExplicitLoop, AStepAllocatesNothing) {
   EXPECT_EQ(gAllocations.load(), before);
 }
 
+TEST(ExplicitLoop, AZonesFreeComponentsAndSpinCountAsKineticEnergy) {
+  // A slab that imposes only z (a frictionless platen): its DEs still move
+  // sideways and spin by Newton, and that energy is the sample's. Only the
+  // imposed z belongs to the loading device.
+  Assembly a = smallSample();
+  Particles p = Particles::fromAssembly(a, 2400);
+  ZoneSpec top;
+  top.name = "top";
+  top.face = "zmax";
+  top.thickness = 0.01;
+  top.imposed = {false, false, true};
+  top.displacement = Vec3(0, 0, 1e-6);
+  top.duration = 1e-4;
+  std::vector<Zone> zones{makeZone(top, p, nullptr)};
+  ASSERT_FALSE(zones[0].members.empty());
+  const int i = zones[0].members.front();
+  for (std::size_t k = 0; k < p.size(); ++k) p.velocity[k].setZero(), p.angularVelocity[k].setZero();
+  p.velocity[i] = Vec3(0.3, -0.4, 2.0);
+  p.angularVelocity[i] = Vec3(10, 0, -5);
+  const double m = p.mass[i], inertia = p.inertia[i];
+  CohesiveLinks l = createLinks(p, 1.2, concrete());
+  Model s(std::move(p), std::move(l), std::move(zones));
+  const double expected = 0.5 * m * (0.3 * 0.3 + 0.4 * 0.4) + 0.5 * inertia * (100 + 25);
+  EXPECT_NEAR(s.energies().kinetic, expected, 1e-12 * expected);
+}
+
 TEST(StrainFit, RecoversAnAffineField) {
   Assembly a = smallSample();
   Particles p = Particles::fromAssembly(a, 2400);

@@ -253,11 +253,19 @@ Model::StepProfile Model::stepProfile() const {
 Energies Model::energies() const {
   const Particles& p = s_.particles;
   Energies e;
-  // The zones' DEs move as imposed: their kinetic energy belongs to the
-  // loading device, not to the sample's balance with the zones' work.
+  // A zone's DEs move as imposed in its imposed (or force-driven)
+  // components: that kinetic energy belongs to the loading device, not to
+  // the sample's balance with the zones' work. Their free components and
+  // their spin obey Newton like any DE's, and count.
   e.kinetic = deterministicSum(p.size(), [&](std::size_t i) {
-    if (s_.zoneOf[i] >= 0) return 0.0;
-    return 0.5 * p.mass[i] * p.velocity[i].squaredNorm() + 0.5 * p.inertia[i] * p.angularVelocity[i].squaredNorm();
+    const double spin = 0.5 * p.inertia[i] * p.angularVelocity[i].squaredNorm();
+    const int z = s_.zoneOf[i];
+    if (z < 0) return 0.5 * p.mass[i] * p.velocity[i].squaredNorm() + spin;
+    const Zone& zone = s_.zones[z];
+    double free = 0;
+    for (int a = 0; a < 3; ++a)
+      if (!zone.imposed[a] && !zone.driven[a]) free += p.velocity[i][a] * p.velocity[i][a];
+    return 0.5 * p.mass[i] * free + spin;
   });
   for (const ForceContributor& c : forceContributors())
     if (c.energy && c.present(s_)) e.elastic += c.energy(s_);
