@@ -251,16 +251,23 @@ TEST(ExplicitLoop, SameBitsOnOneAndTwoThreads) {
   EXPECT_EQ(one.second, two.second);
 }
 
-TEST(ExplicitLoop, AStepAllocatesNothing) {
-  Assembly a = smallSample();
-  Particles p = Particles::fromAssembly(a, 2400);
+namespace {
+// A 10 mm slab along the top face, moved 1 um along z over 0.1 ms.
+ZoneSpec topSlab() {
   ZoneSpec top;
   top.name = "top";
   top.face = "zmax";
   top.thickness = 0.01;
   top.displacement = Vec3(0, 0, 1e-6);
   top.duration = 1e-4;
-  std::vector<Zone> zones{makeZone(top, p, nullptr)};
+  return top;
+}
+}  // namespace
+
+TEST(ExplicitLoop, AStepAllocatesNothing) {
+  Assembly a = smallSample();
+  Particles p = Particles::fromAssembly(a, 2400);
+  std::vector<Zone> zones{makeZone(topSlab(), p, nullptr)};
   CohesiveLinks l = createLinks(p, 1.2, concrete());
   const double dt = 0.5 * criticalTimeStep(p, l).critical;
   Model s = withStep(Model(std::move(p), std::move(l), std::move(zones)), dt);
@@ -276,13 +283,8 @@ TEST(ExplicitLoop, AZonesFreeComponentsAndSpinCountAsKineticEnergy) {
   // imposed z belongs to the loading device.
   Assembly a = smallSample();
   Particles p = Particles::fromAssembly(a, 2400);
-  ZoneSpec top;
-  top.name = "top";
-  top.face = "zmax";
-  top.thickness = 0.01;
+  ZoneSpec top = topSlab();
   top.imposed = {false, false, true};
-  top.displacement = Vec3(0, 0, 1e-6);
-  top.duration = 1e-4;
   std::vector<Zone> zones{makeZone(top, p, nullptr)};
   ASSERT_FALSE(zones[0].members.empty());
   const int i = zones[0].members.front();
