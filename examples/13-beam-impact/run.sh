@@ -6,7 +6,7 @@
 # tension curve, mesh 1 and 2, lambda_a, contact friction, contact damping,
 # rolling resistance). Writes results/13-beam-impact/case/
 # (table.md, *-impact.png, *-plug.png). About 1 h 5 min on 2 cores
-# (README.md); `--quick` runs every stage for 5 ms only (about 25 min).
+# (README.md); `--quick` runs every stage for 5 ms only (22 min).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/13-beam-impact"
