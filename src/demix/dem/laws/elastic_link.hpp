@@ -64,8 +64,9 @@ struct LinkGeometry {
 /// the pair thus creates no force and carries an existing one along.
 /// Always inlined: called once per link and contact, its call and the
 /// geometry returned through memory cost more than its body.
-[[gnu::always_inline]] inline LinkGeometry updateShear(LinkState& s, double shareI, const Vec3& xi, const Vec3& xj, const Vec3& vi,
-                                const Vec3& vj, const Vec3& wi, const Vec3& wj, double dt) {
+[[gnu::always_inline]] inline LinkGeometry updateShear(LinkState& s, double shareI, const Vec3& xi, const Vec3& xj,
+                                                       const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj,
+                                                       double dt) {
   const Vec3 d = xj - xi;
   const double len = d.norm();
   const Vec3 n = d / len;
