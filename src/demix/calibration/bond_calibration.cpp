@@ -82,7 +82,8 @@ BondCalibration calibrateBond(const Assembly& sample, const MicroMacroParams& ma
       std::size_t drive = 0;
       while (fe.drives[drive].name != test.pull) ++drive;
       const FeProbe freeEnd = resolveProbes(fe, probe).front();
-      PullOutStep step{factor, stiffness};
+      PullOutStep step;
+      step.interactionFactor = factor, step.slipStiffness = stiffness;
       step.bondLinks = int(z.model.bond()->size());
       LoopHooks h = hooks;
       h.sample = [&](const Model&, const Energies&) {
