@@ -7,7 +7,7 @@ option(DEMIX_USE_OPENMP "Parallel loops with OpenMP" ON)
 option(DEMIX_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DEMIX_BUILD_FUZZERS "Build the libFuzzer targets under fuzz/ (clang only)" OFF)
 option(DEMIX_BUILD_PYTHON "Build the Python module (import demix) with pybind11" ON)
-option(DEMIX_NATIVE "Build for this machine's CPU (-march=native); OFF for a binary that runs on any x86-64" ON)
+option(DEMIX_NATIVE "Build for this machine's CPU (-march=native) instead of any x86-64" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,9 +20,9 @@ if(CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE})
 endif()
 
-# For the host CPU (FMA, wider vectors): the link loop is bound by its
-# arithmetic (docs/validation.md). Results then differ in their last bits
-# from a portable build's, but stay the same on 1 or 2 threads.
+# For the host CPU (FMA, wider vectors). Off by default: the results then
+# differ in their last bits from the portable build's that docs/ measured,
+# and a fracturing run cracks otherwise; they stay the same on 1 or 2 threads.
 if(DEMIX_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native DEMIX_HAS_MARCH_NATIVE)

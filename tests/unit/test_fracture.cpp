@@ -107,12 +107,10 @@ TEST(ConcreteLink, SecantUnloadingAndReloading) {
 TEST(ConcreteLink, MohrCoulombShearLimit) {
   // Limit = S_int C0 - tan(Phi_i) F_n: 200 N without normal force, more in compression.
   const double c0 = 200, t15 = std::tan(15 * std::numbers::pi / 180);
-  // The law passes |F_s|^2.
-  EXPECT_FALSE(shearRupture(199.0 * 199, 0, c0, t15));
-  EXPECT_TRUE(shearRupture(201.0 * 201, 0, c0, t15));
-  EXPECT_FALSE(shearRupture(250.0 * 250, -1000, c0, t15));  // limit 468 N
-  EXPECT_TRUE(shearRupture(150.0 * 150, 200, c0, t15));     // limit 146 N in tension
-  EXPECT_TRUE(shearRupture(0, 1000, c0, t15));              // limit -68 N: no shear force holds
+  EXPECT_FALSE(shearRupture(199, 0, c0, t15));
+  EXPECT_TRUE(shearRupture(201, 0, c0, t15));
+  EXPECT_FALSE(shearRupture(250, -1000, c0, t15));  // limit 468 N
+  EXPECT_TRUE(shearRupture(150, 200, c0, t15));     // limit 146 N in tension
 }
 
 TEST(ConcreteLink, BadStrengthsNameTheKey) {

@@ -72,11 +72,8 @@ inline double secantStiffness(double kn, double tensileForce, double xi, double 
 
 /// Shear criterion, Eq. (2), with F_n positive in tension: the link fails in
 /// shear when |F_s| > S_int C0 - tan(Phi_i) F_n (compression raises the limit).
-/// Eq. (2) on |F_s|^2, which spares the link loop a square root:
-/// |F_s| > C - tan(Phi) F_n, always true where the limit is negative.
-inline bool shearRupture(double shearForceSquared, double normalForce, double cohesionForce, double tanFriction) {
-  const double limit = cohesionForce - tanFriction * normalForce;
-  return limit < 0 || shearForceSquared > limit * limit;
+inline bool shearRupture(double shearForce, double normalForce, double cohesionForce, double tanFriction) {
+  return shearForce > cohesionForce - tanFriction * normalForce;
 }
 
 }  // namespace demix

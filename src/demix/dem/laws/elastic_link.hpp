@@ -69,7 +69,7 @@ struct LinkGeometry {
                                                        double dt) {
   const Vec3 d = xj - xi;
   const double len = d.norm();
-  const Vec3 n = (1.0 / len) * d;  // one division, not three
+  const Vec3 n = d / len;
   Vec3 fs = s.shearForce;
   const double before = fs.squaredNorm();
   fs -= fs.dot(n) * n;
