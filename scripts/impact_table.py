@@ -49,17 +49,7 @@ def figures(d: pathlib.Path, at: float, centre: float):
         "fracture": float(last["fracture_energy"]) if "fracture_energy" in last else float("nan"),
         "friction": float(last["friction_energy"]) if "friction_energy" in last else float("nan"),
     }
-    try:
-        _, x0, radius, damage = plug_angle.read_frame(d, None)
-        edges = plug_angle.plug_edges(x0, radius, damage, centre, plug_angle.THRESHOLD, plug_angle.BINS,
-                                      plug_angle.HALF_SPAN)
-        angles = []
-        for side in (-1, +1):
-            found = plug_angle.measured(edges, side)
-            angles.append(plug_angle.fit(found)[2] if len(found) >= 3 else float("nan"))
-        out["angles"] = angles
-    except SystemExit:
-        out["angles"] = [float("nan"), float("nan")]
+    out["angles"] = plug_angle.crack_angles(d, centre)
     return out
 
 

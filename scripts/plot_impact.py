@@ -32,6 +32,23 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 
+def end_state(rows, window):
+    """The beam at the end of a run, from series.csv's rows: the bars' mean
+    midspan deflection over the last `window` seconds and its spread there,
+    the impactor's downward speed over that window and its largest travel [m, m/s]."""
+    t = [float(r["time"]) for r in rows]
+    deflection = [-0.5 * (float(r["south_mid_uz"]) + float(r["north_mid_uz"])) for r in rows]
+    head = [-float(r["impactor_uz"]) for r in rows]
+    late = [k for k in range(len(t)) if t[k] >= t[-1] - window]
+    return {
+        "time": t[-1],
+        "residual": sum(deflection[k] for k in late) / len(late),
+        "spread": max(deflection[k] for k in late) - min(deflection[k] for k in late),
+        "head_speed": (head[late[-1]] - head[late[0]]) / max(t[late[-1]] - t[late[0]], 1e-12),
+        "head_travel": max(head),
+    }
+
+
 def main():
     a = argparse.ArgumentParser()
     a.add_argument("dir")
@@ -59,9 +76,8 @@ def main():
     bond = col("bond_energy") if "bond_energy" in rows[0] else zero
 
     peak = max(range(len(t)), key=lambda k: force[k])
-    late = [k for k in range(len(t)) if t[k] >= t[-1] - args.settle]
-    residual = sum(deflection[k] for k in late) / len(late)
-    spread = max(deflection[k] for k in late) - min(deflection[k] for k in late)
+    end = end_state(rows, args.settle)
+    residual, spread, head_speed = end["residual"], end["spread"], end["head_speed"]  # head_speed: down > 0
     dmax = max(range(len(t)), key=lambda k: deflection[k])
     # The contact ends when the force stays at zero: the last sample with force.
     contact = [k for k in range(len(t)) if force[k] > 1e3]
@@ -72,7 +88,6 @@ def main():
         print(f"contact from {t[contact[0]] * 1e3:.2f} to {t[contact[-1]] * 1e3:.2f} ms")
     print(f"largest midspan deflection {deflection[dmax] * 1e3:.1f} mm at {t[dmax] * 1e3:.1f} ms; "
           f"impactor travel {max(head) * 1e3:.1f} mm")
-    head_speed = (head[late[-1]] - head[late[0]]) / max(t[late[-1]] - t[late[0]], 1e-12)  # down > 0
     through = max(head) > args.height
     # Settled: the bars move by less than 1 mm over the last window, and the
     # impactor keeps less than 1 % of the energy it brought (at 8.3 m/s).

@@ -92,6 +92,22 @@ def fit(points):
     return a, b, angle, residual
 
 
+def crack_angles(result: pathlib.Path, centre: float):
+    """The angle of the plug's cracks west and east [deg] in a run's last
+    frame, with this script's defaults; nan for a side with too few edges,
+    and for both when the run wrote no frame."""
+    try:
+        _, x0, radius, damage = read_frame(result, None)
+    except SystemExit:
+        return [float("nan"), float("nan")]
+    edges = plug_edges(x0, radius, damage, centre, THRESHOLD, BINS, HALF_SPAN)
+    angles = []
+    for side in (-1, +1):
+        found = measured(edges, side)
+        angles.append(fit(found)[2] if len(found) >= 3 else float("nan"))
+    return angles
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("dir")

@@ -53,3 +53,5 @@ add_dependencies(test_tie demix_cli)
 # inputs whose answer is known (Debian's python3 with python3-vtk9).
 add_test(NAME scripts.repose_angle COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_repose_angle.py)
 set_tests_properties(scripts.repose_angle PROPERTIES LABELS unit)
+add_test(NAME scripts.impact_scatter COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_impact_scatter.py)
+set_tests_properties(scripts.impact_scatter PROPERTIES LABELS unit)

@@ -4,9 +4,10 @@
 # impact on the seed's two DE meshes with both, their figures, and the
 # sensitivity table at 5 ms (strain-rate law on, off and on CEB-FIP MC90's
 # tension curve, mesh 1 and 2, lambda_a, contact friction, contact damping,
-# rolling resistance). Writes results/13-beam-impact/case/
-# (table.md, *-impact.png, *-plug.png). About 1 h 5 min on 2 cores
-# (README.md); `--quick` runs every stage for 5 ms only (22 min).
+# rolling resistance), and mesh 1 on three packings (scatter.md). Writes
+# results/13-beam-impact/case/ (table.md, scatter.md, *-impact.png,
+# *-plug.png). About 1 h 20 min on 2 cores (README.md); `--quick` runs
+# every stage for 5 ms only (about 25 min).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/13-beam-impact"
@@ -34,6 +35,11 @@ EOF
 mesh2=(--set packing.rmin=0.0026 --set packing.rmax=0.0079)
 "$demix" run "$here/impact.toml" "${sets[@]}" --set "loading.duration=$duration" -o "$out/mesh1"
 "$demix" run "$here/impact.toml" "${sets[@]}" "${mesh2[@]}" --set "loading.duration=$duration" -o "$out/mesh2"
+# Mesh 1 on two more packings (packing.seed): how much the result owes to one packing.
+for seed in 2 3; do
+  "$demix" run "$here/impact.toml" "${sets[@]}" --set packing.seed=$seed --set "loading.duration=$duration" \
+    -o "$out/mesh1-seed-$seed"
+done
 
 # 3. The sensitivity runs, 5 ms each on mesh 1.
 short=(--set loading.duration=5e-3)
@@ -87,3 +93,5 @@ done
   echo
   "$python" "$root/scripts/impact_table.py" --at "$duration" "mesh 1=$out/mesh1" "mesh 2=$out/mesh2"
 } | tee "$out/table.md"
+"$python" "$root/scripts/impact_scatter.py" "seed 1=$out/mesh1" "seed 2=$out/mesh1-seed-2" "seed 3=$out/mesh1-seed-3" \
+  | tee "$out/scatter.md"
