@@ -65,8 +65,6 @@ def main():
     deflection = [-0.5 * (s + n) for s, n in zip(col("south_mid_uz"), col("north_mid_uz"))]
     head = [-u for u in col("impactor_uz")]
     kinetic, elastic, work = col("kinetic_energy"), col("elastic_energy"), col("work")
-    e0 = kinetic[0] + elastic[0]  # the impactor's, as the run starts
-    dissipated = [e0 + w - k - e for k, e, w in zip(kinetic, elastic, work)]
     # The mechanisms counted; what is left is the integration's error.
     fracture = col("fracture_energy") if "fracture_energy" in rows[0] else None
     friction = col("friction_energy") if "friction_energy" in rows[0] else None
@@ -74,6 +72,12 @@ def main():
     fe_friction = col("fe_friction_energy") if "fe_friction_energy" in rows[0] else zero
     plastic = col("fe_plastic_energy") if "fe_plastic_energy" in rows[0] else zero
     bond = col("bond_energy") if "bond_energy" in rows[0] else zero
+    # The energy at t = 0, the impactor's: the first sample comes 50-75 us
+    # into the impact, and what had been dissipated and worked by then is
+    # counted from t = 0 (the balance is assumed to close over that interval).
+    dissipated0 = sum(m[0] for m in (fracture or zero, friction or zero, fe_friction, plastic, bond))
+    e0 = kinetic[0] + elastic[0] + dissipated0 - work[0]
+    dissipated = [e0 + w - k - e for k, e, w in zip(kinetic, elastic, work)]
 
     peak = max(range(len(t)), key=lambda k: force[k])
     end = end_state(rows, args.settle)

@@ -55,3 +55,5 @@ add_test(NAME scripts.repose_angle COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOUR
 set_tests_properties(scripts.repose_angle PROPERTIES LABELS unit)
 add_test(NAME scripts.impact_scatter COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_impact_scatter.py)
 set_tests_properties(scripts.impact_scatter PROPERTIES LABELS unit)
+add_test(NAME scripts.plot_impact COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_impact.py)
+set_tests_properties(scripts.plot_impact PROPERTIES LABELS unit)

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # The whole impact case of issue 19, in one command: the concrete identified
-# on the beam's DE sizes, the strain-rate law fitted to CEB-FIP, the 40 ms
-# impact on the seed's two DE meshes with both, their figures, and the
-# sensitivity table at 5 ms (strain-rate law on, off and on CEB-FIP MC90's
-# tension curve, mesh 1 and 2, lambda_a, contact friction, contact damping,
-# rolling resistance), and mesh 1 on three packings (scatter.md). Writes
-# results/13-beam-impact/case/ (table.md, scatter.md, *-impact.png,
-# *-plug.png). About 1 h 20 min on 2 cores (README.md); `--quick` runs
-# every stage for 5 ms only (about 25 min).
+# on the beam's DE sizes, the strain-rate law fitted to CEB-FIP, the impact
+# on the seed's two DE meshes with both (until settled, or 40 and 60 ms),
+# their figures, the sensitivity table at 5 ms (strain-rate law on, off and
+# on CEB-FIP MC90's tension curve, mesh 1 and 2, lambda_a, contact friction,
+# contact damping, rolling resistance), and mesh 1 on three packings
+# (scatter.md). Writes results/13-beam-impact/case/ (table.md, scatter.md,
+# *-impact.png, *-plug.png). About 1 h 30 min on 2 cores (README.md);
+# `--quick` runs every stage for 5 ms only (about 25 min).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/13-beam-impact"
@@ -15,7 +15,8 @@ out="$root/results/13-beam-impact/case"
 demix="$root/build/demix"
 python="${DEMIX_PYTHON:-/usr/bin/python3}"
 duration=40e-3
-if [[ "${1:-}" == "--quick" ]]; then duration=5e-3; fi
+duration2=60e-3  # mesh 2 settles at 52 ms (docs/validation.md)
+if [[ "${1:-}" == "--quick" ]]; then duration=5e-3 duration2=5e-3; fi
 [[ -x "$demix" ]] || { echo "run.sh: $demix not found: build demix first (scripts/build.sh)" >&2; exit 1; }
 mkdir -p "$out"
 
@@ -31,10 +32,10 @@ with open(sys.argv[1], "rb") as f:
 EOF
 )
 
-# 2. The impact on mesh 1 and mesh 2, each until settled or 40 ms.
+# 2. The impact on mesh 1 and mesh 2, until settled or 40 and 60 ms.
 mesh2=(--set packing.rmin=0.0026 --set packing.rmax=0.0079)
 "$demix" run "$here/impact.toml" "${sets[@]}" --set "loading.duration=$duration" -o "$out/mesh1"
-"$demix" run "$here/impact.toml" "${sets[@]}" "${mesh2[@]}" --set "loading.duration=$duration" -o "$out/mesh2"
+"$demix" run "$here/impact.toml" "${sets[@]}" "${mesh2[@]}" --set "loading.duration=$duration2" -o "$out/mesh2"
 # Mesh 1 on two more packings (packing.seed): how much the result owes to one packing.
 for seed in 2 3; do
   "$demix" run "$here/impact.toml" "${sets[@]}" --set packing.seed=$seed --set "loading.duration=$duration" \
@@ -91,7 +92,7 @@ done
   echo
   echo "At the end:"
   echo
-  "$python" "$root/scripts/impact_table.py" --at "$duration" "mesh 1=$out/mesh1" "mesh 2=$out/mesh2"
+  "$python" "$root/scripts/impact_table.py" --at "$duration2" "mesh 1=$out/mesh1" "mesh 2=$out/mesh2"
 } | tee "$out/table.md"
 "$python" "$root/scripts/impact_scatter.py" "seed 1=$out/mesh1" "seed 2=$out/mesh1-seed-2" "seed 3=$out/mesh1-seed-3" \
   | tee "$out/scatter.md"
