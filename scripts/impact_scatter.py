@@ -3,7 +3,7 @@
 examples/13-beam-impact that differ only in `packing.seed` (or in the last
 bits of their arithmetic), side by side, with their mean and spread.
 
-    impact_scatter.py [--residual 0.024] [--tolerance 0.15] LABEL=RESULT_DIR ...
+    impact_scatter.py [--residual 0.024] [--tolerance 0.15] [--out PNG] LABEL=RESULT_DIR ...
 
 Per run: the DEs, the time the run ended, the bars' residual deflection
 (mean over the last 5 ms, scripts/plot_impact.py) and its spread there, the
@@ -13,7 +13,8 @@ the mean, the sample standard deviation and the range of the residual and
 of the angles, and how many runs fall inside the test's band. A run that has
 not settled (bars moving by 1 mm or more over the window, or a head keeping
 1 % or more of the 8.3 m/s it came at) is listed and left out of the figures.
-Writes a Markdown table on standard output."""
+Writes a Markdown table on standard output, and with --out a plot of the
+runs' midspan deflections over time against the test's band."""
 import argparse
 import csv
 import json
@@ -38,6 +39,8 @@ def run_figures(d: pathlib.Path, centre: float):
             sys.exit(f"{d}/series.csv: no column '{key}' (is it a run of examples/13-beam-impact?)")
     summary = json.loads((d / "summary.json").read_text())
     out = plot_impact.end_state(rows, WINDOW)
+    out["history"] = ([float(r["time"]) for r in rows],
+                      [-0.5 * (float(r["south_mid_uz"]) + float(r["north_mid_uz"])) for r in rows])
     out["settled"] = out["spread"] < 1e-3 and (out["head_speed"] / IMPACT_SPEED) ** 2 < 0.01
     out["spheres"] = summary.get("result", {}).get("particles")
     parts = summary.get("result", {}).get("fe_parts", [])
@@ -61,6 +64,7 @@ def main():
     p.add_argument("--residual", type=float, default=0.024, help="the test's residual deflection [m]")
     p.add_argument("--tolerance", type=float, default=0.15, help="the band around it, as a fraction")
     p.add_argument("--centre", type=float, default=0.65, help="x of the impact axis [m]")
+    p.add_argument("--out", help="a PNG of the midspan deflections over time")
     a = p.parse_args()
     runs = []
     for spec in a.runs:
@@ -91,6 +95,31 @@ def main():
     print()
     print(f"{inside} of {len(settled)} settled runs within {a.residual * 1e3:.0f} mm "
           f"+-{a.tolerance * 100:.0f} %.")
+    if a.out:
+        plot(runs, a)
+
+
+def plot(runs, a):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax.axhspan((1 - a.tolerance) * a.residual * 1e3, (1 + a.tolerance) * a.residual * 1e3, color="0.85",
+               label=f"test: residual {a.residual * 1e3:.0f} mm +-{a.tolerance * 100:.0f} %")
+    for label, f in runs:
+        t, deflection = f["history"]
+        ax.plot([x * 1e3 for x in t], [y * 1e3 for y in deflection], lw=1.2,
+                label=f"{label}: {f['residual'] * 1e3:.1f} mm" + ("" if f["settled"] else " (not settled)"))
+    ax.set_xlabel("time [ms]")
+    ax.set_ylabel("midspan deflection, bottom bars [mm]")
+    ax.set_title("RC beam under impact: one run per packing")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(a.out, dpi=120)
+    print(f"wrote {a.out}", file=sys.stderr)  # not into the table
 
 
 if __name__ == "__main__":

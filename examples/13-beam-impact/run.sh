@@ -5,9 +5,9 @@
 # their figures, the sensitivity table at 5 ms (strain-rate law on, off and
 # on CEB-FIP MC90's tension curve, mesh 1 and 2, lambda_a, contact friction,
 # contact damping, rolling resistance), and mesh 1 on three packings
-# (scatter.md). Writes results/13-beam-impact/case/ (table.md, scatter.md,
-# *-impact.png, *-plug.png). About 1 h 30 min on 2 cores (README.md);
-# `--quick` runs every stage for 5 ms only (about 25 min).
+# (scatter.md, scatter.png). Writes results/13-beam-impact/case/ (table.md,
+# scatter.md, scatter.png, *-impact.png, *-plug.png). About 1 h 30 min on
+# 2 cores (README.md); `--quick` runs every stage for 5 ms (about 25 min).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/13-beam-impact"
@@ -94,5 +94,5 @@ done
   echo
   "$python" "$root/scripts/impact_table.py" --at "$duration2" "mesh 1=$out/mesh1" "mesh 2=$out/mesh2"
 } | tee "$out/table.md"
-"$python" "$root/scripts/impact_scatter.py" "seed 1=$out/mesh1" "seed 2=$out/mesh1-seed-2" "seed 3=$out/mesh1-seed-3" \
-  | tee "$out/scatter.md"
+"$python" "$root/scripts/impact_scatter.py" --out "$out/scatter.png" "seed 1=$out/mesh1" \
+  "seed 2=$out/mesh1-seed-2" "seed 3=$out/mesh1-seed-3" | tee "$out/scatter.md"

@@ -31,10 +31,14 @@ def main():
         write_run(root / "a", 0.024, 0.0, 21000)
         write_run(root / "b", 0.028, 0.0, 21100)
         write_run(root / "c", 0.020, 0.006, 21200)  # 3 mm over the last 5 ms
-        out = subprocess.run([sys.executable, str(SCRIPT), f"a={root / 'a'}", f"b={root / 'b'}", f"c={root / 'c'}"],
-                             capture_output=True, text=True)
+        png = root / "scatter.png"
+        out = subprocess.run([sys.executable, str(SCRIPT), "--out", str(png), f"a={root / 'a'}", f"b={root / 'b'}",
+                              f"c={root / 'c'}"], capture_output=True, text=True)
+        plotted = png.is_file() and png.stat().st_size > 0
     if out.returncode != 0:
         sys.exit(f"impact_scatter.py failed:\n{out.stderr}")
+    if not plotted:
+        sys.exit("impact_scatter.py --out wrote no plot")
     text = out.stdout
     expected = [
         "| a | 21,000 | 20.00 ms | 24.0 mm (0.00) | +0 % |",
