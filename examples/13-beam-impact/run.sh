@@ -7,7 +7,7 @@
 # contact damping, rolling resistance), and mesh 1 on three packings
 # (scatter.md, scatter.png). Writes results/13-beam-impact/case/ (table.md,
 # scatter.md, scatter.png, *-impact.png, *-plug.png). About 1 h 30 min on
-# 2 cores (README.md); `--quick` runs every stage for 5 ms (about 25 min).
+# 2 cores (README.md); `--quick` runs every stage for 5 ms (21 min).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/13-beam-impact"
