@@ -28,7 +28,6 @@ import plot_impact  # noqa: E402
 import plug_angle  # noqa: E402
 
 WINDOW = 5e-3  # [s], the settle test's window
-IMPACT_SPEED = 8.3  # [m/s]
 
 
 def run_figures(d: pathlib.Path, centre: float):
@@ -39,10 +38,7 @@ def run_figures(d: pathlib.Path, centre: float):
             sys.exit(f"{d}/series.csv: no column '{key}' (is it a run of examples/13-beam-impact?)")
     summary = json.loads((d / "summary.json").read_text())
     out = plot_impact.end_state(rows, WINDOW)
-    out["history"] = ([float(r["time"]) for r in rows],
-                      [-0.5 * (float(r["south_mid_uz"]) + float(r["north_mid_uz"])) for r in rows])
-    out["settled"] = out["spread"] < 1e-3 and (out["head_speed"] / IMPACT_SPEED) ** 2 < 0.01
-    out["spheres"] = summary.get("result", {}).get("particles")
+    out["particles"] = summary.get("result", {}).get("particles")
     parts = summary.get("result", {}).get("fe_parts", [])
     out["broken_bars"] = sum(1 for p in parts if p.get("broken_elements", 0) > 0)
     out["angles"] = plug_angle.crack_angles(d, centre)
@@ -78,7 +74,7 @@ def main():
     for label, f in runs:
         w, e = f["angles"]
         state = f"{(f['residual'] / a.residual - 1) * 100:+.0f} %" if f["settled"] else "not settled"
-        count = f"{f['spheres']:,}" if f["spheres"] else "-"
+        count = f"{f['particles']:,}" if f["particles"] else "-"
         print(f"| {label} | {count} | {f['time'] * 1e3:.2f} ms | {f['residual'] * 1e3:.1f} mm "
               f"({f['spread'] * 1e3:.2f}) | {state} | {f['head_speed']:.2f} m/s | {f['broken_bars']} | "
               f"{w:.0f} / {e:.0f} deg |")

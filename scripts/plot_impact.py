@@ -32,20 +32,30 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 
+IMPACT_SPEED = 8.3  # [m/s], the test's
+
+
 def end_state(rows, window):
     """The beam at the end of a run, from series.csv's rows: the bars' mean
     midspan deflection over the last `window` seconds and its spread there,
-    the impactor's downward speed over that window and its largest travel [m, m/s]."""
+    the impactor's downward speed over that window and its largest travel
+    [m, m/s], whether the run has settled, and the deflection's history.
+    Settled: the bars move by less than 1 mm over the window, and the
+    impactor keeps less than 1 % of the energy it brought."""
     t = [float(r["time"]) for r in rows]
     deflection = [-0.5 * (float(r["south_mid_uz"]) + float(r["north_mid_uz"])) for r in rows]
     head = [-float(r["impactor_uz"]) for r in rows]
     late = [k for k in range(len(t)) if t[k] >= t[-1] - window]
+    spread = max(deflection[k] for k in late) - min(deflection[k] for k in late)
+    head_speed = (head[late[-1]] - head[late[0]]) / max(t[late[-1]] - t[late[0]], 1e-12)
     return {
         "time": t[-1],
         "residual": sum(deflection[k] for k in late) / len(late),
-        "spread": max(deflection[k] for k in late) - min(deflection[k] for k in late),
-        "head_speed": (head[late[-1]] - head[late[0]]) / max(t[late[-1]] - t[late[0]], 1e-12),
+        "spread": spread,
+        "head_speed": head_speed,
         "head_travel": max(head),
+        "settled": spread < 1e-3 and (head_speed / IMPACT_SPEED) ** 2 < 0.01,
+        "history": (t, deflection),
     }
 
 
@@ -62,7 +72,6 @@ def main():
     col = lambda k: [float(r[k]) for r in rows]
     t = col("time")
     force = col("impactor_fz")
-    deflection = [-0.5 * (s + n) for s, n in zip(col("south_mid_uz"), col("north_mid_uz"))]
     head = [-u for u in col("impactor_uz")]
     kinetic, elastic, work = col("kinetic_energy"), col("elastic_energy"), col("work")
     # The mechanisms counted; what is left is the integration's error.
@@ -72,9 +81,9 @@ def main():
     fe_friction = col("fe_friction_energy") if "fe_friction_energy" in rows[0] else zero
     plastic = col("fe_plastic_energy") if "fe_plastic_energy" in rows[0] else zero
     bond = col("bond_energy") if "bond_energy" in rows[0] else zero
-    # The energy at t = 0, the impactor's: the first sample comes 50-75 us
-    # into the impact, and what had been dissipated and worked by then is
-    # counted from t = 0 (the balance is assumed to close over that interval).
+    # The energy at t = 0, the impactor's: the first sample comes one sample
+    # interval into the impact, and what had been dissipated and worked by
+    # then is counted from t = 0 (the balance is assumed to close over it).
     dissipated0 = sum(m[0] for m in (fracture or zero, friction or zero, fe_friction, plastic, bond))
     e0 = kinetic[0] + elastic[0] + dissipated0 - work[0]
     dissipated = [e0 + w - k - e for k, e, w in zip(kinetic, elastic, work)]
@@ -82,27 +91,26 @@ def main():
     peak = max(range(len(t)), key=lambda k: force[k])
     end = end_state(rows, args.settle)
     residual, spread, head_speed = end["residual"], end["spread"], end["head_speed"]  # head_speed: down > 0
+    deflection = end["history"][1]
     dmax = max(range(len(t)), key=lambda k: deflection[k])
     # The contact ends when the force stays at zero: the last sample with force.
     contact = [k for k in range(len(t)) if force[k] > 1e3]
     impulse = sum(0.5 * (force[k] + force[k - 1]) * (t[k] - t[k - 1]) for k in range(1, len(t)))
     print(f"peak impact force {force[peak] / 1e3:.0f} kN at {t[peak] * 1e3:.3f} ms; impulse {impulse:.0f} N s "
-          f"(impactor momentum {2 * e0 / 8.3:.0f} N s at 8.3 m/s)")
+          f"(impactor momentum {2 * e0 / IMPACT_SPEED:.0f} N s at {IMPACT_SPEED} m/s)")
     if contact:
         print(f"contact from {t[contact[0]] * 1e3:.2f} to {t[contact[-1]] * 1e3:.2f} ms")
     print(f"largest midspan deflection {deflection[dmax] * 1e3:.1f} mm at {t[dmax] * 1e3:.1f} ms; "
           f"impactor travel {max(head) * 1e3:.1f} mm")
     through = max(head) > args.height
-    # Settled: the bars move by less than 1 mm over the last window, and the
-    # impactor keeps less than 1 % of the energy it brought (at 8.3 m/s).
-    settled = spread < 1e-3 and (head_speed / 8.3) ** 2 < 0.01
+    settled = end["settled"]
     if through:
         print(f"the impactor went through the beam: it travelled {max(head) * 1e3:.0f} mm (beam {args.height * 1e3:.0f} mm "
               f"high); the bars keep {residual * 1e3:.1f} mm, which is not the test's residual deflection")
     elif not settled:
         print(f"the beam has not settled: the bars moved {spread * 1e3:.1f} mm over the last {args.settle * 1e3:.0f} ms, "
               f"to {residual * 1e3:.1f} mm on average, and the impactor moves down at {head_speed:.2f} m/s "
-              f"({(head_speed / 8.3) ** 2 * 100:.1f} % of the energy it brought)")
+              f"({(head_speed / IMPACT_SPEED) ** 2 * 100:.1f} % of the energy it brought)")
     else:
         print(f"impactor speed at the end {head_speed:+.2f} m/s (down > 0)" +
               (f": it still sinks into the crushed top, {(max(head) - residual) * 1e3:.0f} mm into the beam" if head_speed > 0.1 else ""))
