@@ -49,6 +49,7 @@ nlohmann::json materialJson(const MicroMacroParams& m, const DemControls& c) {
     if (c.rolling.enabled()) {
       j["rolling_stiffness"] = c.rolling.stiffness;
       j["rolling_friction"] = c.rolling.friction;
+      j["rolling_damping"] = c.rolling.damping;
     }
   }
   return j;

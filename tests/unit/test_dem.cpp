@@ -333,4 +333,7 @@ TEST(CriticalStep, RollingResistanceCountsAsIfEveryLinkHadBroken) {
   EXPECT_EQ(rolling.particle, 0);
   EXPECT_NEAR(rolling.critical, rotational(spring + 2 * s.ks * rbar * rbar), 1e-12 * rolling.critical);
   EXPECT_LT(rolling.critical, plain.critical);
+  // A rolling dashpot of ratio 0.3 shortens it by sqrt(1 + 0.09) - 0.3 = 0.7440.
+  enableFracture(l, p, {3e6, 6e6, 0.26, 5}, {}, 0.26, RollingParams{2, 0.3, 0.3});
+  EXPECT_NEAR(criticalTimeStep(p, l).critical, 0.74403065 * rolling.critical, 1e-8 * rolling.critical);
 }

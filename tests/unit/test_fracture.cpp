@@ -485,14 +485,45 @@ TEST(Rolling, ASpringOnTheRelativeRollingCappedByTheNormalForce) {
   EXPECT_THROW(validate(RollingParams{0, 0.3}), InputError);
 }
 
+TEST(Rolling, ADashpotActsBelowTheCapAndItsWorkIsCounted) {
+  // k_r = 2 N m/rad, c_r = 0.01 N m s, the cap at 0.5 N m as above. J rolls
+  // at 1 rad/s about y, and the two twist against each other at 5 rad/s
+  // about the normal x: the dashpot gives c_r times the rolling part only,
+  // 0.01 N m about y, and dissipates c_r |w|^2 dt = 1e-5 J a step; the
+  // spring grows as without it.
+  const double kr = 2, rbar = 1e-3, eta = 0.5, dt = 1e-3, cr = 0.01;
+  const Vec3 n(1, 0, 0), z = Vec3::Zero(), wi(-5, 0, 0), wj(5, 1, 0);
+  Vec3 m = z;
+  double slid = 0;
+  Vec3 dashpot;
+  for (int k = 0; k < 100; ++k) dashpot = updateRolling(m, kr, rbar, eta, 1000, n, wi, wj, dt, slid, cr);
+  EXPECT_NEAR(m.y(), 0.2, 1e-12) << "the spring's moment, as without a dashpot";
+  EXPECT_NEAR((dashpot - Vec3(0, 0.01, 0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(slid, 100 * 1e-5, 1e-15);
+  // At the cap the moment is the spring's alone (Ai et al. 2011, model C).
+  for (int k = 0; k < 200; ++k) dashpot = updateRolling(m, kr, rbar, eta, 1000, n, wi, wj, dt, slid, cr);
+  EXPECT_NEAR(m.norm(), 0.5, 1e-12);
+  EXPECT_EQ(dashpot, z);
+  // Apart: nothing acts.
+  EXPECT_EQ(updateRolling(m, kr, rbar, eta, 0, n, wi, wj, dt, slid, cr), z);
+  // Two spheres of 1 kg, R = 1 mm, I = 0.4 m R^2: each turns about the
+  // contact with I + m R^2 = 1.4e-6 kg m^2, the pair with half of it.
+  EXPECT_NEAR(rollingInertia(1, 0.4e-6, 1e-3, 1, 0.4e-6, 1e-3), 0.7e-6, 1e-18);
+  EXPECT_DOUBLE_EQ(rollingDamping(0.25, 0.7e-6, 2), 2 * 0.25 * std::sqrt(1.4e-6));
+  EXPECT_THROW(validate(RollingParams{1, 0.3, 1.0}), InputError);
+  EXPECT_THROW(validate(RollingParams{0, 0, 0.3}), InputError) << "a dashpot without rolling resistance";
+  EXPECT_NO_THROW(validate(RollingParams{1, 0.3, 0.3}));
+}
+
 TEST(Rolling, ResistsTheRollingOfTwoSpheresThatCollide) {
   // J spins as the pair collides head on. The moments are M on I and -M on
   // J, so the pair's angular momentum (spins and orbits) stays; the energy
   // goes into the springs and the frictions, counted.
-  double spinAfter[2] = {0, 0};
-  for (int c = 0; c < 2; ++c) {
+  // The third run adds a rolling dashpot (zeta_r = 0.5).
+  double spinAfter[3] = {0, 0, 0};
+  for (int c = 0; c < 3; ++c) {
     const double eta = c ? 0.5 : 0.0;
-    Model s = collidingPair(0.1, std::tan(0.26), false, RollingParams{eta > 0 ? 1.0 : 0.0, eta});
+    Model s = collidingPair(0.1, std::tan(0.26), false, RollingParams{eta > 0 ? 1.0 : 0.0, eta, c == 2 ? 0.5 : 0.0});
     Particles& p = s.particles();
     p.angularVelocity[1] = Vec3(0, 0, 500);
     auto momentum = [&] {
@@ -504,8 +535,8 @@ TEST(Rolling, ResistsTheRollingOfTwoSpheresThatCollide) {
     const double e0 = s.energies().kinetic;
     for (int k = 0; k < 20000; ++k) s.step();
     const auto e = s.energies();
-    EXPECT_NEAR((momentum() - l0).norm(), 0.0, 1e-9 * l0.norm()) << "eta " << eta;
-    EXPECT_NEAR(e.kinetic + e.elastic + e.friction, e0, 0.02 * e0) << "eta " << eta;
+    EXPECT_NEAR((momentum() - l0).norm(), 0.0, 1e-9 * l0.norm()) << "run " << c;
+    EXPECT_NEAR(e.kinetic + e.elastic + e.friction, e0, 0.02 * e0) << "run " << c;
     spinAfter[c] = p.angularVelocity[1].z();
     if (eta > 0) EXPECT_GT(e.friction, 0.01 * e0) << "rolled against the cap";
   }
@@ -516,7 +547,8 @@ TEST(Rolling, SameBitsOnOneAndTwoThreads) {
   // A 4 x 4 x 4 heap of pressed spheres, every link broken, shaken and spun:
   // the contacts roll against each other, damped (e = 0.5), and the run is
   // the same bit for bit.
-  auto runWith = [](int threads) {
+  double damping = 0;  // then again with a rolling dashpot
+  auto runWith = [&damping](int threads) {
     omp_set_num_threads(threads);
     Assembly a;
     for (int i = 0; i < 4; ++i)
@@ -525,7 +557,7 @@ TEST(Rolling, SameBitsOnOneAndTwoThreads) {
     Particles p = Particles::fromAssembly(a, 2400);
     const MicroMacroParams m{30e9, 0.2, 3.8, 2.8, 2.8};
     CohesiveLinks l = createLinks(p, 1.0, m);
-    const RollingParams rolling{1.0, 0.3};
+    const RollingParams rolling{1.0, 0.3, damping};
     const double zeta = contactDampingRatio(0.5);
     enableFracture(l, p, {3e6, 6e6, 0.26, 5}, {}, 0.26, rolling, zeta);
     l.fracture.broken.assign(l.size(), 1);
@@ -545,8 +577,11 @@ TEST(Rolling, SameBitsOnOneAndTwoThreads) {
     out.push_back(s.energies().friction);
     return out;
   };
-  test_support::expectSameBitsOnOneAndTwoThreads(runWith);
-  EXPECT_GT(runWith(2).back(), 0.0) << "they slid and rolled";
+  for (double d : {0.0, 0.3}) {
+    damping = d;
+    test_support::expectSameBitsOnOneAndTwoThreads(runWith);
+    EXPECT_GT(runWith(2).back(), 0.0) << "they slid and rolled";
+  }
 }
 
 TEST(Platen, PushesASphereAndReportsTheReaction) {

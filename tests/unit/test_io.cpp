@@ -187,6 +187,7 @@ TEST(Scenario, MistakesNameFileLineAndKey) {
       {"[calibration]\nfracture_strain = 0\n", ":2: key 'calibration.fracture_strain': expected a value in (0, 0.1]"},
       {"[geometry\n", ":1: not valid TOML"},
       {"[material]\nrolling_stiffness = 1\n", "rolling resistance needs rolling_stiffness and rolling_friction"},
+      {"[material]\nrolling_damping = 0.3\n", ":2: key 'material.rolling_damping': damps the rolling resistance"},
       {"[material]\nrolling_stiffness = 1\nrolling_friction = 0.3\n",
        ":2: key 'material.rolling_stiffness': rolling resistance acts between DEs that touch without a link"},
       {"[material]\ntensile_strength = 3e6\ncohesion = 6e6\nfriction_angle = 15\ncontact_friction_angle = 15\n"

@@ -71,6 +71,7 @@ void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& 
   f.filteredRate.assign(rate.enabled ? n : 0, 0.0);
   f.rolling = rolling;
   f.rollingMoment.assign(rolling.enabled() ? n : 0, Vec3::Zero());
+  f.rollingSpring.assign(rolling.enabled() && rolling.damping > 0 ? n : 0, Vec3::Zero());
   for (std::size_t k = 0; k < n; ++k) {
     const double r = std::min(p.radius[l.ends[k][0]], p.radius[l.ends[k][1]]);
     const double area = std::numbers::pi * r * r;  // S_int

@@ -47,7 +47,8 @@ struct LinkFracture {
   StrainRateLaw rate;                ///< off unless given
   std::vector<double> filteredRate;  ///< IIR-filtered normal strain rate per link [1/s]
   RollingParams rolling;             ///< a bearing link's rolling resistance; off unless given
-  std::vector<Vec3> rollingMoment;   ///< per link while it bears (empty when off): M on I [N m]
+  std::vector<Vec3> rollingMoment;   ///< per link while it bears (empty when off): what acts on I [N m]
+  std::vector<Vec3> rollingSpring;   ///< with a rolling dashpot, the spring's part of it (else empty) [N m]
   std::size_t n_broken() const;           ///< in either way
   std::size_t n_broken(LinkBreak how) const;
 };

@@ -38,6 +38,7 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
   std::vector<LinkState> state(kept.size());
   std::vector<double> share(kept.size());
   std::vector<Vec3> rolling(c.params.rolling.enabled() ? kept.size() : 0, Vec3::Zero());
+  std::vector<Vec3> rollingSpring(c.rollingDamped() ? kept.size() : 0, Vec3::Zero());
   std::vector<std::uint8_t> live(kept.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t b = 0; b < n; b += kBlock) {
@@ -58,6 +59,7 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
       if (old < nOld && c.pairs[old] == kept[k]) {  // listed before: its shear history goes on
         state[k].shearForce = c.state[old].shearForce;
         if (!rolling.empty() && old < std::ptrdiff_t(c.rolling.size())) rolling[k] = c.rolling[old];
+        if (!rollingSpring.empty() && old < std::ptrdiff_t(c.rollingSpring.size())) rollingSpring[k] = c.rollingSpring[old];
       }
     }
   }
@@ -69,6 +71,7 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
   c.state = std::move(state);
   c.shareI = std::move(share);
   c.rolling = std::move(rolling);
+  c.rollingSpring = std::move(rollingSpring);
   c.forces.assign(c.pairs.size(), LinkForces{0.0, Vec3::Zero(), Vec3::Zero()});
   c.adjacencyStart.assign(p.size() + 1, 0);
   for (auto [i, j] : c.pairs) {

@@ -33,7 +33,8 @@ struct Contacts {
   std::vector<LinkState> state;           ///< K_N, K_S, R_I + R_J, shear history
   std::vector<double> shareI;             ///< R_I / (R_I + R_J)
   std::vector<LinkForces> forces;
-  std::vector<Vec3> rolling;              ///< rolling moment on I per pair (empty when off) [N m]
+  std::vector<Vec3> rolling;              ///< rolling moment that acts on I per pair (empty when off) [N m]
+  std::vector<Vec3> rollingSpring;        ///< with a rolling dashpot, the spring's part of it (else empty) [N m]
   std::vector<double> frictionWork;       ///< dissipated by each pair's sliding since the list was built [J]
   double frictionWorkBefore = 0;          ///< by the pairs of earlier lists [J]
   std::vector<int> adjacencyStart, adjacency;  ///< per particle, as for links
@@ -48,6 +49,9 @@ struct Contacts {
   double rollingStiffness(std::size_t k, const Particles& p) const {
     return demix::rollingStiffness(params.rolling, state[k].ks, p.radius[pairs[k][0]], p.radius[pairs[k][1]]);
   }
+  bool rollingDamped() const { return params.rolling.enabled() && params.rolling.damping > 0; }
+  /// What pair k's rolling spring holds: its history, without the dashpot.
+  const Vec3& rollingSpringMoment(std::size_t k) const { return rollingSpring.empty() ? rolling[k] : rollingSpring[k]; }
 };
 
 /// A pair acts as a contact unless its link (-1: none) holds it, or,

@@ -26,6 +26,11 @@ TimeStepEstimate criticalTimeStep(const Particles& p, const CohesiveLinks& l) {
       kr[j] += k;
     }
   }
+  // A dashpot of ratio zeta beside a spring shortens the stable step of
+  // the central difference by sqrt(1 + zeta^2) - zeta; the rolling one's is
+  // applied to the whole rotational row (on the safe side).
+  const double zeta = rolling ? l.fracture.rolling.damping : 0.0;
+  const double damped = std::sqrt(1 + zeta * zeta) - zeta;
   TimeStepEstimate best{1e300, -1, false};
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (kt[i] > 0) {
@@ -33,7 +38,7 @@ TimeStepEstimate criticalTimeStep(const Particles& p, const CohesiveLinks& l) {
       if (dt < best.critical) best = {dt, int(i), false};
     }
     if (kr[i] > 0) {
-      double dt = 2.0 / std::sqrt(2.0 * kr[i] / p.inertia[i]);
+      double dt = damped * 2.0 / std::sqrt(2.0 * kr[i] / p.inertia[i]);
       if (dt < best.critical) best = {dt, int(i), true};
     }
   }

@@ -37,6 +37,9 @@ void validate(const RollingParams& p) {
   if (bad(p.friction)) throw InputError("material.rolling_friction must be finite and not negative");
   if (p.friction > 0 && !(p.stiffness > 0))
     throw InputError("material.rolling_friction needs a positive material.rolling_stiffness");
+  if (!(p.damping >= 0 && p.damping < 1)) throw InputError("material.rolling_damping must lie in [0, 1)");
+  if (p.damping > 0 && !p.enabled())
+    throw InputError("material.rolling_damping needs rolling resistance: material.rolling_stiffness and rolling_friction");
 }
 
 }  // namespace demix
@@ -59,7 +62,8 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
   const double* m = p.mass.data();
   const double xi = f.softening, tanPhi = f.tanFriction, tanContact = f.tanContactFriction;
   const double zeta = f.contactDampingRatio;
-  const bool rolling = !f.rollingMoment.empty();
+  const bool rolling = !f.rollingMoment.empty(), damped = !f.rollingSpring.empty();
+  const double* inertia = p.inertia.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const int i = ends[k][0], j = ends[k][1];
@@ -69,11 +73,16 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
                                            f.frictionWork[k], zeta, zeta > 0 ? reducedMass(m[i], m[j]) : 0.0)
                             : LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
       if (out[k].normalForce == 0) f.bearing[k] = 0;
-      if (rolling && (f.bearing[k] || f.rollingMoment[k] != Vec3::Zero())) {
-        const double ri = p.radius[i], rj = p.radius[j];
-        updateRolling(f.rollingMoment[k], rollingStiffness(f.rolling, state[k].ks, ri, rj), rollingRadius(ri, rj),
-                      f.rolling.friction, -out[k].normalForce, (x[j] - x[i]).normalized(), w[i], w[j], dt,
-                      f.frictionWork[k]);
+      if (rolling && (f.bearing[k] || f.rollingMoment[k] != Vec3::Zero() ||
+                      (damped && f.rollingSpring[k] != Vec3::Zero()))) {
+        const double ri = p.radius[i], rj = p.radius[j], kr = rollingStiffness(f.rolling, state[k].ks, ri, rj);
+        // With a dashpot the spring's moment is kept apart from what acts.
+        Vec3& spring = damped ? f.rollingSpring[k] : f.rollingMoment[k];
+        const double cr =
+            damped ? rollingDamping(f.rolling.damping, rollingInertia(m[i], inertia[i], ri, m[j], inertia[j], rj), kr) : 0;
+        const Vec3 dashpot = updateRolling(spring, kr, rollingRadius(ri, rj), f.rolling.friction, -out[k].normalForce,
+                                           (x[j] - x[i]).normalized(), w[i], w[j], dt, f.frictionWork[k], cr);
+        if (damped) f.rollingMoment[k] = spring + dashpot;
       }
       continue;
     }

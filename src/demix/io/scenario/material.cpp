@@ -85,6 +85,10 @@ void readMaterial(const Input& in, Scenario& s) {
              "rolling resistance acts between DEs that touch without a link: give the concrete law's keys too");
     m.rolling.stiffness = r.number("material.rolling_stiffness", 0, 0, kInf, true);
     m.rolling.friction = r.number("material.rolling_friction", 0, 0, kInf);
+    m.rolling.damping = r.number("material.rolling_damping", 0, 0, 0.99);
+  } else if (r.has("material.rolling_damping")) {
+    r.fail(root.at_path("material.rolling_damping").node(), "material.rolling_damping",
+           "damps the rolling resistance: give rolling_stiffness and rolling_friction too");
   }
   if (r.has("material.contact_restitution")) {
     const toml::node* node = root.at_path("material.contact_restitution").node();

@@ -10,25 +10,30 @@ namespace demix::forces {
 namespace {
 // One pass over each particle's list; the moments, when there are, with it.
 // A masked-out pair is skipped: its force and moment are zero, and adding
-// +0 changes no sum (none can be -0, as each starts at +0).
+// +0 changes no sum (none can be -0, as each starts at +0). The sums run in
+// registers: F and T may alias the forces read, as far as the compiler
+// knows, so adding into F[i] itself would store and reload it every term.
 template <bool kMoments, bool kMasked>
 void gatherPairs(std::size_t begin, std::size_t end, const int* start, const int* adj, const LinkForces* f,
                  const double* shareI, const Vec3* moment, const std::uint8_t* live, Vec3* F, Vec3* T) {
-  for (std::size_t i = begin; i < end; ++i)
+  for (std::size_t i = begin; i < end; ++i) {
+    Vec3 force = F[i], torque = T[i];
     for (int e = start[i]; e < start[i + 1]; ++e) {
       const int k = adj[e] >> 1;
       if constexpr (kMasked)
         if (!live[k]) continue;
       if (adj[e] & 1) {
-        F[i] -= f[k].forceOnI;
-        T[i] += (1.0 - shareI[k]) * f[k].couple;
-        if constexpr (kMoments) T[i] -= moment[k];
+        force -= f[k].forceOnI;
+        torque += (1.0 - shareI[k]) * f[k].couple;
+        if constexpr (kMoments) torque -= moment[k];
       } else {
-        F[i] += f[k].forceOnI;
-        T[i] += shareI[k] * f[k].couple;
-        if constexpr (kMoments) T[i] += moment[k];
+        force += f[k].forceOnI;
+        torque += shareI[k] * f[k].couple;
+        if constexpr (kMoments) torque += moment[k];
       }
     }
+    F[i] = force, T[i] = torque;
+  }
 }
 }  // namespace
 
@@ -69,6 +74,9 @@ void archiveLinks(Stores& s, StateArchive& a) {
   a.array("rolling_moment", f.rollingMoment);
   if (a.loading() && f.rollingMoment.size() != (f.rolling.enabled() ? l.size() : 0))
     a.fail("rolling_moment", "the saved rolling resistance differs from the scenario's (material.rolling_*)");
+  a.array("rolling_spring", f.rollingSpring);
+  if (a.loading() && f.rollingSpring.size() != (f.rolling.enabled() && f.rolling.damping > 0 ? l.size() : 0))
+    a.fail("rolling_spring", "the saved rolling dashpot differs from the scenario's (material.rolling_damping)");
 }
 
 }  // namespace
@@ -97,7 +105,8 @@ const ForceContributor kCohesiveLinks{
           const double kr = f.rollingMoment.empty()
                                 ? 0.0
                                 : rollingStiffness(f.rolling, st.ks, s.particles.radius[i], s.particles.radius[j]);
-          return linkEnergy(st, fn) + (kr > 0 ? rollingEnergy(f.rollingMoment[k], kr) : 0.0);
+          const Vec3& spring = f.rollingSpring.empty() ? f.rollingMoment[k] : f.rollingSpring[k];
+          return linkEnergy(st, fn) + (kr > 0 ? rollingEnergy(spring, kr) : 0.0);
         }
         if (fn <= 0 || f.maxStretch[k] <= 0) return linkEnergy(st, fn);
         const double dif = f.rate.enabled ? dynamicIncreaseFactor(f.rate, f.filteredRate[k]) : 1.0;

@@ -18,7 +18,7 @@ void compute(Stores& s) {
   const Vec3* w = p.angularVelocity.data();
   const double* m = p.mass.data();
   const double dt = s.clock.timeStep, tanPhi = c.params.tanFriction, zeta = c.params.dampingRatio;
-  const bool rolling = !c.rolling.empty();
+  const bool rolling = !c.rolling.empty(), damped = !c.rollingSpring.empty();
   std::uint8_t* live = c.live.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
@@ -32,10 +32,18 @@ void compute(Stores& s) {
     c.forces[k] = contactForce(c.state[k], c.shareI[k], tanPhi, x[i], x[j], v[i], v[j], w[i], w[j], dt, c.frictionWork[k],
                                zeta, zeta > 0 ? reducedMass(m[i], m[j]) : 0.0);
     // A pair apart with no moment left has nothing to update (most candidates).
-    if (rolling && (c.forces[k].normalForce < 0 || c.rolling[k] != Vec3::Zero()))
-      updateRolling(c.rolling[k], c.rollingStiffness(std::size_t(k), p), rollingRadius(p.radius[i], p.radius[j]),
-                    c.params.rolling.friction, -c.forces[k].normalForce, (x[j] - x[i]).normalized(), w[i], w[j], dt,
-                    c.frictionWork[k]);
+    if (rolling && (c.forces[k].normalForce < 0 || c.rolling[k] != Vec3::Zero() ||
+                    (damped && c.rollingSpring[k] != Vec3::Zero()))) {
+      const double kr = c.rollingStiffness(std::size_t(k), p), ri = p.radius[i], rj = p.radius[j];
+      Vec3& spring = damped ? c.rollingSpring[k] : c.rolling[k];  // with a dashpot, kept apart from what acts
+      const double cr = damped ? rollingDamping(c.params.rolling.damping,
+                                                rollingInertia(m[i], p.inertia[i], ri, m[j], p.inertia[j], rj), kr)
+                               : 0;
+      const Vec3 dashpot = updateRolling(spring, kr, rollingRadius(ri, rj), c.params.rolling.friction,
+                                         -c.forces[k].normalForce, (x[j] - x[i]).normalized(), w[i], w[j], dt,
+                                         c.frictionWork[k], cr);
+      if (damped) c.rolling[k] = spring + dashpot;
+    }
   }
 }
 
@@ -49,6 +57,9 @@ void archive(Stores& s, StateArchive& a) {
   a.array("rolling", c.rolling);
   if (a.loading() && c.rolling.size() != (c.params.rolling.enabled() ? c.pairs.size() : 0))
     a.fail("rolling", "the saved rolling resistance differs from the scenario's (material.rolling_*)");
+  a.array("rolling_spring", c.rollingSpring);
+  if (a.loading() && c.rollingSpring.size() != (c.rollingDamped() ? c.pairs.size() : 0))
+    a.fail("rolling_spring", "the saved rolling dashpot differs from the scenario's (material.rolling_damping)");
   a.array("friction_work", c.frictionWork);
   a.value("friction_work_before", c.frictionWorkBefore);
   a.array("adjacency_start", c.adjacencyStart);
@@ -72,7 +83,8 @@ const ForceContributor kContacts{
     [](const Stores& s) {
       const Contacts& c = *s.contacts;
       return deterministicSum(c.size(), [&](std::size_t k) {
-        const double rolling = c.rolling.empty() ? 0.0 : rollingEnergy(c.rolling[k], c.rollingStiffness(k, s.particles));
+        const double rolling =
+            c.rolling.empty() ? 0.0 : rollingEnergy(c.rollingSpringMoment(k), c.rollingStiffness(k, s.particles));
         return linkEnergy(c.state[k], c.forces[k].normalForce) + rolling;
       });
     },
