@@ -59,7 +59,8 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
       if (old < nOld && c.pairs[old] == kept[k]) {  // listed before: its shear history goes on
         state[k].shearForce = c.state[old].shearForce;
         if (!rolling.empty() && old < std::ptrdiff_t(c.rolling.size())) rolling[k] = c.rolling[old];
-        if (!rollingSpring.empty() && old < std::ptrdiff_t(c.rollingSpring.size())) rollingSpring[k] = c.rollingSpring[old];
+        if (!rollingSpring.empty() && old < std::ptrdiff_t(c.rollingSpring.size()))
+          rollingSpring[k] = c.rollingSpring[old];
       }
     }
   }

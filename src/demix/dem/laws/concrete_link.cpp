@@ -2,6 +2,7 @@
 #include "demix/dem/laws/rolling.hpp"
 #include "demix/dem/laws/strain_rate.hpp"
 
+#include <algorithm>
 #include <numbers>
 #include <string>
 
@@ -39,7 +40,8 @@ void validate(const RollingParams& p) {
     throw InputError("material.rolling_friction needs a positive material.rolling_stiffness");
   if (!(p.damping >= 0 && p.damping < 1)) throw InputError("material.rolling_damping must lie in [0, 1)");
   if (p.damping > 0 && !p.enabled())
-    throw InputError("material.rolling_damping needs rolling resistance: material.rolling_stiffness and rolling_friction");
+    throw InputError(
+        "material.rolling_damping needs rolling resistance: material.rolling_stiffness and rolling_friction");
 }
 
 }  // namespace demix
@@ -64,71 +66,82 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
   const double zeta = f.contactDampingRatio;
   const bool rolling = !f.rollingMoment.empty(), damped = !f.rollingSpring.empty();
   const double* inertia = p.inertia.data();
+  // Block by block, the pairs' geometry first: its square roots and
+  // divisions do not wait on one another there, and overlap, where inside
+  // the law each would wait on the last (the same bits; bench_real_step).
+  constexpr std::ptrdiff_t kBlock = 64;
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t k = 0; k < n; ++k) {
-    const int i = ends[k][0], j = ends[k][1];
-    if (f.broken[k]) {
-      // A broken link bears as a contact from D_init while it stays closed.
-      out[k] = f.bearing[k] ? contactForce(state[k], share[k], tanContact, x[i], x[j], v[i], v[j], w[i], w[j], dt,
-                                           f.frictionWork[k], zeta, zeta > 0 ? reducedMass(m[i], m[j]) : 0.0)
-                            : LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
-      if (out[k].normalForce == 0) f.bearing[k] = 0;
-      if (rolling && (f.bearing[k] || f.rollingMoment[k] != Vec3::Zero() ||
-                      (damped && f.rollingSpring[k] != Vec3::Zero()))) {
-        const double ri = p.radius[i], rj = p.radius[j], kr = rollingStiffness(f.rolling, state[k].ks, ri, rj);
-        // With a dashpot the spring's moment is kept apart from what acts.
-        Vec3& spring = damped ? f.rollingSpring[k] : f.rollingMoment[k];
-        const double cr =
-            damped ? rollingDamping(f.rolling.damping, rollingInertia(m[i], inertia[i], ri, m[j], inertia[j], rj), kr) : 0;
-        const Vec3 dashpot = updateRolling(spring, kr, rollingRadius(ri, rj), f.rolling.friction, -out[k].normalForce,
-                                           (x[j] - x[i]).normalized(), w[i], w[j], dt, f.frictionWork[k], cr);
-        if (damped) f.rollingMoment[k] = spring + dashpot;
+  for (std::ptrdiff_t b = 0; b < n; b += kBlock) {
+    const std::ptrdiff_t e = std::min(n, b + kBlock);
+    LinkGeometry geometry[kBlock];
+    for (std::ptrdiff_t k = b; k < e; ++k) geometry[k - b] = linkGeometry(x[ends[k][0]], x[ends[k][1]]);
+    for (std::ptrdiff_t k = b; k < e; ++k) {
+      const int i = ends[k][0], j = ends[k][1];
+      if (f.broken[k]) {
+        // A broken link bears as a contact from D_init while it stays closed.
+        out[k] = f.bearing[k] ? contactForce(state[k], share[k], tanContact, x[i], x[j], v[i], v[j], w[i], w[j], dt,
+                                             f.frictionWork[k], zeta, zeta > 0 ? reducedMass(m[i], m[j]) : 0.0)
+                              : LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
+        if (out[k].normalForce == 0) f.bearing[k] = 0;
+        if (rolling && (f.bearing[k] || f.rollingMoment[k] != Vec3::Zero() ||
+                        (damped && f.rollingSpring[k] != Vec3::Zero()))) {
+          const double ri = p.radius[i], rj = p.radius[j], kr = rollingStiffness(f.rolling, state[k].ks, ri, rj);
+          // With a dashpot the spring's moment is kept apart from what acts.
+          Vec3& spring = damped ? f.rollingSpring[k] : f.rollingMoment[k];
+          const double cr = damped ? rollingDamping(f.rolling.damping,
+                                                    rollingInertia(m[i], inertia[i], ri, m[j], inertia[j], rj), kr)
+                                   : 0;
+          const Vec3 dashpot = updateRolling(spring, kr, rollingRadius(ri, rj), f.rolling.friction, -out[k].normalForce,
+                                             (x[j] - x[i]).normalized(), w[i], w[j], dt, f.frictionWork[k], cr);
+          if (damped) f.rollingMoment[k] = spring + dashpot;
+        }
+        continue;
       }
-      continue;
-    }
-    const double forceBefore = out[k].normalForce;  // F_n at t - dt
-    const LinkGeometry g = updateShear(state[k], share[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
-    const double stretch = g.length - state[k].restLength, shear = state[k].shearForce.norm();
-    double dif = 1.0, difC = 1.0;  // T and C0 raised at high strain rates (off by default)
-    if (f.rate.enabled) {
-      const double sample = (v[j] - v[i]).dot(g.normal) / state[k].restLength;
-      f.filteredRate[k] = filterRate(f.filteredRate[k], sample, f.rate.filter);
-      // The factors (>= 1) only raise the strengths: a link within its
-      // static limits is elastic whatever the rate, and the same bits come
-      // out without them. Only the links beyond them pay their log and exp.
-      const double staticLimit = f.tensileForce[k] / state[k].kn;
-      if (stretch > staticLimit || f.maxStretch[k] > staticLimit ||
-          shearRupture(shear, state[k].kn * stretch, f.cohesionForce[k], tanPhi)) {
-        dif = dynamicIncreaseFactor(f.rate, f.filteredRate[k]);
-        difC = f.rate.cohesionOwn ? cohesionIncreaseFactor(f.rate, f.filteredRate[k]) : dif;
+      const double forceBefore = out[k].normalForce;  // F_n at t - dt
+      const LinkGeometry& g = geometry[k - b];
+      updateShear(state[k], share[k], g, v[i], v[j], w[i], w[j], dt);
+      const double stretch = g.length - state[k].restLength, shear = state[k].shearForce.norm();
+      double dif = 1.0, difC = 1.0;  // T and C0 raised at high strain rates (off by default)
+      if (f.rate.enabled) {
+        const double sample = (v[j] - v[i]).dot(g.normal) / state[k].restLength;
+        f.filteredRate[k] = filterRate(f.filteredRate[k], sample, f.rate.filter);
+        // The factors (>= 1) only raise the strengths: a link within its
+        // static limits is elastic whatever the rate, and the same bits come
+        // out without them. Only the links beyond them pay their log and exp.
+        const double staticLimit = f.tensileForce[k] / state[k].kn;
+        if (stretch > staticLimit || f.maxStretch[k] > staticLimit ||
+            shearRupture(shear, state[k].kn * stretch, f.cohesionForce[k], tanPhi)) {
+          dif = dynamicIncreaseFactor(f.rate, f.filteredRate[k]);
+          difC = f.rate.cohesionOwn ? cohesionIncreaseFactor(f.rate, f.filteredRate[k]) : dif;
+        }
       }
+      const double tensileForce = dif * f.tensileForce[k];
+      const NormalResponse r = concreteNormalForce(state[k].kn, tensileForce, xi, stretch, f.maxStretch[k]);
+      f.maxStretch[k] = r.maxStretch;
+      const bool sheared = !r.ruptured && shearRupture(shear, r.force, difC * f.cohesionForce[k], tanPhi);
+      const bool broken = r.ruptured || sheared, closed = r.force < 0;
+      // Broken in shear under compression, a link goes on bearing (its normal
+      // force unchanged, the shear force then limited by Coulomb).
+      const double forceAfter = broken && !closed ? 0.0 : r.force;
+      if (r.maxStretch > 0 || broken) {
+        // What the normal spring dissipated over the step: its work less the
+        // change of what it holds, F s / 2 on every branch of the secant law,
+        // gives (F(t - dt) s(t) - F(t) s(t - dt)) / 2, with s(t - dt) from
+        // x(t - dt) = x(t) - dt v(t - dt/2). Exact for a linear softening,
+        // and it also counts what a change of the strain-rate factor moves.
+        const double before = ((x[j] - dt * v[j]) - (x[i] - dt * v[i])).norm() - state[k].restLength;
+        f.fractureWork[k] += 0.5 * (forceBefore * stretch - forceAfter * before);
+      }
+      if (broken) {
+        f.broken[k] = sheared ? kBrokenInShear : kBrokenInTension;  // for ever: the pair may touch again as a contact
+        f.fractureWork[k] += linkEnergy(state[k], 0.0);  // the shear spring, lost with the link
+        state[k].shearForce.setZero();
+        f.bearing[k] = closed;
+        out[k] = closed ? linkForces(g, r.force, state[k].shearForce) : LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
+        continue;
+      }
+      out[k] = linkForces(g, r.force, state[k].shearForce);
     }
-    const double tensileForce = dif * f.tensileForce[k];
-    const NormalResponse r = concreteNormalForce(state[k].kn, tensileForce, xi, stretch, f.maxStretch[k]);
-    f.maxStretch[k] = r.maxStretch;
-    const bool sheared = !r.ruptured && shearRupture(shear, r.force, difC * f.cohesionForce[k], tanPhi);
-    const bool broken = r.ruptured || sheared, closed = r.force < 0;
-    // Broken in shear under compression, a link goes on bearing (its normal
-    // force unchanged, the shear force then limited by Coulomb).
-    const double forceAfter = broken && !closed ? 0.0 : r.force;
-    if (r.maxStretch > 0 || broken) {
-      // What the normal spring dissipated over the step: its work less the
-      // change of what it holds, F s / 2 on every branch of the secant law,
-      // gives (F(t - dt) s(t) - F(t) s(t - dt)) / 2, with s(t - dt) from
-      // x(t - dt) = x(t) - dt v(t - dt/2). Exact for a linear softening,
-      // and it also counts what a change of the strain-rate factor moves.
-      const double before = ((x[j] - dt * v[j]) - (x[i] - dt * v[i])).norm() - state[k].restLength;
-      f.fractureWork[k] += 0.5 * (forceBefore * stretch - forceAfter * before);
-    }
-    if (broken) {
-      f.broken[k] = sheared ? kBrokenInShear : kBrokenInTension;  // for ever: the pair may touch again as a contact
-      f.fractureWork[k] += linkEnergy(state[k], 0.0);  // the shear spring, lost with the link
-      state[k].shearForce.setZero();
-      f.bearing[k] = closed;
-      out[k] = closed ? linkForces(g, r.force, state[k].shearForce) : LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
-      continue;
-    }
-    out[k] = linkForces(g, r.force, state[k].shearForce);
   }
 }
 

@@ -54,8 +54,15 @@ struct LinkGeometry {
   Vec3 normal;    ///< n, I towards J
 };
 
-/// Advance the link's shear force over dt, given positions at t and
-/// velocities at t - dt/2, and return the current geometry.
+/// D = |x_J - x_I| and n = (x_J - x_I) / D.
+[[gnu::always_inline]] inline LinkGeometry linkGeometry(const Vec3& xi, const Vec3& xj) {
+  const Vec3 d = xj - xi;
+  const double len = d.norm();
+  return {len, d / len};
+}
+
+/// Advance the link's shear force over dt, given the pair's geometry at t
+/// (linkGeometry) and velocities at t - dt/2.
 /// `shareI` = R_I / (R_I + R_J) cuts the current length D into lever arms,
 /// so that a rigid rotation gives no tangential relative velocity at the cut.
 /// The stored shear force follows the pair's rotation: projected on the new
@@ -64,12 +71,10 @@ struct LinkGeometry {
 /// the pair thus creates no force and carries an existing one along.
 /// Always inlined: called once per link and contact, its call and the
 /// geometry returned through memory cost more than its body.
-[[gnu::always_inline]] inline LinkGeometry updateShear(LinkState& s, double shareI, const Vec3& xi, const Vec3& xj,
-                                                       const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj,
-                                                       double dt) {
-  const Vec3 d = xj - xi;
-  const double len = d.norm();
-  const Vec3 n = d / len;
+[[gnu::always_inline]] inline void updateShear(LinkState& s, double shareI, const LinkGeometry& g, const Vec3& vi,
+                                               const Vec3& vj, const Vec3& wi, const Vec3& wj, double dt) {
+  const double len = g.length;
+  const Vec3& n = g.normal;
   Vec3 fs = s.shearForce;
   const double before = fs.squaredNorm();
   fs -= fs.dot(n) * n;
@@ -81,7 +86,15 @@ struct LinkGeometry {
   const Vec3 vt = vrel - vrel.dot(n) * n;
   fs += (s.ks * dt) * vt;
   s.shearForce = fs;
-  return {len, n};
+}
+
+/// The same from the positions at t; returns the geometry.
+[[gnu::always_inline]] inline LinkGeometry updateShear(LinkState& s, double shareI, const Vec3& xi, const Vec3& xj,
+                                                       const Vec3& vi, const Vec3& vj, const Vec3& wi, const Vec3& wj,
+                                                       double dt) {
+  const LinkGeometry g = linkGeometry(xi, xj);
+  updateShear(s, shareI, g, vi, vj, wi, wj, dt);
+  return g;
 }
 
 /// Forces of a link given its normal force and current shear force.
