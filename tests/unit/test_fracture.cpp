@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <numbers>
@@ -111,6 +112,30 @@ TEST(ConcreteLink, MohrCoulombShearLimit) {
   EXPECT_TRUE(shearRupture(201, 0, c0, t15));
   EXPECT_FALSE(shearRupture(250, -1000, c0, t15));  // limit 468 N
   EXPECT_TRUE(shearRupture(150, 200, c0, t15));     // limit 146 N in tension
+}
+
+TEST(ConcreteLink, TheShearTestOnTheSquaredForceDecidesAsOnTheForce) {
+  // Random forces, and shear forces one ulp either side of the limit, and
+  // at it: shearRuptureSquared must answer as shearRupture on |F_s|, always.
+  const double t15 = std::tan(15 * std::numbers::pi / 180);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int tested = 0;
+  for (int k = 0; k < 100000; ++k) {
+    const double c0 = 300 * (u(rng) + 1), fn = 1000 * u(rng);
+    const double limit = c0 - t15 * fn;
+    const double near = std::max(0.0, limit);
+    for (double fs : {std::abs(limit * (1 + u(rng))), near, std::nextafter(near, 0.0), std::nextafter(near, 1e300),
+                      std::abs(limit) * 1e-300, 0.0}) {
+      const double fs2 = fs * fs, rounded = std::sqrt(fs2);  // what the link loop's |F_s| would read
+      ASSERT_EQ(shearRuptureSquared(fs2, fn, c0, t15), shearRupture(rounded, fn, c0, t15))
+          << "|F_s|^2 " << fs2 << ", limit " << limit;
+      ++tested;
+    }
+  }
+  EXPECT_EQ(tested, 600000);
+  EXPECT_FALSE(shearRuptureSquared(std::nan(""), 0, 200, t15)) << "NaN as shearRupture reads it";
+  EXPECT_TRUE(shearRuptureSquared(0, 1000, 200, t15)) << "the limit below zero in tension";
 }
 
 TEST(ConcreteLink, BadStrengthsNameTheKey) {

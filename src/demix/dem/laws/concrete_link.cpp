@@ -100,7 +100,7 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
       const double forceBefore = out[k].normalForce;  // F_n at t - dt
       const LinkGeometry& g = geometry[k - b];
       updateShear(state[k], share[k], g, v[i], v[j], w[i], w[j], dt);
-      const double stretch = g.length - state[k].restLength, shear = state[k].shearForce.norm();
+      const double stretch = g.length - state[k].restLength, shear2 = state[k].shearForce.squaredNorm();
       double dif = 1.0, difC = 1.0;  // T and C0 raised at high strain rates (off by default)
       if (f.rate.enabled) {
         const double sample = (v[j] - v[i]).dot(g.normal) / state[k].restLength;
@@ -110,7 +110,7 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
         // out without them. Only the links beyond them pay their log and exp.
         const double staticLimit = f.tensileForce[k] / state[k].kn;
         if (stretch > staticLimit || f.maxStretch[k] > staticLimit ||
-            shearRupture(shear, state[k].kn * stretch, f.cohesionForce[k], tanPhi)) {
+            shearRuptureSquared(shear2, state[k].kn * stretch, f.cohesionForce[k], tanPhi)) {
           dif = dynamicIncreaseFactor(f.rate, f.filteredRate[k]);
           difC = f.rate.cohesionOwn ? cohesionIncreaseFactor(f.rate, f.filteredRate[k]) : dif;
         }
@@ -118,7 +118,7 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
       const double tensileForce = dif * f.tensileForce[k];
       const NormalResponse r = concreteNormalForce(state[k].kn, tensileForce, xi, stretch, f.maxStretch[k]);
       f.maxStretch[k] = r.maxStretch;
-      const bool sheared = !r.ruptured && shearRupture(shear, r.force, difC * f.cohesionForce[k], tanPhi);
+      const bool sheared = !r.ruptured && shearRuptureSquared(shear2, r.force, difC * f.cohesionForce[k], tanPhi);
       const bool broken = r.ruptured || sheared, closed = r.force < 0;
       // Broken in shear under compression, a link goes on bearing (its normal
       // force unchanged, the shear force then limited by Coulomb).

@@ -76,4 +76,19 @@ inline bool shearRupture(double shearForce, double normalForce, double cohesionF
   return shearForce > cohesionForce - tanFriction * normalForce;
 }
 
+/// The same from |F_s|^2, with the square root taken only where |F_s|^2
+/// and the limit's square lie within 1e-12 of each other: outside, their
+/// rounding (1e-16) cannot turn the answer, so it is shearRupture's, bit
+/// for bit, at one square root less per link.
+inline bool shearRuptureSquared(double shearSquared, double normalForce, double cohesionForce, double tanFriction) {
+  const double limit = cohesionForce - tanFriction * normalForce;
+  if (limit < 0) return shearSquared >= 0;  // and not NaN
+  const double limit2 = limit * limit;
+  if (limit2 > 1e-200) {  // far from underflow, where the relative margin holds
+    if (shearSquared < limit2 * (1 - 1e-12)) return false;
+    if (shearSquared > limit2 * (1 + 1e-12)) return true;
+  }
+  return std::sqrt(shearSquared) > limit;
+}
+
 }  // namespace demix
