@@ -6,8 +6,9 @@
 # on CEB-FIP MC90's tension curve, mesh 1 and 2, lambda_a, contact friction,
 # contact damping, rolling resistance), and mesh 1 on three packings
 # (scatter.md, scatter.png). Writes results/13-beam-impact/case/ (table.md,
-# scatter.md, scatter.png, *-impact.png, *-plug.png). About 1 h 30 min on
-# 2 cores (README.md); `--quick` runs every stage for 5 ms (21 min).
+# scatter.md, scatter.png, *-impact.png, *-plug.png). 50 min on a 2-core
+# AMD EPYC, 30 of them mesh 2 (README.md); `--quick` runs every stage for
+# 5 ms (21 min on the Intel Xeon).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/13-beam-impact"
