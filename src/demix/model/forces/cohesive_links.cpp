@@ -101,11 +101,10 @@ const ForceContributor kCohesiveLinks{
         const LinkState& st = l.state[k];
         const double fn = l.forces[k].normalForce;
         if (f.broken[k]) {
+          if (f.rollingMoment.empty()) return linkEnergy(st, fn);
           const auto [i, j] = l.ends[k];
-          const double kr = f.rollingMoment.empty()
-                                ? 0.0
-                                : rollingStiffness(f.rolling, st.ks, s.particles.radius[i], s.particles.radius[j]);
-          const Vec3& spring = f.rollingSpring.empty() ? f.rollingMoment[k] : f.rollingSpring[k];
+          const double kr = rollingStiffness(f.rolling, st.ks, s.particles.radius[i], s.particles.radius[j]);
+          const Vec3& spring = f.rollingSpring.empty() ? f.rollingMoment[k] : f.rollingSpring[k];  // without the dashpot
           return linkEnergy(st, fn) + (kr > 0 ? rollingEnergy(spring, kr) : 0.0);
         }
         if (fn <= 0 || f.maxStretch[k] <= 0) return linkEnergy(st, fn);
