@@ -85,15 +85,10 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
         if (out[k].normalForce == 0) f.bearing[k] = 0;
         if (rolling && (f.bearing[k] || f.rollingMoment[k] != Vec3::Zero() ||
                         (damped && f.rollingSpring[k] != Vec3::Zero()))) {
-          const double ri = p.radius[i], rj = p.radius[j], kr = rollingStiffness(f.rolling, state[k].ks, ri, rj);
-          // With a dashpot the spring's moment is kept apart from what acts.
-          Vec3& spring = damped ? f.rollingSpring[k] : f.rollingMoment[k];
-          const double cr = damped ? rollingDamping(f.rolling.damping,
-                                                    rollingInertia(m[i], inertia[i], ri, m[j], inertia[j], rj), kr)
-                                   : 0;
-          const Vec3 dashpot = updateRolling(spring, kr, rollingRadius(ri, rj), f.rolling.friction, -out[k].normalForce,
-                                             (x[j] - x[i]).normalized(), w[i], w[j], dt, f.frictionWork[k], cr);
-          if (damped) f.rollingMoment[k] = spring + dashpot;
+          const double ri = p.radius[i], rj = p.radius[j];
+          advanceRolling(f.rollingMoment[k], damped ? &f.rollingSpring[k] : nullptr, f.rolling,
+                         rollingStiffness(f.rolling, state[k].ks, ri, rj), m[i], inertia[i], ri, m[j], inertia[j], rj,
+                         -out[k].normalForce, (x[j] - x[i]).normalized(), w[i], w[j], dt, f.frictionWork[k]);
         }
         continue;
       }

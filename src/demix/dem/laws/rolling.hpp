@@ -90,6 +90,20 @@ inline Vec3 updateRolling(Vec3& moment, double kr, double rbar, double eta, doub
   return cr * rolling;
 }
 
+/// One pair's step as the link and contact loops keep it: `acting` is the
+/// moment the gather applies; with a dashpot (zeta_r > 0) `spring` holds the
+/// spring's own moment, its history, and acting = spring + dashpot; without
+/// one `spring` is null and `acting` is the spring's moment itself. The
+/// pair: masses, inertias and radii of I and J.
+inline void advanceRolling(Vec3& acting, Vec3* spring, const RollingParams& p, double kr, double mi, double ii,
+                           double ri, double mj, double ij, double rj, double compression, const Vec3& n,
+                           const Vec3& wi, const Vec3& wj, double dt, double& slid) {
+  Vec3& m = spring ? *spring : acting;
+  const double cr = spring ? rollingDamping(p.damping, rollingInertia(mi, ii, ri, mj, ij, rj), kr) : 0;
+  const Vec3 dashpot = updateRolling(m, kr, rollingRadius(ri, rj), p.friction, compression, n, wi, wj, dt, slid, cr);
+  if (spring) acting = m + dashpot;
+}
+
 /// What a rolling spring holds [J].
 inline double rollingEnergy(const Vec3& moment, double kr) { return kr > 0 ? 0.5 * moment.squaredNorm() / kr : 0.0; }
 

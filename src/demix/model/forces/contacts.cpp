@@ -34,15 +34,10 @@ void compute(Stores& s) {
     // A pair apart with no moment left has nothing to update (most candidates).
     if (rolling && (c.forces[k].normalForce < 0 || c.rolling[k] != Vec3::Zero() ||
                     (damped && c.rollingSpring[k] != Vec3::Zero()))) {
-      const double kr = c.rollingStiffness(std::size_t(k), p), ri = p.radius[i], rj = p.radius[j];
-      Vec3& spring = damped ? c.rollingSpring[k] : c.rolling[k];  // with a dashpot, kept apart from what acts
-      const double cr = damped ? rollingDamping(c.params.rolling.damping,
-                                                rollingInertia(m[i], p.inertia[i], ri, m[j], p.inertia[j], rj), kr)
-                               : 0;
-      const Vec3 dashpot = updateRolling(spring, kr, rollingRadius(ri, rj), c.params.rolling.friction,
-                                         -c.forces[k].normalForce, (x[j] - x[i]).normalized(), w[i], w[j], dt,
-                                         c.frictionWork[k], cr);
-      if (damped) c.rolling[k] = spring + dashpot;
+      advanceRolling(c.rolling[k], damped ? &c.rollingSpring[k] : nullptr, c.params.rolling,
+                     c.rollingStiffness(std::size_t(k), p), m[i], p.inertia[i], p.radius[i], m[j], p.inertia[j],
+                     p.radius[j], -c.forces[k].normalForce, (x[j] - x[i]).normalized(), w[i], w[j], dt,
+                     c.frictionWork[k]);
     }
   }
 }
