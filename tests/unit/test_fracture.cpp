@@ -2,11 +2,14 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <memory>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
@@ -670,6 +673,43 @@ TEST(StrainRate, BilinearFactorInLogLog) {
   double r = 0;
   for (int k = 0; k < 10; ++k) r = filterRate(r, 1.0, 0.2);
   EXPECT_NEAR(r, 1 - std::pow(0.8, 10), 1e-15);
+}
+
+namespace {
+// The factor as first written: a log for each segment, and an exp, always.
+double bilinearAsWritten(double threshold, double breakRate, double slopeLow, double slopeHigh, double rate) {
+  rate = std::abs(rate);
+  if (rate <= threshold) return 1.0;
+  const double low = std::log(std::min(rate, breakRate) / threshold);
+  const double high = rate > breakRate ? std::log(rate / breakRate) : 0.0;
+  return std::exp(slopeLow * low + slopeHigh * high);
+}
+}  // namespace
+
+TEST(StrainRate, TheFactorWithItsLogTakenOnceHasTheSameBits) {
+  // The impact's laws (T, and C0 flat up to 30 /s), and others; rates from
+  // far below the threshold to far above the break, both signs, the break
+  // itself and its neighbours, and NaN.
+  const std::array<std::array<double, 4>, 4> laws{{{1e-5, 1.0, 0.025, 1.0 / 3},
+                                                  {1e-5, 30.0, 0.0, 1.0 / 3},
+                                                  {1.0, 10.0, 0.1, 0.5},
+                                                  {0.3, 0.3, 0.7, 0.0}}};
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> decade(-8.0, 4.0);
+  for (const auto& [threshold, breakRate, low, high] : laws) {
+    const BilinearIncrease factor(threshold, breakRate, low, high);
+    std::vector<double> rates{0.0, threshold, breakRate, std::nextafter(breakRate, 0.0),
+                              std::nextafter(breakRate, 1e300), -breakRate, std::nan("")};
+    for (int k = 0; k < 100000; ++k) rates.push_back((k % 2 ? -1 : 1) * std::pow(10.0, decade(gen)));
+    for (double r : rates) {
+      const double expected = bilinearAsWritten(threshold, breakRate, low, high, r);
+      if (std::isnan(r)) {
+        EXPECT_TRUE(std::isnan(factor(r)));
+        continue;
+      }
+      ASSERT_EQ(factor(r), expected) << "rate " << r << " on the law with break " << breakRate;
+    }
+  }
 }
 
 TEST(StrainRate, AFastPullBreaksAtAHigherForce) {

@@ -66,6 +66,7 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
   const double zeta = f.contactDampingRatio;
   const bool rolling = !f.rollingMoment.empty(), damped = !f.rollingSpring.empty();
   const double* inertia = p.inertia.data();
+  const BilinearIncrease tensileDif = tensileIncrease(f.rate), cohesionDif = cohesionIncrease(f.rate);
   // Block by block, the pairs' geometry first: its square roots and
   // divisions do not wait on one another there, and overlap, where inside
   // the law each would wait on the last (the same bits; bench_real_step).
@@ -106,8 +107,8 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
         const double staticLimit = f.tensileForce[k] / state[k].kn;
         if (stretch > staticLimit || f.maxStretch[k] > staticLimit ||
             shearRuptureSquared(shear2, state[k].kn * stretch, f.cohesionForce[k], tanPhi)) {
-          dif = dynamicIncreaseFactor(f.rate, f.filteredRate[k]);
-          difC = f.rate.cohesionOwn ? cohesionIncreaseFactor(f.rate, f.filteredRate[k]) : dif;
+          dif = tensileDif(f.filteredRate[k]);
+          difC = f.rate.cohesionOwn ? cohesionDif(f.filteredRate[k]) : dif;
         }
       }
       const double tensileForce = dif * f.tensileForce[k];

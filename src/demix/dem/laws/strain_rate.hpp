@@ -31,25 +31,46 @@ struct StrainRateLaw {
 /// Throws InputError naming material.strain_rate_* for bad constants.
 void validate(const StrainRateLaw& law);
 
-/// The bilinear factor (>= 1) for a threshold, a break rate and two slopes.
-inline double bilinearIncrease(double threshold, double breakRate, double slopeLow, double slopeHigh, double rate) {
-  rate = std::abs(rate);
-  if (rate <= threshold) return 1.0;
-  const double low = std::log(std::min(rate, breakRate) / threshold);
-  const double high = rate > breakRate ? std::log(rate / breakRate) : 0.0;
-  return std::exp(slopeLow * low + slopeHigh * high);
+/// The bilinear factor (>= 1) for a threshold, a break rate and two slopes:
+/// exp(s_low log(min(rate, break) / threshold) + s_high log(max(rate, break) / break)).
+/// log(break / threshold) is taken once, and a flat first segment costs
+/// nothing: the links pay one log and one exp at most, with the same bits.
+struct BilinearIncrease {
+  double threshold, breakRate, slopeLow, slopeHigh;
+  double lowAtBreak;  ///< log(breakRate / threshold)
+
+  BilinearIncrease(double threshold_, double breakRate_, double slopeLow_, double slopeHigh_)
+      : threshold(threshold_), breakRate(breakRate_), slopeLow(slopeLow_), slopeHigh(slopeHigh_),
+        lowAtBreak(std::log(breakRate_ / threshold_)) {}
+
+  double operator()(double rate) const {
+    rate = std::abs(rate);
+    if (rate <= threshold) return 1.0;
+    // s_high times a zero high segment adds a zero, and exp(0) is 1.
+    if (rate <= breakRate) return slopeLow == 0 ? 1.0 : std::exp(slopeLow * std::log(rate / threshold));
+    return std::exp(slopeLow * lowAtBreak + slopeHigh * std::log(rate / breakRate));  // a NaN rate too
+  }
+};
+
+/// T's factor as a function of the rate, for a law that is on.
+inline BilinearIncrease tensileIncrease(const StrainRateLaw& law) {
+  return {law.threshold, law.breakRate, law.slopeLow, law.slopeHigh};
+}
+
+/// C0's factor, for a law that is on: T's unless C0 has its own break and slopes.
+inline BilinearIncrease cohesionIncrease(const StrainRateLaw& law) {
+  if (!law.cohesionOwn) return tensileIncrease(law);
+  return {law.threshold, law.cohesionBreakRate, law.cohesionSlopeLow, law.cohesionSlopeHigh};
 }
 
 /// The factor on T.
 inline double dynamicIncreaseFactor(const StrainRateLaw& law, double rate) {
-  if (!law.enabled) return 1.0;
-  return bilinearIncrease(law.threshold, law.breakRate, law.slopeLow, law.slopeHigh, rate);
+  return law.enabled ? tensileIncrease(law)(rate) : 1.0;
 }
 
 /// The factor on C0: T's unless C0 has its own break and slopes.
 inline double cohesionIncreaseFactor(const StrainRateLaw& law, double rate) {
-  if (!law.enabled || !law.cohesionOwn) return dynamicIncreaseFactor(law, rate);
-  return bilinearIncrease(law.threshold, law.cohesionBreakRate, law.cohesionSlopeLow, law.cohesionSlopeHigh, rate);
+  return law.enabled ? cohesionIncrease(law)(rate) : 1.0;
 }
 
 /// One IIR step: filtered <- (1 - a) filtered + a sample.
