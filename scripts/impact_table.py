@@ -10,7 +10,8 @@ bottom bars' midspan deflection, and what the links' fracture and the
 DE-DE friction dissipated; from the last frame (scripts/plug_angle.py) the
 angle of the plug's cracks on each side. Writes a Markdown table on
 standard output. The impactor's speed is the slope of its travel over the
-last 0.2 ms before --at."""
+last 0.2 ms before --at. A run that ended (settled) before --at is read at
+its end: the "read at" column gives each row's time."""
 import argparse
 import csv
 import pathlib
@@ -59,16 +60,16 @@ def main():
     p.add_argument("--at", type=float, default=5e-3, help="the time the runs are compared at [s]")
     p.add_argument("--centre", type=float, default=0.65, help="x of the impact axis [m]")
     a = p.parse_args()
-    print(f"| run | peak force | impactor at {1e3 * a.at:g} ms | kinetic energy | bars' deflection | "
+    print("| run | read at | peak force | impactor's speed | kinetic energy | bars' deflection | "
           "fracture | DE-DE friction | plug's cracks, west / east (last frame) |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     for spec in a.runs:
         label, sep, path = spec.partition("=")
         if not sep:
             sys.exit(f"'{spec}': expected LABEL=RESULT_DIR")
         f = figures(pathlib.Path(path), a.at, a.centre)
         w, e = f["angles"]
-        print(f"| {label} | {f['peak'] / 1e3:,.0f} kN | {f['speed']:.2f} m/s | {f['kinetic']:,.0f} J | "
+        print(f"| {label} | {1e3 * f['time']:.2f} ms | {f['peak'] / 1e3:,.0f} kN | {f['speed']:.2f} m/s | {f['kinetic']:,.0f} J | "
               f"{1e3 * f['bars']:.1f} mm | {f['fracture']:,.0f} J | {f['friction']:,.0f} J | {w:.0f} / {e:.0f} deg |")
 
 
