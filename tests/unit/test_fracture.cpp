@@ -246,6 +246,46 @@ TEST(ConcreteLink, ABrokenLinkBearsFromItsInitialDistanceUntilItOpens) {
   EXPECT_EQ(l.fracture.n_broken(kBrokenInTension), 0u);
 }
 
+TEST(Contact, TheListHoldsEveryTouchingPairUntilTheTwoLargestMovesPassTheSkin) {
+  // 300 spheres of 1 mm in a 12 mm box, jiggled: after every step each pair
+  // that touches must be listed, and the list rebuilt only once the two
+  // largest moves since its build add up to the skin.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Assembly a;
+  for (int k = 0; k < 300; ++k) a.add(Vec3(6e-3 * u(rng), 6e-3 * u(rng), 6e-3 * u(rng)), 1e-3, 1);
+  Particles p = Particles::fromAssembly(a, 2400);
+  const MicroMacroParams m{30e9, 0.2, 3.8, 2.8, 2.8};
+  const CohesiveLinks links = createLinks(p, 1.0, m);
+  const double skin = 2e-4;
+  Contacts c;
+  c.params = {m, 0.5, skin};
+  updateContactList(c, p, links, true);
+  std::vector<Vec3> atBuild = p.position;
+  long builds = c.builds, checked = 0;
+  for (int step = 0; step < 400; ++step) {
+    for (auto& x : p.position) x += 0.03 * skin * Vec3(u(rng), u(rng), u(rng));
+    if (step % 100 == 50) p.position[step % 300] += Vec3(0.7 * skin, 0, 0);  // one DE jumps alone
+    std::vector<double> moved;
+    for (std::size_t i = 0; i < p.size(); ++i) moved.push_back((p.position[i] - atBuild[i]).norm());
+    std::sort(moved.begin(), moved.end(), std::greater<>());
+    updateContactList(c, p, links);
+    const bool due = moved[0] + moved[1] >= skin;
+    ASSERT_EQ(c.builds, builds + (due ? 1 : 0)) << "step " << step << ": moves " << moved[0] << " + " << moved[1];
+    if (due) atBuild = p.position, builds = c.builds;
+    for (int i = 0; i < int(p.size()); ++i)
+      for (int j = i + 1; j < int(p.size()); ++j)
+        if ((p.position[j] - p.position[i]).norm() < p.radius[i] + p.radius[j]) {
+          ASSERT_TRUE(std::binary_search(c.pairs.begin(), c.pairs.end(), std::array<int, 2>{i, j}))
+              << "step " << step << ": " << i << "-" << j << " touch, unlisted";
+          ++checked;
+        }
+  }
+  EXPECT_GT(checked, 10000) << "enough touching pairs seen";
+  EXPECT_GE(builds, 5) << "the jiggle took the list past its skin several times";
+  EXPECT_LT(builds, 100);
+}
+
 TEST(Contact, ABearingBrokenLinkIsTheOnlyForceOfItsPair) {
   // A broken link made 2.1 mm apart, its spheres now 1.9995 mm apart:
   // inside R_I + R_J = 2 mm too. Bearing, the link pushes from D_init and the

@@ -1,6 +1,7 @@
 #include "demix/dem/contacts.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 
 #include "demix/geometry/pair_search.hpp"
@@ -17,14 +18,34 @@ double Contacts::frictionEnergy() const {
   return e;
 }
 
+namespace {
+// The two largest of a set of values (squared displacements): the same
+// whatever the order they come in, so on any number of threads.
+struct TwoLargest {
+  double first = 0, second = 0;
+  void add(double d) {
+    if (d > first) {
+      second = first;
+      first = d;
+    } else if (d > second) {
+      second = d;
+    }
+  }
+};
+#pragma omp declare reduction(twoLargest : TwoLargest : omp_out.add(omp_in.first), omp_out.add(omp_in.second))
+}  // namespace
+
 void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& links, bool force) {
   if (!force && !c.positionAtBuild.empty()) {
-    double max2 = 0;  // a maximum: the same on any number of threads
+    // A pair left out was more than the skin apart: it can touch only once
+    // its two DEs have moved more than the skin between them, which takes
+    // the two largest moves' sum past it (one fast fragment alone, half as
+    // often as twice the largest would).
+    TwoLargest moved;
     const auto n = std::ptrdiff_t(p.size());
-#pragma omp parallel for schedule(static) reduction(max : max2)
-    for (std::ptrdiff_t i = 0; i < n; ++i)
-      max2 = std::max(max2, (p.position[i] - c.positionAtBuild[i]).squaredNorm());
-    if (4 * max2 < c.params.skin * c.params.skin) return;
+#pragma omp parallel for schedule(static) reduction(twoLargest : moved)
+    for (std::ptrdiff_t i = 0; i < n; ++i) moved.add((p.position[i] - c.positionAtBuild[i]).squaredNorm());
+    if (std::sqrt(moved.first) + std::sqrt(moved.second) < c.params.skin) return;
   }
   auto pairs = findPairs(p.position, p.radius, 1.0, c.params.skin);
   // Linked pairs stay listed with their link: the force loop skips them

@@ -2,8 +2,9 @@
 // Unilateral frictional contacts between DEs that touch without an intact
 // cohesive link: never linked, or linked and broken (seed Fig. 7). Found at
 // run time from a Verlet list (pairs closer than R_I + R_J + skin), rebuilt
-// when some DE has moved more than skin / 2 since the last build. Linked
-// pairs stay in the list and act only once their link is broken.
+// when the two largest moves of DEs since the last build add up to more
+// than the skin. Linked pairs stay in the list and act only once their link
+// is broken.
 #include <array>
 #include <cstdint>
 #include <vector>

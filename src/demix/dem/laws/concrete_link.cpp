@@ -75,7 +75,8 @@ void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt) {
   for (std::ptrdiff_t b = 0; b < n; b += kBlock) {
     const std::ptrdiff_t e = std::min(n, b + kBlock);
     LinkGeometry geometry[kBlock];
-    for (std::ptrdiff_t k = b; k < e; ++k) geometry[k - b] = linkGeometry(x[ends[k][0]], x[ends[k][1]]);
+    for (std::ptrdiff_t k = b; k < e; ++k)  // a broken link finds its own, as a contact
+      if (!f.broken[k]) geometry[k - b] = linkGeometry(x[ends[k][0]], x[ends[k][1]]);
     for (std::ptrdiff_t k = b; k < e; ++k) {
       const int i = ends[k][0], j = ends[k][1];
       if (f.broken[k]) {
