@@ -9,3 +9,8 @@ add_executable(bench_bond_step bench_bond_step.cpp)
 target_link_libraries(bench_bond_step PRIVATE demix benchmark::benchmark)
 add_executable(bench_real_step bench_real_step.cpp)
 target_link_libraries(bench_real_step PRIVATE demix benchmark::benchmark)
+add_executable(bench_link_layout bench_link_layout.cpp)
+target_link_libraries(bench_link_layout PRIVATE demix benchmark::benchmark)
+# sqrt in one instruction, as in the library, and divisions that may run on
+# every lane (no trap is ever enabled): what lets the SIMD kernel vectorise.
+target_compile_options(bench_link_layout PRIVATE -fno-math-errno -fno-trapping-math)
