@@ -65,6 +65,9 @@ const Beam& beam() {
 
 constexpr double kTanPhi = 0.2679;
 
+// Today's layout; the geometry of `block` links first, then their law (the
+// real loop's blocks at 64; 1: one link after the other).
+template <std::ptrdiff_t kBlock>
 void aos(benchmark::State& state) {
   const Beam& b = beam();
   std::vector<demix::LinkState> st = b.l.state;
@@ -72,32 +75,6 @@ void aos(benchmark::State& state) {
   std::vector<std::uint8_t> full(st.size());
   const auto n = std::ptrdiff_t(st.size());
   const Vec3 *x = b.p.position.data(), *v = b.p.velocity.data(), *w = b.p.angularVelocity.data();
-  for (auto _ : state) {
-    for (std::ptrdiff_t k = 0; k < n; ++k) {
-      const int i = b.l.ends[k][0], j = b.l.ends[k][1];
-      const demix::LinkGeometry g = demix::linkGeometry(x[i], x[j]);
-      demix::updateShear(st[k], b.l.shareI[k], g, v[i], v[j], w[i], w[j], kDt);
-      const double stretch = g.length - st[k].restLength, fn = st[k].kn * stretch;
-      full[k] = stretch > b.tensile[k] / st[k].kn ||
-                demix::shearRuptureSquared(st[k].shearForce.squaredNorm(), fn, b.cohesion[k], kTanPhi);
-      out[k] = demix::linkForces(g, fn, st[k].shearForce);
-    }
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  }
-  state.counters["link_updates_per_s"] =
-      benchmark::Counter(double(n) * double(state.iterations()), benchmark::Counter::kIsRate);
-}
-
-// As `aos`, with the blocks of the real loop: 64 geometries first, then the law.
-void aosBlocked(benchmark::State& state) {
-  const Beam& b = beam();
-  std::vector<demix::LinkState> st = b.l.state;
-  std::vector<demix::LinkForces> out(st.size());
-  std::vector<std::uint8_t> full(st.size());
-  const auto n = std::ptrdiff_t(st.size());
-  const Vec3 *x = b.p.position.data(), *v = b.p.velocity.data(), *w = b.p.angularVelocity.data();
-  constexpr std::ptrdiff_t kBlock = 64;
   for (auto _ : state) {
     for (std::ptrdiff_t b0 = 0; b0 < n; b0 += kBlock) {
       const std::ptrdiff_t e = std::min(n, b0 + kBlock);
@@ -226,7 +203,7 @@ void soa(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(aos)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(aosBlocked)->Name("aos_blocked")->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(aos<1>)->Name("aos")->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(aos<64>)->Name("aos_blocked")->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(soa)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_MAIN();
