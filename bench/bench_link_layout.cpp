@@ -93,6 +93,7 @@ void aos(benchmark::State& state) {
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
+  state.counters["links"] = double(n);
   state.counters["link_updates_per_s"] =
       benchmark::Counter(double(n) * double(state.iterations()), benchmark::Counter::kIsRate);
 }
