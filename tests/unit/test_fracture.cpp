@@ -9,6 +9,7 @@
 #include <memory>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "demix/analysis/fragments.hpp"
@@ -750,6 +751,34 @@ TEST(StrainRate, TheFactorWithItsLogTakenOnceHasTheSameBits) {
       ASSERT_EQ(factor(r), expected) << "rate " << r << " on the law with break " << breakRate;
     }
   }
+}
+
+TEST(StrainRate, BadConstantsNameTheirKey) {
+  const StrainRateLaw good{true, 1e-5, 1.0, 0.025, 1.0 / 3, 0.01, true, 30.0, 0.0, 1.0 / 3};
+  EXPECT_NO_THROW(validate(good));
+  auto fails = [](StrainRateLaw law, const std::string& key) {
+    try {
+      validate(law);
+    } catch (const InputError& e) {
+      return std::string(e.what()).find(key) != std::string::npos;
+    }
+    return false;
+  };
+  StrainRateLaw bad = good;
+  bad.threshold = 0;
+  EXPECT_TRUE(fails(bad, "material.strain_rate_threshold"));
+  bad = good, bad.breakRate = 1e-6;
+  EXPECT_TRUE(fails(bad, "material.strain_rate_break"));
+  bad = good, bad.slopeLow = -0.1;
+  EXPECT_TRUE(fails(bad, "material.strain_rate_slopes"));
+  bad = good, bad.slopeHigh = HUGE_VAL;  // 0 x inf would make the factor NaN below the break
+  EXPECT_TRUE(fails(bad, "material.strain_rate_slopes must be finite"));
+  bad = good, bad.cohesionSlopeHigh = std::nan("");
+  EXPECT_TRUE(fails(bad, "material.cohesion_strain_rate_slopes"));
+  bad = good, bad.cohesionBreakRate = 1e-5;
+  EXPECT_TRUE(fails(bad, "material.cohesion_strain_rate_break"));
+  bad = good, bad.filter = 0;
+  EXPECT_TRUE(fails(bad, "material.strain_rate_filter"));
 }
 
 TEST(StrainRate, AFastPullBreaksAtAHigherForce) {

@@ -3,6 +3,7 @@
 #include "demix/dem/laws/strain_rate.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <string>
 
@@ -24,11 +25,13 @@ void validate(const StrainRateLaw& law) {
   if (!(law.threshold > 0)) throw InputError("material.strain_rate_threshold must be positive");
   if (!(law.breakRate > law.threshold))
     throw InputError("material.strain_rate_break must be larger than material.strain_rate_threshold");
-  if (!(law.slopeLow >= 0 && law.slopeHigh >= 0)) throw InputError("material.strain_rate_slopes must not be negative");
+  auto slope = [](double s) { return s >= 0 && std::isfinite(s); };
+  if (!(slope(law.slopeLow) && slope(law.slopeHigh)))
+    throw InputError("material.strain_rate_slopes must be finite and not negative");
   if (law.cohesionOwn && !(law.cohesionBreakRate > law.threshold))
     throw InputError("material.cohesion_strain_rate_break must be larger than material.strain_rate_threshold");
-  if (law.cohesionOwn && !(law.cohesionSlopeLow >= 0 && law.cohesionSlopeHigh >= 0))
-    throw InputError("material.cohesion_strain_rate_slopes must not be negative");
+  if (law.cohesionOwn && !(slope(law.cohesionSlopeLow) && slope(law.cohesionSlopeHigh)))
+    throw InputError("material.cohesion_strain_rate_slopes must be finite and not negative");
   if (!(law.filter > 0 && law.filter <= 1)) throw InputError("material.strain_rate_filter must lie in (0, 1]");
 }
 
