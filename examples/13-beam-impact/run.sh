@@ -6,9 +6,10 @@
 # on CEB-FIP MC90's tension curve, mesh 1 and 2, lambda_a, contact friction,
 # contact damping, rolling resistance), and mesh 1 on three packings
 # (scatter.md, scatter.png). Writes results/13-beam-impact/case/ (table.md,
-# scatter.md, scatter.png, *-impact.png, *-plug.png). 50 min on a 2-core
-# AMD EPYC, 30 of them mesh 2 (README.md); `--quick` runs every stage for
-# 5 ms (21 min on the Intel Xeon).
+# scatter.md, scatter.png, *-impact.png, *-plug.png). 43 min on a 2-core
+# AMD EPYC, 26 of them mesh 2 (README.md); `--quick` runs every stage for
+# 5 ms (21 min on the Intel Xeon). The strain-rate fit keeps its runs in
+# strain-rate/runs and reuses those found there.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/13-beam-impact"
@@ -16,7 +17,7 @@ out="$root/results/13-beam-impact/case"
 demix="$root/build/demix"
 python="${DEMIX_PYTHON:-/usr/bin/python3}"
 duration=40e-3
-duration2=60e-3  # mesh 2 settles at 52 ms (docs/validation.md)
+duration2=60e-3  # mesh 2 settles at 48-54 ms (docs/validation.md)
 if [[ "${1:-}" == "--quick" ]]; then duration=5e-3 duration2=5e-3; fi
 [[ -x "$demix" ]] || { echo "run.sh: $demix not found: build demix first (scripts/build.sh)" >&2; exit 1; }
 mkdir -p "$out"
