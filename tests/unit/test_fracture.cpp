@@ -706,10 +706,10 @@ TEST(StrainRate, BilinearFactorInLogLog) {
   law.cohesionBreakRate = 2.0;
   law.cohesionSlopeLow = 0.3;
   law.cohesionSlopeHigh = 0.0;
-  EXPECT_NEAR(cohesionIncreaseFactor(law, 100.0), std::pow(2.0, 0.3), 1e-12);
+  EXPECT_NEAR(cohesionIncrease(law)(100.0), std::pow(2.0, 0.3), 1e-12);
   EXPECT_NEAR(dynamicIncreaseFactor(law, 100.0), std::pow(10.0, 0.1) * std::pow(10.0, 0.5), 1e-12);
   law.cohesionOwn = false;
-  EXPECT_EQ(cohesionIncreaseFactor(law, 100.0), dynamicIncreaseFactor(law, 100.0));
+  EXPECT_EQ(cohesionIncrease(law)(100.0), dynamicIncreaseFactor(law, 100.0));
   // The IIR filter follows a step input geometrically: after n steps 1 - (1 - a)^n.
   double r = 0;
   for (int k = 0; k < 10; ++k) r = filterRate(r, 1.0, 0.2);

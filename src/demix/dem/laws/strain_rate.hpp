@@ -68,11 +68,6 @@ inline double dynamicIncreaseFactor(const StrainRateLaw& law, double rate) {
   return law.enabled ? tensileIncrease(law)(rate) : 1.0;
 }
 
-/// The factor on C0: T's unless C0 has its own break and slopes.
-inline double cohesionIncreaseFactor(const StrainRateLaw& law, double rate) {
-  return law.enabled ? cohesionIncrease(law)(rate) : 1.0;
-}
-
 /// One IIR step: filtered <- (1 - a) filtered + a sample.
 inline double filterRate(double filtered, double sample, double a) { return filtered + a * (sample - filtered); }
 

@@ -97,6 +97,7 @@ const ForceContributor kCohesiveLinks{
         return deterministicSum(l.size(), [&](std::size_t k) { return linkEnergy(l.state[k], l.forces[k].normalForce); });
       // A softened link holds what its secant gives back: F_n^2 / (2 k_secant).
       const LinkFracture& f = l.fracture;
+      const BilinearIncrease tensileDif = tensileIncrease(f.rate);
       return deterministicSum(l.size(), [&](std::size_t k) {
         const LinkState& st = l.state[k];
         const double fn = l.forces[k].normalForce;
@@ -108,7 +109,7 @@ const ForceContributor kCohesiveLinks{
           return linkEnergy(st, fn) + (kr > 0 ? rollingEnergy(spring, kr) : 0.0);
         }
         if (fn <= 0 || f.maxStretch[k] <= 0) return linkEnergy(st, fn);
-        const double dif = f.rate.enabled ? dynamicIncreaseFactor(f.rate, f.filteredRate[k]) : 1.0;
+        const double dif = f.rate.enabled ? tensileDif(f.filteredRate[k]) : 1.0;
         const double ksec = secantStiffness(st.kn, dif * f.tensileForce[k], f.softening, f.maxStretch[k]);
         return linkEnergy(st, 0.0) + (ksec > 0 ? 0.5 * fn * fn / ksec : 0.0);
       });
