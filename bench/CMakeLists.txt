@@ -12,5 +12,6 @@ target_link_libraries(bench_real_step PRIVATE demix benchmark::benchmark)
 add_executable(bench_link_layout bench_link_layout.cpp)
 target_link_libraries(bench_link_layout PRIVATE demix benchmark::benchmark)
 # sqrt in one instruction, as in the library, and divisions that may run on
-# every lane (no trap is ever enabled): what lets the SIMD kernel vectorise.
-target_compile_options(bench_link_layout PRIVATE -fno-math-errno -fno-trapping-math)
+# every lane (no trap is ever enabled): what lets the SIMD kernel vectorise;
+# no FMA contraction in its AVX-512 clone, as in the library's link law.
+target_compile_options(bench_link_layout PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)

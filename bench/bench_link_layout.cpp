@@ -1,7 +1,7 @@
-// What a layout for SIMD across links could give the link law: a question
-// for the next step of the real loop, not a kernel that runs.
+// What a layout for SIMD across links gives the link law, and what the
+// real law's vectorised common case gets of it.
 //
-// Both kernels take every link of the RC beam's mesh 1 through the concrete
+// The first three take every link of the RC beam's mesh 1 through the concrete
 // law's common case, an intact link below its limits: the pair's geometry,
 // the objective shear update, the elastic normal force, the Mohr-Coulomb
 // test, and the forces the gather reads. Each also flags the links beyond
@@ -13,9 +13,16 @@
 //   geometry first.
 // - `soa`: one array per component, the loop written for the compiler to
 //   vectorise (`omp simd`): branch-free, the DEs' x, v and omega gathered.
-// Both print link updates per second; `soa` also the largest relative
-// difference of its forces from `aos`'s (rounding only: the SIMD form
-// changes the last bits, which the real loop would have to accept).
+// - `law_link_by_link` and `law_vectorised`: the real concrete law
+//   (dem/laws/concrete_link.cpp) on the same links, with the strain-rate
+//   law on: every link through the whole law, and the common case
+//   vectorised across each block of 64 (the loop's default). Both give the
+//   same bits; the second gathers each block's link states into one array
+//   per component first, which `soa` does not have to.
+// All print link updates per second; `soa` also the largest relative
+// difference of its forces from `aos`'s: 0, since this program is built
+// without FMA contraction (bench/CMakeLists.txt), so that the vector form
+// rounds operation by operation as the scalar one does.
 // The SIMD kernel is cloned for AVX-512, AVX2 and SSE2, and the CPU picks.
 //   build/bench/bench_link_layout
 #include <benchmark/benchmark.h>
@@ -29,6 +36,7 @@
 #include "beam_assembly.hpp"
 #include "demix/dem/cohesive_links.hpp"
 #include "demix/dem/laws/concrete_link.hpp"
+#include "demix/dem/link_laws.hpp"
 
 namespace {
 
@@ -202,9 +210,35 @@ void soa(benchmark::State& state) {
   state.counters["lanes"] = __builtin_cpu_supports("avx512f") ? 8 : __builtin_cpu_supports("avx2") ? 4 : 2;
 }
 
+
+// The real law on the same links with the same motion (concrete, the
+// strain-rate law of examples/13 on), link by link and vectorised, every
+// link's history reset before each pass so that each pass times the same
+// work: the common case here, as early in the impact.
+template <void (*kUpdate)(demix::CohesiveLinks&, const demix::Particles&, double)>
+void law(benchmark::State& state) {
+  const Beam& b = beam();
+  demix::CohesiveLinks start = b.l;
+  demix::StrainRateLaw rate{true, 1e-5, 1, 0.025, 1.0 / 3, 0.01};
+  demix::enableFracture(start, b.p, {5.8e6, 21.86e6, 0.2618, 5.82}, rate, 0.2618);
+  demix::CohesiveLinks l = start;
+  for (auto _ : state) {
+    state.PauseTiming();
+    l.state = start.state, l.forces = start.forces, l.fracture.filteredRate = start.fracture.filteredRate;
+    state.ResumeTiming();
+    kUpdate(l, b.p, kDt);
+    benchmark::ClobberMemory();
+  }
+  state.counters["broken"] = double(l.fracture.n_broken());
+  state.counters["link_updates_per_s"] =
+      benchmark::Counter(double(l.size()) * double(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 }  // namespace
 
 BENCHMARK(aos<1>)->Name("aos")->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(aos<64>)->Name("aos_blocked")->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(soa)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(law<demix::updateConcreteLinksLinkByLink>)->Name("law_link_by_link")->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(law<demix::updateConcreteLinks>)->Name("law_vectorised")->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_MAIN();
