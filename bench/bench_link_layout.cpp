@@ -13,12 +13,9 @@
 //   geometry first.
 // - `soa`: one array per component, the loop written for the compiler to
 //   vectorise (`omp simd`): branch-free, the DEs' x, v and omega gathered.
-// - `law_link_by_link` and `law_vectorised`: the real concrete law
-//   (dem/laws/concrete_link.cpp) on the same links, with the strain-rate
-//   law on: every link through the whole law, and the common case
-//   vectorised across each block of 64 (the loop's default). Both give the
-//   same bits; the second gathers each block's link states into one array
-//   per component first, which `soa` does not have to.
+// - `law`: the real concrete law (dem/laws/concrete_link.cpp) on the same
+//   links, with the strain-rate law on, every link's history reset before
+//   each pass: what `soa` would have to replace.
 // All print link updates per second; `soa` also the largest relative
 // difference of its forces from `aos`'s: 0, since this program is built
 // without FMA contraction (bench/CMakeLists.txt), so that the vector form
@@ -212,10 +209,9 @@ void soa(benchmark::State& state) {
 
 
 // The real law on the same links with the same motion (concrete, the
-// strain-rate law of examples/13 on), link by link and vectorised, every
-// link's history reset before each pass so that each pass times the same
-// work: the common case here, as early in the impact.
-template <void (*kUpdate)(demix::CohesiveLinks&, const demix::Particles&, double)>
+// strain-rate law of examples/13 on), every link's history reset before
+// each pass so that each pass times the same work: the common case, as
+// early in the impact.
 void law(benchmark::State& state) {
   const Beam& b = beam();
   demix::CohesiveLinks start = b.l;
@@ -226,7 +222,7 @@ void law(benchmark::State& state) {
     state.PauseTiming();
     l.state = start.state, l.forces = start.forces, l.fracture.filteredRate = start.fracture.filteredRate;
     state.ResumeTiming();
-    kUpdate(l, b.p, kDt);
+    demix::updateConcreteLinks(l, b.p, kDt);
     benchmark::ClobberMemory();
   }
   state.counters["broken"] = double(l.fracture.n_broken());
@@ -239,6 +235,5 @@ void law(benchmark::State& state) {
 BENCHMARK(aos<1>)->Name("aos")->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(aos<64>)->Name("aos_blocked")->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(soa)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(law<demix::updateConcreteLinksLinkByLink>)->Name("law_link_by_link")->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(law<demix::updateConcreteLinks>)->Name("law_vectorised")->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(law)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_MAIN();
