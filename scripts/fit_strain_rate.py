@@ -30,10 +30,13 @@ off. The threshold, 1e-5 /s, is shared by both laws.
 Above the rates used, a 0.2 m prism is no longer loaded evenly, so the high
 slopes are the curves' own 1/3, not fitted. Writes DIR/dif.csv (every run),
 DIR/fit.toml (the six material.*strain_rate_* keys) and DIR/dif.png (the
-fit, Fig. of docs/validation.md). Runs without a shell; about 5 minutes on
-2 cores."""
+fit, Fig. of docs/validation.md). Runs without a shell; its 50 runs take
+about a minute on 2 cores. A run already in DIR/runs is reused only if its
+stamp (DIR/runs/NAME.key) says that this same demix binary, by SHA-256,
+made it from the same scenario and command; any other is run again."""
 import argparse
 import csv
+import hashlib
 import json
 import math
 import pathlib
@@ -109,6 +112,11 @@ def main():
         if line not in text:
             sys.exit(f"{scenario}: expected the zones' line '{line}'")
 
+    demix_binary = pathlib.Path(args.demix)
+    if not demix_binary.is_file():
+        sys.exit(f"{demix_binary}: no demix binary there (build it with scripts/build.sh, or pass --demix)")
+    demix_hash = hashlib.sha256(demix_binary.read_bytes()).hexdigest()
+    made, used = [], set()  # the runs made now; every run the fit reads
     curve_name, curve, brk = TENSION_CURVES[args.tension]
     target = {"tension": curve, "compression": lambda r: ceb(r, "compression")}
 
@@ -118,28 +126,37 @@ def main():
                                      if law else "-off")
         folder = out / "runs" / name
         summary = folder / "summary.json"
-        if not summary.exists():
-            v = 0.5 * rate * length * (1 if kind == "tension" else -1)
-            copy = out / "runs" / f"{name}.toml"
+        used.add(name)
+        v = 0.5 * rate * length * (1 if kind == "tension" else -1)
+        copy = out / "runs" / f"{name}.toml"
+        peak_strain = 3e-4 if kind == "tension" else 5e-3
+        ramp = 0.1 * peak_strain / rate  # a gentle start: no wave front of the full rho c v
+        scenario_copy = (text.replace("velocity = [0, 0, -0.01]", f"velocity = [0, 0, {-v!r}]")
+                         .replace("velocity = [0, 0, 0.01]", f"velocity = [0, 0, {v!r}]")
+                         .replace("ramp = 1e-5", f"ramp = {ramp!r}"))
+        cmd = [args.demix, "run", str(copy), "-o", str(folder), "--set",
+               f"loading.duration={3 * peak_strain / rate + 2e-4!r}"] + overrides
+        if law:
+            cmd += ["--set", f"material.strain_rate_threshold={THRESHOLD!r}",
+                    "--set", f"material.strain_rate_break={brk!r}",
+                    "--set", f"material.strain_rate_slopes=[{law[0]!r}, {HIGH!r}]",
+                    "--set", f"material.strain_rate_filter={FILTER!r}"]
+            if law[1] is not None:
+                cmd += ["--set", f"material.cohesion_strain_rate_break={COMPRESSION_BREAK!r}",
+                        "--set", f"material.cohesion_strain_rate_slopes=[{law[1]!r}, {HIGH!r}]"]
+        # A run is reused only if this very binary made it from this very
+        # scenario and command: one left by an older demix is run again.
+        key = json.dumps({"demix_sha256": demix_hash, "scenario": scenario_copy, "command": cmd[1:]}, indent=1)
+        stamp = out / "runs" / f"{name}.key"
+        if not (summary.exists() and stamp.exists() and stamp.read_text() == key):
             copy.parent.mkdir(parents=True, exist_ok=True)
-            peak_strain = 3e-4 if kind == "tension" else 5e-3
-            ramp = 0.1 * peak_strain / rate  # a gentle start: no wave front of the full rho c v
-            copy.write_text(text.replace("velocity = [0, 0, -0.01]", f"velocity = [0, 0, {-v!r}]")
-                            .replace("velocity = [0, 0, 0.01]", f"velocity = [0, 0, {v!r}]")
-                            .replace("ramp = 1e-5", f"ramp = {ramp!r}"))
-            cmd = [args.demix, "run", str(copy), "-o", str(folder), "--set",
-                   f"loading.duration={3 * peak_strain / rate + 2e-4!r}"] + overrides
-            if law:
-                cmd += ["--set", f"material.strain_rate_threshold={THRESHOLD!r}",
-                        "--set", f"material.strain_rate_break={brk!r}",
-                        "--set", f"material.strain_rate_slopes=[{law[0]!r}, {HIGH!r}]",
-                        "--set", f"material.strain_rate_filter={FILTER!r}"]
-                if law[1] is not None:
-                    cmd += ["--set", f"material.cohesion_strain_rate_break={COMPRESSION_BREAK!r}",
-                            "--set", f"material.cohesion_strain_rate_slopes=[{law[1]!r}, {HIGH!r}]"]
+            stamp.unlink(missing_ok=True)  # ours: no stale stamp may vouch for a run cut short
+            copy.write_text(scenario_copy)
             done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
             if done.returncode != 0:
                 sys.exit(f"{name}: demix failed:\n{done.stderr}")
+            stamp.write_text(key)
+            made.append(name)
         j = json.loads(summary.read_text())
         top = next(z for z in j["result"]["zones"] if z["name"] == "top")
         return top["peak_reaction"]
@@ -213,6 +230,8 @@ def main():
                  f"threshold {THRESHOLD:g} /s")
     fig.tight_layout()
     fig.savefig(out / "dif.png", dpi=120)
+    print(f"{len(made)} of the {len(used)} runs made now, the others reused from {out / 'runs'} "
+          f"(made by this same demix binary from the same scenario and command)")
     print(f"wrote {out / 'fit.toml'}, {out / 'dif.png'}")
 
 
