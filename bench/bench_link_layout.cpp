@@ -13,9 +13,13 @@
 //   geometry first.
 // - `soa`: one array per component, the loop written for the compiler to
 //   vectorise (`omp simd`): branch-free, the DEs' x, v and omega gathered.
-// - `law`: the real concrete law (dem/laws/concrete_link.cpp) on the same
-//   links, with the strain-rate law on, every link's history reset before
-//   each pass: what `soa` would have to replace.
+// - `law_link_by_link` and `law_vectorised`: the real concrete law
+//   (dem/laws/concrete_link.cpp) on the same links, with the strain-rate
+//   law on: every link through the whole law, and the common case
+//   vectorised across each block of 64 (the loop's default), every link
+//   in the common case. Both give the
+//   same bits; the second first gathers each block's link states into one
+//   array per component, which `soa` has no need to do.
 // All print link updates per second; `soa` also the largest relative
 // difference of its forces from `aos`'s: 0, since this program is built
 // without FMA contraction (bench/CMakeLists.txt), so that the vector form
@@ -208,24 +212,27 @@ void soa(benchmark::State& state) {
 }
 
 
-// The real law on the same links with the same motion (concrete, the
-// strain-rate law of examples/13 on), every link's history reset before
-// each pass so that each pass times the same work: the common case, as
-// early in the impact.
+// The real law on the same links (concrete, the strain-rate law of
+// examples/13 on), the DEs at a thousandth of the motion above: over the
+// passes each shear force grows by some 10 N, far below its limit, and
+// every link stays in the common case, as early in the impact, with no
+// reset between passes to time.
+template <void (*kUpdate)(demix::CohesiveLinks&, const demix::Particles&, double)>
 void law(benchmark::State& state) {
   const Beam& b = beam();
-  demix::CohesiveLinks start = b.l;
+  demix::Particles slow = b.p;
+  for (auto& v : slow.velocity) v *= 1e-3;
+  for (auto& w : slow.angularVelocity) w *= 1e-3;
+  demix::CohesiveLinks l = b.l;
   demix::StrainRateLaw rate{true, 1e-5, 1, 0.025, 1.0 / 3, 0.01};
-  demix::enableFracture(start, b.p, {5.8e6, 21.86e6, 0.2618, 5.82}, rate, 0.2618);
-  demix::CohesiveLinks l = start;
+  demix::enableFracture(l, slow, {5.8e6, 21.86e6, 0.2618, 5.82}, rate, 0.2618);
   for (auto _ : state) {
-    state.PauseTiming();
-    l.state = start.state, l.forces = start.forces, l.fracture.filteredRate = start.fracture.filteredRate;
-    state.ResumeTiming();
-    demix::updateConcreteLinks(l, b.p, kDt);
+    kUpdate(l, slow, kDt);
     benchmark::ClobberMemory();
   }
   state.counters["broken"] = double(l.fracture.n_broken());
+  state.counters["softened"] = double(std::count_if(l.fracture.maxStretch.begin(), l.fracture.maxStretch.end(),
+                                                    [](double m) { return m > 0; }));
   state.counters["link_updates_per_s"] =
       benchmark::Counter(double(l.size()) * double(state.iterations()), benchmark::Counter::kIsRate);
 }
@@ -235,5 +242,6 @@ void law(benchmark::State& state) {
 BENCHMARK(aos<1>)->Name("aos")->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(aos<64>)->Name("aos_blocked")->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(soa)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(law)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(law<demix::updateConcreteLinksLinkByLink>)->Name("law_link_by_link")->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(law<demix::updateConcreteLinks>)->Name("law_vectorised")->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_MAIN();

@@ -247,6 +247,67 @@ TEST(ConcreteLink, ABrokenLinkBearsFromItsInitialDistanceUntilItOpens) {
   EXPECT_EQ(l.fracture.n_broken(kBrokenInTension), 0u);
 }
 
+// Links in every state at once: 1,500 spheres of 1 mm at random in a 22 mm
+// box, linked within 1.2 (R_I + R_J), each moving and spinning at its own
+// random speed, so that over 300 steps links stay elastic, soften, unload,
+// break in tension and in shear, and bear. The vectorised law must give
+// the link-by-link law's bits on every link, in every block.
+void expectSameBitsAsLinkByLink(const StrainRateLaw& rate, const RollingParams& rolling) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Assembly a;
+  for (int k = 0; k < 1500; ++k) a.add(Vec3(11e-3 * u(rng), 11e-3 * u(rng), 11e-3 * u(rng)), 1e-3, 1);
+  Particles p = Particles::fromAssembly(a, 2400);
+  for (auto& v : p.velocity) v = 0.05 * std::abs(u(rng)) * Vec3(u(rng), u(rng), u(rng));
+  for (auto& w : p.angularVelocity) w = 50 * Vec3(u(rng), u(rng), u(rng));
+  CohesiveLinks vectorised = createLinks(p, 1.2, {30e9, 0.2, 4.0, 1.0, 1.0});
+  ASSERT_GT(vectorised.size(), 3000u);
+  enableFracture(vectorised, p, {3e6, 6e6, 0.26, 5}, rate, 0.26, rolling);
+  CohesiveLinks linkByLink = vectorised;
+  const double dt = 1e-7;
+  std::size_t softened = 0, elastic = 0;
+  bool scalarBlocks = false;
+  for (int step = 0; step < 300; ++step) {
+    updateConcreteLinks(vectorised, p, dt);
+    updateConcreteLinksLinkByLink(linkByLink, p, dt);
+    for (std::size_t k = 0; k < vectorised.size(); ++k) {
+      const LinkFracture &f = vectorised.fracture, &g = linkByLink.fracture;
+      ASSERT_EQ(vectorised.forces[k].normalForce, linkByLink.forces[k].normalForce) << "link " << k << " step " << step;
+      ASSERT_EQ(vectorised.forces[k].forceOnI, linkByLink.forces[k].forceOnI) << "link " << k << " step " << step;
+      ASSERT_EQ(vectorised.forces[k].couple, linkByLink.forces[k].couple) << "link " << k << " step " << step;
+      ASSERT_EQ(vectorised.state[k].shearForce, linkByLink.state[k].shearForce) << "link " << k;
+      ASSERT_EQ(f.maxStretch[k], g.maxStretch[k]) << "link " << k;
+      ASSERT_EQ(f.broken[k], g.broken[k]) << "link " << k;
+      ASSERT_EQ(f.bearing[k], g.bearing[k]) << "link " << k;
+      ASSERT_EQ(f.fractureWork[k], g.fractureWork[k]) << "link " << k;
+      ASSERT_EQ(f.frictionWork[k], g.frictionWork[k]) << "link " << k;
+      if (rate.enabled) ASSERT_EQ(f.filteredRate[k], g.filteredRate[k]) << "link " << k;
+      if (!rolling.enabled()) continue;
+      ASSERT_EQ(f.rollingMoment[k], g.rollingMoment[k]) << "link " << k;
+    }
+    for (std::uint8_t b : vectorised.fracture.vectorBlock) scalarBlocks |= b == 0;
+    for (std::size_t k = 0; k < vectorised.size(); ++k) {
+      softened += vectorised.fracture.maxStretch[k] > 0 && !vectorised.fracture.broken[k];
+      elastic += vectorised.fracture.maxStretch[k] == 0 && !vectorised.fracture.broken[k];
+    }
+    for (std::size_t i = 0; i < p.size(); ++i) p.position[i] += dt * p.velocity[i];
+  }
+  // Every branch was taken: the common case, softening, both ruptures,
+  // bearing, and blocks left to the law link by link.
+  const LinkFracture& f = vectorised.fracture;
+  EXPECT_GT(elastic, 0u);
+  EXPECT_GT(softened, 0u);
+  EXPECT_GT(f.n_broken(kBrokenInTension), 0u);
+  EXPECT_GT(f.n_broken(kBrokenInShear), 0u);
+  EXPECT_GT(std::count(f.bearing.begin(), f.bearing.end(), 1), 0);
+  EXPECT_TRUE(scalarBlocks);
+}
+
+TEST(ConcreteLink, TheVectorisedLawGivesTheLinkByLinkBits) {
+  expectSameBitsAsLinkByLink({}, {});
+  expectSameBitsAsLinkByLink({true, 1e-5, 1, 0.025, 1.0 / 3, 0.01}, RollingParams{2, 0.3, 0.3});
+}
+
 TEST(Contact, TheListHoldsEveryTouchingPairUntilTheTwoLargestMovesPassTheSkin) {
   // 300 spheres of 1 mm in a 12 mm box, jiggled: after every step each pair
   // that touches must be listed, and the list rebuilt only once the two

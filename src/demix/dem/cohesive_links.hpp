@@ -46,6 +46,10 @@ struct LinkFracture {
   std::vector<double> frictionWork;
   StrainRateLaw rate;                ///< off unless given
   std::vector<double> filteredRate;  ///< IIR-filtered normal strain rate per link [1/s]
+  /// Per block of 64 links, 1 where the last step found most of them intact
+  /// and never softened: the concrete law vectorises their common case
+  /// there. A hint for speed alone: no result depends on it.
+  std::vector<std::uint8_t> vectorBlock;
   RollingParams rolling;             ///< a bearing link's rolling resistance; off unless given
   std::vector<Vec3> rollingMoment;   ///< per link while it bears (empty when off): what acts on I [N m]
   std::vector<Vec3> rollingSpring;   ///< with a rolling dashpot, the spring's part of it (else empty) [N m]

@@ -22,5 +22,9 @@ const LinkLawKernel& linkLaw(LinkLaw law);
 // The kernels (laws/elastic_link.cpp, laws/concrete_link.cpp).
 void updateElasticLinks(CohesiveLinks& l, const Particles& p, double dt);
 void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt);
+/// The same, every link through the whole law one after the other, where
+/// updateConcreteLinks vectorises the common case across links: the
+/// reference it must match bit for bit (tests, bench_real_step).
+void updateConcreteLinksLinkByLink(CohesiveLinks& l, const Particles& p, double dt);
 
 }  // namespace demix
