@@ -187,6 +187,7 @@ template <bool kRate>
     kn[q] = s.kn, ks[q] = s.ks, rest[q] = s.restLength;
     shear[0][q] = s.shearForce[0], shear[1][q] = s.shearForce[1], shear[2][q] = s.shearForce[2];
   }
+  static_assert(sizeof(Vec3) == 3 * sizeof(double), "the DEs' vectors read as one array of doubles");
   const double* x = L.x->data();
   const double* v = L.v->data();
   const double* w = L.w->data();
