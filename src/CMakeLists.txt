@@ -80,10 +80,10 @@ target_include_directories(demix PRIVATE ${GMSH_INCLUDE_DIR})
 # No math function of ours reads errno: sqrt is then one instruction,
 # without a branch to the library for negative arguments (the same bits).
 target_compile_options(demix PRIVATE -Wall -Wextra -fno-math-errno)
-# Eigen 3.4's AVX-512 packets trip a false -Wmaybe-uninitialized in GCC 12.
 # The link law's vector clones (AVX-512, AVX2) round as the portable code
 # does: no FMA contraction; and they may run a division on every lane.
 set_source_files_properties(demix/dem/laws/concrete_link.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-trapping-math")
+# Eigen 3.4's AVX-512 packets trip a false -Wmaybe-uninitialized in GCC 12.
 set_source_files_properties(demix/analysis/strain_fit.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 target_compile_definitions(demix PRIVATE DEMIX_VERSION="${PROJECT_VERSION}")
 target_link_libraries(demix

@@ -24,7 +24,7 @@ void updateElasticLinks(CohesiveLinks& l, const Particles& p, double dt);
 void updateConcreteLinks(CohesiveLinks& l, const Particles& p, double dt);
 /// The same, every link through the whole law one after the other, where
 /// updateConcreteLinks vectorises the common case across links: the
-/// reference it must match bit for bit (tests, bench_real_step).
+/// reference it must match bit for bit (tests, bench_link_layout).
 void updateConcreteLinksLinkByLink(CohesiveLinks& l, const Particles& p, double dt);
 
 }  // namespace demix
