@@ -9,7 +9,7 @@
 # scatter.md, scatter.png, *-impact.png, *-plug.png). 43 min on a 2-core
 # AMD EPYC, 26 of them mesh 2 (README.md); `--quick` runs every stage for
 # 5 ms (21 min on the Intel Xeon). The strain-rate fit keeps its runs in
-# strain-rate/runs and reuses those found there.
+# strain-rate/runs and reuses those that the same demix binary made.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/13-beam-impact"

@@ -271,11 +271,9 @@ void concreteLinks(CohesiveLinks& l, const Particles& p, double dt, bool vectori
     if (vectorised && vectorBlock[b / kBlock]) {
       ElasticBlock block;
       elasticCommonCase(L, b, e, block);
-      int elastic = 0;
       for (std::ptrdiff_t k = b; k < e; ++k) {  // the common case first, in a loop of its own: kept tight
         const std::ptrdiff_t q = k - b;
         if (!block.elastic[q]) continue;
-        ++elastic;
         L.state[k].shearForce = Vec3(block.shear[0][q], block.shear[1][q], block.shear[2][q]);
         L.out[k] = {block.normalForce[q], Vec3(block.force[0][q], block.force[1][q], block.force[2][q]),
                     Vec3(block.couple[0][q], block.couple[1][q], block.couple[2][q])};
@@ -289,24 +287,23 @@ void concreteLinks(CohesiveLinks& l, const Particles& p, double dt, bool vectori
         else
           L.intact(k, {block.length[q], Vec3(block.normal[0][q], block.normal[1][q], block.normal[2][q])});
       }
-      vectorBlock[b / kBlock] = elastic >= kVectorWhenElastic;
-      continue;
-    }
-    // Link by link, the block's geometry first: its square roots and
-    // divisions do not wait on one another there, and overlap, where inside
-    // the law each would wait on the last.
-    LinkGeometry geometry[kBlock];
-    for (std::ptrdiff_t k = b; k < e; ++k)  // a broken link finds its own, as a contact
-      if (!L.f.broken[k]) geometry[k - b] = linkGeometry(L.x[L.ends[k][0]], L.x[L.ends[k][1]]);
-    int elastic = 0;
-    for (std::ptrdiff_t k = b; k < e; ++k) {
-      if (L.f.broken[k]) {
-        L.broken(k);
-        continue;
+    } else {
+      // Link by link, the block's geometry first: its square roots and
+      // divisions do not wait on one another there, and overlap, where
+      // inside the law each would wait on the last.
+      LinkGeometry geometry[kBlock];
+      for (std::ptrdiff_t k = b; k < e; ++k)  // a broken link finds its own, as a contact
+        if (!L.f.broken[k]) geometry[k - b] = linkGeometry(L.x[L.ends[k][0]], L.x[L.ends[k][1]]);
+      for (std::ptrdiff_t k = b; k < e; ++k) {
+        if (L.f.broken[k])
+          L.broken(k);
+        else
+          L.intact(k, geometry[k - b]);
       }
-      L.intact(k, geometry[k - b]);
-      elastic += !L.f.broken[k] && L.f.maxStretch[k] == 0;
     }
+    if (!vectorised) continue;
+    int elastic = 0;  // intact and never softened after the step: the next step's choice
+    for (std::ptrdiff_t k = b; k < e; ++k) elastic += !L.f.broken[k] && L.f.maxStretch[k] == 0;
     vectorBlock[b / kBlock] = elastic >= kVectorWhenElastic;
   }
 }
