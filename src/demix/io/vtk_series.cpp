@@ -109,7 +109,8 @@ void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string
     vtkIdType ids[2] = {l.ends[k][0], l.ends[k][1]};
     cells->InsertNextCell(2, ids);
     fn->SetValue(vtkIdType(k), l.forces[k].normalForce);
-    fs->SetTuple(vtkIdType(k), l.state[k].shearForce.data());
+    const Vec3 shear = l.state.shearForce(k);
+    fs->SetTuple(vtkIdType(k), shear.data());
   }
   vtkNew<vtkUnstructuredGrid> g;
   g->SetPoints(pointsOf(p));
