@@ -63,7 +63,7 @@ const Beam& beam() {
     std::uniform_real_distribution<double> u(-1, 1);
     for (auto& v : out.p.velocity) v = Vec3(u(rng), u(rng), u(rng));
     for (auto& w : out.p.angularVelocity) w = 100 * Vec3(u(rng), u(rng), u(rng));
-    for (std::size_t k = 0; k < out.l.size(); ++k) out.l.state.setShearForce(k, Vec3(u(rng), u(rng), u(rng)));
+    for (auto& s : out.l.state) s.shearForce = Vec3(u(rng), u(rng), u(rng));
     // T and C0 times a section of 1 cm^2: no link reaches its limits here.
     out.tensile.assign(out.l.size(), 5.8e6 * 1e-4);
     out.cohesion.assign(out.l.size(), 21.86e6 * 1e-4);
@@ -79,7 +79,7 @@ constexpr double kTanPhi = 0.2679;
 template <std::ptrdiff_t kBlock>
 void aos(benchmark::State& state) {
   const Beam& b = beam();
-  std::vector<demix::LinkState> st = b.l.state.rows();
+  std::vector<demix::LinkState> st = b.l.state;
   std::vector<demix::LinkForces> out(st.size());
   std::vector<std::uint8_t> full(st.size());
   const auto n = std::ptrdiff_t(st.size());
@@ -196,7 +196,7 @@ void soa(benchmark::State& state) {
   // One update from the same start by both layouts: how far apart are they?
   Links once = split(b);
   lawSoa(once, x, v, w);
-  std::vector<demix::LinkState> st = b.l.state.rows();
+  std::vector<demix::LinkState> st = b.l.state;
   double worst = 0;
   for (std::size_t k = 0; k < st.size(); ++k) {
     const int i = b.l.ends[k][0], j = b.l.ends[k][1];

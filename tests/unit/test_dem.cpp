@@ -46,11 +46,8 @@ struct Pair {
     l = createLinks(p, 1.01, concrete());
   }
   LinkForces update(double dt) {
-    LinkState s = l.state[0];
-    const LinkForces f = updateElasticLink(s, l.shareI[0], p.position[0], p.position[1], p.velocity[0], p.velocity[1],
-                                           p.angularVelocity[0], p.angularVelocity[1], dt);
-    l.state.setShearForce(0, s.shearForce);
-    return f;
+    return updateElasticLink(l.state[0], l.shareI[0], p.position[0], p.position[1], p.velocity[0], p.velocity[1],
+                             p.angularVelocity[0], p.angularVelocity[1], dt);
   }
 };
 

@@ -8,27 +8,12 @@
 
 namespace demix {
 
-std::vector<LinkState> LinkStates::rows() const {
-  std::vector<LinkState> out(size());
-  for (std::size_t k = 0; k < size(); ++k) out[k] = (*this)[k];
-  return out;
-}
-
-void LinkStates::assign(const std::vector<LinkState>& rows) {
-  const std::size_t n = rows.size();
-  for (auto* a : {&kn, &ks, &restLength, &shear[0], &shear[1], &shear[2]}) a->resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    kn[k] = rows[k].kn, ks[k] = rows[k].ks, restLength[k] = rows[k].restLength;
-    setShearForce(k, rows[k].shearForce);
-  }
-}
-
 CohesiveLinks createLinks(const Particles& p, double range, const MicroMacroParams& params) {
   validate(params);
   CohesiveLinks l;
   l.ends = findPairs(p.position, p.radius, range);
   const std::size_t n = l.ends.size();
-  std::vector<LinkState> state(n);
+  l.state.resize(n);
   l.shareI.resize(n);
   l.forces.assign(n, LinkForces{0.0, Vec3::Zero(), Vec3::Zero()});
   for (std::size_t k = 0; k < n; ++k) {
@@ -36,10 +21,9 @@ CohesiveLinks createLinks(const Particles& p, double range, const MicroMacroPara
     const Vec3 d = p.position[j] - p.position[i];
     const double len = d.norm();
     LinkStiffness s = linkStiffness(params, p.radius[i], p.radius[j], len);
-    state[k] = {s.normal, s.shear, len, Vec3::Zero()};
+    l.state[k] = {s.normal, s.shear, len, Vec3::Zero()};
     l.shareI[k] = p.radius[i] / (p.radius[i] + p.radius[j]);
   }
-  l.state.assign(state);
   l.adjacencyStart.assign(p.size() + 1, 0);
   for (auto [i, j] : l.ends) {
     ++l.adjacencyStart[i + 1];

@@ -57,27 +57,9 @@ struct LinkFracture {
   std::size_t n_broken(LinkBreak how) const;
 };
 
-/// The links' constants and shear history, one array per component, so
-/// that the concrete law's vector loop reads and writes them in place.
-/// `state[k]` gives one link's as a LinkState (a copy: write back with
-/// setShearForce, the one part that changes).
-struct LinkStates {
-  std::vector<double> kn, ks;               ///< K_N, K_S [N/m]
-  std::vector<double> restLength;           ///< D_init [m]
-  std::array<std::vector<double>, 3> shear; ///< F_s on I, by component [N]
-
-  std::size_t size() const { return kn.size(); }
-  const LinkState operator[](std::size_t k) const { return {kn[k], ks[k], restLength[k], shearForce(k)}; }
-  Vec3 shearForce(std::size_t k) const { return {shear[0][k], shear[1][k], shear[2][k]}; }
-  void setShearForce(std::size_t k, const Vec3& f) { shear[0][k] = f.x(), shear[1][k] = f.y(), shear[2][k] = f.z(); }
-  /// One row per link, as checkpoints keep them, and back.
-  std::vector<LinkState> rows() const;
-  void assign(const std::vector<LinkState>& rows);
-};
-
 struct CohesiveLinks {
   std::vector<std::array<int, 2>> ends;  ///< (I, J), I < J
-  LinkStates state;                      ///< constants and history per link
+  std::vector<LinkState> state;          ///< constants and history per link
   std::vector<double> shareI;            ///< R_I / (R_I + R_J): lever arm split [-]
   std::vector<LinkForces> forces;        ///< result of the last update
   /// Per particle, its links in CSR form: entries link * 2 + (0 if the

@@ -109,8 +109,7 @@ void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string
     vtkIdType ids[2] = {l.ends[k][0], l.ends[k][1]};
     cells->InsertNextCell(2, ids);
     fn->SetValue(vtkIdType(k), l.forces[k].normalForce);
-    const Vec3 shear = l.state.shearForce(k);
-    fs->SetTuple(vtkIdType(k), shear.data());
+    fs->SetTuple(vtkIdType(k), l.state[k].shearForce.data());
   }
   vtkNew<vtkUnstructuredGrid> g;
   g->SetPoints(pointsOf(p));

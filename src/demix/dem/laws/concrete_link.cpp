@@ -74,8 +74,7 @@ constexpr std::ptrdiff_t kBlock = 64;
 /// writes, gathered once per call.
 struct ConcreteLinkLoop {
   const std::array<int, 2>* ends;
-  const double *kn, *ks, *rest;  // the links' states (LinkStates), one array per component
-  double *shearX, *shearY, *shearZ;
+  LinkState* state;
   LinkForces* out;
   const double* share;
   const Vec3 *x, *v, *w;
@@ -87,36 +86,24 @@ struct ConcreteLinkLoop {
   BilinearIncrease tensileDif, cohesionDif;
 
   ConcreteLinkLoop(CohesiveLinks& l, const Particles& p, double dt)
-      : ends(l.ends.data()), kn(l.state.kn.data()), ks(l.state.ks.data()), rest(l.state.restLength.data()),
-        shearX(l.state.shear[0].data()), shearY(l.state.shear[1].data()), shearZ(l.state.shear[2].data()),
-        out(l.forces.data()), share(l.shareI.data()),
+      : ends(l.ends.data()), state(l.state.data()), out(l.forces.data()), share(l.shareI.data()),
         x(p.position.data()), v(p.velocity.data()), w(p.angularVelocity.data()), m(p.mass.data()),
         inertia(p.inertia.data()), f(l.fracture), p(p), dt(dt), xi(f.softening), tanPhi(f.tanFriction),
         tanContact(f.tanContactFriction), zeta(f.contactDampingRatio), rolling(!f.rollingMoment.empty()),
         damped(!f.rollingSpring.empty()), tensileDif(tensileIncrease(f.rate)), cohesionDif(cohesionIncrease(f.rate)) {}
 
-  /// Link k's state, and its shear force written back.
-  [[gnu::always_inline]] LinkState state(std::ptrdiff_t k) const {
-    return {kn[k], ks[k], rest[k], Vec3(shearX[k], shearY[k], shearZ[k])};
-  }
-  [[gnu::always_inline]] void keep(std::ptrdiff_t k, const Vec3& shear) const {
-    shearX[k] = shear.x(), shearY[k] = shear.y(), shearZ[k] = shear.z();
-  }
-
   /// A broken link bears as a contact from D_init while it stays closed.
   [[gnu::always_inline]] void broken(std::ptrdiff_t k) const {
     const int i = ends[k][0], j = ends[k][1];
-    LinkState s = state(k);
-    out[k] = f.bearing[k] ? contactForce(s, share[k], tanContact, x[i], x[j], v[i], v[j], w[i], w[j], dt,
+    out[k] = f.bearing[k] ? contactForce(state[k], share[k], tanContact, x[i], x[j], v[i], v[j], w[i], w[j], dt,
                                          f.frictionWork[k], zeta, zeta > 0 ? reducedMass(m[i], m[j]) : 0.0)
                           : LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
-    keep(k, s.shearForce);
     if (out[k].normalForce == 0) f.bearing[k] = 0;
     if (rolling && (f.bearing[k] || f.rollingMoment[k] != Vec3::Zero() ||
                     (damped && f.rollingSpring[k] != Vec3::Zero()))) {
       const double ri = p.radius[i], rj = p.radius[j];
       advanceRolling(f.rollingMoment[k], damped ? &f.rollingSpring[k] : nullptr, f.rolling,
-                     rollingStiffness(f.rolling, s.ks, ri, rj), m[i], inertia[i], ri, m[j], inertia[j], rj,
+                     rollingStiffness(f.rolling, state[k].ks, ri, rj), m[i], inertia[i], ri, m[j], inertia[j], rj,
                      -out[k].normalForce, (x[j] - x[i]).normalized(), w[i], w[j], dt, f.frictionWork[k]);
     }
   }
@@ -125,25 +112,24 @@ struct ConcreteLinkLoop {
   [[gnu::always_inline]] void intact(std::ptrdiff_t k, const LinkGeometry& g) const {
     const int i = ends[k][0], j = ends[k][1];
     const double forceBefore = out[k].normalForce;  // F_n at t - dt
-    LinkState s = state(k);
-    updateShear(s, share[k], g, v[i], v[j], w[i], w[j], dt);
-    const double stretch = g.length - s.restLength, shear2 = s.shearForce.squaredNorm();
+    updateShear(state[k], share[k], g, v[i], v[j], w[i], w[j], dt);
+    const double stretch = g.length - state[k].restLength, shear2 = state[k].shearForce.squaredNorm();
     double dif = 1.0, difC = 1.0;  // T and C0 raised at high strain rates (off by default)
     if (f.rate.enabled) {
-      const double sample = (v[j] - v[i]).dot(g.normal) / s.restLength;
+      const double sample = (v[j] - v[i]).dot(g.normal) / state[k].restLength;
       f.filteredRate[k] = filterRate(f.filteredRate[k], sample, f.rate.filter);
       // The factors (>= 1) only raise the strengths: a link within its
       // static limits is elastic whatever the rate, and the same bits come
       // out without them. Only the links beyond them pay their log and exp.
-      const double staticLimit = f.tensileForce[k] / s.kn;
+      const double staticLimit = f.tensileForce[k] / state[k].kn;
       if (stretch > staticLimit || f.maxStretch[k] > staticLimit ||
-          shearRuptureSquared(shear2, s.kn * stretch, f.cohesionForce[k], tanPhi)) {
+          shearRuptureSquared(shear2, state[k].kn * stretch, f.cohesionForce[k], tanPhi)) {
         dif = tensileDif(f.filteredRate[k]);
         difC = f.rate.cohesionOwn ? cohesionDif(f.filteredRate[k]) : dif;
       }
     }
     const double tensileForce = dif * f.tensileForce[k];
-    const NormalResponse r = concreteNormalForce(s.kn, tensileForce, xi, stretch, f.maxStretch[k]);
+    const NormalResponse r = concreteNormalForce(state[k].kn, tensileForce, xi, stretch, f.maxStretch[k]);
     f.maxStretch[k] = r.maxStretch;
     const bool sheared = !r.ruptured && shearRuptureSquared(shear2, r.force, difC * f.cohesionForce[k], tanPhi);
     const bool broken = r.ruptured || sheared, closed = r.force < 0;
@@ -156,28 +142,27 @@ struct ConcreteLinkLoop {
       // gives (F(t - dt) s(t) - F(t) s(t - dt)) / 2, with s(t - dt) from
       // x(t - dt) = x(t) - dt v(t - dt/2). Exact for a linear softening,
       // and it also counts what a change of the strain-rate factor moves.
-      const double before = ((x[j] - dt * v[j]) - (x[i] - dt * v[i])).norm() - s.restLength;
+      const double before = ((x[j] - dt * v[j]) - (x[i] - dt * v[i])).norm() - state[k].restLength;
       f.fractureWork[k] += 0.5 * (forceBefore * stretch - forceAfter * before);
     }
     if (broken) {
       f.broken[k] = sheared ? kBrokenInShear : kBrokenInTension;  // for ever: the pair may touch again as a contact
-      f.fractureWork[k] += linkEnergy(s, 0.0);  // the shear spring, lost with the link
-      s.shearForce.setZero();
-      keep(k, s.shearForce);
+      f.fractureWork[k] += linkEnergy(state[k], 0.0);  // the shear spring, lost with the link
+      state[k].shearForce.setZero();
       f.bearing[k] = closed;
-      out[k] = closed ? linkForces(g, r.force, s.shearForce) : LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
+      out[k] = closed ? linkForces(g, r.force, state[k].shearForce) : LinkForces{0.0, Vec3::Zero(), Vec3::Zero()};
       return;
     }
-    keep(k, s.shearForce);
-    out[k] = linkForces(g, r.force, s.shearForce);
+    out[k] = linkForces(g, r.force, state[k].shearForce);
   }
 };
 
 /// A block's links after the common case, one array per component.
 struct ElasticBlock {
   double length[kBlock], normal[3][kBlock];  // the pair's geometry, D and n
+  double shear[3][kBlock];                   // F_s after the step
   double normalForce[kBlock], force[3][kBlock], couple[3][kBlock];
-  double shearBefore[3][kBlock], rateBefore[kBlock];  // F_s and the filtered rate at the start, for the rest
+  double rate[kBlock];                       // the filtered strain rate, with the law on
   std::uint8_t elastic[kBlock];              // 1: the common case holds, the rest is the link's
 };
 
@@ -187,24 +172,28 @@ struct ElasticBlock {
 /// the same order as intact() (linkGeometry, updateShear, linkForces, and
 /// Eigen's sums left to right), so the same bits, lane by lane; the
 /// Mohr-Coulomb test is shearRuptureSquared's "clearly below" band. The
-/// geometry is every link's; the forces are good only where `elastic` is 1.
-/// The shear force and the filtered strain rate are written in place, what
-/// they were kept for the links the whole law then takes.
+/// geometry is every link's; the rest is good only where `elastic` is 1.
 template <bool kRate>
 [[gnu::always_inline]] inline void elasticCommonCase(const ConcreteLinkLoop& L, std::ptrdiff_t b, std::ptrdiff_t e,
                                                      ElasticBlock& out) {
   const std::array<int, 2>* ends = L.ends;
   const double* share = L.share;
-  const double *kn = L.kn, *ks = L.ks, *rest = L.rest;
-  double *shearX = L.shearX, *shearY = L.shearY, *shearZ = L.shearZ;
+  // The links' states, one array per component: GCC does not vectorise
+  // the loads of two or more fields from an array of structs.
+  double kn[kBlock], ks[kBlock], rest[kBlock], shear[3][kBlock];
+  for (std::ptrdiff_t k = b; k < e; ++k) {
+    const LinkState& s = L.state[k];
+    const std::ptrdiff_t q = k - b;
+    kn[q] = s.kn, ks[q] = s.ks, rest[q] = s.restLength;
+    shear[0][q] = s.shearForce[0], shear[1][q] = s.shearForce[1], shear[2][q] = s.shearForce[2];
+  }
   static_assert(sizeof(Vec3) == 3 * sizeof(double), "the DEs' vectors read as one array of doubles");
   const double* x = L.x->data();
   const double* v = L.v->data();
   const double* w = L.w->data();
   const std::uint8_t* broken = L.f.broken.data();
   const double *tensile = L.f.tensileForce.data(), *cohesion = L.f.cohesionForce.data();
-  const double* maxStretch = L.f.maxStretch.data();
-  double* filtered = L.f.filteredRate.data();
+  const double *maxStretch = L.f.maxStretch.data(), *filtered = L.f.filteredRate.data();
   const double dt = L.dt, xi = L.xi, tanPhi = L.tanPhi, filter = L.f.rate.filter;
 #pragma omp simd
   for (std::ptrdiff_t k = b; k < e; ++k) {
@@ -215,8 +204,7 @@ template <bool kRate>
     const double len = std::sqrt(dx * dx + dy * dy + dz * dz);
     const double nx = dx / len, ny = dy / len, nz = dz / len;
     // updateShear
-    const double fx0 = shearX[k], fy0 = shearY[k], fz0 = shearZ[k];
-    double fx = fx0, fy = fy0, fz = fz0;
+    double fx = shear[0][q], fy = shear[1][q], fz = shear[2][q];
     const double before = fx * fx + fy * fy + fz * fz;
     const double along = fx * nx + fy * ny + fz * nz;
     fx = fx - along * nx, fy = fy - along * ny, fz = fz - along * nz;
@@ -231,29 +219,26 @@ template <bool kRate>
     const double ry = (v[j + 1] - aj * (w[j + 2] * nx - w[j] * nz)) - (v[i + 1] + ai * (w[i + 2] * nx - w[i] * nz));
     const double rz = (v[j + 2] - aj * (w[j] * ny - w[j + 1] * nx)) - (v[i + 2] + ai * (w[i] * ny - w[i + 1] * nx));
     const double rn = rx * nx + ry * ny + rz * nz;
-    const double kdt = ks[k] * dt;
+    const double kdt = ks[q] * dt;
     fx = fx + kdt * (rx - rn * nx), fy = fy + kdt * (ry - rn * ny), fz = fz + kdt * (rz - rn * nz);
     // The elastic branch of concreteNormalForce, and shearRuptureSquared's
     // band where the answer is "intact" without a square root.
-    const double stretch = len - rest[k], fn = kn[k] * stretch;
-    const double elasticLimit = tensile[k] / kn[k], rupture = (1 + xi) * elasticLimit;
+    const double stretch = len - rest[q], fn = kn[q] * stretch;
+    const double elasticLimit = tensile[k] / kn[q], rupture = (1 + xi) * elasticLimit;
     const double limit = cohesion[k] - tanPhi * fn, limit2 = limit * limit;
     const double shear2 = fx * fx + fy * fy + fz * fz;
     out.elastic[q] = (broken[k] == 0) & (maxStretch[k] == 0) & (stretch <= elasticLimit) & (stretch < rupture) &
                      (limit >= 0) & (limit2 > 1e-200) & (shear2 < limit2 * (1 - 1e-12));
     out.length[q] = len, out.normal[0][q] = nx, out.normal[1][q] = ny, out.normal[2][q] = nz;
-    out.shearBefore[0][q] = fx0, out.shearBefore[1][q] = fy0, out.shearBefore[2][q] = fz0;
-    shearX[k] = fx, shearY[k] = fy, shearZ[k] = fz;
+    out.shear[0][q] = fx, out.shear[1][q] = fy, out.shear[2][q] = fz;
     // linkForces
     out.normalForce[q] = fn;
     out.force[0][q] = fn * nx + fx, out.force[1][q] = fn * ny + fy, out.force[2][q] = fn * nz + fz;
     out.couple[0][q] = len * (ny * fz - nz * fy), out.couple[1][q] = len * (nz * fx - nx * fz),
     out.couple[2][q] = len * (nx * fy - ny * fx);
     if constexpr (kRate) {
-      const double sample = ((v[j] - v[i]) * nx + (v[j + 1] - v[i + 1]) * ny + (v[j + 2] - v[i + 2]) * nz) / rest[k];
-      const double rate0 = filtered[k];
-      out.rateBefore[q] = rate0;
-      filtered[k] = rate0 + filter * (sample - rate0);
+      const double sample = ((v[j] - v[i]) * nx + (v[j + 1] - v[i + 1]) * ny + (v[j + 2] - v[i + 2]) * nz) / rest[q];
+      out.rate[q] = filtered[k] + filter * (sample - filtered[k]);
     }
   }
 }
@@ -286,18 +271,17 @@ void concreteLinks(CohesiveLinks& l, const Particles& p, double dt, bool vectori
     if (vectorised && vectorBlock[b / kBlock]) {
       ElasticBlock block;
       elasticCommonCase(L, b, e, block);
-      for (std::ptrdiff_t k = b; k < e; ++k) {  // the common case's forces first, in a loop of its own: kept tight
+      for (std::ptrdiff_t k = b; k < e; ++k) {  // the common case first, in a loop of its own: kept tight
         const std::ptrdiff_t q = k - b;
         if (!block.elastic[q]) continue;
+        L.state[k].shearForce = Vec3(block.shear[0][q], block.shear[1][q], block.shear[2][q]);
         L.out[k] = {block.normalForce[q], Vec3(block.force[0][q], block.force[1][q], block.force[2][q]),
                     Vec3(block.couple[0][q], block.couple[1][q], block.couple[2][q])};
+        if (rate) L.f.filteredRate[k] = block.rate[q];
       }
       for (std::ptrdiff_t k = b; k < e; ++k) {
         const std::ptrdiff_t q = k - b;
         if (block.elastic[q]) continue;
-        // The whole law, from the link's history as it was before the pass.
-        L.keep(k, Vec3(block.shearBefore[0][q], block.shearBefore[1][q], block.shearBefore[2][q]));
-        if (rate) L.f.filteredRate[k] = block.rateBefore[q];
         if (L.f.broken[k])
           L.broken(k);
         else

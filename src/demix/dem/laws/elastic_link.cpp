@@ -49,7 +49,7 @@ namespace demix {
 void updateElasticLinks(CohesiveLinks& l, const Particles& p, double dt) {
   const auto n = std::ptrdiff_t(l.size());
   const auto* ends = l.ends.data();
-  LinkStates& state = l.state;
+  auto* state = l.state.data();
   auto* out = l.forces.data();
   const double* share = l.shareI.data();
   const Vec3* x = p.position.data();
@@ -58,9 +58,7 @@ void updateElasticLinks(CohesiveLinks& l, const Particles& p, double dt) {
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const int i = ends[k][0], j = ends[k][1];
-    LinkState s = state[k];
-    out[k] = updateElasticLink(s, share[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
-    state.setShearForce(k, s.shearForce);
+    out[k] = updateElasticLink(state[k], share[k], x[i], x[j], v[i], v[j], w[i], w[j], dt);
   }
 }
 

@@ -56,14 +56,7 @@ void archiveLinks(Stores& s, StateArchive& a) {
   a.expectSize("count", l.size());
   a.constant("ends", l.ends);
   a.constant("share_i", l.shareI);
-  // As rows of K_N, K_S, D_init, F_s, one per link.
-  std::vector<LinkState> state = a.loading() ? std::vector<LinkState>{} : l.state.rows();
-  a.array("state", state);
-  if (a.loading()) {
-    if (state.size() != l.size())
-      a.fail("state", "holds " + std::to_string(state.size()) + " links, the scenario builds " + std::to_string(l.size()));
-    l.state.assign(state);
-  }
+  a.array("state", l.state);
   a.array("forces", l.forces);
   std::uint8_t law = std::uint8_t(l.law);
   a.value("law", law);
