@@ -20,7 +20,10 @@
 //   in the common case. Both give the
 //   same bits; the second first gathers each block's link states into one
 //   array per component, which `soa` has no need to do.
-// All print link updates per second; `soa` also the largest relative
+// All print link updates per second, the bytes an update moves and their
+// share of the bandwidth bound (memory_bound.hpp; the common-case kernels
+// on one thread, the law on OMP_NUM_THREADS): `soa`'s share is what the
+// law's common case could reach at best. `soa` also prints the largest relative
 // difference of its forces from `aos`'s: 0, since this program is built
 // without FMA contraction (bench/CMakeLists.txt), so that the vector form
 // rounds operation by operation as the scalar one does.
@@ -29,12 +32,15 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <random>
 #include <vector>
 
 #include "beam_assembly.hpp"
+#include "memory_bound.hpp"
 #include "demix/dem/cohesive_links.hpp"
 #include "demix/dem/laws/concrete_link.hpp"
 #include "demix/dem/link_laws.hpp"
@@ -74,6 +80,32 @@ const Beam& beam() {
 
 constexpr double kTanPhi = 0.2679;
 
+// Link updates a second, and their share of the bandwidth bound: bytes per
+// update (memory_bound.hpp's count) against the triad on as many threads.
+// `seconds`: the timed loop's wall time.
+void setRate(benchmark::State& state, double seconds, double links, double bytesPerUpdate, int threads) {
+  static std::map<int, double> triad;  // measured once per thread count
+  if (!triad.count(threads)) triad[threads] = bench::triadBandwidth(threads);
+  const double rate = links * double(state.iterations()) / seconds;
+  state.counters["link_updates_per_s"] = rate;
+  state.counters["bytes_per_update"] = bytesPerUpdate;
+  state.counters["triad_GB_per_s"] = triad[threads] / 1e9;
+  state.counters["share_of_bound"] = rate * bytesPerUpdate / triad[threads];
+}
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Bytes of one update of the common case, counted as memory_bound.hpp does:
+// per link its ends, K_N, K_S, D_init, share, T and C0 read, F_s read and
+// written back, its forces and flag written; per DE x, v and omega read.
+double commonCaseBytes(const Beam& b) {
+  const double perLink = 2 * sizeof(int) + 6 * sizeof(double) + 2.0 * sizeof(Vec3) +
+                         2.0 * (sizeof(demix::LinkForces) + sizeof(std::uint8_t));
+  return perLink + 3 * sizeof(Vec3) * double(b.p.size()) / double(b.l.size());
+}
+
 // Today's layout; the geometry of `block` links first, then their law (the
 // real loop's blocks at 64; 1: one link after the other).
 template <std::ptrdiff_t kBlock>
@@ -84,6 +116,7 @@ void aos(benchmark::State& state) {
   std::vector<std::uint8_t> full(st.size());
   const auto n = std::ptrdiff_t(st.size());
   const Vec3 *x = b.p.position.data(), *v = b.p.velocity.data(), *w = b.p.angularVelocity.data();
+  const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
     for (std::ptrdiff_t b0 = 0; b0 < n; b0 += kBlock) {
       const std::ptrdiff_t e = std::min(n, b0 + kBlock);
@@ -103,8 +136,7 @@ void aos(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
   state.counters["links"] = double(n);
-  state.counters["link_updates_per_s"] =
-      benchmark::Counter(double(n) * double(state.iterations()), benchmark::Counter::kIsRate);
+  setRate(state, secondsSince(t0), double(n), commonCaseBytes(b), 1);
 }
 
 // The same links, one array per component.
@@ -133,9 +165,8 @@ Links split(const Beam& b) {
 
 // One clone per vector width, the widest the CPU has picked at run time:
 // the portable build still vectorises here, 8 lanes with AVX-512.
-[[gnu::target_clones("avx512f", "avx2", "default")]] void lawSoa(Links& s, const double* x, const double* v,
-                                                                 const double* w) {
-  const auto n = std::ptrdiff_t(s.i.size());
+[[gnu::target_clones("avx512f", "avx2", "default")]] void lawSoa(Links& s, std::ptrdiff_t n, const double* x,
+                                                                 const double* v, const double* w) {
   const int *I = s.i.data(), *J = s.j.data();
   const double *kn = s.kn.data(), *ks = s.ks.data(), *rest = s.rest.data(), *share = s.share.data();
   const double *tensile = s.tensile.data(), *cohesion = s.cohesion.data();
@@ -180,22 +211,26 @@ Links split(const Beam& b) {
   }
 }
 
+// in_cache:1 takes only the first 2,048 links, whose arrays (about 0.5 MB)
+// stay in the core's L2 cache: if a link costs the same there, what bounds
+// the kernel is its arithmetic, not the memory.
 void soa(benchmark::State& state) {
   const Beam& b = beam();
   Links s = split(b);
   const auto* x = b.p.position.data()->data();
   const auto* v = b.p.velocity.data()->data();
   const auto* w = b.p.angularVelocity.data()->data();
+  const auto n = state.range(0) ? std::min<std::ptrdiff_t>(2048, std::ptrdiff_t(s.i.size())) : std::ptrdiff_t(s.i.size());
+  const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
-    lawSoa(s, x, v, w);
+    lawSoa(s, n, x, v, w);
     benchmark::DoNotOptimize(s.fx.data());
     benchmark::ClobberMemory();
   }
-  state.counters["link_updates_per_s"] =
-      benchmark::Counter(double(s.i.size()) * double(state.iterations()), benchmark::Counter::kIsRate);
+  setRate(state, secondsSince(t0), double(n), commonCaseBytes(b), 1);
   // One update from the same start by both layouts: how far apart are they?
   Links once = split(b);
-  lawSoa(once, x, v, w);
+  lawSoa(once, std::ptrdiff_t(once.i.size()), x, v, w);
   std::vector<demix::LinkState> st = b.l.state;
   double worst = 0;
   for (std::size_t k = 0; k < st.size(); ++k) {
@@ -226,6 +261,7 @@ void law(benchmark::State& state) {
   demix::CohesiveLinks l = b.l;
   demix::StrainRateLaw rate{true, 1e-5, 1, 0.025, 1.0 / 3, 0.01};
   demix::enableFracture(l, slow, {5.8e6, 21.86e6, 0.2618, 5.82}, rate, 0.2618);
+  const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
     kUpdate(l, slow, kDt);
     benchmark::ClobberMemory();
@@ -233,15 +269,14 @@ void law(benchmark::State& state) {
   state.counters["broken"] = double(l.fracture.n_broken());
   state.counters["softened"] = double(std::count_if(l.fracture.maxStretch.begin(), l.fracture.maxStretch.end(),
                                                     [](double m) { return m > 0; }));
-  state.counters["link_updates_per_s"] =
-      benchmark::Counter(double(l.size()) * double(state.iterations()), benchmark::Counter::kIsRate);
+  setRate(state, secondsSince(t0), double(l.size()), bench::bytesPerLinkUpdate(l, slow.size()).law, omp_get_max_threads());
 }
 
 }  // namespace
 
 BENCHMARK(aos<1>)->Name("aos")->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(aos<64>)->Name("aos_blocked")->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(soa)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(soa)->ArgName("in_cache")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(law<demix::updateConcreteLinksLinkByLink>)->Name("law_link_by_link")->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(law<demix::updateConcreteLinks>)->Name("law_vectorised")->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK_MAIN();
