@@ -211,9 +211,9 @@ Links split(const Beam& b) {
   }
 }
 
-// in_cache:1 takes only the first 2,048 links, whose arrays (about 0.5 MB)
-// stay in the core's L2 cache: if a link costs the same there, what bounds
-// the kernel is its arithmetic, not the memory.
+// in_cache:1 takes only the first 2,048 links, whose arrays and DEs (about
+// 0.3 MB) stay in the core's L2 cache: if a link costs nearly the same
+// there, what bounds the kernel is its arithmetic, not the memory.
 void soa(benchmark::State& state) {
   const Beam& b = beam();
   Links s = split(b);
