@@ -30,6 +30,7 @@
 // The SIMD kernel is cloned for AVX-512, AVX2 and SSE2, and the CPU picks.
 //   build/bench/bench_link_layout
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <chrono>

@@ -11,9 +11,9 @@
 // and 1), which the impact runs use.
 //
 // The memory traffic of a link update is counted from the layout
-// (memory_bound.hpp). Contacts are not counted, so the share of the bandwidth bound printed,
-// link updates per second x bytes per update / triad bandwidth, is a lower
-// bound of the loop's use of memory. The step's parts (Model::profileSteps)
+// (memory_bound.hpp). Contacts are not counted, so the share of the
+// bandwidth bound printed, link updates per second x bytes per update /
+// triad bandwidth, is a lower bound of the loop's use of memory. The step's parts (Model::profileSteps)
 // are printed as ms_<part>, and the shares of the link law and of the
 // gather alone, their bytes over their own time, as share_<part>.
 //   OMP_WAIT_POLICY=PASSIVE ./build/bench/bench_real_step
