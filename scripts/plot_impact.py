@@ -59,6 +59,32 @@ def end_state(rows, window):
     }
 
 
+def energy_balance(rows):
+    """The energies of series.csv's rows: kinetic, elastic, work, each
+    mechanism's dissipation (None for fracture and friction without the
+    concrete law), the energy at t = 0 (e0), all that is neither kinetic nor
+    elastic (dissipated), and, per row, the share of what was brought that
+    no mechanism accounts for: the integration's error."""
+    col = lambda k: [float(r[k]) for r in rows]
+    has = lambda k: k in rows[0]
+    zero = [0.0] * len(rows)
+    b = {"kinetic": col("kinetic_energy"), "elastic": col("elastic_energy"), "work": col("work"),
+         "fracture": col("fracture_energy") if has("fracture_energy") else None,
+         "friction": col("friction_energy") if has("friction_energy") else None,
+         "fe_friction": col("fe_friction_energy") if has("fe_friction_energy") else zero,
+         "plastic": col("fe_plastic_energy") if has("fe_plastic_energy") else zero,
+         "bond": col("bond_energy") if has("bond_energy") else zero}
+    mechanisms = [b["fracture"] or zero, b["friction"] or zero, b["fe_friction"], b["plastic"], b["bond"]]
+    # The energy at t = 0, the impactor's: the first sample comes one sample
+    # interval into the impact, and what had been dissipated and worked by
+    # then is counted from t = 0 (the balance is assumed to close over it).
+    b["e0"] = b["kinetic"][0] + b["elastic"][0] + sum(m[0] for m in mechanisms) - b["work"][0]
+    b["dissipated"] = [b["e0"] + w - k - e for k, e, w in zip(b["kinetic"], b["elastic"], b["work"])]
+    b["unaccounted_share"] = [(b["dissipated"][k] - sum(m[k] for m in mechanisms)) / (b["e0"] + b["work"][k])
+                              for k in range(len(rows))]
+    return b
+
+
 def main():
     a = argparse.ArgumentParser()
     a.add_argument("dir")
@@ -73,20 +99,9 @@ def main():
     t = col("time")
     force = col("impactor_fz")
     head = [-u for u in col("impactor_uz")]
-    kinetic, elastic, work = col("kinetic_energy"), col("elastic_energy"), col("work")
-    # The mechanisms counted; what is left is the integration's error.
-    fracture = col("fracture_energy") if "fracture_energy" in rows[0] else None
-    friction = col("friction_energy") if "friction_energy" in rows[0] else None
-    zero = [0.0] * len(rows)
-    fe_friction = col("fe_friction_energy") if "fe_friction_energy" in rows[0] else zero
-    plastic = col("fe_plastic_energy") if "fe_plastic_energy" in rows[0] else zero
-    bond = col("bond_energy") if "bond_energy" in rows[0] else zero
-    # The energy at t = 0, the impactor's: the first sample comes one sample
-    # interval into the impact, and what had been dissipated and worked by
-    # then is counted from t = 0 (the balance is assumed to close over it).
-    dissipated0 = sum(m[0] for m in (fracture or zero, friction or zero, fe_friction, plastic, bond))
-    e0 = kinetic[0] + elastic[0] + dissipated0 - work[0]
-    dissipated = [e0 + w - k - e for k, e, w in zip(kinetic, elastic, work)]
+    b = energy_balance(rows)
+    kinetic, elastic, work, e0, dissipated = b["kinetic"], b["elastic"], b["work"], b["e0"], b["dissipated"]
+    fracture, friction, fe_friction, plastic, bond = (b[k] for k in ("fracture", "friction", "fe_friction", "plastic", "bond"))
 
     peak = max(range(len(t)), key=lambda k: force[k])
     end = end_state(rows, args.settle)
@@ -124,8 +139,7 @@ def main():
         print(f"dissipated: fracture of the links {fracture[-1]:.0f} J, DE-DE friction {friction[-1]:.0f} J, "
               f"DE-FE friction {fe_friction[-1]:.0f} J, steel plasticity {plastic[-1]:.0f} J, bond {bond[-1]:.0f} J; "
               f"not accounted for {rest:.0f} J ({rest / (e0 + work[-1]) * 100:.1f} % of what was brought)")
-        share = [(dissipated[k] - fracture[k] - friction[k] - fe_friction[k] - plastic[k] - bond[k]) / (e0 + work[k])
-                 for k in range(len(t))]
+        share = b["unaccounted_share"]
         worst = max(range(len(t)), key=lambda k: abs(share[k]))
         print(f"largest share not accounted for over the run: {share[worst] * 100:+.1f} % at {t[worst] * 1e3:.1f} ms")
     # The test's bars did not break; summary.json says whether the run's did.

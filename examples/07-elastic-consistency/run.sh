@@ -6,7 +6,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/07-elastic-consistency"
-out="$root/results/07-elastic-consistency"
+out="${DEMIX_RESULTS:-$root/results}/07-elastic-consistency"
 demix="$root/build/demix"
 mkdir -p "$out"
 "$demix" calibrate "$here/compression.toml" --set title='"calibration, sample 4"' -o "$out/calibration"

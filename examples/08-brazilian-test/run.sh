@@ -10,7 +10,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/08-brazilian-test"
-out="$root/results/08-brazilian-test"
+out="${DEMIX_RESULTS:-$root/results}/08-brazilian-test"
 demix="$root/build/demix"
 py="${DEMIX_PYTHON:-/usr/bin/python3}"
 cal() { printf 'material.calibration="%s"' "$1/calibration.toml"; }

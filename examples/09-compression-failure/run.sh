@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
 # Identify alpha, beta, gamma, xi and C0 on sample 3 (identify.toml), then
 # compress sample 3 and sample 4 to failure with them and check sigma_c
-# against the seed's 33 MPa. About 3 minutes on 2 cores.
+# against the seed's 33 MPa. About 3 minutes on 2 cores. --quick compresses
+# sample 3 alone with the bundled calibration.toml (15 s). DEMIX_RESULTS
+# moves results/.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/09-compression-failure"
-out="$root/results/09-compression-failure"
+out="${DEMIX_RESULTS:-$root/results}/09-compression-failure"
+if [[ "${1:-}" == "--quick" ]]; then
+  "$root/build/demix" run "$here/scenario.toml" -o "$out/sample-3"
+  exit 0
+fi
 "$root/build/demix" calibrate "$here/identify.toml" -o "$out/calibration"
 cal="material.calibration=\"$out/calibration/calibration.toml\""
 "$root/build/demix" run "$here/scenario.toml" --set "$cal" -o "$out/sample-3"

@@ -11,7 +11,7 @@
 # About 30 minutes on 2 cores. Writes results/10-nooru-mohamed/.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-out="$root/results/10-nooru-mohamed"
+out="${DEMIX_RESULTS:-$root/results}/10-nooru-mohamed"
 here="$root/examples/10-nooru-mohamed"
 py="${DEMIX_PYTHON:-/usr/bin/python3}"
 demix="$root/build/demix"

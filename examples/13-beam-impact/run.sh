@@ -1,26 +1,37 @@
 #!/usr/bin/env bash
-# The whole impact case of issue 19, in one command: the concrete identified
-# on the beam's DE sizes, the strain-rate law fitted to CEB-FIP, the impact
-# on the seed's two DE meshes with both (until settled, or 40 and 60 ms),
-# their figures, the sensitivity table at 5 ms (strain-rate law on, off and
-# on CEB-FIP MC90's tension curve, mesh 1 and 2, lambda_a, contact friction,
-# contact damping, rolling resistance), and mesh 1 on three packings
-# (scatter.md, scatter.png). Writes results/13-beam-impact/case/ (table.md,
-# scatter.md, scatter.png, *-impact.png, *-plug.png). 43 min on a 2-core
-# AMD EPYC, 26 of them mesh 2 (README.md); `--quick` runs every stage for
-# 5 ms (21 min on the Intel Xeon). The strain-rate fit keeps its runs in
-# strain-rate/runs and reuses those that the same demix binary made.
+# The whole impact case in one command: the concrete identified on the
+# beam's DE sizes, the strain-rate law fitted to CEB-FIP, the impact on the
+# seed's two DE meshes with both (until settled, or 40 and 60 ms), their
+# figures, the sensitivity table at 5 ms (strain-rate law on, off and on
+# CEB-FIP MC90's tension curve, lambda_a, contact friction, contact
+# damping, rolling resistance), and mesh 1 on three packings (scatter.md,
+# scatter.png). Writes results/13-beam-impact/case/ (table.md, scatter.md,
+# scatter.png, *-impact.png, *-plug.png, *-bars.png); DEMIX_RESULTS moves
+# results/. 43 min on a 2-core AMD EPYC, 26 of them mesh 2 (README.md).
+# `--quick` runs mesh 1 alone with the bundled calibration and strain-rate
+# laws, until settled (about 3 min), with its figures. The strain-rate fit
+# keeps its runs in strain-rate/runs and reuses those that the same demix
+# binary made.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/13-beam-impact"
-out="$root/results/13-beam-impact/case"
+out="${DEMIX_RESULTS:-$root/results}/13-beam-impact/case"
 demix="$root/build/demix"
 python="${DEMIX_PYTHON:-/usr/bin/python3}"
 duration=40e-3
-duration2=60e-3  # mesh 2 settles at 48-54 ms (docs/validation.md)
-if [[ "${1:-}" == "--quick" ]]; then duration=5e-3 duration2=5e-3; fi
+duration2=60e-3  # mesh 2 settles at 48-54 ms
 [[ -x "$demix" ]] || { echo "run.sh: $demix not found: build demix first (scripts/build.sh)" >&2; exit 1; }
 mkdir -p "$out"
+figures() {  # the figures of run $1
+  "$python" "$root/scripts/plot_impact.py" "$out/$1" | tee "$out/$1.txt"
+  "$python" "$root/scripts/plug_angle.py" "$out/$1" --out "$out/$1-plug.png" | tee -a "$out/$1.txt"
+  "$python" "$root/scripts/bar_profile.py" "$out/$1" --out "$out/$1-bars.png" | tee -a "$out/$1.txt"
+}
+if [[ "${1:-}" == "--quick" ]]; then
+  "$demix" run "$here/impact.toml" --set "loading.duration=$duration" -o "$out/mesh1"
+  figures mesh1
+  exit 0
+fi
 
 # 1. The concrete on the beam's DE sizes, and the strain-rate law.
 "$demix" calibrate "$here/identify.toml" -o "$out/calibration"
@@ -79,11 +90,7 @@ EOF
 done
 
 # 4. Figures and the table.
-for run in mesh1 mesh2; do
-  "$python" "$root/scripts/plot_impact.py" "$out/$run" | tee "$out/$run.txt"
-  "$python" "$root/scripts/plug_angle.py" "$out/$run" --out "$out/$run-plug.png" | tee -a "$out/$run.txt"
-  "$python" "$root/scripts/bar_profile.py" "$out/$run" --out "$out/$run-bars.png" | tee -a "$out/$run.txt"
-done
+for run in mesh1 mesh2; do figures "$run"; done
 {
   echo "At 5 ms:"
   echo

@@ -7,7 +7,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/14-resolution"
-out="$root/results/14-resolution"
+out="${DEMIX_RESULTS:-$root/results}/14-resolution"
 demix="$root/build/demix"
 mkdir -p "$out"
 run() {  # section, length
