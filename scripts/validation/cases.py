@@ -80,13 +80,14 @@ def elastic_consistency(out, quick):
     e4 = max(err(r["young_modulus"], e_t) for n, r in comp.items() if n >= 4)
     nu3 = max(err(r["poisson_ratio"], nu_t) for n, r in comp.items() if n >= 3)
     g3 = max(err(r["shear_modulus"], g_t) for n, r in shear.items() if n >= 3)
+    last = max(comp)
     figs = [
-        at_most("E error, samples 4-9 (alpha, beta, gamma of sample 4)", e4, 8.0,
+        at_most(f"E error, samples 4-{last} (alpha, beta, gamma of sample 4)", e4, 8.0,
                 "at most 8 % on samples 3-9 (seed, Table 1)", "seed Table 1", unit="%", digits=1),
-        at_most("nu error, samples 3-9", nu3, 8.0, "at most 8 % on samples 3-9 (seed, Table 1)", "seed Table 1",
-                unit="%", digits=1),
-        at_most("G error in pure shear, cubes 3-9", g3, 7.8, "at most 7.8 % (seed, Table 2)", "seed Table 2",
-                unit="%", digits=1),
+        at_most(f"nu error, samples 3-{last}", nu3, 8.0, "at most 8 % on samples 3-9 (seed, Table 1)",
+                "seed Table 1", unit="%", digits=1),
+        at_most(f"G error in pure shear, cubes 3-{max(shear)}", g3, 7.8, "at most 7.8 % (seed, Table 2)",
+                "seed Table 2", unit="%", digits=1),
     ]
     if 3 in comp:
         figs.append(shown("E error, sample 3", err(comp[3]["young_modulus"], e_t), "1.8 % (seed, Table 1)",
@@ -282,7 +283,7 @@ def resolution(out, quick):
 
 CASES = [
     Case("packing", "Packing series and isotropy (seed Figs. 2-4)", "02-packing-series", True, packing),
-    Case("elastic-consistency", "Elastic consistency (seed Tables 1-2)", "07-elastic-consistency", False,
+    Case("elastic-consistency", "Elastic consistency (seed Tables 1-2)", "07-elastic-consistency", True,
          elastic_consistency),
     Case("compression", "Compression to failure", "09-compression-failure", True, compression),
     Case("brazilian", "Brazilian test with FE strips", "08-brazilian-test", False, brazilian),

@@ -2,7 +2,7 @@
 """Reruns the validation cases, checks each figure against its reference,
 prints one table and writes the validation report.
 
-    validate.py [--quick] [--case SLUG]... [-o DIR] [--publish] [--list]
+    validate.py [--quick] [--case SLUG]... [-o DIR] [--publish] [--no-run] [--list]
 
 Each case runs its example's run.sh (with --quick in the quick subset)
 into DIR/<slug>/ (default results/validation), from a clean state: a
@@ -11,7 +11,9 @@ stamp DIR/.validate lists what it wrote; anything else stops it). A case
 that fails does not stop the others. The report goes to DIR/report/:
 index.md with the table, one page per case, figures/. --publish writes the
 same pages and figures into docs/validation/, where each page keeps its
-hand-written part above the marker line. Exits 1 if any figure fails."""
+hand-written part above the marker line. --no-run measures and reports
+the results of the last run again without rerunning it (after a change of
+a check). Exits 1 if any figure fails."""
 import argparse
 import datetime
 import json
@@ -33,8 +35,13 @@ MARKER = "<!-- Below this line: written by scripts/validate.sh from its last run
 
 
 def machine():
-    cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
-               platform.processor() or "unknown CPU")
+    info = {}
+    for line in open("/proc/cpuinfo"):
+        key, _, value = line.partition(":")
+        info.setdefault(key.strip(), value.strip())
+    cpu = info.get("model name") or platform.processor() or "unknown CPU"
+    if "cpu family" in info:
+        cpu += f" (family {info['cpu family']}, model {info.get('model', '?')})"
     commit = subprocess.run(["git", "-C", str(ROOT), "describe", "--always", "--dirty"],
                             capture_output=True, text=True).stdout.strip() or "unknown"
     return {"cpu": cpu, "cores": os.cpu_count(), "commit": commit,
@@ -67,7 +74,15 @@ def run_case(case, out: pathlib.Path, quick: bool):
     start = time.monotonic()
     with open(out / "log.txt", "w") as log:
         rc = subprocess.run(cmd, cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT).returncode
-    return rc == 0, time.monotonic() - start
+    seconds = time.monotonic() - start
+    (out / "run.json").write_text(json.dumps({"ok": rc == 0, "seconds": seconds}) + "\n")
+    return rc == 0, seconds
+
+
+def last_run(out: pathlib.Path):
+    """(ok, seconds) of the run that wrote out, for --no-run."""
+    r = json.loads((out / "run.json").read_text())
+    return r["ok"], r["seconds"]
 
 
 def status(f):
@@ -144,6 +159,7 @@ def main():
     p.add_argument("--case", action="append", default=[], help="run only this case (repeatable)")
     p.add_argument("-o", "--out", default=str(ROOT / "results" / "validation"))
     p.add_argument("--publish", action="store_true", help="also write the report into docs/validation/")
+    p.add_argument("--no-run", action="store_true", help="measure and report the last run's results again")
     p.add_argument("--list", action="store_true", help="list the cases and exit")
     a = p.parse_args()
     if a.list:
@@ -163,12 +179,18 @@ def main():
     docs = ROOT / "docs" / "validation"
     results = []
     for case in cases:
-        clean(out, case.slug, written)
-        written.add(case.slug)
-        save_stamp(out, written)
-        print(f"validate: {case.slug}: examples/{case.example}/run.sh{' --quick' if a.quick else ''} "
-              f"-> {out / case.slug}", flush=True)
-        ok, seconds = run_case(case, out / case.slug, a.quick)
+        if a.no_run:
+            if case.slug not in written or not (out / case.slug / "run.json").is_file():
+                continue
+            ok, seconds = last_run(out / case.slug)
+        else:
+            clean(out, case.slug, written)
+            written.add(case.slug)
+            save_stamp(out, written)
+            print(f"validate: {case.slug}: examples/{case.example}/run.sh{' --quick' if a.quick else ''} "
+                  f"-> {out / case.slug}", flush=True)
+            ok, seconds = run_case(case, out / case.slug, a.quick)
+        print(f"validate: {case.slug}: {'ran' if ok else 'FAILED'} in {seconds / 60:.1f} min", flush=True)
         figs, plots = measure(case, out / case.slug, a.quick)
         if not ok:
             figs = [failed("its run", f"run.sh failed: see {out / case.slug / 'log.txt'}")] + figs
