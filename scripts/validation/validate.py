@@ -66,7 +66,7 @@ def clean(out: pathlib.Path, name: str, written):
         shutil.rmtree(target)
 
 
-def run_case(case, out: pathlib.Path, quick: bool):
+def run_case(case, out: pathlib.Path, quick: bool, m):
     """Runs examples/<example>/run.sh into out; returns (ok, seconds)."""
     out.mkdir(parents=True)
     cmd = [str(ROOT / "examples" / case.example / "run.sh")] + (["--quick"] if quick else [])
@@ -75,14 +75,14 @@ def run_case(case, out: pathlib.Path, quick: bool):
     with open(out / "log.txt", "w") as log:
         rc = subprocess.run(cmd, cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT).returncode
     seconds = time.monotonic() - start
-    (out / "run.json").write_text(json.dumps({"ok": rc == 0, "seconds": seconds}) + "\n")
+    (out / "run.json").write_text(json.dumps({"ok": rc == 0, "seconds": seconds, "machine": m}) + "\n")
     return rc == 0, seconds
 
 
 def last_run(out: pathlib.Path):
-    """(ok, seconds) of the run that wrote out, for --no-run."""
+    """(ok, seconds, machine) of the run that wrote out, for --no-run."""
     r = json.loads((out / "run.json").read_text())
-    return r["ok"], r["seconds"]
+    return r["ok"], r["seconds"], r["machine"]
 
 
 def status(f):
@@ -100,13 +100,16 @@ def table(results):
 
 
 def print_table(results):
-    w = [22, 58, 12, 8, 9]
-    print(f"{'case':<{w[0]}} {'figure':<{w[1]}} {'ours':>{w[2] + 14}} {'result':<{w[3]}} {'wall':>{w[4]}}")
+    """The table on a terminal: long texts cut to their column."""
+    cols = [("case", 20), ("figure", 46), ("reference", 34), ("ours", 20), ("tolerance", 15), ("result", 6),
+            ("wall", 8)]
+    cut = lambda s, w: s if len(s) <= w else s[:w - 1] + "~"
+    print(" ".join(f"{name:<{w}}" for name, w in cols))
     for r in results:
         for k, f in enumerate(r["figures"]):
-            wall = f"{r['seconds'] / 60:.1f} min" if k == 0 else ""
-            print(f"{(r['slug'] if k == 0 else ''):<{w[0]}} {f.name[:w[1]]:<{w[1]}} {f.ours:>{w[2] + 14}} "
-                  f"{status(f):<{w[3]}} {wall:>{w[4]}}")
+            cells = [r["slug"] if k == 0 else "", f.name, f.reference, f.ours, f.tolerance, status(f),
+                     f"{r['seconds'] / 60:.1f} min" if k == 0 else ""]
+            print(" ".join(f"{cut(c, w):<{w}}" for c, (_, w) in zip(cells, cols)).rstrip())
 
 
 def page(case, r, m, quick, prose):
@@ -182,14 +185,14 @@ def main():
         if a.no_run:
             if case.slug not in written or not (out / case.slug / "run.json").is_file():
                 continue
-            ok, seconds = last_run(out / case.slug)
+            ok, seconds, m = last_run(out / case.slug)
         else:
             clean(out, case.slug, written)
             written.add(case.slug)
             save_stamp(out, written)
             print(f"validate: {case.slug}: examples/{case.example}/run.sh{' --quick' if a.quick else ''} "
                   f"-> {out / case.slug}", flush=True)
-            ok, seconds = run_case(case, out / case.slug, a.quick)
+            ok, seconds = run_case(case, out / case.slug, a.quick, m)
         print(f"validate: {case.slug}: {'ran' if ok else 'FAILED'} in {seconds / 60:.1f} min", flush=True)
         figs, plots = measure(case, out / case.slug, a.quick)
         if not ok:
