@@ -30,7 +30,7 @@ off. The threshold, 1e-5 /s, is shared by both laws.
 Above the rates used, a 0.2 m prism is no longer loaded evenly, so the high
 slopes are the curves' own 1/3, not fitted. Writes DIR/dif.csv (every run),
 DIR/fit.toml (the six material.*strain_rate_* keys) and DIR/dif.png (the
-fit, Fig. of docs/validation.md). Runs without a shell; its 50 runs take
+fit, the figure of docs/notes/strain-rate-law.md). Runs without a shell; its 50 runs take
 about a minute on 2 cores. A run already in DIR/runs is reused only if its
 stamp (DIR/runs/NAME.key) says that this same demix binary, by SHA-256,
 made it from the same scenario and command; any other is run again."""

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""The sensitivity table of the RC beam under impact (issue 19): one row per
-run of examples/13-beam-impact, read at a common time.
+"""The sensitivity table of the RC beam under impact: one row per run of
+examples/13-beam-impact, read at a common time.
 
     impact_table.py [--at 0.005] [--centre 0.65] LABEL=RESULT_DIR ...
 

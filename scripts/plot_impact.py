@@ -10,7 +10,7 @@ energies) and writes RESULT_DIR-impact.png beside the folder: the impact
 force, the midspan deflection with the measured 24 mm +-15 %, and the
 energies (what the impactor brought, kinetic, elastic, and the rest:
 dissipated, and of it the links' fracture and the DE-DE friction when the
-run has them). Prints the figures docs/validation.md quotes. The residual
+run has them). Prints the figures docs/validation/beam-impact.md quotes. The residual
 deflection is the mean over the last `--settle` seconds; the spread over
 that window says whether the beam has settled. An impactor that travels
 more than the beam's height went through the beam; bars that still move by more

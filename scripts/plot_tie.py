@@ -8,7 +8,7 @@ its crack spacing against the codes' maximum spacing s_r,max.
 Reads series.csv (drives west/east, probes west_end/east_end, the bar's
 rebar_* columns), bar_profile.csv and summary.json; writes RESULT_DIR-tie.png beside the folder (force
 against elongation over the bare bar, the crack count, the bar's stress
-and slip along its length) and prints the figures docs/validation.md
+and slip along its length) and prints the figures docs/validation/tie.md
 quotes. EC2 (EN 1992-1-1, 7.3.4): s_r,max = 3.4 c + 0.8 * 1.0 * 0.425 phi /
 rho; fib MC2010 (7.6.4): s_r,max = 2 (c + phi / (7.2 rho)), c the cover."""
 import argparse

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# What does not set the largest Ps (docs/fracture.md, case 3): phase-1
+# What does not set the largest Ps (docs/notes/nooru-mohamed.md): phase-1
 # variants of scenario.toml with the cube's xi (identify.toml, through
 # run.sh: run it first), with which the plate held 18.75 kN.
 #  1. the shear side's displacement imposed (0.12 mm over 4 ms): the peak Ps;

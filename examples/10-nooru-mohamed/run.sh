@@ -22,7 +22,7 @@ mkdir -p "$out"
 # xi again, on the notched plate in pure tension (tension.toml), for the
 # same G_F: the cube reaches it with a smaller xi because its whole section
 # softens before one crack runs; through the plate's ligament that xi gives
-# much less (docs/fracture.md).
+# much less (docs/notes/nooru-mohamed.md).
 notched="$out/identification-notched/calibration.toml"
 [[ "$notched" -nt "$out/identification/calibration.toml" && "$notched" -nt "$here/tension.toml" ]] ||
   "$demix" calibrate "$here/tension.toml" \
@@ -30,7 +30,7 @@ notched="$out/identification-notched/calibration.toml"
 
 # C0 for the compressive strength, with that xi: with the seed's C0 the band
 # that takes the plate apart at large Ps is one of links broken in shear
-# (docs/fracture.md). Its calibration file carries T, C0 and xi.
+# (docs/notes/nooru-mohamed.md). Its calibration file carries T, C0 and xi.
 strength="$out/identification-compression/calibration.toml"
 [[ "$strength" -nt "$notched" && "$strength" -nt "$here/compression.toml" ]] ||
   "$demix" calibrate "$here/compression.toml" --set "material.calibration=\"$notched\"" \

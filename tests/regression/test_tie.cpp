@@ -3,7 +3,7 @@
 // bar's yield. What the bond issue asks of it, with the tolerances here:
 //  - the first crack at the concrete's tensile strength: the force within
 //    15 % of A_c (1 + n rho) sigma_t, sigma_t = 3.36 MPa the splitting
-//    strength of this concrete (docs/validation.md);
+//    strength of this concrete (docs/validation/tie.md);
 //  - a finite number of cracks (3 to 5; 4 when written) that stops growing:
 //    none new over the last 40 % of the run, as the bar yields;
 //  - their mean spacing between the transfer length l_t = phi / (7.2 rho)
