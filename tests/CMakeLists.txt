@@ -57,3 +57,5 @@ add_test(NAME scripts.impact_scatter COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SO
 set_tests_properties(scripts.impact_scatter PROPERTIES LABELS unit)
 add_test(NAME scripts.plot_impact COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_plot_impact.py)
 set_tests_properties(scripts.plot_impact PROPERTIES LABELS unit)
+add_test(NAME scripts.validate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_validate.py)
+set_tests_properties(scripts.validate PROPERTIES LABELS unit)
