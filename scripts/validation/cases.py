@@ -60,7 +60,7 @@ def packing(out, quick):
                 "0.6-0.63 for geometric padding alone (recalled)",
                 "the literature, recalled; the upper bound is padding with densification (about 0.7)", digits=3),
         at_most("largest overlap, all samples", max(m["max_overlap"] for m in samples.values()), 1e-4,
-                "max_overlap_rate 1e-4 (SpherePadder++'s default)", "the padding's own tolerance", digits=6),
+                "max_overlap_rate 1e-4 (SpherePadder++'s default)", "the padding's own tolerance", digits=None),
         shown(f"DEs of sample {finest}", f"{samples[finest]['count']:,}", "a series refined 1 to 9 tets per edge",
               "seed Fig. 2"),
     ]

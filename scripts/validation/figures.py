@@ -16,12 +16,15 @@ class Figure:
 
 
 def _fmt(v, unit, digits):
-    return "n/a" if v is None else f"{v:.{digits}f}{(' ' + unit) if unit else ''}"
+    """digits after the point, or None for four significant ones (1e-4 and the like)."""
+    if v is None:
+        return "n/a"
+    return (f"{v:.4g}" if digits is None else f"{v:.{digits}f}") + (f" {unit}" if unit else "")
 
 
 def _limit(v, unit, digits):
     """A limit as given (1e-4, 8) unless it needs rounding to the figure's digits."""
-    text = f"{v:g}" if float(f"{v:.3g}") == v else f"{v:.{digits}f}"
+    text = f"{v:g}" if digits is None or float(f"{v:.3g}") == v else f"{v:.{digits}f}"
     return text + (f" {unit}" if unit else "")
 
 
