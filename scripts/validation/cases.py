@@ -286,7 +286,7 @@ CASES = [
     Case("elastic-consistency", "Elastic consistency (seed Tables 1-2)", "07-elastic-consistency", True,
          elastic_consistency),
     Case("compression", "Compression to failure", "09-compression-failure", True, compression),
-    Case("brazilian", "Brazilian test with FE strips", "08-brazilian-test", False, brazilian),
+    Case("brazilian", "Brazilian test with FE strips", "08-brazilian-test", True, brazilian),
     Case("nooru-mohamed", "Nooru-Mohamed plate", "10-nooru-mohamed", False, nooru_mohamed),
     Case("pull-out", "Pull-outs against fib MC2010", "11-pull-out", True, pull_out),
     Case("tie", "Tie in tension (seed Figs. 21-24)", "12-tie", True, tie),
