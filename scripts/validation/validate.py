@@ -85,6 +85,15 @@ def last_run(out: pathlib.Path):
     return r["ok"], r["seconds"], r["machine"]
 
 
+def figure_name(case, out: pathlib.Path, png: pathlib.Path):
+    """A plot's name in the report: the case and the plot's path under its
+    run, so that two runs' curves.png do not collide."""
+    parts = list(png.relative_to(out).parts)
+    if len(parts) > 1 and parts[0] == case.example:
+        parts = parts[1:]
+    return "-".join([case.slug] + parts)
+
+
 def status(f):
     return {True: "pass", False: "FAIL", None: "shown"}[f.passed]
 
@@ -143,6 +152,9 @@ def write_report(where: pathlib.Path, results, m, quick, cases, docs: pathlib.Pa
     by_slug = {c.slug: c for c in cases}
     for r in results:
         case = by_slug[r["slug"]]
+        # figures/ is the report's own: a case's plots of an earlier run go.
+        for old in (where / "figures").glob(f"{case.slug}-*.png"):
+            old.unlink()
         for png in r["plots"]:
             shutil.copyfile(r["plot_paths"][png], where / "figures" / png)
         (where / f"{case.slug}.md").write_text(page(case, r, m, quick, hand_written(docs / f"{case.slug}.md")))
@@ -197,7 +209,7 @@ def main():
         figs, plots = measure(case, out / case.slug, a.quick)
         if not ok:
             figs = [failed("its run", f"run.sh failed: see {out / case.slug / 'log.txt'}")] + figs
-        names = {f"{case.slug}-{pl.name}": pl for pl in plots}
+        names = {figure_name(case, out / case.slug, pl): pl for pl in plots}
         r = {"slug": case.slug, "seconds": seconds, "figures": figs, "plots": list(names), "plot_paths": names}
         results.append(r)
         for f in figs:
