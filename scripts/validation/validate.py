@@ -121,13 +121,14 @@ def print_table(results):
             print(" ".join(f"{cut(c, w):<{w}}" for c, (_, w) in zip(cells, cols)).rstrip())
 
 
-def page(case, r, m, quick, prose):
+def page(case, r, m, quick, prose, remeasured=None):
     """One case's page: its hand-written part, then the run's."""
     rerun = f"examples/{case.example}/run.sh" + (" --quick" if quick else "")
     lines = [prose.rstrip() + "\n" if prose else f"# {case.title}\n", MARKER, "",
              "## The last run", "",
              f"- mode: {'quick' if quick else 'full'}; date: {m['date']}; machine: {m['cpu']}, {m['cores']} cores; "
-             f"commit {m['commit']}; wall time {r['seconds'] / 60:.1f} min",
+             f"commit {m['commit']}; wall time {r['seconds'] / 60:.1f} min"
+             + (f"; measured again without rerunning by the checks of commit {remeasured}" if remeasured else ""),
              f"- rerun this case alone: `{rerun}` (writes under `results/`), or "
              f"`scripts/validate.sh --case {case.slug}{' --quick' if quick else ''}`", "",
              "| figure | reference | ours | tolerance | result | source |", "|---|---|---|---|---|---|"]
@@ -146,7 +147,7 @@ def hand_written(path: pathlib.Path):
     return text.split(MARKER)[0]
 
 
-def write_report(where: pathlib.Path, results, m, quick, cases, docs: pathlib.Path):
+def write_report(where: pathlib.Path, results, m, quick, cases, docs: pathlib.Path, remeasured=None):
     """index.md, a page per case and figures/ into where."""
     (where / "figures").mkdir(parents=True, exist_ok=True)
     by_slug = {c.slug: c for c in cases}
@@ -157,13 +158,15 @@ def write_report(where: pathlib.Path, results, m, quick, cases, docs: pathlib.Pa
             old.unlink()
         for png in r["plots"]:
             shutil.copyfile(r["plot_paths"][png], where / "figures" / png)
-        (where / f"{case.slug}.md").write_text(page(case, r, m, quick, hand_written(docs / f"{case.slug}.md")))
+        (where / f"{case.slug}.md").write_text(page(case, r, m, quick, hand_written(docs / f"{case.slug}.md"),
+                                                    remeasured))
     head = hand_written(docs / "index.md") or "# Validation\n"
     n_fail = sum(f.passed is False for r in results for f in r["figures"])
     index = [head.rstrip() + "\n", MARKER, "",
              f"Last run: {'quick' if quick else 'full'} mode, {m['date']}, {m['cpu']} ({m['cores']} cores), "
              f"commit {m['commit']}; {len(results)} cases in {sum(r['seconds'] for r in results) / 60:.0f} min, "
-             f"{'every figure within its tolerance' if not n_fail else f'{n_fail} figures out of their tolerance'}.",
+             f"{'every figure within its tolerance' if not n_fail else f'{n_fail} figures out of their tolerance'}"
+             + (f" (measured again without rerunning, by the checks of commit {remeasured})." if remeasured else "."),
              "", table(results), ""]
     (where / "index.md").write_text("\n".join(index))
 
@@ -221,7 +224,8 @@ def main():
         clean(out, name, written)
     written.add("report")
     save_stamp(out, written)
-    write_report(out / "report", results, m, a.quick, cases, docs)
+    remeasured = machine()["commit"] if a.no_run else None
+    write_report(out / "report", results, m, a.quick, cases, docs, remeasured)
     (out / "report" / "results.json").write_text(json.dumps(
         {"machine": m, "quick": a.quick, "cases": [
             {"slug": r["slug"], "seconds": r["seconds"], "figures": [
@@ -229,7 +233,7 @@ def main():
                 for f in r["figures"]]} for r in results]}, indent=1) + "\n")
     print(f"\nvalidate: the report is in {out / 'report'} (index.md)")
     if a.publish:
-        write_report(docs, results, m, a.quick, cases, docs)
+        write_report(docs, results, m, a.quick, cases, docs, remeasured)
         print(f"validate: published into {docs}")
     n_fail = sum(f.passed is False for r in results for f in r["figures"])
     print(f"validate: {len(results)} cases, {n_fail} figures failed" if n_fail else
