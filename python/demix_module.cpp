@@ -32,15 +32,37 @@ std::string fileText(const std::string& path) {
   return t.str();
 }
 
-// --set style overrides from a dict: values are TOML ("3e6", "\"text\"", "[1, 2, 3]") or Python numbers / bools.
+// A Python value as TOML text: numbers, bools, strings, lists and dicts.
+// `top`: a string that is itself a TOML value ("3e6", "[1, 2]", "\"text\"")
+// is read as one, as demix run --set reads it; any other string is a string.
+std::string tomlOf(const std::string& key, const py::handle& v, bool top) {
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
+  if (py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v)) return py::repr(v).cast<std::string>();
+  if (py::isinstance<py::str>(v)) {
+    const std::string s = v.cast<std::string>();
+    return top && isTomlValue(s) ? s : tomlString(s);
+  }
+  if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+    std::string out = "[";
+    for (const py::handle item : v) out += (out.size() > 1 ? ", " : "") + tomlOf(key, item, false);
+    return out + "]";
+  }
+  if (py::isinstance<py::dict>(v)) {
+    std::string out = "{";
+    for (auto [k, item] : v.cast<py::dict>())
+      out += (out.size() > 1 ? ", " : "") + tomlString(py::str(k).cast<std::string>()) + " = " + tomlOf(key, item, false);
+    return out + "}";
+  }
+  throw py::type_error("overrides[\"" + key + "\"]: expected a number, bool, string, list or dict, got " +
+                       py::str(py::type::of(v)).cast<std::string>());
+}
+
+// Overrides from a dict of plain Python values: {"loading.test": "zones", "material.young_modulus": 30e9}.
 std::vector<std::string> overridesOf(const py::dict& d) {
   std::vector<std::string> out;
   for (auto [k, v] : d) {
-    std::string value;
-    if (py::isinstance<py::bool_>(v)) value = v.cast<bool>() ? "true" : "false";
-    else if (py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v)) value = py::repr(v).cast<std::string>();
-    else value = py::str(v).cast<std::string>();
-    out.push_back(py::str(k).cast<std::string>() + "=" + value);
+    const std::string key = py::str(k).cast<std::string>();
+    out.push_back(key + "=" + tomlOf(key, v, true));
   }
   return out;
 }
@@ -52,7 +74,8 @@ struct PyScenario {
 };
 
 PyScenario loadScenarioPy(const std::string& path, const py::dict& overrides) {
-  PyScenario s{loadScenario(path, overridesOf(overrides)), overridesOf(overrides)};
+  const std::vector<std::string> o = overridesOf(overrides);
+  PyScenario s{loadScenario(path, o, OverrideStyle::Python), o};
   for (const auto& w : s.scenario.warnings) PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1);
   return s;
 }
@@ -95,6 +118,11 @@ py::dict energiesOf(const Model& m) {
   d["kinetic"] = e.kinetic;
   d["elastic"] = e.elastic;
   d["work"] = e.work;
+  d["fracture"] = e.fracture;
+  d["friction"] = e.friction;
+  d["fe_friction"] = e.feFriction;
+  d["fe_plastic"] = e.fePlastic;
+  d["bond"] = e.bond;
   d["fe_kinetic"] = e.feKinetic;
   d["fe_strain"] = e.feStrain;
   return d;
@@ -102,8 +130,10 @@ py::dict energiesOf(const Model& m) {
 
 py::dict labResult(const LabTestResult& r) {
   py::dict d;
-  d["young_modulus"] = r.youngModulus;
-  d["poisson_ratio"] = r.poissonRatio;
+  if (r.moduliAt != LabTestResult::ModuliAt::Nowhere) {  // as summary.json: no moduli without an elastic part
+    d["young_modulus"] = r.youngModulus;
+    d["poisson_ratio"] = r.poissonRatio;
+  }
   d["shear_modulus"] = r.shearModulus;
   d["peak_stress"] = r.peakStress;
   d["strain_at_peak"] = r.strainAtPeak;
@@ -120,9 +150,26 @@ py::dict labResult(const LabTestResult& r) {
 }  // namespace
 
 PYBIND11_MODULE(demix, mod) {
-  mod.doc() = "demix: DEM/FEM simulation of damage in reinforced concrete";
+  // Every array demix returns is a NumPy array: say so at import, not at the first array.
+  try {
+    py::module_::import("numpy");
+  } catch (const py::error_already_set&) {
+    throw py::import_error(
+        "demix needs NumPy, and this Python has none: the module was built for Python " PY_VERSION
+        " (Debian 12: /usr/bin/python3); install python3-numpy (apt-get install python3-numpy), "
+        "or run demix with that Python");
+  }
+  mod.doc() =
+      "demix: DEM/FEM simulation of damage in reinforced concrete.\n\n"
+      "load_scenario(path, overrides) reads a scenario file (docs/scenario.md) with overrides of plain Python "
+      "values; build_model(scenario) builds the Model of a zone run as demix run builds it: step it, run it "
+      "with a callback, read its arrays as NumPy views, save and load checkpoints. run_lab_test(scenario) runs "
+      "a compression, tension or shear test; calibrate_elastic and calibrate_cohesion identify the link "
+      "parameters. Bad input raises demix.InputError naming the file, line and key. docs/python.md has a "
+      "tutorial.";
   mod.attr("__version__") = DEMIX_VERSION;
-  py::register_exception<InputError>(mod, "InputError", PyExc_ValueError);
+  py::register_exception<InputError>(mod, "InputError", PyExc_ValueError)
+      .attr("__doc__") = "Bad input: the message names the file, line and key (or the override), and what was expected";
 
   py::class_<PyScenario>(mod, "Scenario", "A scenario file with its overrides (docs/scenario.md)")
       .def_property_readonly("path", [](const PyScenario& s) { return s.scenario.path; })
@@ -131,13 +178,16 @@ PYBIND11_MODULE(demix, mod) {
       .def_property_readonly("test", [](const PyScenario& s) { return std::string(loadingTestName(s.scenario.loading.test)); });
 
   mod.def("load_scenario", &loadScenarioPy, py::arg("path"), py::arg("overrides") = py::dict(),
-          "Read a scenario; overrides = {\"material.tensile_strength\": 3e6} as demix run --set. "
+          "Read a scenario, with overrides of plain Python values: {\"loading.test\": \"zones\", "
+          "\"material.young_modulus\": 30e9, \"loading.zone\": [{\"name\": \"top\", ...}]}; a string that is "
+          "itself a TOML value (\"3e6\", \"[1, 2]\") is read as one, as demix run --set reads it. "
           "Raises demix.InputError naming the file, line and key.");
 
   py::class_<PyModel>(mod, "Model", "The whole state of a zone run, stepped in place")
-      .def_property_readonly("time", [](PyModel& m) { return m.m().time(); })
-      .def_property_readonly("time_step", [](PyModel& m) { return m.m().timeStep(); })
-      .def_property_readonly("steps", [](PyModel& m) { return m.m().steps(); })
+      .def_property_readonly("time", [](PyModel& m) { return m.m().time(); }, "simulated time so far [s]")
+      .def_property_readonly("time_step", [](PyModel& m) { return m.m().timeStep(); },
+                             "the explicit time step, as demix run decides it [s]")
+      .def_property_readonly("steps", [](PyModel& m) { return m.m().steps(); }, "steps taken so far")
       .def_property_readonly("total_steps", [](PyModel& m) { return m.zone.result.steps; },
                              "steps of loading.duration")
       .def("step", [](PyModel& m, long n) { advance(m.m(), n); }, py::arg("n") = 1,
@@ -153,8 +203,12 @@ PYBIND11_MODULE(demix, mod) {
           }, py::arg("steps") = -1, py::arg("callback") = nullptr, py::arg("every") = 100,
           "Run `steps` steps (default: to the end of loading.duration); callback(model) every `every` steps, "
           "returning True stops the run")
-      .def("energies", [](PyModel& m) { return energiesOf(m.m()); })
-      .def_property_readonly("particles", [](PyModel& m) { return m.m().particles().size(); })
+      .def("energies", [](PyModel& m) { return energiesOf(m.m()); },
+           "the energy balance now [J]: kinetic, elastic, work (of the zones, platens, drives and gravity), "
+           "and what was dissipated: fracture (the links' softening and rupture), friction (DE-DE), "
+           "fe_friction (DE-FE, FE-FE), fe_plastic (the bars), bond; fe_kinetic and fe_strain are the FE "
+           "model's shares of kinetic and elastic (docs/summary.md)")
+      .def_property_readonly("particles", [](PyModel& m) { return m.m().particles().size(); }, "number of DEs")
       .def_property_readonly("positions", [](py::object self) {
             return rows(self.cast<PyModel&>().m().particles().position, 3, self);
           }, "(n, 3) view [m]")

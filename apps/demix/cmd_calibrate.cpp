@@ -48,9 +48,9 @@ struct ZoneStage {
         csv(fmt::output_file(out.file("calibration.csv").string())) {
     controls.frames = 0;
     csv.print("{}\n", csvHeader);
-    hooks.progress = [this, test](long step, long total) {
+    hooks.progress = [this, test](long step, long total, double time) {
       if (!bar) bar = std::make_unique<Progress>(test + " " + std::to_string(history.size() + 1), std::size_t(total));
-      bar->update(std::size_t(step));
+      bar->update(std::size_t(step), time);
     };
   }
   const TetMesh* meshOrNull() const { return mesh.n_tets() ? &mesh : nullptr; }

@@ -107,11 +107,15 @@ class RunOutputs {
     bond->writeProfile(solver, profile_, fs::file_size(dir.file("bar_profile.csv")) == 0);
     profileTime_ = solver.time();
   }
-  std::function<void(long, long)> progressHook() {
-    return [this](long step, long total) {
+  std::function<void(long, long, double)> progressHook() {
+    return [this](long step, long total, double time) {
       if (!progress_) progress_ = std::make_unique<Progress>(stage_, std::size_t(total));
-      progress_->update(std::size_t(step));
+      progress_->update(std::size_t(step), time);
     };
+  }
+  /// A line between two progress reports, where they are shown.
+  void note(const std::string& line) {
+    if (progress_) progress_->note(line);
   }
   void finish() {
     if (progress_) progress_->finish();
@@ -231,9 +235,18 @@ void parseCheckpointEvery(const std::string& text, LoopHooks& hooks) {
 }
 
 // The --set options again, for the line that tells how to go on.
-std::string sameOverrides(const CommonArgs& args) {
+// What a zone run's progress line calls it: its title, cut short, else "run".
+std::string stageName(const Scenario& s) {
+  if (s.title.empty()) return "run";
+  return s.title.size() <= 40 ? s.title : s.title.substr(0, 39) + "~";
+}
+
+// The options a restart needs to go on as the run did: its overrides and
+// its checkpoints (-o is left out: the restart writes where the run would have).
+std::string sameOptions(const CommonArgs& args) {
   std::string o;
   for (const auto& x : args.overrides) o += " --set '" + x + "'";
+  if (!args.checkpointEvery.empty()) o += " --checkpoint-every " + args.checkpointEvery;
   return o;
 }
 
@@ -291,14 +304,14 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
     OutputDir dir = OutputDir::resume(staging, saved.runId);
     std::error_code ec;
     fs::remove(dir.file("checkpoint.h5.tmp"), ec);  // a checkpoint the run did not finish writing
-    outputs = std::make_unique<RunOutputs>(std::move(dir), s, controls, "zones", true);
+    outputs = std::make_unique<RunOutputs>(std::move(dir), s, controls, stageName(s), true);
     readCheckpoint(args.restart, [&](StateArchive& a) {
       ArchiveGroup g(a, "output");
       outputs->archive(a);
     });
     fmt::print(stderr, "demix: going on from {} (step {}, t = {:.6g} s)\n", args.restart, saved.step, saved.time);
   } else {
-    outputs = std::make_unique<RunOutputs>(s, args, controls, "zones");
+    outputs = std::make_unique<RunOutputs>(s, args, controls, stageName(s));
   }
   RunOutputs& out = *outputs;
   TetMesh mesh;
@@ -326,6 +339,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
         ArchiveGroup g(ar, "output");
         out.archive(ar);
       });
+      out.note(fmt::format("demix: checkpoint saved at t = {:.6g} s (step {})", m.time(), c.step));
     };
   }
   if (restart)
@@ -425,7 +439,7 @@ int runWithZones(const Scenario& s, const CommonArgs& args, const MicroMacroPara
     out.dir.keepForRestart();
     const fs::path file = out.dir.file("checkpoint.h5");
     fmt::print(stderr, "\ndemix: {}; the state is saved in {}\ndemix: go on with: demix run {} --restart {}{}\n",
-               e.what(), file.string(), args.scenario, file.string(), sameOverrides(args));
+               e.what(), file.string(), args.scenario, file.string(), sameOptions(args));
     return 128 + e.signal();
   }
   nlohmann::json zones = nlohmann::json::array();
@@ -554,7 +568,7 @@ int run(const CommonArgs& args) {
   j["status"] = "ok";
   j["result"] = toJson(r);
   if (controls.fracture) j["result"].update(out.fragmentTables(r.fragments));
-  if (spec.kind == LabTestSpec::Kind::Uniaxial)
+  if (spec.kind == LabTestSpec::Kind::Uniaxial && r.moduliAt != LabTestResult::ModuliAt::Nowhere)
     j["result"]["shear_modulus_from_e_nu"] = r.youngModulus / (2 * (1 + r.poissonRatio));
   j["timing"]["run_seconds"] = wall;
   j["timing"]["link_updates_per_second"] = wall > 0 ? double(r.links) * double(r.steps) / wall : 0.0;
@@ -563,10 +577,14 @@ int run(const CommonArgs& args) {
   writeJson(j, out.dir.file("summary.json").string());
   if (s.output.plots) runPlotScript("plot_run.py", out.dir.file("").string());
   out.dir.commit();
-  if (controls.fracture)  // E and nu at the end of a run to failure mean nothing
+  if (controls.fracture) {
     fmt::print(stderr, "demix: peak stress {:.4g} Pa at a strain of {:.3g}; {} broken links, {} fragment(s) ({} steps "
                "of {:.3g} s, {:.1f} s)\n",
                r.peakStress, r.strainAtPeak, r.brokenLinks, r.fragments.seed.n_fragments(), r.steps, r.timeStep, wall);
+    if (r.moduliAt == LabTestResult::ModuliAt::ElasticWindow)
+      fmt::print(stderr, "demix: E = {:.4g} Pa, nu = {:.4f} up to {:.0f} % of the peak (a strain of {:.3g})\n",
+                 r.youngModulus, r.poissonRatio, 100 * kElasticWindowShare, r.windowStrain);
+  }
   else if (spec.kind == LabTestSpec::Kind::Uniaxial)
     fmt::print(stderr, "demix: E = {:.4g} Pa, nu = {:.4f}, kinetic/elastic = {:.2e} ({} steps of {:.3g} s, {:.1f} s)\n",
                r.youngModulus, r.poissonRatio, r.kineticToElastic, r.steps, r.timeStep, wall);

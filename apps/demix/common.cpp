@@ -31,8 +31,7 @@ Assembly obtainAssembly(const Scenario& s, const CommonArgs& args, TetMesh& mesh
 
 
 nlohmann::json toJson(const LabTestResult& r) {
-  return {{"young_modulus", r.youngModulus},
-          {"poisson_ratio", r.poissonRatio},
+  nlohmann::json j = {
           {"shear_modulus", r.shearModulus},
           {"stress", r.stress},
           {"strain", r.strain},
@@ -57,6 +56,16 @@ nlohmann::json toJson(const LabTestResult& r) {
            {{r.fit.strain(0, 0), r.fit.strain(0, 1), r.fit.strain(0, 2)},
             {r.fit.strain(1, 0), r.fit.strain(1, 1), r.fit.strain(1, 2)},
             {r.fit.strain(2, 0), r.fit.strain(2, 1), r.fit.strain(2, 2)}}}};
+  // A test that failed without an elastic sample has no moduli to give.
+  if (r.moduliAt != LabTestResult::ModuliAt::Nowhere) {
+    j["young_modulus"] = r.youngModulus;
+    j["poisson_ratio"] = r.poissonRatio;
+  }
+  if (r.moduliAt == LabTestResult::ModuliAt::ElasticWindow)
+    j["moduli_window"] = {{"up_to_share_of_peak", kElasticWindowShare},
+                          {"stress", r.windowStress},
+                          {"strain", r.windowStrain}};
+  return j;
 }
 
 void runPlotScript(const std::string& script, const std::string& dir) {

@@ -4,11 +4,12 @@
 //       mesh (or read) the structure, pad it with spheres, write the
 //       assembly, its ParaView files, metrics (summary.json) and plots.
 //   demix run SCENARIO.toml [-o DIR] [--set key=value]... [--checkpoint-every T] [--restart FILE]
-//       a virtual test ([loading] test) or a zone run on the DE sample:
-//       time series, ParaView series, moduli in summary.json, plots;
-//       zone runs save checkpoints and go on from them.
+//       a virtual lab test ([loading] test) or a zone run (zones, platens,
+//       FE parts, impacts): time series, ParaView series, summary.json,
+//       plots; zone runs save checkpoints and go on from them.
 //   demix calibrate SCENARIO.toml [-o DIR] [--set key=value]...
-//       identify alpha, beta, gamma of Eq. (1) for the scenario's E and nu;
+//       identify alpha, beta, gamma of Eq. (1) for the scenario's E and nu,
+//       then, where [calibration] asks, T, xi, C0 or the bond's lambda_a;
 //       writes calibration.toml for material.calibration of later runs.
 //   demix metrics ASSEMBLY.dea [--mesh FILE.msh] [--range F]
 //       packing metrics of a saved assembly, as JSON on stdout.
@@ -50,14 +51,16 @@ int main(int argc, char** argv) {
     return c;
   };
   auto* pack = scenarioCommand("pack", "Mesh and pad a structure with spheres; write assembly, VTK, metrics, plots");
-  auto* run = scenarioCommand("run", "Run the scenario's quasi-static test on its DE sample");
+  auto* run = scenarioCommand("run", "Run the scenario: its virtual lab test (compression, tension, shear) or its "
+                                     "zone run (zones, platens, FE parts, impacts)");
   run->add_option("--checkpoint-every", args.checkpointEvery,
                   "Save the whole state every T seconds of simulated time, or every N steps with 'Nsteps' "
                   "(zone runs); SIGINT/SIGTERM also save it");
   run->add_option("--restart", args.restart,
                   "Go on from a checkpoint.h5 (in the staging folder of a run that stopped), with the same "
                   "scenario and --set options");
-  auto* calibrate = scenarioCommand("calibrate", "Identify alpha, beta, gamma for the scenario's E and nu");
+  auto* calibrate = scenarioCommand("calibrate", "Identify alpha, beta, gamma for the scenario's E and nu, then what "
+                                                 "[calibration] asks: T, xi, C0, or the bond's lambda_a");
 
   std::string assembly, meshFile;
   double range = 1.2;

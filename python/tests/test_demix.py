@@ -3,6 +3,7 @@ a zone run stepped from Python, NumPy views, checkpoints, lab tests and
 the elastic calibration stage. Run by ctest (python.pytest)."""
 import os
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -79,6 +80,29 @@ def test_overrides_and_errors_name_the_key(tmp_path, zones):
         lab = tmp_path / "lab.toml"
         lab.write_text(LAB)
         demix.build_model(demix.load_scenario(str(lab)))
+
+
+def test_plain_python_overrides(tmp_path, zones):
+    # Plain strings, numbers, lists and dicts, without TOML inside Python strings.
+    path = tmp_path / "zones.toml"
+    zone = [{"name": "bottom", "face": "zmin", "thickness": 0.006},
+            {"name": "top", "face": "zmax", "thickness": 0.006, "velocity": [0, 0, 0.5], "ramp": 2e-5}]
+    s = demix.load_scenario(str(path), {"loading.test": "zones", "material.young_modulus": 30e9,
+                                        "title": 'a "quoted" title', "loading.zone": zone})
+    assert s.test == "zones" and s.title == 'a "quoted" title'
+    assert demix.load_scenario(str(path), {"loading.test": '"zones"'}).test == "zones"  # TOML still reads
+    # Errors speak Python.
+    with pytest.raises(demix.InputError, match=r'overrides\["geometry.colour"\]'):
+        demix.load_scenario(str(path), {"geometry.colour": 1})
+    with pytest.raises(TypeError, match=r'overrides\["material.softening"\]'):
+        demix.load_scenario(str(path), {"material.softening": object()})
+
+
+def test_import_says_what_is_missing_without_numpy():
+    blocked = "import sys; sys.modules['numpy'] = None; import demix"
+    r = subprocess.run([sys.executable, "-c", blocked], capture_output=True, text=True, env=dict(os.environ))
+    assert r.returncode != 0
+    assert "demix needs NumPy" in r.stderr and "python3-numpy" in r.stderr, r.stderr
 
 
 def test_arrays_are_views_of_the_model(zones):

@@ -111,12 +111,30 @@ TEST_F(Checkpoint, SigintSavesTheStateAndTheRunGoesOn) {
   CommandResult r = wait(pid);
   ASSERT_EQ(r.status, 130) << r.err;
   EXPECT_NE(r.err.find("go on with: demix run"), std::string::npos) << r.err;
+  // The printed line keeps saving checkpoints, and leaves -o out.
+  const std::string goOn = r.err.substr(r.err.find("go on with:"));
+  EXPECT_NE(goOn.find("--checkpoint-every 1000000steps"), std::string::npos) << goOn;
+  EXPECT_EQ(goOn.find(" -o "), std::string::npos) << goOn;
   const fs::path saved = stagingCheckpoint("out");
   ASSERT_FALSE(saved.empty()) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "out"));
   r = demix(brazilian({"--restart", saved.string()}));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(read("out/series.csv"), read("straight/series.csv"));
+}
+
+TEST_F(Checkpoint, ProgressIntoAFileIsPlainLinesThatMarkTheCheckpoints) {
+  // --progress with stderr in a file: no carriage returns or escape codes,
+  // the stage's simulated time, a line per checkpoint and the final line.
+  std::vector<std::string> a = brazilian({"--progress", "--checkpoint-every", "200steps", "-o", "out"});
+  a.erase(std::find(a.begin(), a.end(), "--quiet"));
+  CommandResult r = demix(a);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\033'), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("checkpoint saved at t = "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("steps done in"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" ms"), std::string::npos) << r.err;
 }
 
 TEST_F(Checkpoint, ATruncatedOrForeignFileIsRefused) {

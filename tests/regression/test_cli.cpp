@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -56,6 +57,7 @@ TEST_F(Cli, BadInputFailsWithOneMessageAndNoResult) {
       {"[geometry]\nshape = \"mesh_file\"\nfile = \"missing.msh\"\n", "missing.msh: mesh file not found"},
       {"[geometry]\nshape = \"mesh_file\"\nfile = \"flat.msh\"\n", "no tetrahedra"},
       {"[geometry]\nshape = \"box\"\ncolour = \"grey\"\n", "key 'geometry.colour'"},
+      {"[geometry]\nshape = \"box\"\ntet_per_edge = 3\n", "did you mean 'geometry.tets_per_edge'?"},
   };
   write("flat.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 3 1 3\n2 1 0 3\n1\n2\n3\n"
                     "0 0 0\n1 0 0\n0 1 0\n$EndNodes\n$Elements\n1 1 1 1\n2 1 2 1\n1 1 2 3\n$EndElements\n");
@@ -88,6 +90,27 @@ TEST_F(Cli, RunAndCalibrateOnASmallSample) {
   EXPECT_NEAR(j["result"]["poisson_ratio"].get<double>(), 0.2, 0.01 * 0.2);
   for (const char* f : {"series.csv", "dem.pvd", "frames/spheres_00000.vtu", "frames/links_00001.vtu", "curves.png"})
     EXPECT_TRUE(fs::exists(dir_ / "run" / f)) << f;
+}
+
+TEST_F(Cli, TheFirstCommandGivesTheElasticModuliAFrameAtTheStartAndNoWarning) {
+  // The README's first command: sample 3 compressed to failure with the
+  // bundled calibration. E and nu come from the elastic part (40 % of the
+  // peak), not from the broken sample at the end; the frames start at t = 0.
+  CommandResult r = demix("run " DEMIX_SOURCE_DIR "/examples/09-compression-failure/scenario.toml "
+                          "--set output.frames=2 --set output.plots=false -o first");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  const auto res = nlohmann::json::parse(std::ifstream(dir_ / "first/summary.json"))["result"];
+  EXPECT_LT(res["peak_stress"].get<double>(), -25e6);
+  EXPECT_NEAR(res["young_modulus"].get<double>(), 30e9, 0.2 * 30e9);  // the calibration's target
+  EXPECT_NEAR(res["poisson_ratio"].get<double>(), 0.21, 0.06);
+  EXPECT_EQ(res["moduli_window"]["up_to_share_of_peak"].get<double>(), 0.4);
+  EXPECT_LE(std::abs(res["moduli_window"]["stress"].get<double>()), 0.4 * std::abs(res["peak_stress"].get<double>()));
+  std::ifstream pvd(dir_ / "first/dem.pvd");
+  const std::string index((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
+  EXPECT_NE(index.find("timestep=\"0\" part=\"0\""), std::string::npos) << index;
+  EXPECT_TRUE(fs::exists(dir_ / "first/dem_spheres.pvd"));
+  EXPECT_TRUE(fs::exists(dir_ / "first/dem_links.pvd"));
 }
 
 TEST_F(Cli, StrengthStageFileCarriesTheTAndXiOfItsC0) {

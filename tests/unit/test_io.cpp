@@ -15,6 +15,7 @@
 #include <fstream>
 
 #include "demix/core/error.hpp"
+#include "demix/core/progress.hpp"
 #include "demix/io/assembly_file.hpp"
 #include "demix/io/output_dir.hpp"
 #include "demix/io/scenario.hpp"
@@ -246,6 +247,8 @@ TEST(Scenario, AnIdentifiedStrengthThatReplacesAnotherIsSaid) {
   auto p = writeScenario("c0_same.toml", fracture + "cohesion = 12e6\n");
   Scenario same = loadScenario(p.string());
   EXPECT_TRUE(same.warnings.empty());
+  // A copy of the identified value rounded to four digits is the same value.
+  EXPECT_TRUE(loadScenario(p.string(), {"material.cohesion=12.004e6"}).warnings.empty());
   // A --set (or the file's own value) that the calibration overrides.
   Scenario set = loadScenario(p.string(), {"material.cohesion=20e6"});
   EXPECT_DOUBLE_EQ(*set.material.cohesion, 12e6);
@@ -600,4 +603,18 @@ TEST(Scenario, BondLawReadsLambdaAFromAPullOutCalibration) {
             std::string::npos);
   fs::remove(ok);
   fs::remove(file);
+}
+
+TEST(Progress, TheLineShowsTheStageTheSimulatedTimeTheRateAndTheEta) {
+  Progress p("impact", 1000);
+  p.update(250, 5e-3);  // a quarter of the steps: the run ends at 20 ms
+  const std::string line = p.line(false);
+  EXPECT_NE(line.find("[impact] 250/1000 steps"), std::string::npos) << line;
+  EXPECT_NE(line.find("t = 5.00/20.00 ms"), std::string::npos) << line;
+  EXPECT_NE(line.find("steps/s"), std::string::npos) << line;
+  EXPECT_NE(line.find("ETA"), std::string::npos) << line;
+  EXPECT_EQ(line.find('\r'), std::string::npos) << line;
+  Progress pad("pad", 400, "tets");
+  pad.update(100);
+  EXPECT_EQ(pad.line(false).find("t = "), std::string::npos) << "no simulated time without one";
 }

@@ -17,10 +17,20 @@ namespace demix {
 namespace {
 using namespace scenario_input;
 
-std::string applyOverride(toml::table& root, const std::string& assignment) {
+// How an error names an override: as the user wrote it, on the command line
+// (--set key=value) or in Python (overrides["key"] = value).
+std::string overrideName(const std::string& assignment, OverrideStyle style) {
+  if (style == OverrideStyle::CommandLine) return "--set " + assignment;
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos) return "overrides[\"" + assignment + "\"]";
+  return "overrides[\"" + assignment.substr(0, eq) + "\"] = " + assignment.substr(eq + 1);
+}
+
+std::string applyOverride(toml::table& root, const std::string& assignment, OverrideStyle style) {
+  const std::string name = overrideName(assignment, style);
   auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError("--set " + assignment + ": expected KEY=VALUE, like geometry.tets_per_edge=5");
+    throw InputError(name + ": expected KEY=VALUE, like geometry.tets_per_edge=5");
   auto trim = [](std::string t) {
     const auto b = t.find_first_not_of(" \t"), e = t.find_last_not_of(" \t");
     return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
@@ -28,9 +38,11 @@ std::string applyOverride(toml::table& root, const std::string& assignment) {
   std::string key = trim(assignment.substr(0, eq)), value = trim(assignment.substr(eq + 1));
   toml::table parsed;
   try {
-    parsed = toml::parse("v = " + value, std::string_view("--set " + assignment));
+    parsed = toml::parse("v = " + value, std::string_view(name));
   } catch (const toml::parse_error& e) {
-    throw InputError("--set " + assignment + ": the value is not valid TOML (quote strings: key=\"text\")");
+    throw InputError(name + (style == OverrideStyle::CommandLine
+                                 ? ": the value is not valid TOML (quote strings: key=\"text\")"
+                                 : ": expected a number, bool, string, list or dict"));
   }
   toml::table* t = &root;
   std::size_t start = 0;
@@ -43,14 +55,36 @@ std::string applyOverride(toml::table& root, const std::string& assignment) {
     }
     auto [it, fresh] = t->insert(part, toml::table{});
     t = it->second.as_table();
-    if (!t) throw InputError("--set " + assignment + ": '" + part + "' is a value, not a section");
+    if (!t) throw InputError(name + ": '" + part + "' is a value, not a section");
     start = dot + 1;
   }
 }
 
 }  // namespace
 
-Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+bool isTomlValue(const std::string& text) {
+  try {
+    [[maybe_unused]] const auto parsed = toml::parse("v = " + text);
+    return true;
+  } catch (const toml::parse_error&) {
+    return false;
+  }
+}
+
+std::string tomlString(const std::string& text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') out += std::string("\\") + ch;
+    else if (ch == '\n') out += "\\n";
+    else if (ch == '\t') out += "\\t";
+    else if (c < 0x20 || c == 0x7f) out += fmt::format("\\u{:04x}", c);
+    else out += ch;
+  }
+  return out + "\"";
+}
+
+Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides, OverrideStyle style) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw InputError(path + ": scenario file not found");
@@ -61,8 +95,8 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     throw InputError::at(path, long(e.source().begin.line), "", std::string("not valid TOML: ") +
                                                                      std::string(e.description()));
   }
-  std::map<std::string, std::string> given;  // key -> "--set key=value"
-  for (const auto& o : overrides) given[applyOverride(root, o)] = "--set " + o;
+  std::map<std::string, std::string> given;  // key -> "--set key=value", as the user wrote it
+  for (const auto& o : overrides) given[applyOverride(root, o, style)] = overrideName(o, style);
 
   Reader r(root, path, "", &given);
   const Input in{root, r, path, given};
@@ -167,7 +201,8 @@ void readCalibration(const std::string& path, MaterialSection& into, const Calib
   auto replace = [&](const char* key, std::optional<double>& field) {
     const auto identified = strength(key);
     if (!identified || !into.tensileStrength) return;
-    if (warnings && field && std::abs(*field - *identified) > 1e-9 * std::abs(*identified))
+    // A copy rounded to four digits is the same value; a real change warns.
+    if (warnings && field && std::abs(*field - *identified) > 1e-3 * std::abs(*identified))
       warnings->push_back(fmt::format("material.{} = {:g} is replaced by {:g}, identified in {} (remove "
                                       "material.calibration to choose it)",
                                       key, *field, *identified, path));

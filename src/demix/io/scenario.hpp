@@ -118,6 +118,9 @@ struct Scenario {
   GeometrySection geometry;
   PaddingParams packing;
   std::string assemblyFile;       ///< packing.assembly: use this assembly instead of padding
+  /// packing.accept_thin_members: why members thinner than the converged
+  /// resolution are meant (summary.json keeps it); "" warns about them.
+  std::string thinMembersAccepted;
   double interactionRange = 1.2;  ///< links join pairs closer than this x (R_I + R_J) [-]
   MaterialSection material;
   DemSection dem;
@@ -128,9 +131,18 @@ struct Scenario {
   std::vector<std::string> warnings;  ///< what is valid but likely not meant (a platen moving away, ...)
 };
 
+/// Whether `text` is one TOML value (3e6, "text", [1, 2], true, {a = 1}).
+bool isTomlValue(const std::string& text);
+/// `text` as a TOML basic string, quoted and escaped.
+std::string tomlString(const std::string& text);
+
+/// Where overrides come from: errors name them as the user wrote them.
+enum class OverrideStyle { CommandLine, Python };
+
 /// Parse and validate. `overrides` are "dotted.key=toml-value" strings
-/// (from --set) applied over the file before validation.
-Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+/// (from --set, or a Python dict) applied over the file before validation.
+Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides = {},
+                      OverrideStyle style = OverrideStyle::CommandLine);
 
 /// The element size a scenario asks for, given the padding radii (if set).
 double targetElementSize(const Scenario& s);

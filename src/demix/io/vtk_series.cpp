@@ -7,11 +7,16 @@
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
+#include <vtkFieldData.h>
 #include <vtkPoints.h>
+#include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
+#include <array>
+#include <cmath>
 #include <fstream>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -105,21 +110,34 @@ void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string
   vtkNew<vtkCellArray> cells;
   auto fn = namedArray<vtkDoubleArray>("normal_force", l.size());
   auto fs = vectorArray("tangential_force", l.size());
+  // The opening D - D_init (> 0 in tension) and the normal strain it makes.
+  auto opening = namedArray<vtkDoubleArray>("opening", l.size());
+  auto strain = namedArray<vtkDoubleArray>("strain", l.size());
   for (std::size_t k = 0; k < l.size(); ++k) {
     vtkIdType ids[2] = {l.ends[k][0], l.ends[k][1]};
     cells->InsertNextCell(2, ids);
     fn->SetValue(vtkIdType(k), l.forces[k].normalForce);
     fs->SetTuple(vtkIdType(k), l.state[k].shearForce.data());
+    const double d = (p.position[l.ends[k][1]] - p.position[l.ends[k][0]]).norm(), d0 = l.state[k].restLength;
+    opening->SetValue(vtkIdType(k), d - d0);
+    strain->SetValue(vtkIdType(k), (d - d0) / d0);
   }
   vtkNew<vtkUnstructuredGrid> g;
   g->SetPoints(pointsOf(p));
   g->SetCells(VTK_LINE, cells);
-  g->GetCellData()->AddArray(fn);
-  g->GetCellData()->AddArray(fs);
+  for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{fn, fs, opening, strain}) g->GetCellData()->AddArray(a);
   if (l.canBreak()) {
+    // The softening state: how far the link stretched on its softening
+    // branch (0: never softened), what it dissipated, and whether it broke.
     auto broken = namedArray<vtkIntArray>("broken", l.size());
-    for (std::size_t k = 0; k < l.size(); ++k) broken->SetValue(vtkIdType(k), l.fracture.broken[k]);
-    g->GetCellData()->AddArray(broken);
+    auto stretch = namedArray<vtkDoubleArray>("softening_stretch", l.size());
+    auto work = namedArray<vtkDoubleArray>("fracture_work", l.size());
+    for (std::size_t k = 0; k < l.size(); ++k) {
+      broken->SetValue(vtkIdType(k), l.fracture.broken[k]);
+      stretch->SetValue(vtkIdType(k), l.fracture.maxStretch[k]);
+      work->SetValue(vtkIdType(k), l.fracture.fractureWork[k]);
+    }
+    for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{broken, stretch, work}) g->GetCellData()->AddArray(a);
   }
   write(g, path);
 }
@@ -131,11 +149,21 @@ void writeFeVtu(const FeModel& fe, const std::string& path) {
   pts->SetNumberOfPoints(vtkIdType(n.size()));
   auto disp = vectorArray("displacement", n.size());
   auto vel = vectorArray("velocity", n.size());
+  // A bar's radius on its nodes, for ParaView's Tube filter (0 elsewhere).
+  auto radius = namedArray<vtkDoubleArray>("radius", n.size());
   for (std::size_t i = 0; i < n.size(); ++i) {
     pts->SetPoint(vtkIdType(i), n.position[i].data());
     const Vec3 u = n.position[i] - n.initialPosition[i];
     disp->SetTuple(vtkIdType(i), u.data());
     vel->SetTuple(vtkIdType(i), n.velocity[i].data());
+    radius->SetValue(vtkIdType(i), 0.0);
+  }
+  vtkNew<vtkStringArray> partNames;  // field data: the name of each `part` value
+  partNames->SetName("part_names");
+  for (const FePart& prt : fe.parts) {
+    partNames->InsertNextValue(prt.name);
+    if (prt.kind == FePart::Kind::Bar)
+      for (int i = prt.firstNode; i < prt.firstNode + prt.nodeCount; ++i) radius->SetValue(vtkIdType(i), prt.radius);
   }
   std::size_t rigidFaces = 0;
   for (const FePart& p : fe.parts)
@@ -143,6 +171,7 @@ void writeFeVtu(const FeModel& fe, const std::string& path) {
   const std::size_t cells = fe.beams.size() + fe.solids.size() + rigidFaces;
   auto part = namedArray<vtkIntArray>("part", cells);
   auto axial = namedArray<vtkDoubleArray>("axial_force", cells);
+  auto stress = namedArray<vtkDoubleArray>("axial_stress", cells);  // bars: N / A
   auto torsion = namedArray<vtkDoubleArray>("torsion", cells);
   auto moment = namedArray<vtkDoubleArray>("bending_moment", cells);
   auto mises = namedArray<vtkDoubleArray>("von_mises", cells);
@@ -153,9 +182,10 @@ void writeFeVtu(const FeModel& fe, const std::string& path) {
   g->SetPoints(pts);
   g->Allocate(vtkIdType(cells));
   vtkIdType c = 0;
-  auto values = [&](int prt, double N, double T, double M, double s, double ep, int b, double fs = 0) {
+  auto values = [&](int prt, double N, double T, double M, double s, double ep, int b, double fs = 0, double area = 0) {
     part->SetValue(c, prt);
     axial->SetValue(c, N);
+    stress->SetValue(c, area > 0 ? N / area : 0.0);
     torsion->SetValue(c, T);
     moment->SetValue(c, M);
     mises->SetValue(c, s);
@@ -168,8 +198,9 @@ void writeFeVtu(const FeModel& fe, const std::string& path) {
     const vtkIdType ids[2] = {fe.beams.nodes[k][0], fe.beams.nodes[k][1]};
     g->InsertNextCell(VTK_LINE, 2, ids);
     const auto& m = fe.beams.bendingMoment[k];
+    const double d = fe.sections[fe.beams.section[k]].diameter;
     values(fe.beams.part[k], fe.beams.axialForce[k], fe.beams.torsion[k], std::max(m[0], m[1]), 0,
-           fe.beams.plasticStrain[k], fe.beams.broken[k], fe.beams.faceStrain[k]);
+           fe.beams.plasticStrain[k], fe.beams.broken[k], fe.beams.faceStrain[k], std::numbers::pi * d * d / 4);
   }
   for (std::size_t k = 0; k < fe.solids.size(); ++k) {
     const auto& t = fe.solids.nodes[k];
@@ -187,8 +218,11 @@ void writeFeVtu(const FeModel& fe, const std::string& path) {
   }
   g->GetPointData()->AddArray(disp);
   g->GetPointData()->AddArray(vel);
-  for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{part, axial, torsion, moment, mises, plastic, face, broken})
+  g->GetPointData()->AddArray(radius);
+  for (vtkDataArray* a :
+       std::initializer_list<vtkDataArray*>{part, axial, stress, torsion, moment, mises, plastic, face, broken})
     g->GetCellData()->AddArray(a);
+  g->GetFieldData()->AddArray(partNames);
   write(g, path);
 }
 
@@ -261,13 +295,32 @@ void PvdSeries::writeFrame(double time, int frame, const Particles& p, const Coh
   writeIndex();
 }
 
+namespace {
+// The parts of a frame, in `Entry::part` order: <name>_<part>.pvd holds one.
+constexpr std::array<const char*, 4> kPartNames = {"spheres", "links", "fe", "bond"};
+}  // namespace
+
 void PvdSeries::writeIndex() const {
-  std::ofstream out(dir_ / (name_ + ".pvd"));
-  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
-  for (const auto& e : entries_)
-    out << fmt::format("    <DataSet timestep=\"{:.9g}\" part=\"{}\" file=\"{}\"/>\n", e.time, e.part, e.file);
-  out << "  </Collection>\n</VTKFile>\n";
-  if (!out) throw InputError((dir_ / (name_ + ".pvd")).string() + ": cannot write");
+  // dem.pvd holds every part; dem_spheres.pvd and the others one each, so
+  // that ParaView shows each part under its own name.
+  const auto index = [&](const std::string& file, int only) {
+    std::ofstream out(dir_ / file);
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
+    for (const auto& e : entries_)
+      if (only < 0 || e.part == only)
+        out << fmt::format("    <DataSet timestep=\"{:.9g}\" part=\"{}\" name=\"{}\" file=\"{}\"/>\n", e.time,
+                           only < 0 ? e.part : 0, kPartNames[std::size_t(e.part)], e.file);
+    out << "  </Collection>\n</VTKFile>\n";
+    if (!out) throw InputError((dir_ / file).string() + ": cannot write");
+  };
+  index(name_ + ".pvd", -1);
+  for (int part : partsWritten()) index(name_ + "_" + kPartNames[std::size_t(part)] + ".pvd", part);
+}
+
+std::vector<int> PvdSeries::partsWritten() const {
+  std::set<int> parts;
+  for (const auto& e : entries_) parts.insert(e.part);
+  return {parts.begin(), parts.end()};
 }
 
 void PvdSeries::archive(StateArchive& a) {
@@ -298,6 +351,7 @@ void PvdSeries::archive(StateArchive& a) {
 
 std::vector<std::string> PvdSeries::files() const {
   std::vector<std::string> f{name_ + ".pvd"};
+  for (int part : partsWritten()) f.push_back(name_ + "_" + kPartNames[std::size_t(part)] + ".pvd");
   for (const auto& e : entries_) f.push_back(e.file);
   return f;
 }

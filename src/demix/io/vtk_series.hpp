@@ -32,6 +32,7 @@ class PvdSeries {
   void archive(StateArchive& a);
 
  private:
+  std::vector<int> partsWritten() const;  ///< the Entry::part values present, increasing
   std::filesystem::path dir_;
   std::string name_;
   struct Entry {
@@ -47,9 +48,10 @@ class PvdSeries {
 void writeParticlesVtu(const Particles& p, const std::string& path, const CohesiveLinks* links = nullptr);
 void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string& path);
 /// The FE model: bars as lines, solids as tets, rigid bodies as their
-/// surface triangles. Points: displacement, velocity. Cells: part id, axial
-/// force, torsion and the larger end bending moment (bars), von Mises
-/// stress (solids), equivalent plastic strain, broken (bars).
+/// surface triangles. Points: displacement, velocity, radius (bars: for
+/// ParaView's Tube filter). Cells: part id (field data part_names names
+/// them), axial force and stress, torsion and the larger end bending moment
+/// (bars), von Mises stress (solids), equivalent plastic strain, broken (bars).
 void writeFeVtu(const FeModel& fe, const std::string& path);
 /// Bond links as lines from the DE centre to P_N on the bar. Cells: bar
 /// (part id), opening h - h0, slip u_S, normal force (tension > 0),

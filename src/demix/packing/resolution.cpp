@@ -93,8 +93,8 @@ std::string resolutionWarning(const std::vector<VolumeThickness>& parts, double 
                                               : std::string("the volume");
     out += fmt::format("{}{} is {:.3g} m thick where it is thinnest, {:.1f} Rmax: below {:.0f} Rmax the DEM's "
                        "stiffness still depends on the thickness by more than 5 %, so parameters identified on "
-                       "another sample do not carry over (docs/validation.md, \"Resolution of a member\"); use "
-                       "smaller DEs there",
+                       "another sample do not carry over (docs/validation/resolution.md); use smaller DEs there, or "
+                       "say why in packing.accept_thin_members",
                        out.empty() ? "" : "\n", which, v.thickness, shown, kConvergedRmaxAcross);
   }
   return out;

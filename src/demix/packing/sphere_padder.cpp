@@ -299,7 +299,7 @@ class Padder {
   int fillVoids() {
     const double rmean = 0.5 * (rmin_ + rmax_);
     const double sphereVolume = 4.0 / 3.0 * std::numbers::pi * rmean * rmean * rmean;
-    Progress progress("pad", std::size_t(params_.maxFillPasses) * mesh_.n_tets());
+    Progress progress("pad", std::size_t(params_.maxFillPasses) * mesh_.n_tets(), "tets");
     std::size_t done = 0;
     int pass = 0;
     for (; pass < params_.maxFillPasses; ++pass) {

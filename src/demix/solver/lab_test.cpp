@@ -96,6 +96,18 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     // Shear traction on the two faces normal to the axis, averaged.
     return 0.5 * (top.reaction[spec.shearDirection] - bottom.reaction[spec.shearDirection]) / top.area;
   };
+  // Moduli from the interior: the loaded slabs are excluded from the fit.
+  std::vector<char> interior(solver.particles().size(), 1);
+  for (const auto& z : solver.zones())
+    for (int i : z.members) interior[i] = 0;
+  // A test that can fail keeps each sample's fit until the peak, to fit the
+  // moduli on its elastic part (kElasticWindowShare).
+  struct Sampled {
+    double stress;
+    StrainFit fit;
+  };
+  std::vector<Sampled> beforePeak;
+  const bool canFail = spec.kind == LabTestSpec::Kind::Uniaxial && solver.links().canBreak();
   LoopHooks hooks;
   TrailingMean<double> endStress(std::size_t(c.samples / 10), 0.0);
   hooks.sample = [&](const Model& solver, const Energies& e) {
@@ -106,6 +118,7 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     if (std::abs(stress) > std::abs(r.peakStress)) {
       r.peakStress = stress;
       r.strainAtPeak = nominal;
+      if (canFail) beforePeak.push_back({stress, fitStrain(solver.particles(), interior)});
     }
     endStress.add(stress);
     if (obs.sample) obs.sample(solver, {nominal, stress, e});
@@ -116,10 +129,6 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     hooks.stop = [&] { return std::abs(stressNow(solver)) < spec.stopAfterPeak * std::abs(r.peakStress); };
   const long ran = runSteps(solver, steps, c.samples, c.frames, hooks);
 
-  // Moduli from the interior: the loaded slabs are excluded from the fit.
-  std::vector<char> interior(solver.particles().size(), 1);
-  for (const auto& z : solver.zones())
-    for (int i : z.members) interior[i] = 0;
   r.fit = fitStrain(solver.particles(), interior);
   r.stress = stressNow(solver);
   r.meanStressAtEnd = endStress.mean();
@@ -134,10 +143,27 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
   r.steps = ran;
   r.duration = solver.time();
   if (spec.kind == LabTestSpec::Kind::Uniaxial) {
-    const double ea = r.fit.strain(a, a);
-    r.strain = ea;
-    r.youngModulus = r.stress / ea;
-    r.poissonRatio = -0.5 * (r.fit.strain((a + 1) % 3, (a + 1) % 3) + r.fit.strain((a + 2) % 3, (a + 2) % 3)) / ea;
+    const auto moduli = [&](double stress, const StrainFit& f) {
+      const double ea = f.strain(a, a);
+      r.youngModulus = stress / ea;
+      r.poissonRatio = -0.5 * (f.strain((a + 1) % 3, (a + 1) % 3) + f.strain((a + 2) % 3, (a + 2) % 3)) / ea;
+      return ea;
+    };
+    r.strain = moduli(r.stress, r.fit);
+    if (canFail && r.brokenLinks > 0) {
+      // The stress grew through beforePeak: the last sample within the window.
+      const double limit = kElasticWindowShare * std::abs(r.peakStress);
+      auto last = std::find_if(beforePeak.rbegin(), beforePeak.rend(),
+                               [&](const Sampled& s) { return std::abs(s.stress) <= limit; });
+      if (last != beforePeak.rend()) {
+        r.moduliAt = LabTestResult::ModuliAt::ElasticWindow;
+        r.windowStress = last->stress;
+        r.windowStrain = moduli(last->stress, last->fit);
+      } else {
+        r.moduliAt = LabTestResult::ModuliAt::Nowhere;
+        r.youngModulus = r.poissonRatio = std::nan("");
+      }
+    }
   } else {
     r.strain = 2 * r.fit.strain(a, spec.shearDirection);
     r.shearModulus = r.stress / r.strain;

@@ -27,7 +27,18 @@ struct LabTestSpec {
   double stopAfterPeak = 0;   ///< end once |stress| fell below this fraction of its peak (0: never) [-]
 };
 
+/// A uniaxial test that broke links fits E and nu on its elastic part: at
+/// the last sample before the peak whose |stress| is at most this share of
+/// the peak's. At the end of the run they would measure the failure.
+constexpr double kElasticWindowShare = 0.4;
+
 struct LabTestResult {
+  /// Where E and nu were fitted: at the end of the run; for a uniaxial test
+  /// that broke links, at the end of the elastic window (its stress and
+  /// strain below); or nowhere, when no sample came before the window's end
+  /// (E and nu are then NaN, and summary.json leaves them out).
+  enum class ModuliAt { End, ElasticWindow, Nowhere } moduliAt = ModuliAt::End;
+  double windowStress = 0, windowStrain = 0;  ///< where the elastic window ends [Pa, -]
   double youngModulus = 0;   ///< sigma / eps along the axis (uniaxial) [Pa]
   double poissonRatio = 0;   ///< -eps_lateral / eps_axial (uniaxial) [-]
   double shearModulus = 0;   ///< tau / (2 eps_xz) (shear) [Pa]
@@ -63,7 +74,7 @@ struct LabSample {
 struct LabObserver {
   std::function<void(const Model&, const LabSample&)> sample;  ///< `samples` times
   std::function<void(const Model&, int frame)> frame;          ///< `frames` times
-  std::function<void(long step, long total)> progress;
+  std::function<void(long step, long total, double time)> progress;
 };
 
 /// Throws InputError for bad parameters; std::runtime_error with the step

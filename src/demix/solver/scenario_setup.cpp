@@ -100,8 +100,10 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
   for (const VolumeThickness& v : parts)
     info["resolution"].push_back({{"group", v.group}, {"name", v.name}, {"thickness", v.thickness},
                                   {"rmax_across", v.thickness / radii.rmax}});
-  if (const std::string w = resolutionWarning(parts, radii.rmax); !w.empty())
-    note(fmt::format("warning: {}: {}", s.path, w));
+  if (const std::string w = resolutionWarning(parts, radii.rmax); !w.empty()) {
+    if (s.thinMembersAccepted.empty()) note(fmt::format("warning: {}: {}", s.path, w));
+    else info["resolution_accepted"] = s.thinMembersAccepted;  // a choice the scenario states
+  }
   return a;
 }
 
@@ -181,8 +183,9 @@ ZoneLoading zoneLoading(const Scenario& s, const DemControls& controls) {
 
 ZoneModel buildModel(const Scenario& s, double maxMemoryGiB, const Note& note) {
   if (s.loading.test != LoadingTest::Zones)
-    throw InputError(s.path + ": buildModel builds zone runs (loading.test = \"zones\"); loading.test = \"" +
-                     std::string(loadingTestName(s.loading.test)) + "\" is a lab test: run it with runLabTest");
+    throw InputError(s.path + ": a Model is built for zone runs (loading.test = \"zones\"); loading.test = \"" +
+                     std::string(loadingTestName(s.loading.test)) +
+                     "\" is a lab test: run it with demix run, or with run_lab_test in Python");
   const MicroMacroParams material = materialParams(s);
   const DemControls controls = demControls(s);
   TetMesh mesh;

@@ -59,6 +59,10 @@ long runSteps(Model& solver, long steps, int samples, int frames, const LoopHook
   RunCounters local;
   RunCounters& c = counters ? *counters : local;
   int& frame = c.frame;
+  // Frames: the state at t = 0, every frameEvery steps, and the end, with no
+  // frame closer than half an interval before the end's.
+  if (frameEvery && hooks.frame && c.step == 0) hooks.frame(solver, frame++);
+  const auto frameNow = [&](long s) { return s == steps || (s % frameEvery == 0 && steps - s >= frameEvery / 2); };
   for (long s = c.step + 1; s <= steps; ++s) {
     if (pendingInterrupt() && hooks.checkpoint) hooks.checkpoint(solver, c);
     checkInterrupt();  // between steps: the state is whole when a signal ends the run
@@ -83,8 +87,8 @@ long runSteps(Model& solver, long steps, int samples, int frames, const LoopHook
         return s;
       }
     }
-    if (frameEvery && (s % frameEvery == 0 || s == steps) && hooks.frame) hooks.frame(solver, frame++);
-    if (hooks.progress && (s % 256 == 0 || s == steps)) hooks.progress(s, steps);
+    if (frameEvery && frameNow(s) && hooks.frame) hooks.frame(solver, frame++);
+    if (hooks.progress && (s % 256 == 0 || s == steps)) hooks.progress(s, steps, solver.time());
     if (hooks.checkpoint && checkpointEvery > 0 && s % checkpointEvery == 0 && s < steps)
       hooks.checkpoint(solver, c);
   }

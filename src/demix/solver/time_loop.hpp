@@ -83,7 +83,7 @@ struct RunCounters {
 struct LoopHooks {
   std::function<void(const Model&, const Energies&)> sample;  ///< `samples` times, last at the end
   std::function<void(const Model&, int frame)> frame;         ///< `frames` times, last at the end
-  std::function<void(long step, long total)> progress;
+  std::function<void(long step, long total, double time)> progress;  ///< time: simulated [s]
   std::function<bool()> stop;  ///< asked after every sample: true ends the run early
   std::function<void(const std::string&)> note;  ///< a line for the user before the run (the time step, say)
   /// Save the state, every `checkpointEvery` steps, and when a signal ends the run.

@@ -25,6 +25,7 @@ void readPacking(const Input& in, Scenario& s) {
   p.regularSizes = r.string("packing.size_distribution", "greedy", {"greedy", "regular"}) == "regular";
   s.interactionRange = r.number("packing.interaction_range", 1.2, 1.0, 3.0);
   if (r.has("packing.assembly")) s.assemblyFile = in.pathKey("packing.assembly");
+  s.thinMembersAccepted = r.string("packing.accept_thin_members", "");
 }
 
 }  // namespace demix::scenario_input

@@ -6,6 +6,7 @@
 #include <toml++/toml.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -239,8 +240,41 @@ class Reader {
  private:
   const toml::node* take(const std::string& key) {
     auto n = root_.at_path(key).node();
+    asked_.insert(key);
     if (n) used_.insert(key);
     return n;
+  }
+
+  // The key asked for beside `key` (same section) that is nearest to it in
+  // edits, if near enough to be a typo of it: "" when none.
+  std::string nearest(const std::string& key) const {
+    const auto dot = key.rfind('.');
+    const std::string section = dot == std::string::npos ? "" : key.substr(0, dot + 1);
+    std::string best;
+    std::size_t bestDistance = std::max<std::size_t>(2, (key.size() - section.size()) / 4) + 1;
+    for (const auto& k : asked_) {
+      if (k.size() <= section.size() || k.compare(0, section.size(), section) != 0 ||
+          k.find('.', section.size()) != std::string::npos)
+        continue;
+      const std::size_t d = editDistance(key.substr(section.size()), k.substr(section.size()));
+      if (d < bestDistance) bestDistance = d, best = k;
+    }
+    return best;
+  }
+
+  static std::size_t editDistance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        diagonal = up;
+      }
+    }
+    return row[b.size()];
   }
 
   void markTree(const toml::table& t, const std::string& key) {
@@ -255,6 +289,8 @@ class Reader {
       std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (!used_.count(key)) {
         std::string hint = prefix.empty() ? "unknown section or key" : "unknown key in [" + prefix + "]";
+        const std::string near = nearest(key);
+        if (!near.empty()) hint += ": did you mean '" + near + "'?";
         fail(&v, key, hint + " (see docs/scenario.md for the keys demix knows)");
       }
       if (auto sub = v.as_table()) walk(*sub, key);
@@ -284,6 +320,7 @@ class Reader {
   std::string prefix_;
   const std::map<std::string, std::string>* overrides_;
   std::set<std::string> used_;
+  std::set<std::string> asked_;  ///< every key looked up, present or not: the keys this reader knows
 };
 
 // Apply "a.b.c=value" over the parsed table; returns the key.
