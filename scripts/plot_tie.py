@@ -29,6 +29,23 @@ def bare_bar(strain, e, fy, et):
     return e * strain if strain <= ey else fy + et * (strain - ey)
 
 
+def section(width, diameter):
+    """Tie theory for a square section with one central bar [m]: the bar's
+    area, the cover c, rho, the transfer length l_t = phi / (7.2 rho)
+    (tau_bm = 1.8 f_ctm), and the codes' maximum spacing, EC2's and fib
+    MC2010's."""
+    area = math.pi * diameter ** 2 / 4
+    c = 0.5 * (width - diameter)
+    rho = area / (width ** 2 - area)
+    return {"area": area, "cover": c, "rho": rho, "lt": diameter / (7.2 * rho),
+            "ec2": 3.4 * c + 0.8 * 1.0 * 0.425 * diameter / rho, "mc2010": 2 * (c + diameter / (7.2 * rho))}
+
+
+def tie_force(row):
+    """The tie's force in a row of series.csv: the mean of its two drives' [N]."""
+    return 0.5 * (float(row["east_fx"]) - float(row["west_fx"]))
+
+
 def main():
     a = argparse.ArgumentParser()
     a.add_argument("dir")
@@ -44,17 +61,13 @@ def main():
         rows = list(csv.DictReader(f))
     summary = json.loads((d / "summary.json").read_text())
     bar = summary["result"]["bars"][0]
-    area = math.pi * args.diameter ** 2 / 4
     elong = [float(r["east_end_ux"]) - float(r["west_end_ux"]) for r in rows]
-    force = [0.5 * (float(r["east_fx"]) - float(r["west_fx"])) for r in rows]
+    force = [tie_force(r) for r in rows]
     cracks = [int(r["rebar_cracks"]) for r in rows]
 
     # The codes' maximum spacing for this section.
-    c = 0.5 * (args.width - args.diameter)
-    rho = area / (args.width ** 2 - area)
-    ec2 = 3.4 * c + 0.8 * 1.0 * 0.425 * args.diameter / rho
-    mc2010 = 2 * (c + args.diameter / (7.2 * rho))
-    lt = args.diameter / (7.2 * rho)  # transfer length with tau_bm = 1.8 f_ctm
+    sec = section(args.width, args.diameter)
+    area, c, rho, ec2, mc2010, lt = (sec[k] for k in ("area", "cover", "rho", "ec2", "mc2010", "lt"))
 
     # Force at the first crack, and where the count stops growing.
     first = next((k for k, n in enumerate(cracks) if n > 0), None)

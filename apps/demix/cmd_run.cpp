@@ -234,7 +234,6 @@ void parseCheckpointEvery(const std::string& text, LoopHooks& hooks) {
   else hooks.checkpointEveryTime = v;
 }
 
-// The --set options again, for the line that tells how to go on.
 // What a zone run's progress line calls it: its title, cut short, else "run".
 std::string stageName(const Scenario& s) {
   if (s.title.empty()) return "run";

@@ -200,19 +200,18 @@ def pull_out(out, quick):
 
 # --- the tie in tension --------------------------------------------------------
 
+import plot_tie  # noqa: E402
+
+
 def tie(out, quick):
     d = out / "12-tie"
-    width, phi, f_ct, e_s, e_c = 0.1, 0.012, SIGMA_T, 210e9, 30e9
-    area = math.pi * phi ** 2 / 4
-    rho = area / (width ** 2 - area)
-    c = 0.5 * (width - phi)
-    lt = phi / (7.2 * rho)
-    srmax = 2 * (c + lt)
-    first_crack = (width ** 2 - area) * (1 + e_s / e_c * rho) * f_ct
-    series = rows(d)
+    width, f_ct, e_s, e_c = 0.1, SIGMA_T, 210e9, 30e9
+    sec = plot_tie.section(width, 0.012)
+    lt, srmax = sec["lt"], sec["mc2010"]
+    first_crack = (width ** 2 - sec["area"]) * (1 + e_s / e_c * sec["rho"]) * f_ct
     bar = summary(d)["result"]["bars"][0]
-    cracked = next((r for r in series if int(r["rebar_cracks"]) > 0), None)
-    force = None if cracked is None else 0.5 * (float(cracked["east_fx"]) - float(cracked["west_fx"]))
+    cracked = next((r for r in rows(d) if int(r["rebar_cracks"]) > 0), None)
+    force = None if cracked is None else plot_tie.tie_force(cracked)
     sp = bar["crack_spacing"]
     figs = [
         within("first crack: the tie's force", None if force is None else force / 1e3, first_crack / 1e3, 0.20,

@@ -101,8 +101,12 @@ TEST_F(Cli, TheFirstCommandGivesTheElasticModuliAFrameAtTheStartAndNoWarning) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
   const auto res = nlohmann::json::parse(std::ifstream(dir_ / "first/summary.json"))["result"];
+  // Loose bounds: this test checks where the moduli are fitted, not the
+  // calibration (sigma_c is 32.7 MPa against the seed's 33). At 40 % of the
+  // peak the sample is still elastic, so E and nu are near the identified
+  // 30 GPa and 0.21; fitted at the end, after failure, they were 0.014 GPa and -48.
   EXPECT_LT(res["peak_stress"].get<double>(), -25e6);
-  EXPECT_NEAR(res["young_modulus"].get<double>(), 30e9, 0.2 * 30e9);  // the calibration's target
+  EXPECT_NEAR(res["young_modulus"].get<double>(), 30e9, 0.2 * 30e9);
   EXPECT_NEAR(res["poisson_ratio"].get<double>(), 0.21, 0.06);
   EXPECT_EQ(res["moduli_window"]["up_to_share_of_peak"].get<double>(), 0.4);
   EXPECT_LE(std::abs(res["moduli_window"]["stress"].get<double>()), 0.4 * std::abs(res["peak_stress"].get<double>()));

@@ -14,7 +14,6 @@
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <array>
-#include <cmath>
 #include <fstream>
 #include <numbers>
 #include <set>
