@@ -21,8 +21,9 @@ const char* faceName(int axis, bool hi) {
 
 }  // namespace
 
-LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& material, const LabTestSpec& spec,
-                         const DemControls& c, const LabObserver& obs) {
+LabTest::LabTest(const Assembly& sample, const MicroMacroParams& material, const LabTestSpec& spec,
+                 const DemControls& c, LabObserver obs)
+    : spec_(spec), observer_(std::move(obs)), endStress_(std::size_t(c.samples / 10), 0.0) {
   if (sample.size() < 8) throw InputError("the sample has too few DEs for a test (" + std::to_string(sample.size()) + ")");
   DemSetup setup = prepareDem(sample, material, c);
   Particles& p = setup.particles;
@@ -39,6 +40,7 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
   const double thickness = spec.zoneThickness > 0 ? spec.zoneThickness : 2 * rmax;
   const double wave = std::sqrt(material.youngModulus / c.density);
   const double ramp = spec.duration > 0 ? spec.duration : spec.transits * length / wave;
+  ramp_ = ramp;
 
   std::vector<ZoneSpec> specs;
   const Vec3 centre = 0.5 * (box.lo + box.hi);
@@ -77,10 +79,11 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
   for (const auto& s : specs) zones.push_back(makeZone(s, p, nullptr));
 
   const TimeStepEstimate crit = setup.critical;
-  LabTestResult r;
+  LabTestResult& r = r_;
   r.particles = p.size();
   r.links = setup.links.size();
-  Model solver(std::move(setup.particles), std::move(setup.links), std::move(zones));
+  solver_ = std::make_unique<Model>(std::move(setup.particles), std::move(setup.links), std::move(zones));
+  Model& solver = *solver_;
   if (setup.contacts) solver.enableContacts(*setup.contacts);
   const double dt = solver.decideTimeStep(c.timeStep, c.timeStepSafety).timeStep;
   const double total = ramp * (1 + spec.hold);
@@ -89,49 +92,58 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
   r.criticalTimeStep = crit.critical;
   r.timeStepRotational = crit.rotational;
 
-  auto stressNow = [&](const Model& s) {
-    const Zone& bottom = s.zones()[0];
-    const Zone& top = s.zones()[1];
-    if (spec.kind == LabTestSpec::Kind::Uniaxial) return 0.5 * (top.reaction[a] - bottom.reaction[a]) / top.area;
-    // Shear traction on the two faces normal to the axis, averaged.
-    return 0.5 * (top.reaction[spec.shearDirection] - bottom.reaction[spec.shearDirection]) / top.area;
-  };
   // Moduli from the interior: the loaded slabs are excluded from the fit.
-  std::vector<char> interior(solver.particles().size(), 1);
+  interior_.assign(solver.particles().size(), 1);
   for (const auto& z : solver.zones())
-    for (int i : z.members) interior[i] = 0;
+    for (int i : z.members) interior_[i] = 0;
   // A test that can fail keeps each sample's fit until the peak, to fit the
   // moduli on its elastic part (kElasticWindowShare).
-  struct Sampled {
-    double stress;
-    StrainFit fit;
-  };
-  std::vector<Sampled> beforePeak;
-  const bool canFail = spec.kind == LabTestSpec::Kind::Uniaxial && solver.links().canBreak();
+  canFail_ = spec.kind == LabTestSpec::Kind::Uniaxial && solver.links().canBreak();
   LoopHooks hooks;
-  TrailingMean<double> endStress(std::size_t(c.samples / 10), 0.0);
-  hooks.sample = [&](const Model& solver, const Energies& e) {
+  hooks.sample = [this](const Model& solver, const Energies& e) {
+    LabTestResult& r = r_;
     const double ratio = e.kinetic / std::max(e.elastic, 1e-30);
-    if (solver.time() > 0.5 * ramp) r.maxKineticToElastic = std::max(r.maxKineticToElastic, ratio);
+    if (solver.time() > 0.5 * ramp_) r.maxKineticToElastic = std::max(r.maxKineticToElastic, ratio);
     r.kineticToElastic = ratio;  // the last sample is at the end
-    const double nominal = spec.strain * solver.zones()[1].profile(solver.time()), stress = stressNow(solver);
+    const double nominal = spec_.strain * solver.zones()[1].profile(solver.time()), stress = stressNow(solver);
     if (std::abs(stress) > std::abs(r.peakStress)) {
       r.peakStress = stress;
       r.strainAtPeak = nominal;
-      if (canFail) beforePeak.push_back({stress, fitStrain(solver.particles(), interior)});
+      if (canFail_) beforePeak_.push_back({stress, fitStrain(solver.particles(), interior_)});
     }
-    endStress.add(stress);
-    if (obs.sample) obs.sample(solver, {nominal, stress, e});
+    endStress_.add(stress);
+    if (observer_.sample) observer_.sample(solver, {nominal, stress, e});
   };
-  hooks.frame = obs.frame;
-  hooks.progress = obs.progress;
+  hooks.frame = observer_.frame;
+  hooks.progress = observer_.progress;
   if (spec.stopAfterPeak > 0)
-    hooks.stop = [&] { return std::abs(stressNow(solver)) < spec.stopAfterPeak * std::abs(r.peakStress); };
-  const long ran = runSteps(solver, steps, c.samples, c.frames, hooks);
+    hooks.stop = [this] { return std::abs(stressNow(*solver_)) < spec_.stopAfterPeak * std::abs(r_.peakStress); };
+  loop_ = std::make_unique<TimeLoop>(solver, steps, c.samples, c.frames, std::move(hooks));
+}
 
-  r.fit = fitStrain(solver.particles(), interior);
+LabTest::~LabTest() = default;
+
+double LabTest::stressNow(const Model& s) const {
+  const Zone& bottom = s.zones()[0];
+  const Zone& top = s.zones()[1];
+  if (spec_.kind == LabTestSpec::Kind::Uniaxial)
+    return 0.5 * (top.reaction[spec_.axis] - bottom.reaction[spec_.axis]) / top.area;
+  // Shear traction on the two faces normal to the axis, averaged.
+  return 0.5 * (top.reaction[spec_.shearDirection] - bottom.reaction[spec_.shearDirection]) / top.area;
+}
+
+long LabTest::advance(long n) { return loop_->advance(n); }
+bool LabTest::done() const { return loop_->done(); }
+long LabTest::totalSteps() const { return loop_->total(); }
+
+LabTestResult LabTest::result() const {
+  const Model& solver = *solver_;
+  const LabTestSpec& spec = spec_;
+  const int a = spec.axis;
+  LabTestResult r = r_;
+  r.fit = fitStrain(solver.particles(), interior_);
   r.stress = stressNow(solver);
-  r.meanStressAtEnd = endStress.mean();
+  r.meanStressAtEnd = endStress_.mean();
   r.area = solver.zones()[1].area;
   const Energies e = solver.energies();
   r.dissipated = e.work - e.elastic - e.kinetic;
@@ -140,7 +152,7 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     r.brokenInShear = solver.links().fracture.n_broken(kBrokenInShear);
     r.fragments = fragmentTables(solver.links(), solver.particles());
   }
-  r.steps = ran;
+  r.steps = loop_->step();
   r.duration = solver.time();
   if (spec.kind == LabTestSpec::Kind::Uniaxial) {
     const auto moduli = [&](double stress, const StrainFit& f) {
@@ -150,12 +162,12 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
       return ea;
     };
     r.strain = moduli(r.stress, r.fit);
-    if (canFail && r.brokenLinks > 0) {
+    if (canFail_ && r.brokenLinks > 0) {
       // The stress grew through beforePeak: the last sample within the window.
       const double limit = kElasticWindowShare * std::abs(r.peakStress);
-      auto last = std::find_if(beforePeak.rbegin(), beforePeak.rend(),
+      auto last = std::find_if(beforePeak_.rbegin(), beforePeak_.rend(),
                                [&](const Sampled& s) { return std::abs(s.stress) <= limit; });
-      if (last != beforePeak.rend()) {
+      if (last != beforePeak_.rend()) {
         r.moduliAt = LabTestResult::ModuliAt::ElasticWindow;
         r.windowStress = last->stress;
         r.windowStrain = moduli(last->stress, last->fit);
@@ -169,6 +181,13 @@ LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& materia
     r.shearModulus = r.stress / r.strain;
   }
   return r;
+}
+
+LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& material, const LabTestSpec& spec,
+                         const DemControls& c, const LabObserver& obs) {
+  LabTest test(sample, material, spec, c, obs);
+  test.advance(test.totalSteps());
+  return test.result();
 }
 
 }  // namespace demix

@@ -6,6 +6,8 @@
 // energy small against elastic energy). Used by `demix run` and by the
 // calibration.
 #include <functional>
+#include <memory>
+#include <vector>
 
 #include "demix/analysis/fragments.hpp"
 #include "demix/analysis/strain_fit.hpp"
@@ -77,8 +79,49 @@ struct LabObserver {
   std::function<void(long step, long total, double time)> progress;
 };
 
-/// Throws InputError for bad parameters; std::runtime_error with the step
-/// and the particle when the run goes unstable.
+/// A lab test, built and then stepped: by its own run (runLabTest), or a
+/// step at a time (Python), with the same bits. Holds the Model.
+class LabTest {
+ public:
+  /// Builds the sample's Model with its loaded slabs and decides the time
+  /// step; throws InputError for bad parameters.
+  LabTest(const Assembly& sample, const MicroMacroParams& material, const LabTestSpec& spec,
+          const DemControls& controls, LabObserver observer = {});
+  ~LabTest();
+  LabTest(const LabTest&) = delete;
+  LabTest& operator=(const LabTest&) = delete;
+
+  Model& model() { return *solver_; }
+  const Model& model() const { return *solver_; }
+  /// Up to `n` more steps (fewer at the end or after the peak's stop); the
+  /// steps taken. std::runtime_error with the step and the particle when
+  /// the run goes unstable.
+  long advance(long n);
+  bool done() const;
+  long totalSteps() const;
+  /// The figures of the test at its end (or where the steps stopped).
+  LabTestResult result() const;
+
+ private:
+  double stressNow(const Model& m) const;
+  struct Sampled {
+    double stress;
+    StrainFit fit;
+  };
+  LabTestSpec spec_;
+  LabObserver observer_;
+  double ramp_ = 0;
+  bool canFail_ = false;
+  LabTestResult r_;
+  std::vector<char> interior_;     // DEs outside the loaded slabs: the moduli's fit
+  std::vector<Sampled> beforePeak_;  // each new peak's fit, for the elastic window
+  TrailingMean<double> endStress_;
+  std::unique_ptr<Model> solver_;
+  std::unique_ptr<TimeLoop> loop_;
+};
+
+/// A whole lab test. Throws InputError for bad parameters; std::runtime_error
+/// with the step and the particle when the run goes unstable.
 LabTestResult runLabTest(const Assembly& sample, const MicroMacroParams& material, const LabTestSpec& spec,
                          const DemControls& controls, const LabObserver& observer = {});
 

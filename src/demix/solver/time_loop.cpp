@@ -48,51 +48,68 @@ DemSetup prepareDem(const Assembly& sample, const MicroMacroParams& material, co
   return {std::move(p), std::move(l), crit, contacts};
 }
 
-long runSteps(Model& solver, long steps, int samples, int frames, const LoopHooks& hooks, double initialEnergy,
-              RunCounters* counters) {
-  const long sampleEvery = std::max(1L, steps / std::max(1, samples));
-  const long frameEvery = frames > 0 ? std::max(1L, steps / frames) : 0;
-  const long checkpointEvery = hooks.checkpointEvery > 0 ? hooks.checkpointEvery
-                              : hooks.checkpointEveryTime > 0
-                                  ? std::max(1L, std::lround(hooks.checkpointEveryTime / solver.timeStep()))
-                                  : 0;
-  RunCounters local;
-  RunCounters& c = counters ? *counters : local;
+TimeLoop::TimeLoop(Model& solver, long steps, int samples, int frames, LoopHooks hooks, double initialEnergy,
+                   RunCounters* counters)
+    : solver_(solver),
+      total_(steps),
+      sampleEvery_(std::max(1L, steps / std::max(1, samples))),
+      frameEvery_(frames > 0 && hooks.frame ? std::max(1L, steps / frames) : 0),
+      checkpointEvery_(hooks.checkpointEvery > 0 ? hooks.checkpointEvery
+                       : hooks.checkpointEveryTime > 0
+                           ? std::max(1L, std::lround(hooks.checkpointEveryTime / solver.timeStep()))
+                           : 0),
+      hooks_(std::move(hooks)),
+      initialEnergy_(initialEnergy),
+      counters_(counters) {}
+
+long TimeLoop::advance(long n) {
+  RunCounters& c = counters();
+  const LoopHooks& h = hooks_;
+  const long steps = total_, first = c.step;
+  const long last = std::min(steps, c.step + std::max(0L, n));
+  if (stopped_) return 0;
   int& frame = c.frame;
   // Frames: the state at t = 0, every frameEvery steps, and the end, with no
   // frame closer than half an interval before the end's.
-  if (frameEvery && hooks.frame && c.step == 0) hooks.frame(solver, frame++);
-  const auto frameNow = [&](long s) { return s == steps || (s % frameEvery == 0 && steps - s >= frameEvery / 2); };
-  for (long s = c.step + 1; s <= steps; ++s) {
-    if (pendingInterrupt() && hooks.checkpoint) hooks.checkpoint(solver, c);
+  if (frameEvery_ && c.step == 0 && frame == 0) h.frame(solver_, frame++);
+  const auto frameNow = [&](long s) { return s == steps || (s % frameEvery_ == 0 && steps - s >= frameEvery_ / 2); };
+  for (long s = c.step + 1; s <= last; ++s) {
+    if (pendingInterrupt() && h.checkpoint) h.checkpoint(solver_, c);
     checkInterrupt();  // between steps: the state is whole when a signal ends the run
-    solver.step();
+    solver_.step();
     c.step = s;
-    const bool sampleNow = s % sampleEvery == 0 || s == steps;
+    const bool sampleNow = s % sampleEvery_ == 0 || s == steps;
     if (sampleNow || s % 1000 == 0) {
-      const Energies e = solver.energies();
+      const Energies e = solver_.energies();
       const double inside = e.kinetic + e.elastic;
-      if (!std::isfinite(inside) || inside > 2.0 * (std::abs(e.work) + initialEnergy) + 1e-9) {
-        const int i = worstParticle(solver.particles());
+      if (!std::isfinite(inside) || inside > 2.0 * (std::abs(e.work) + initialEnergy_) + 1e-9) {
+        const int i = worstParticle(solver_.particles());
         char msg[320];
         std::snprintf(msg, sizeof msg,
                       "the run went unstable at step %ld (t = %.6g s) near DE %d: energy %.4g J against work %.4g J; "
                       "reduce dem.time_step_safety, or check the imposed motions and forces",
-                      s, solver.time(), i, inside, e.work);
+                      s, solver_.time(), i, inside, e.work);
         throw std::runtime_error(msg);
       }
-      if (sampleNow && hooks.sample) hooks.sample(solver, e);
-      if (sampleNow && hooks.stop && hooks.stop()) {
-        if (frameEvery && hooks.frame) hooks.frame(solver, frame++);
-        return s;
+      if (sampleNow && h.sample) h.sample(solver_, e);
+      if (sampleNow && h.stop && h.stop()) {
+        if (frameEvery_) h.frame(solver_, frame++);
+        stopped_ = true;
+        return s - first;
       }
     }
-    if (frameEvery && frameNow(s) && hooks.frame) hooks.frame(solver, frame++);
-    if (hooks.progress && (s % 256 == 0 || s == steps)) hooks.progress(s, steps, solver.time());
-    if (hooks.checkpoint && checkpointEvery > 0 && s % checkpointEvery == 0 && s < steps)
-      hooks.checkpoint(solver, c);
+    if (frameEvery_ && frameNow(s)) h.frame(solver_, frame++);
+    if (h.progress && (s % 256 == 0 || s == steps)) h.progress(s, steps, solver_.time());
+    if (h.checkpoint && checkpointEvery_ > 0 && s % checkpointEvery_ == 0 && s < steps) h.checkpoint(solver_, c);
   }
-  return steps;
+  return last - first;
+}
+
+long runSteps(Model& solver, long steps, int samples, int frames, const LoopHooks& hooks, double initialEnergy,
+              RunCounters* counters) {
+  TimeLoop loop(solver, steps, samples, frames, hooks, initialEnergy, counters);
+  loop.finish();
+  return loop.step();
 }
 
 }  // namespace demix

@@ -95,10 +95,45 @@ struct LoopHooks {
   std::function<void(Model&, RunCounters&)> restore;
 };
 
-/// Run `steps` steps (fewer if `hooks.stop` says so); returns the steps run. Every 1000 steps and at every sample the energies are
-/// checked: a NaN, or more kinetic + elastic energy than twice the work of
-/// the zones (plus `initialEnergy`), throws std::runtime_error naming the
-/// step, the time and the DE with the largest velocity.
+/// A run's steps, taken in as many calls as the caller likes with the same
+/// bits as in one: samples every steps/samples steps and at the end, frames
+/// (the first at t = 0) every steps/frames steps and at the end, progress,
+/// periodic checkpoints, and the stop test after each sample. Every 1000
+/// steps and at every sample the energies are checked: a NaN, or more
+/// kinetic + elastic energy than twice the work of the zones (plus
+/// `initialEnergy`), throws std::runtime_error naming the step, the time and
+/// the DE with the largest velocity.
+class TimeLoop {
+ public:
+  /// `counters` (may be null: the loop keeps its own) outlive the loop; a
+  /// restart restores them before the first advance().
+  TimeLoop(Model& solver, long steps, int samples, int frames, LoopHooks hooks, double initialEnergy = 0,
+           RunCounters* counters = nullptr);
+  /// Take up to `n` more steps, fewer at the end or when the stop test says
+  /// so; returns the steps taken.
+  long advance(long n);
+  /// All of them.
+  long finish() { return advance(total_); }
+  bool done() const { return stopped_ || counters().step >= total_; }
+  long total() const { return total_; }
+  /// Steps taken so far (with those before a restart).
+  long step() const { return counters().step; }
+  const RunCounters& counters() const { return counters_ ? *counters_ : own_; }
+  RunCounters& counters() { return counters_ ? *counters_ : own_; }
+  const LoopHooks& hooks() const { return hooks_; }
+
+ private:
+  Model& solver_;
+  long total_, sampleEvery_, frameEvery_, checkpointEvery_;
+  LoopHooks hooks_;
+  double initialEnergy_;
+  RunCounters own_;
+  RunCounters* counters_;
+  bool stopped_ = false;
+};
+
+/// Run `steps` steps (fewer if `hooks.stop` says so) in one TimeLoop;
+/// returns the steps run.
 long runSteps(Model& solver, long steps, int samples, int frames, const LoopHooks& hooks,
               double initialEnergy = 0, RunCounters* counters = nullptr);
 

@@ -103,48 +103,59 @@ ZoneRunResult runZones(const Assembly& sample, const MicroMacroParams& material,
   return runZoneModel(z, hooks);
 }
 
-ZoneRunResult runZoneModel(ZoneModel& z, const LoopHooks& hooks) {
+ZoneRun::ZoneRun(ZoneModel& z, LoopHooks hooks) : z_(z), hooks_(std::move(hooks)), r_(z.result) {
   Model& solver = z.model;
-  ZoneRunResult r = z.result;
   const ZoneLoading& L = z.loading;
   const DemControls& c = z.controls;
-  RunCounters counters;
-  if (hooks.restore) hooks.restore(solver, counters);
-  LoopHooks h = hooks;
+  if (hooks_.restore) hooks_.restore(solver, counters_);
+  LoopHooks h = hooks_;
   if (L.stopAfterPeak > 0) {
     const auto force = watchedForce(solver, L.stopForce);
     const int hold = std::max(3, c.samples / 50);
-    h.stop = [&, force, hold] {
+    h.stop = [this, force, hold, other = hooks_.stop] {
+      const ZoneLoading& L = z_.loading;
       const double f = force();
-      double& peak = counters.stopPeak;
+      double& peak = counters_.stopPeak;
       peak = std::max(peak, f);
-      counters.stopBelow = peak > L.stopAbove && f < L.stopAfterPeak * peak ? counters.stopBelow + 1 : 0;
-      r.stoppedAfterPeak = counters.stopBelow >= hold;
-      return r.stoppedAfterPeak || (hooks.stop && hooks.stop());
+      counters_.stopBelow = peak > L.stopAbove && f < L.stopAfterPeak * peak ? counters_.stopBelow + 1 : 0;
+      r_.stoppedAfterPeak = counters_.stopBelow >= hold;
+      return r_.stoppedAfterPeak || (other && other());
     };
   }
   if (L.settle.window > 0) {
     const std::vector<FeProbe> watched = settleProbes(solver, L);
     std::vector<Vec3> u(watched.size());
-    h.stop = [&, watched, u, before = h.stop]() mutable {
+    h.stop = [this, watched, u, before = h.stop]() mutable {
+      const ZoneLoading& L = z_.loading;
+      const Model& solver = z_.model;
       for (std::size_t k = 0; k < watched.size(); ++k) u[k] = watched[k].meanDisplacement(*solver.fem());
-      const bool settled = settledOver(counters.settleHistory, solver.time(), u, L.settle.window, L.settle.travel,
+      const bool settled = settledOver(counters_.settleHistory, solver.time(), u, L.settle.window, L.settle.travel,
                                        L.settle.components);
-      if (settled) r.settledAt = solver.time();
+      if (settled) r_.settledAt = solver.time();
       const bool other = before && before();  // its own state goes on either way
       return settled || other;
     };
   }
-  // The zones' forces over the last tenth of the samples.
-  std::vector<TrailingMean<Vec3>> recent(solver.zones().size(),
-                                         TrailingMean<Vec3>(std::size_t(c.samples / 10), Vec3::Zero()));
-  h.sample = [&](const Model& m, const Energies& e) {
-    for (std::size_t q = 0; q < recent.size(); ++q) recent[q].add(m.zones()[q].reaction);
-    if (hooks.sample) hooks.sample(m, e);
+  recent_.assign(solver.zones().size(), TrailingMean<Vec3>(std::size_t(c.samples / 10), Vec3::Zero()));
+  h.sample = [this, sample = hooks_.sample](const Model& m, const Energies& e) {
+    for (std::size_t q = 0; q < recent_.size(); ++q) recent_[q].add(m.zones()[q].reaction);
+    if (sample) sample(m, e);
   };
-  r.steps = runSteps(solver, r.steps, c.samples, c.frames, h, z.initialEnergy, &counters);
-  for (const auto& q : recent) r.meanReactionsAtEnd.push_back(q.mean().norm());
-  if (hooks.checkpoint) hooks.checkpoint(solver, counters);  // the final state
+  loop_ = std::make_unique<TimeLoop>(solver, r_.steps, c.samples, c.frames, std::move(h), z.initialEnergy, &counters_);
+}
+
+ZoneRun::~ZoneRun() = default;
+
+long ZoneRun::advance(long n) { return loop_->advance(n); }
+bool ZoneRun::done() const { return loop_->done(); }
+long ZoneRun::totalSteps() const { return loop_->total(); }
+
+ZoneRunResult ZoneRun::finish() {
+  Model& solver = z_.model;
+  ZoneRunResult r = r_;
+  r.steps = loop_->step();
+  for (const auto& q : recent_) r.meanReactionsAtEnd.push_back(q.mean().norm());
+  if (hooks_.checkpoint) hooks_.checkpoint(solver, counters_);  // the final state
   if (const FeModel* m = solver.fem()) {
     for (const NodeDrive& d : m->drives) r.drives.push_back({d.name, d.reaction, d.peakForce});
     r.feContacts = solver.feContact()->active();
@@ -168,6 +179,12 @@ ZoneRunResult runZoneModel(ZoneModel& z, const LoopHooks& hooks) {
     r.fragments = fragmentTables(solver.links(), solver.particles());
   }
   return r;
+}
+
+ZoneRunResult runZoneModel(ZoneModel& z, const LoopHooks& hooks) {
+  ZoneRun run(z, hooks);
+  run.advance(run.totalSteps());
+  return run.finish();
 }
 
 }  // namespace demix

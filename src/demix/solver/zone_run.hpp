@@ -2,6 +2,7 @@
 // A run driven by user-defined zones ([[loading.zone]]) for a given time:
 // the general loading of `demix run` when no built-in test fits.
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -78,6 +79,34 @@ struct ZoneModel {
 ZoneModel buildZoneModel(const Assembly& sample, const MicroMacroParams& material, const ZoneLoading& loading,
                          const DemControls& controls, const TetMesh* mesh,
                          const std::function<void(const std::string&)>& note = {});
+/// A zone run's loop over its ZoneModel (which outlives it): stepped by
+/// runZoneModel in one go, or a block at a time (the run object, Python),
+/// with the same bits. Stops at loading.duration, after the peak, or once
+/// settled.
+class ZoneRun {
+ public:
+  ZoneRun(ZoneModel& z, LoopHooks hooks);
+  ~ZoneRun();
+  ZoneRun(const ZoneRun&) = delete;
+  ZoneRun& operator=(const ZoneRun&) = delete;
+  /// Up to `n` more steps; the steps taken.
+  long advance(long n);
+  bool done() const;
+  long totalSteps() const;
+  /// Where the loop stands: a restart restores them before the first advance().
+  RunCounters& counters() { return counters_; }
+  /// The final checkpoint (with hooks.checkpoint) and the run's figures.
+  ZoneRunResult finish();
+
+ private:
+  ZoneModel& z_;
+  LoopHooks hooks_;
+  ZoneRunResult r_;
+  RunCounters counters_;
+  std::vector<TrailingMean<Vec3>> recent_;  // the zones' forces over the last tenth of the samples
+  std::unique_ptr<TimeLoop> loop_;
+};
+
 /// Run it for loading.duration (or until the stop after peak).
 ZoneRunResult runZoneModel(ZoneModel& z, const LoopHooks& hooks);
 /// Both.
