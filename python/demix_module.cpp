@@ -18,19 +18,13 @@
 #include "demix/fem/fe_model.hpp"
 #include "demix/io/checkpoint.hpp"
 #include "demix/io/scenario.hpp"
+#include "demix/run/run.hpp"
 #include "demix/solver/scenario_setup.hpp"
 
 namespace py = pybind11;
 using namespace demix;
 
 namespace {
-
-std::string fileText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream t;
-  t << in.rdbuf();
-  return t.str();
-}
 
 // A Python value as TOML text: numbers, bools, strings, lists and dicts.
 // `top`: a string that is itself a TOML value ("3e6", "[1, 2]", "\"text\"")
@@ -80,12 +74,14 @@ PyScenario loadScenarioPy(const std::string& path, const py::dict& overrides) {
   return s;
 }
 
-// A Model with what its run needs: the zone run's set-up.
+// A Model with its run: demix run's own loop, outputs and summary (run/run.hpp).
 struct PyModel {
-  ZoneModel zone;
-  std::string scenarioText, overrides;
-  Model& m() { return zone.model; }
+  std::unique_ptr<Run> run;
+  Model& m() { return run->model(); }
 };
+
+// summary.json's figures as Python values.
+py::object pythonOf(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
 // A view of a vector of fixed-size rows of doubles (Vec3, Mat3) as an (n, cols) array.
 template <class T>
@@ -97,19 +93,20 @@ py::array_t<T> column(std::vector<T>& v, py::handle owner) {
   return py::array_t<T>({v.size()}, {sizeof(T)}, v.data(), owner);
 }
 
-// n steps without the GIL, in blocks between which Python's own signal
-// handling runs: Ctrl-C raises KeyboardInterrupt with the state whole.
-void advance(Model& m, long n) {
+// Up to n steps without the GIL, in blocks between which Python's own
+// signal handling runs: Ctrl-C raises KeyboardInterrupt with the state whole.
+long advance(Run& r, long n) {
   constexpr long kBlock = 64;
-  for (long done = 0; done < n;) {
+  long done = 0;
+  do {  // once at least: a finished run says so
     const long k = std::min(kBlock, n - done);
     {
       py::gil_scoped_release nogil;
-      for (long j = 0; j < k; ++j) m.step();
+      done += r.advance(k);
     }
-    done += k;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-  }
+  } while (done < n && !r.done());
+  return done;
 }
 
 py::dict energiesOf(const Model& m) {
@@ -128,25 +125,6 @@ py::dict energiesOf(const Model& m) {
   return d;
 }
 
-py::dict labResult(const LabTestResult& r) {
-  py::dict d;
-  if (r.moduliAt != LabTestResult::ModuliAt::Nowhere) {  // as summary.json: no moduli without an elastic part
-    d["young_modulus"] = r.youngModulus;
-    d["poisson_ratio"] = r.poissonRatio;
-  }
-  d["shear_modulus"] = r.shearModulus;
-  d["peak_stress"] = r.peakStress;
-  d["strain_at_peak"] = r.strainAtPeak;
-  d["broken_links"] = r.brokenLinks;
-  d["broken_in_shear"] = r.brokenInShear;
-  d["links"] = r.links;
-  d["particles"] = r.particles;
-  d["steps"] = r.steps;
-  d["time_step"] = r.timeStep;
-  d["fragments"] = r.fragments.seed.n_fragments();
-  return d;
-}
-
 }  // namespace
 
 PYBIND11_MODULE(demix, mod) {
@@ -162,9 +140,10 @@ PYBIND11_MODULE(demix, mod) {
   mod.doc() =
       "demix: DEM/FEM simulation of damage in reinforced concrete.\n\n"
       "load_scenario(path, overrides) reads a scenario file (docs/scenario.md) with overrides of plain Python "
-      "values; build_model(scenario) builds the Model of a zone run as demix run builds it: step it, run it "
-      "with a callback, read its arrays as NumPy views, save and load checkpoints. run_lab_test(scenario) runs "
-      "a compression, tension or shear test; calibrate_elastic and calibrate_cohesion identify the link "
+      "values; build_model(scenario, output=None) builds the Model of its run (a zone run or a lab test) as "
+      "demix run builds it: step it, run it with a callback, read its arrays as NumPy views, save and load "
+      "checkpoints, and finish() it for its summary; with an output folder it writes demix run's files. "
+      "run_lab_test(scenario) runs a compression, tension or shear test whole; calibrate_elastic and calibrate_cohesion identify the link "
       "parameters. Bad input raises demix.InputError naming the file, line and key. docs/python.md has a "
       "tutorial.";
   mod.attr("__version__") = DEMIX_VERSION;
@@ -183,26 +162,46 @@ PYBIND11_MODULE(demix, mod) {
           "itself a TOML value (\"3e6\", \"[1, 2]\") is read as one, as demix run --set reads it. "
           "Raises demix.InputError naming the file, line and key.");
 
-  py::class_<PyModel>(mod, "Model", "The whole state of a zone run, stepped in place")
+  py::register_exception<UnstableRun>(mod, "UnstableRun", PyExc_RuntimeError)
+      .attr("__doc__") = "The run went unstable: the message names the step and the DE; a model that writes keeps "
+                         "its series up to the last good step, and summary.json says why";
+
+  py::class_<PyModel>(mod, "Model",
+                      "The whole state of a run (a zone run or a lab test), stepped as demix run steps it: samples, "
+                      "frames and the run's own stop tests as there; with an output folder, the same files")
       .def_property_readonly("time", [](PyModel& m) { return m.m().time(); }, "simulated time so far [s]")
       .def_property_readonly("time_step", [](PyModel& m) { return m.m().timeStep(); },
                              "the explicit time step, as demix run decides it [s]")
-      .def_property_readonly("steps", [](PyModel& m) { return m.m().steps(); }, "steps taken so far")
-      .def_property_readonly("total_steps", [](PyModel& m) { return m.zone.result.steps; },
-                             "steps of loading.duration")
-      .def("step", [](PyModel& m, long n) { advance(m.m(), n); }, py::arg("n") = 1,
-           "Advance n steps (Ctrl-C: KeyboardInterrupt between steps)")
+      .def_property_readonly("steps", [](PyModel& m) { return m.run->steps(); }, "steps taken so far")
+      .def_property_readonly("total_steps", [](PyModel& m) { return m.run->totalSteps(); },
+                             "steps of the run: loading.duration, or the lab test's ramp and hold")
+      .def_property_readonly("done", [](PyModel& m) { return m.run->done(); },
+                             "the run is at its end, or its own test stopped it (after the peak, settled)")
+      .def_property_readonly("lab_test", [](PyModel& m) { return m.run->labTest(); },
+                             "a compression, tension or shear test (loading.test), not a zone run")
+      .def_property_readonly("folder", [](PyModel& m) -> py::object {
+            if (m.run->folder().empty()) return py::none();
+            return py::str(m.run->folder().string());
+          }, "the result folder it writes (build_model's output), else None")
+      .def("step", [](PyModel& m, long n) { return advance(*m.run, n); }, py::arg("n") = 1,
+           "Advance up to n steps, fewer at the end of the run; returns the steps taken "
+           "(Ctrl-C: KeyboardInterrupt between steps)")
       .def("run", [](PyModel& m, long steps, const std::function<bool(PyModel&)>& callback, long every) {
-            if (steps < 0) steps = m.zone.result.steps - m.m().steps();
-            for (long done = 0; done < steps;) {
+            if (steps < 0) steps = m.run->totalSteps();
+            for (long done = 0; done < steps && !m.run->done();) {
               const long n = callback && every > 0 ? std::min(every, steps - done) : steps - done;
-              advance(m.m(), n);
-              done += n;
+              const long taken = advance(*m.run, n);
+              done += taken;
               if (callback && callback(m)) break;  // True: stop
+              if (taken == 0) break;
             }
           }, py::arg("steps") = -1, py::arg("callback") = nullptr, py::arg("every") = 100,
-          "Run `steps` steps (default: to the end of loading.duration); callback(model) every `every` steps, "
+          "Run `steps` steps (default: to the end of the run); callback(model) every `every` steps, "
           "returning True stops the run")
+      .def("finish", [](PyModel& m) { return pythonOf(m.run->finish()); },
+           "The run's summary at this point (the end, or where the steps stopped) as a dict, as demix run's "
+           "summary.json; with an output folder, summary.json and the plots are written and the folder is "
+           "complete. The model can then be read, not stepped.")
       .def("energies", [](PyModel& m) { return energiesOf(m.m()); },
            "the energy balance now [J]: kinetic, elastic, work (of the zones, platens, drives and gravity), "
            "and what was dissipated: fracture (the links' softening and rupture), friction (DE-DE), "
@@ -270,48 +269,44 @@ PYBIND11_MODULE(demix, mod) {
               for (const auto& dr : fe->drives) d[py::str(dr.name)] = std::vector<double>{dr.reaction.x(), dr.reaction.y(), dr.reaction.z()};
             return d;
           }, "force of each zone, platen and FE drive on the sample [N]")
-      .def("save_checkpoint", [](PyModel& m, const std::string& path) {
-            CheckpointInfo info{DEMIX_VERSION, "python", m.scenarioText, m.overrides, m.m().steps(), m.m().time()};
-            writeCheckpoint(path, info, [&](StateArchive& a) {
-              ArchiveGroup g(a, "model");
-              m.m().archive(a);
-            });
-          }, py::arg("path"), "Write the whole state to an HDF5 file (through path.tmp, then renamed)")
-      .def("load_checkpoint", [](PyModel& m, const std::string& path) {
-            const CheckpointInfo info = readCheckpointInfo(path);
-            if (std::string why = scenarioDifference(info.scenarioText, m.scenarioText); !why.empty())
-              throw InputError(path + ": written for another scenario:\n  " + why);
-            if (info.overrides != m.overrides)
-              throw InputError(path + ": written with other overrides: [" + info.overrides + "]");
-            readCheckpoint(path, [&](StateArchive& a) {
-              ArchiveGroup g(a, "model");
-              m.m().archive(a);
-            });
-          }, py::arg("path"), "Restore the state saved by save_checkpoint into this model (built from the same scenario)");
+      .def("save_checkpoint", [](PyModel& m, const std::string& path) { m.run->saveCheckpoint(path); },
+           py::arg("path"), "Write the whole state (the Model and its loop) to an HDF5 file, through path.tmp; "
+           "zone runs only")
+      .def("load_checkpoint", [](PyModel& m, const std::string& path) { m.run->loadCheckpoint(path); },
+           py::arg("path"), "Restore the state saved by save_checkpoint (or demix run) into this model, built "
+           "from the same scenario and overrides; its own outputs go on from here");
 
-  mod.def("build_model", [](const PyScenario& s, double maxMemoryGiB, bool verbose) {
-        Note note;
-        if (verbose) note = [](const std::string& line) { py::print("demix:", line); };
-        auto m = std::make_unique<PyModel>(PyModel{buildModel(s.scenario, maxMemoryGiB, note), fileText(s.scenario.path), ""});
-        for (const auto& o : s.overrides) m->overrides += o + "\n";
-        return m;
-      }, py::arg("scenario"), py::arg("max_memory_gib") = 8.0, py::arg("verbose") = false,
-      "The Model of a zone-run scenario (loading.test = \"zones\"), as demix run builds it");
+  mod.def("build_model", [](const PyScenario& s, py::object output, double maxMemoryGiB, bool verbose, bool progress) {
+        RunOptions o;
+        o.write = !output.is_none();
+        if (o.write) o.output = py::str(output).cast<std::string>();
+        o.overrides = s.overrides;
+        o.maxMemoryGiB = maxMemoryGiB;
+        o.progress = progress;
+        if (verbose) o.note = [](const std::string& line) { py::print("demix:", line); };
+        return std::make_unique<PyModel>(PyModel{std::make_unique<Run>(s.scenario, std::move(o))});
+      }, py::arg("scenario"), py::arg("output") = py::none(), py::arg("max_memory_gib") = 8.0,
+      py::arg("verbose") = false, py::arg("progress") = false,
+      "The Model of a scenario's run, zone run or lab test, built as demix run builds it. With `output` (a "
+      "folder), it writes what demix run -o writes: series.csv and the ParaView frames as it steps, summary.json "
+      "and the plots at finish(). `verbose` prints the set-up's lines, `progress` the progress line.");
 
   mod.def("run_lab_test", [](const PyScenario& s, double maxMemoryGiB) {
-        TetMesh mesh;
-        nlohmann::json info;
-        const MicroMacroParams material = materialParams(s.scenario);
-        DemControls controls = demControls(s.scenario);
-        controls.frames = 0;
-        const LabTestSpec spec = labTestSpec(s.scenario);
-        const Assembly a = obtainAssembly(s.scenario, maxMemoryGiB, mesh, info);
-        py::gil_scoped_release nogil;
-        const LabTestResult r = runLabTest(a, material, spec, controls);
-        py::gil_scoped_acquire gil;
-        return labResult(r);
+        RunOptions o;
+        o.write = false;
+        o.overrides = s.overrides;
+        o.maxMemoryGiB = maxMemoryGiB;
+        o.progress = false;
+        Run r(s.scenario, std::move(o));
+        if (!r.labTest()) throw InputError(s.scenario.path + ": loading.test = \"zones\" is not a lab test; use build_model");
+        {
+          py::gil_scoped_release nogil;
+          r.advance();
+        }
+        return pythonOf(r.finish()["result"]);
       }, py::arg("scenario"), py::arg("max_memory_gib") = 8.0,
-      "Run the scenario's lab test (compression, tension, shear) and return its figures, as demix run's summary.json");
+      "Run the scenario's lab test (compression, tension, shear) to its end and return its figures, as "
+      "summary.json's \"result\"; build_model steps one and shows its arrays");
 
   mod.def("calibrate_elastic", [](const PyScenario& ps, double maxMemoryGiB) {
         const Scenario& s = ps.scenario;

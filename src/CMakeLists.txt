@@ -41,6 +41,10 @@ add_library(demix
   demix/model/forces/gravity.cpp
   demix/model/forces/platens.cpp
   demix/model/forces/table.cpp
+  demix/run/plot_script.cpp
+  demix/run/run.cpp
+  demix/run/run_outputs.cpp
+  demix/run/run_summary.cpp
   demix/solver/bond_report.cpp
   demix/solver/lab_test.cpp
   demix/solver/scenario_setup.cpp
@@ -86,6 +90,9 @@ set_source_files_properties(demix/dem/laws/concrete_link.cpp PROPERTIES COMPILE_
 # Eigen 3.4's AVX-512 packets trip a false -Wmaybe-uninitialized in GCC 12.
 set_source_files_properties(demix/analysis/strain_fit.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 target_compile_definitions(demix PRIVATE DEMIX_VERSION="${PROJECT_VERSION}")
+# Where the plotting scripts are: one file needs it, and only it rebuilds when it moves.
+set_source_files_properties(demix/run/plot_script.cpp PROPERTIES
+                            COMPILE_DEFINITIONS DEMIX_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 target_link_libraries(demix
   PUBLIC Eigen3::Eigen
   PRIVATE fmt::fmt PkgConfig::TOMLPP nlohmann_json::nlohmann_json ${GMSH_LIBRARY}

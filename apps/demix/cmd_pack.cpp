@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "demix/run/plot_script.hpp"
 #include "demix/io/assembly_file.hpp"
 #include "demix/io/output_dir.hpp"
 #include "demix/io/summary.hpp"
@@ -48,7 +49,8 @@ int pack(const CommonArgs& args) {
                       {"title", s.title},  {"metrics", toJson(m)},           {"files", files}};
   j.update(info);
   writeJson(j, out.file("summary.json").string());
-  if (s.output.plots) runPlotScript("plot_packing.py", out.file("").string());
+  if (s.output.plots)
+    if (const std::string why = runPlotScript("plot_packing.py", out.file("").string()); !why.empty()) printNote(why);
   out.commit();
   fmt::print(stderr, "demix: results in {}/\n", out.finalPath().string());
   return 0;

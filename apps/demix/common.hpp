@@ -26,10 +26,4 @@ Assembly obtainAssembly(const Scenario& s, const CommonArgs& args, TetMesh& mesh
 /// "demix: LINE" on stderr.
 void printNote(const std::string& line);
 
-nlohmann::json toJson(const LabTestResult& r);
-
-/// Run scripts/<script> DIR with Debian's python3 (DEMIX_PYTHON overrides),
-/// from an argument vector; a failure is a warning, the results stand.
-void runPlotScript(const std::string& script, const std::string& dir);
-
 }  // namespace demix::cli

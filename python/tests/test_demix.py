@@ -1,6 +1,7 @@
 """The Python module against the command line's own behaviour: scenarios,
 a zone run stepped from Python, NumPy views, checkpoints, lab tests and
 the elastic calibration stage. Run by ctest (python.pytest)."""
+import json
 import os
 import subprocess
 import sys
@@ -76,10 +77,8 @@ def test_overrides_and_errors_name_the_key(tmp_path, zones):
     assert s.overrides == ["loading.duration=0.0002", "material.softening=4"]
     with pytest.raises(demix.InputError, match="key 'geometry.colour'"):
         demix.load_scenario(str(path), {"geometry.colour": 1})
-    with pytest.raises(demix.InputError, match="lab test"):
-        lab = tmp_path / "lab.toml"
-        lab.write_text(LAB)
-        demix.build_model(demix.load_scenario(str(lab)))
+    with pytest.raises(demix.InputError, match="not a lab test"):
+        demix.run_lab_test(zones)
 
 
 def test_plain_python_overrides(tmp_path, zones):
@@ -166,6 +165,52 @@ def test_a_checkpoint_restores_bit_for_bit(tmp_path, zones):
     (tmp_path / "junk.h5").write_text("junk")
     with pytest.raises(demix.InputError, match="not a demix checkpoint"):
         b.load_checkpoint(str(tmp_path / "junk.h5"))
+
+
+def packed(tmp_path, name, text, overrides=None):
+    """The scenario `text` on one packed assembly: two paddings in one process may differ (see below)."""
+    path = tmp_path / (name + ".toml")
+    path.write_text(text)
+    subprocess.run([os.environ["DEMIX_BINARY"], "pack", str(path), "-o", str(tmp_path / (name + "-packed")),
+                    "--quiet"], check=True)
+    assembly = str(tmp_path / (name + "-packed") / "assembly.dea")
+    return path, assembly, demix.load_scenario(str(path), {"packing.assembly": assembly, **(overrides or {})})
+
+
+def test_a_lab_test_is_a_model_stepped_from_python(tmp_path):
+    _, _, s = packed(tmp_path, "lab", LAB)
+    m = demix.build_model(s)
+    assert m.lab_test and m.folder is None and m.total_steps > 200
+    assert m.step(100) == 100 and m.steps == 100
+    assert m.positions.shape == (m.particles, 3)
+    assert m.reactions()["top"][2] < 0  # the press pushes down on the top slab
+    m.run()
+    assert m.done and m.steps == m.total_steps
+    assert m.step(10) == 0  # nothing past the end
+    r = m.finish()
+    assert r["status"] == "ok" and r["result"]["steps"] == m.total_steps
+    # The same bits as the whole test run at once.
+    whole = demix.run_lab_test(s)
+    assert r["result"]["young_modulus"] == whole["young_modulus"]
+    assert r["result"]["poisson_ratio"] == whole["poisson_ratio"]
+    with pytest.raises(demix.InputError, match="finished"):
+        m.step()
+
+
+def test_a_model_with_an_output_folder_writes_what_demix_run_writes(tmp_path):
+    path, assembly, s = packed(tmp_path, "zones", ZONES, {"output.plots": False, "output.frames": 4})
+    m = demix.build_model(s, output=str(tmp_path / "py"))
+    assert m.folder == str(tmp_path / "py")
+    m.run(callback=lambda model: False, every=50)
+    summary = m.finish()
+    assert (tmp_path / "py" / "summary.json").is_file() and summary["files"][0] == "series.csv"
+    subprocess.run([os.environ["DEMIX_BINARY"], "run", str(path), "--set", f'packing.assembly="{assembly}"',
+                    "--set", "output.plots=false", "--set", "output.frames=4", "-o", str(tmp_path / "cli")],
+                   check=True, capture_output=True)
+    for name in ["series.csv", "dem.pvd", "frames/spheres_00003.vtu", "frames/links_00003.vtu"]:
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    cli = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    assert summary["result"] == cli["result"]
 
 
 def test_lab_test_and_elastic_calibration(tmp_path):

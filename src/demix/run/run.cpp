@@ -1,0 +1,472 @@
+#include "demix/run/run.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "demix/core/error.hpp"
+#include "demix/core/interrupt.hpp"
+#include "demix/core/progress.hpp"
+#include "demix/coupling/fe_setup.hpp"
+#include "demix/fem/fe_model.hpp"
+#include "demix/io/checkpoint.hpp"
+#include "demix/io/summary.hpp"
+#include "demix/run/plot_script.hpp"
+#include "demix/run/run_outputs.hpp"
+#include "demix/run/run_summary.hpp"
+#include "demix/solver/bond_report.hpp"
+#include "demix/solver/scenario_setup.hpp"
+
+namespace demix {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string fileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream t;
+  t << in.rdbuf();
+  return t.str();
+}
+
+std::string joined(const std::vector<std::string>& overrides) {
+  std::string o;
+  for (const auto& x : overrides) o += x + "\n";
+  return o;
+}
+
+// "1e-3" (seconds of simulated time) or "500steps".
+void parseCheckpointEvery(const std::string& text, LoopHooks& hooks) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  std::string unit = text.substr(used);
+  while (!unit.empty() && unit.front() == ' ') unit.erase(unit.begin());
+  if (used == 0 || !(v > 0) || !std::isfinite(v) || !(unit.empty() || unit == "s" || unit == "steps"))
+    throw InputError("--checkpoint-every " + text + ": expected a positive time in seconds of simulated time "
+                     "(1e-3) or a number of steps (500steps)");
+  if (unit == "steps") hooks.checkpointEvery = std::max(1L, long(v));
+  else hooks.checkpointEveryTime = v;
+}
+
+// What a zone run's progress line calls it: its title, cut short, else "run".
+std::string stageName(const Scenario& s) {
+  if (s.title.empty()) return "run";
+  return s.title.size() <= 40 ? s.title : s.title.substr(0, 39) + "~";
+}
+
+// The DEs of each [[output.probe]]: those whose centre starts in its box.
+std::vector<std::vector<int>> probeParticles(const Scenario& s, const Particles& p) {
+  std::vector<std::vector<int>> out;
+  for (const auto& probe : s.output.probes) {
+    auto& des = out.emplace_back();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if ((p.initialPosition[i].array() >= probe.within.lo.array()).all() &&
+          (p.initialPosition[i].array() <= probe.within.hi.array()).all())
+        des.push_back(int(i));
+    if (des.empty()) throw InputError(s.path + ": output.probe '" + probe.name + "': no DE has its centre in its box");
+  }
+  return out;
+}
+
+}  // namespace
+
+struct Run::Impl {
+  Scenario s;
+  RunOptions o;
+  MicroMacroParams material;
+  DemControls controls;
+  std::string scenarioText;  // as the first run read it: a restart keeps its checkpoint's
+  nlohmann::json setup;      // what meshing and padding did
+  std::unique_ptr<RunOutputs> out;
+  std::unique_ptr<Progress> progress;
+  std::string stage;
+  std::unique_ptr<BondReport> bond;
+  std::unique_ptr<LabTest> lab;
+  std::unique_ptr<ZoneModel> zone;
+  std::unique_ptr<ZoneRun> zoneRun;
+  std::vector<std::vector<int>> probeDes;  // per [[output.probe]]
+  std::vector<FeProbe> feProbes;           // per [[fem.probe]]
+  double loopSeconds = 0;
+  bool failed = false;
+  nlohmann::json summary;  // once finished
+
+  Model& model() { return lab ? lab->model() : zone->model; }
+  void say(const std::string& line) const {
+    if (o.note) o.note(line);
+  }
+  // A line while the progress line is shown goes between its reports.
+  void sayDuringRun(const std::string& line) {
+    if (progress) progress->note("demix: " + line);
+    else say(line);
+  }
+  void showProgress(long step, long total, double time) {
+    if (!o.progress) return;
+    if (!progress) progress = std::make_unique<Progress>(stage, std::size_t(total));
+    progress->update(std::size_t(step), time);
+  }
+  void closeOutputs() {
+    if (progress) progress->finish();
+    progress.reset();
+    if (out) out->close();
+  }
+  nlohmann::json head() const {
+    nlohmann::json j = {{"command", "run"},
+                        {"demix_version", DEMIX_VERSION},
+                        {"scenario", s.path},
+                        {"title", s.title},
+                        {"test", loadingTestName(s.loading.test)},
+                        {"material", materialJson(material, controls)}};
+    j.update(setup);
+    return j;
+  }
+  void writeSummary(const nlohmann::json& j, const char* plotScript) {
+    if (!out) return;
+    writeJson(j, out->dir().file("summary.json").string());
+    if (plotScript)
+      if (std::string why = runPlotScript(plotScript, out->dir().file("").string()); !why.empty()) say(why);
+    out->dir().commit();
+  }
+
+  std::string labColumns() const {
+    return fmt::format("time,nominal_strain,stress,kinetic_energy,elastic_energy,work,kinetic_to_elastic{}\n",
+                       controls.fracture ? ",fracture_energy,friction_energy" : "");
+  }
+  std::string labRow(const Model& m, const LabSample& x) const {
+    std::string row = fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g}", m.time(), x.nominalStrain,
+                                  x.stress, x.energy.kinetic, x.energy.elastic, x.energy.work,
+                                  x.energy.elastic > 0 ? x.energy.kinetic / x.energy.elastic : 0.0);
+    if (controls.fracture) row += fmt::format(",{:.9g},{:.9g}", x.energy.fracture, x.energy.friction);
+    return row + "\n";
+  }
+  std::string zoneColumns() const {
+    std::string h = "time,kinetic_energy,elastic_energy,work";
+    if (controls.fracture) h += ",fracture_energy,friction_energy";
+    for (const auto& z : s.loading.zones) h += fmt::format(",{0}_fx,{0}_fy,{0}_fz", z.name);
+    for (const auto& w : s.loading.platens) h += fmt::format(",{0}_fx,{0}_fy,{0}_fz", w.name);
+    for (const auto& d : s.fem.drives) h += fmt::format(",{0}_fx,{0}_fy,{0}_fz", d.name);
+    if (!s.fem.empty()) h += ",fe_kinetic_energy,fe_strain_energy,fe_plastic_energy,fe_friction_energy,bond_energy";
+    for (const auto& p : s.fem.probes) {
+      h += fmt::format(",{0}_ux,{0}_uy,{0}_uz", p.name);
+      if (p.at) h += fmt::format(",{0}_axial_force,{0}_bending_moment", p.name);
+      if (s.fem.isRigid(p.part)) h += fmt::format(",{0}_fx,{0}_fy,{0}_fz", p.name);
+    }
+    for (const auto& p : s.output.probes) h += fmt::format(",{0}_ux,{0}_uy,{0}_uz", p.name);
+    if (bond) h += bond->columns();
+    return h + "\n";
+  }
+  std::string zoneRow(const Model& m, const Energies& e) {
+    const auto vec = [](const Vec3& v) { return fmt::format(",{:.9g},{:.9g},{:.9g}", v.x(), v.y(), v.z()); };
+    std::string row = fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}", m.time(), e.kinetic, e.elastic, e.work);
+    if (controls.fracture) row += fmt::format(",{:.9g},{:.9g}", e.fracture, e.friction);
+    for (const auto& z : m.zones()) row += vec(z.reaction);
+    for (const auto& w : m.platens()) row += vec(w.reaction);
+    if (const FeModel* fe = m.fem()) {
+      for (const auto& d : fe->drives) row += vec(d.reaction);
+      row += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}", e.feKinetic, e.feStrain, e.fePlastic, e.feFriction,
+                         e.bond);
+      for (const FeProbe& p : feProbes) {
+        row += vec(p.meanDisplacement(*fe));
+        if (p.element >= 0) {
+          const auto& bm = fe->beams.bendingMoment[p.element];
+          row += fmt::format(",{:.9g},{:.9g}", fe->beams.axialForce[p.element], std::max(bm[0], bm[1]));
+        }
+        if (const int b = fe->parts[p.part].body; b >= 0) {  // what touches the body: its force less its weight
+          const RigidBody& body = fe->bodies[b];
+          row += vec(body.force - body.mass * fe->gravity);
+        }
+      }
+    }
+    const Particles& p = m.particles();
+    for (const auto& des : probeDes) {
+      Vec3 u = Vec3::Zero();
+      for (int i : des) u += p.position[i] - p.initialPosition[i];
+      row += vec(u / double(des.size()));
+    }
+    if (bond) row += bond->sample(m);
+    return row + "\n";
+  }
+
+  // The groups of a checkpoint: the Model, the loop, and (demix run's own,
+  // in its staging folder) the outputs' lengths and the bond peaks.
+  void archive(StateArchive& a, Model& m, RunCounters& c, bool outputs) {
+    {
+      ArchiveGroup g(a, "model");
+      m.archive(a);
+    }
+    {
+      ArchiveGroup g(a, "run");
+      c.archive(a);
+    }
+    if (outputs) archiveOutputs(a);
+  }
+  void archiveOutputs(StateArchive& a) {
+    ArchiveGroup g(a, "output");
+    if (out) out->archive(a);
+    if (bond) bond->archive(a);
+  }
+  void checkSameScenario(const CheckpointInfo& saved, const std::string& file) const {
+    std::string why = scenarioDifference(saved.scenarioText, fileText(s.path));
+    if (why.empty() && saved.overrides != joined(o.overrides))
+      why = "the --set options differ (overrides, in Python): saved [" + saved.overrides + "], now [" + joined(o.overrides) + "]";
+    if (!why.empty())
+      throw InputError(s.path + ": not the scenario " + file + " was written for; going on needs the same scenario "
+                       "and overrides:\n  " + why);
+  }
+};
+
+Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<Impl>()) {
+  Impl& I = *impl_;
+  I.s = scenario;
+  I.o = std::move(options);
+  const Scenario& s = I.s;
+  const RunOptions& o = I.o;
+  // Every parameter is checked before any long work.
+  I.material = materialParams(s);
+  I.controls = demControls(s);
+  const bool lab = s.loading.test != LoadingTest::Zones;
+  const bool restart = !o.restart.empty();
+  if (lab && (!o.checkpointEvery.empty() || restart))
+    throw InputError(s.path + ": checkpoints and restarts are for zone runs ([[loading.zone]], FE parts); "
+                     "loading.test = \"" + std::string(loadingTestName(s.loading.test)) +
+                     "\" runs are short lab tests without checkpoints");
+  if (restart && !o.write) throw InputError("a restart goes on writing its run's folder; it needs a run that writes");
+  LoopHooks hooks;
+  if (!o.checkpointEvery.empty()) parseCheckpointEvery(o.checkpointEvery, hooks);
+  I.stage = lab ? loadingTestName(s.loading.test) : stageName(s);
+  I.scenarioText = fileText(s.path);
+  if (!lab && !s.fem.bonds.empty()) {
+    std::vector<std::string> bars;  // in part order
+    for (const auto& b : s.fem.bars)
+      if (s.fem.bondLawOf(b.name) >= 0) bars.push_back(b.name);
+    I.bond = std::make_unique<BondReport>(std::move(bars));
+  }
+  const bool vtk = s.output.vtk && I.controls.frames > 0;
+  CheckpointInfo saved;
+  if (restart) {
+    if (!o.output.empty())
+      throw InputError("-o " + o.output.string() + ": a restart writes where its run was going; leave -o out");
+    saved = readCheckpointInfo(o.restart);
+    I.checkSameScenario(saved, o.restart.string());
+    I.scenarioText = saved.scenarioText;
+    OutputDir dir = OutputDir::resume(fs::absolute(o.restart).parent_path(), saved.runId);
+    std::error_code ec;
+    fs::remove(dir.file("checkpoint.h5.tmp"), ec);  // a checkpoint the run did not finish writing
+    I.out = std::make_unique<RunOutputs>(std::move(dir), vtk, I.bond != nullptr, true);
+    readCheckpoint(o.restart, [&](StateArchive& a) { I.archiveOutputs(a); });
+    I.say(fmt::format("going on from {} (step {}, t = {:.6g} s)", o.restart.string(), saved.step, saved.time));
+  } else if (o.write) {
+    OutputDir dir(o.output.empty() ? fs::path(s.output.directory) : o.output, "run", s.path);
+    I.out = std::make_unique<RunOutputs>(std::move(dir), vtk, I.bond != nullptr, false);
+  }
+  TetMesh mesh;
+  const Assembly a = obtainAssembly(s, o.maxMemoryGiB, mesh, I.setup, o.note);
+
+  if (lab) {
+    LabObserver obs;
+    if (I.out) {
+      I.out->series(I.labColumns());
+      obs.sample = [&I](const Model& m, const LabSample& x) { I.out->series(I.labRow(m, x)); };
+      if (vtk) obs.frame = [&I](const Model& m, int frame) { I.out->frame(m, frame); };
+    }
+    obs.progress = [&I](long step, long total, double time) { I.showProgress(step, total, time); };
+    I.lab = std::make_unique<LabTest>(a, I.material, labTestSpec(s), I.controls, std::move(obs));
+    return;
+  }
+
+  if (I.out && (!o.checkpointEvery.empty() || restart)) {
+    I.out->checkpoints = true;
+    hooks.checkpoint = [&I](Model& m, const RunCounters& c) {
+      const CheckpointInfo head{DEMIX_VERSION, I.out->dir().runId(), I.scenarioText, joined(I.o.overrides),
+                                c.step, m.time()};
+      writeCheckpoint(I.out->dir().file("checkpoint.h5"), head, [&](StateArchive& ar) {
+        RunCounters copy = c;  // archive() also loads, so it takes its own copy to save
+        I.archive(ar, m, copy, true);
+      });
+      I.sayDuringRun(fmt::format("checkpoint saved at t = {:.6g} s (step {})", m.time(), c.step));
+    };
+  }
+  if (restart)
+    hooks.restore = [&I](Model& m, RunCounters& c) {
+      readCheckpoint(I.o.restart, [&](StateArchive& ar) { I.archive(ar, m, c, false); });
+    };
+  if (I.out && !restart) I.out->series(I.zoneColumns());
+  hooks.sample = [&I](const Model& m, const Energies& e) {
+    if (I.out) I.out->series(I.zoneRow(m, e));
+    else if (I.bond) I.bond->sample(m);  // its peaks, for the summary
+  };
+  if (I.out && (vtk || I.bond))
+    hooks.frame = [&I](const Model& m, int frame) {
+      I.out->frame(m, frame);
+      if (I.bond) I.out->profile(m, *I.bond);
+    };
+  hooks.progress = [&I](long step, long total, double time) { I.showProgress(step, total, time); };
+  hooks.note = o.note;
+  I.zone = std::make_unique<ZoneModel>(
+      buildZoneModel(a, I.material, zoneLoading(s, I.controls), I.controls, mesh.n_tets() ? &mesh : nullptr, o.note));
+  I.zone->model.profileSteps(true);
+  I.probeDes = probeParticles(s, I.zone->model.particles());
+  if (const FeModel* fe = I.zone->model.fem()) I.feProbes = resolveProbes(*fe, s.fem.probes);
+  I.zoneRun = std::make_unique<ZoneRun>(*I.zone, std::move(hooks));
+}
+
+Run::~Run() = default;
+
+Model& Run::model() { return impl_->model(); }
+const Model& Run::model() const { return impl_->model(); }
+bool Run::labTest() const { return impl_->lab != nullptr; }
+long Run::totalSteps() const { return impl_->lab ? impl_->lab->totalSteps() : impl_->zoneRun->totalSteps(); }
+long Run::steps() const { return impl_->model().steps(); }
+bool Run::done() const { return impl_->lab ? impl_->lab->done() : impl_->zoneRun->done(); }
+bool Run::checkpoints() const { return impl_->out && impl_->out->checkpoints; }
+fs::path Run::folder() const { return impl_->out ? impl_->out->dir().finalPath() : fs::path(); }
+
+long Run::advance(long n) {
+  Impl& I = *impl_;
+  if (I.failed) throw InputError("this run went unstable; build a new one");
+  if (!I.summary.is_null()) throw InputError("this run is finished; build a new one");
+  if (n < 0) n = totalSteps();
+  const auto t0 = std::chrono::steady_clock::now();
+  long taken = 0;
+  try {
+    taken = I.lab ? I.lab->advance(n) : I.zoneRun->advance(n);
+  } catch (const InputError&) {
+    throw;
+  } catch (const FileError&) {
+    throw;
+  } catch (const Interrupted&) {
+    if (checkpoints()) {  // the loop saved the state before it stopped
+      I.closeOutputs();
+      I.out->dir().keepForRestart();
+    }
+    throw;
+  } catch (const std::runtime_error& e) {
+    // Keep what was good (the series so far), and say why it stopped.
+    I.failed = true;
+    I.closeOutputs();
+    nlohmann::json j = I.head();
+    j["status"] = "unstable";
+    j["error"] = e.what();
+    I.writeSummary(j, nullptr);
+    throw UnstableRun(e.what(), folder());
+  }
+  I.loopSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return taken;
+}
+
+nlohmann::json Run::finish() {
+  Impl& I = *impl_;
+  if (I.failed) throw InputError("this run went unstable; its summary says so");
+  if (!I.summary.is_null()) return I.summary;
+  nlohmann::json j = I.head();
+  j["status"] = "ok";
+  std::vector<std::string> lines;
+  if (I.lab) {
+    const LabTestResult r = I.lab->result();
+    I.closeOutputs();
+    const bool uniaxial = labTestSpec(I.s).kind == LabTestSpec::Kind::Uniaxial;
+    j["result"] = toJson(r);
+    if (I.controls.fracture) {
+      j["result"].update(toJson(r.fragments));
+      if (I.out) I.out->writeFragmentTables(r.fragments);
+    }
+    if (uniaxial && r.moduliAt != LabTestResult::ModuliAt::Nowhere)
+      j["result"]["shear_modulus_from_e_nu"] = r.youngModulus / (2 * (1 + r.poissonRatio));
+    j["timing"]["run_seconds"] = I.loopSeconds;
+    j["timing"]["link_updates_per_second"] =
+        I.loopSeconds > 0 ? double(r.links) * double(r.steps) / I.loopSeconds : 0.0;
+    const std::string took = fmt::format("{} steps of {:.3g} s, {:.1f} s", r.steps, r.timeStep, I.loopSeconds);
+    if (I.controls.fracture) {
+      lines.push_back(fmt::format("peak stress {:.4g} Pa at a strain of {:.3g}; {} broken links, {} fragment(s) ({})",
+                                  r.peakStress, r.strainAtPeak, r.brokenLinks, r.fragments.seed.n_fragments(), took));
+      if (r.moduliAt == LabTestResult::ModuliAt::ElasticWindow)
+        lines.push_back(fmt::format("E = {:.4g} Pa, nu = {:.4f} up to {:.0f} % of the peak (a strain of {:.3g})",
+                                    r.youngModulus, r.poissonRatio, 100 * kElasticWindowShare, r.windowStrain));
+    } else if (uniaxial)
+      lines.push_back(fmt::format("E = {:.4g} Pa, nu = {:.4f}, kinetic/elastic = {:.2e} ({})", r.youngModulus,
+                                  r.poissonRatio, r.kineticToElastic, took));
+    else
+      lines.push_back(fmt::format("G = {:.4g} Pa, kinetic/elastic = {:.2e} ({})", r.shearModulus,
+                                  r.kineticToElastic, took));
+    if (I.out) lines.push_back("results in " + folder().string() + "/");
+  } else {
+    const ZoneRunResult r = I.zoneRun->finish();
+    Model& m = I.zone->model;
+    if (I.out && I.bond) I.out->profile(m, *I.bond);  // the final state
+    I.closeOutputs();
+    j["result"] = toJson(r);
+    if (I.controls.fracture) {
+      j["result"].update(toJson(r.fragments));
+      if (I.out) I.out->writeFragmentTables(r.fragments);
+    }
+    if (I.bond) j["result"]["bars"] = I.bond->summary(m);
+    std::vector<std::string> brokenBars;
+    if (const FeModel* fe = m.fem()) j["result"]["fe_parts"] = fePartsJson(*fe, brokenBars);
+    for (std::size_t k = 0; k < I.probeDes.size(); ++k)
+      j["result"]["probes"].push_back({{"name", I.s.output.probes[k].name}, {"particles", I.probeDes[k].size()}});
+    std::string timing;
+    j["timing"] = stepTiming(m, I.loopSeconds, r.links, timing);
+    lines.push_back(timing);
+    if (!brokenBars.empty())
+      lines.push_back(fmt::format("bars broken (axis past the material's failure_strain, or face past its "
+                                  "bend_failure_strain): {}", fmt::join(brokenBars, ", ")));
+    const std::string why = r.settledAt >= 0 ? fmt::format(" (settled at {:g} s: loading.settle)", r.settledAt)
+                            : r.stoppedAfterPeak
+                                ? " (" + I.s.loading.stopForce + " fell below loading.stop_after_peak of its peak)"
+                                : "";
+    lines.push_back(fmt::format("{} steps{}", r.steps, why) +
+                    (I.out ? "; results in " + folder().string() + "/" : ""));
+  }
+  const char* plot = I.lab ? "plot_run.py" : "plot_zones.py";
+  if (I.out) {
+    j["files"] = I.out->files();
+    if (I.s.output.plots) j["files"].push_back(I.lab ? "curves.png" : "reactions.png");
+  }
+  I.writeSummary(j, I.s.output.plots ? plot : nullptr);
+  for (const auto& line : lines) I.say(line);
+  I.summary = j;
+  return j;
+}
+
+void Run::saveCheckpoint(const fs::path& file) {
+  Impl& I = *impl_;
+  if (I.lab) throw InputError(I.s.path + ": checkpoints are for zone runs; a lab test is short and has none");
+  Model& m = I.model();
+  const CheckpointInfo head{DEMIX_VERSION, I.out ? I.out->dir().runId() : "library", I.scenarioText,
+                            joined(I.o.overrides), m.steps(), m.time()};
+  writeCheckpoint(file, head, [&](StateArchive& ar) {
+    RunCounters copy = I.zoneRun->counters();
+    I.archive(ar, m, copy, false);
+  });
+}
+
+void Run::loadCheckpoint(const fs::path& file) {
+  Impl& I = *impl_;
+  if (I.lab) throw InputError(I.s.path + ": checkpoints are for zone runs; a lab test is short and has none");
+  I.checkSameScenario(readCheckpointInfo(file), file.string());
+  readCheckpoint(file, [&](StateArchive& ar) { I.archive(ar, I.model(), I.zoneRun->counters(), false); });
+}
+
+fs::path Run::checkpointFile() const {
+  return impl_->out ? impl_->out->dir().file("checkpoint.h5") : fs::path();
+}
+
+std::string Run::restartCommand() const {
+  const Impl& I = *impl_;
+  // The same overrides and checkpoints; -o is left out: the restart writes where the run would have.
+  std::string o;
+  for (const auto& x : I.o.overrides) o += " --set '" + x + "'";
+  if (!I.o.checkpointEvery.empty()) o += " --checkpoint-every " + I.o.checkpointEvery;
+  return "demix run " + I.s.path + " --restart " + checkpointFile().string() + o;
+}
+
+}  // namespace demix
