@@ -18,6 +18,7 @@
 #include "demix/fem/fe_model.hpp"
 #include "demix/io/checkpoint.hpp"
 #include "demix/io/scenario.hpp"
+#include "demix/run/calibration_run.hpp"
 #include "demix/run/run.hpp"
 #include "demix/solver/scenario_setup.hpp"
 
@@ -307,6 +308,26 @@ PYBIND11_MODULE(demix, mod) {
       }, py::arg("scenario"), py::arg("max_memory_gib") = 8.0,
       "Run the scenario's lab test (compression, tension, shear) to its end and return its figures, as "
       "summary.json's \"result\"; build_model steps one and shows its arrays");
+
+  mod.def("calibrate", [](const PyScenario& s, const std::string& output, double maxMemoryGiB, bool verbose) {
+        CalibrationOptions o;
+        o.output = output;
+        o.maxMemoryGiB = maxMemoryGiB;
+        if (verbose) o.note = [](const std::string& line) {
+          py::gil_scoped_acquire gil;
+          py::print("demix:", line);
+        };
+        nlohmann::json summary;
+        {
+          py::gil_scoped_release nogil;
+          summary = runCalibration(s.scenario, o);
+        }
+        return pythonOf(summary);
+      }, py::arg("scenario"), py::arg("output"), py::arg("max_memory_gib") = 8.0, py::arg("verbose") = false,
+      "demix calibrate: the stage the scenario asks for (alpha, beta, gamma, then xi and C0 when asked; xi on a "
+      "notched sample, T in the Brazilian test, lambda_a on a pull-out), with calibration.toml written in "
+      "`output`; returns its summary as a dict. Raises demix.InputError, writing nothing, when a target is not "
+      "reached.");
 
   mod.def("calibrate_elastic", [](const PyScenario& ps, double maxMemoryGiB) {
         const Scenario& s = ps.scenario;

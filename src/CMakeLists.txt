@@ -41,6 +41,7 @@ add_library(demix
   demix/model/forces/gravity.cpp
   demix/model/forces/platens.cpp
   demix/model/forces/table.cpp
+  demix/run/calibration_run.cpp
   demix/run/plot_script.cpp
   demix/run/run.cpp
   demix/run/run_outputs.cpp

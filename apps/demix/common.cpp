@@ -19,7 +19,12 @@ namespace fs = std::filesystem;
 
 namespace demix::cli {
 
-void printNote(const std::string& line) { fmt::print(stderr, "demix: {}\n", line); }
+void printNote(const std::string& text) {
+  std::size_t begin = 0;
+  for (std::size_t end; (end = text.find('\n', begin)) != std::string::npos; begin = end + 1)
+    fmt::print(stderr, "demix: {}\n", text.substr(begin, end - begin));
+  fmt::print(stderr, "demix: {}\n", text.substr(begin));
+}
 
 Assembly obtainAssembly(const Scenario& s, const CommonArgs& args, TetMesh& mesh, nlohmann::json& info) {
   return demix::obtainAssembly(s, args.maxMemoryGiB, mesh, info, printNote);

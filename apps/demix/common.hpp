@@ -23,7 +23,7 @@ std::string outputDirectory(const Scenario& s, const CommonArgs& args);
 /// The scenario's assembly (solver/scenario_setup.hpp), its lines printed,
 /// under --max-memory.
 Assembly obtainAssembly(const Scenario& s, const CommonArgs& args, TetMesh& mesh, nlohmann::json& info);
-/// "demix: LINE" on stderr.
+/// "demix: LINE" on stderr, for each line of the text.
 void printNote(const std::string& line);
 
 }  // namespace demix::cli

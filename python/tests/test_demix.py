@@ -214,12 +214,12 @@ def test_a_model_with_an_output_folder_writes_what_demix_run_writes(tmp_path):
 
 
 def test_lab_test_and_elastic_calibration(tmp_path):
-    lab = tmp_path / "lab.toml"
-    lab.write_text(LAB)
-    s = demix.load_scenario(str(lab))
+    _, _, s = packed(tmp_path, "lab", LAB)  # one assembly for both calibrations
     r = demix.run_lab_test(s)
     assert 10e9 < r["young_modulus"] < 60e9 and 0 < r["poisson_ratio"] < 0.5
     c = demix.calibrate_elastic(s)
     assert c["converged"]
+    whole = demix.calibrate(s, str(tmp_path / "cal"))  # demix calibrate: the same stage, and its files
+    assert whole["alpha"] == c["alpha"] and (tmp_path / "cal" / "calibration.toml").is_file()
     assert c["young_modulus"] == pytest.approx(30e9, rel=0.05)
     assert c["poisson_ratio"] == pytest.approx(0.2, rel=0.05)
