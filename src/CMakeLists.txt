@@ -13,6 +13,7 @@ add_library(demix
   demix/core/interrupt.cpp
   demix/dem/cohesive_links.cpp
   demix/dem/contacts.cpp
+  demix/dem/laws/brittle_link.cpp
   demix/dem/laws/concrete_link.cpp
   demix/dem/laws/elastic_link.cpp
   demix/dem/link_laws.cpp

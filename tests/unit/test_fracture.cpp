@@ -1,4 +1,4 @@
-// The concrete link law, branch by branch, and the fragment detector.
+// The concrete link law, branch by branch, the brittle link law, and the fragment detector.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -14,6 +14,7 @@
 
 #include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
+#include "demix/dem/laws/brittle_link.hpp"
 #include "demix/dem/laws/concrete_link.hpp"
 #include "demix/dem/link_laws.hpp"
 #include "demix/dem/time_step.hpp"
@@ -30,14 +31,14 @@ constexpr double kn = 1e8, ft = 100, xi = 5, peak = 1e-6, dmax = 6e-6;
 // Two linked spheres of 1 mm, 2 mm apart along x, concrete law on; I held
 // by a zone, J moved at `speed` along `along` (x: pulled apart; y: sheared).
 Model pulledPair(double speed, const StrainRateLaw& rate, double dt, const Vec3& along = Vec3::UnitX(),
-                     bool spinsLocked = false) {
+                     bool spinsLocked = false, LinkLaw law = LinkLaw::Concrete) {
   Assembly a;
   a.add(Vec3(0, 0, 0), 1e-3, 1);
   a.add(Vec3(2e-3, 0, 0), 1e-3, 1);
   Particles p = Particles::fromAssembly(a, 2400);
   if (spinsLocked) p.inertia.assign(2, 1e30);
   CohesiveLinks l = createLinks(p, 1.01, {30e9, 0.2, 4.0, 1.0, 1.0});
-  enableFracture(l, p, {3e6, 6e6, 0.26, 5}, rate);
+  enableFracture(l, p, {3e6, 6e6, 0.26, 5}, rate, 0, {}, 0, law);
   ZoneSpec hold, pull;
   hold.name = "I";
   hold.face = "xmin";
@@ -301,6 +302,89 @@ void expectSameBitsAsLinkByLink(const StrainRateLaw& rate, const RollingParams& 
   EXPECT_GT(f.n_broken(kBrokenInShear), 0u);
   EXPECT_GT(std::count(f.bearing.begin(), f.bearing.end(), 1), 0);
   EXPECT_TRUE(scalarBlocks);
+}
+
+// K_N = 1e8 N/m, K_S = 5e7 N/m, D_init = 2 mm; S_int T = 100 N, S_int C0 = 120 N.
+TEST(BrittleLink, ElasticUntilItsTensileStrengthThenBrokenWithNoForce) {
+  LinkState s{1e8, 5e7, 2e-3, Vec3::Zero()};
+  const Vec3 o = Vec3::Zero(), x0(0, 0, 0);
+  BrittleStep st = updateBrittleLink(s, 0.5, 100, 120, x0, Vec3(2e-3 + 0.9e-6, 0, 0), o, o, o, o, 1e-6);
+  EXPECT_EQ(st.broke, 0);
+  EXPECT_NEAR(st.forces.normalForce, 90.0, 1e-9);  // K_N 0.9 um
+  st = updateBrittleLink(s, 0.5, 100, 120, x0, Vec3(2e-3 + 1.5e-6, 0, 0), o, o, o, o, 1e-6);
+  EXPECT_EQ(st.broke, kBrokenInTension);
+  EXPECT_EQ(st.forces.normalForce, 0.0);
+  EXPECT_EQ(st.forces.forceOnI, Vec3::Zero());
+  EXPECT_NEAR(st.released, 0.5 * 150 * 150 / 1e8, 1e-15);  // what the spring held at 150 N: 1.125e-4 J
+}
+
+TEST(BrittleLink, ElasticUntilItsShearStrengthThenBroken) {
+  // J slides along y at 1 m/s: K_S v dt = 50 N of shear force a step of 1 us.
+  LinkState s{1e8, 5e7, 2e-3, Vec3::Zero()};
+  const Vec3 o = Vec3::Zero(), xj(2e-3, 0, 0), vj(0, 1, 0);
+  for (int step = 1; step <= 2; ++step) {
+    const BrittleStep st = updateBrittleLink(s, 0.5, 100, 120, o, xj, o, vj, o, o, 1e-6);
+    EXPECT_EQ(st.broke, 0);
+    EXPECT_NEAR(st.forces.forceOnI.y(), 50.0 * step, 1e-9);
+  }
+  const BrittleStep st = updateBrittleLink(s, 0.5, 100, 120, o, xj, o, vj, o, o, 1e-6);  // 150 N >= 120 N
+  EXPECT_EQ(st.broke, kBrokenInShear);
+  EXPECT_EQ(st.forces.forceOnI, Vec3::Zero());
+  EXPECT_EQ(s.shearForce, Vec3::Zero());
+  EXPECT_NEAR(st.released, 0.5 * 150 * 150 / 5e7, 1e-15);
+}
+
+TEST(BrittleLink, TwoSpheresPulledApartBreakAtTheirStrengthAndTheBalanceCloses) {
+  Model s = pulledPair(1e-3, {}, 3e-7, Vec3::UnitX(), false, LinkLaw::Brittle);
+  ASSERT_TRUE(s.links().canBreak());
+  const double ft = s.links().fracture.tensileForce[0], kn = s.links().state[0].kn;
+  double peak = 0;
+  long brokeAt = -1;
+  for (long k = 0; k < 40000 && brokeAt < 0; ++k) {
+    s.step();
+    peak = std::max(peak, s.links().forces[0].normalForce);
+    if (s.links().fracture.broken[0]) brokeAt = k;
+  }
+  ASSERT_GT(brokeAt, 0);
+  EXPECT_EQ(s.links().fracture.broken[0], kBrokenInTension);
+  EXPECT_LT(peak, ft);  // elastic below it, with no softening branch
+  EXPECT_GT(peak, 0.99 * ft);
+  s.run(10);
+  EXPECT_EQ(s.links().forces[0].normalForce, 0.0);
+  // It dissipated what it held: (S_int T)^2 / (2 K_N), or up to a step's
+  // stretch more (1 mm/s x 0.3 us); and the work of the zones is all accounted for.
+  const Energies e = s.energies();
+  const double over = ft / kn + 1e-3 * 3e-7;
+  EXPECT_GE(e.fracture, ft * ft / (2 * kn));
+  EXPECT_LE(e.fracture, 0.5 * kn * over * over);
+  EXPECT_NEAR(e.work - e.kinetic - e.elastic - e.fracture, 0.0, 0.01 * e.work);
+}
+
+TEST(BrittleLink, TheLawIsChosenByNameAndSaysWhatItCanDo) {
+  const LinkLawKernel* brittle = linkLawNamed("brittle");
+  ASSERT_NE(brittle, nullptr);
+  EXPECT_TRUE(brittle->breaks);
+  EXPECT_FALSE(brittle->softens);
+  EXPECT_FALSE(brittle->rateDependent);
+  EXPECT_EQ(linkLawNamed("glass"), nullptr);
+  EXPECT_FALSE(linkLawNamed("elastic")->breaks);
+  // What it cannot do is refused, naming the key.
+  Assembly a;
+  a.add(Vec3(0, 0, 0), 1e-3, 1);
+  a.add(Vec3(2e-3, 0, 0), 1e-3, 1);
+  Particles p = Particles::fromAssembly(a, 2400);
+  CohesiveLinks l = createLinks(p, 1.01, {30e9, 0.2, 4.0, 1.0, 1.0});
+  StrainRateLaw rate;
+  rate.enabled = true;
+  rate.threshold = 1;
+  rate.breakRate = 10;
+  rate.filter = 0.01;
+  try {
+    enableFracture(l, p, {3e6, 6e6, 0, 0}, rate, 0, {}, 0, LinkLaw::Brittle);
+    FAIL() << "a strain-rate law on the brittle law";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("material.strain_rate_"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ConcreteLink, TheVectorisedLawGivesTheLinkByLinkBits) {

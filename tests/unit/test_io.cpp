@@ -194,6 +194,20 @@ TEST(Scenario, MistakesNameFileLineAndKey) {
       {"[material]\ntensile_strength = 3e6\ncohesion = 6e6\nfriction_angle = 15\ncontact_friction_angle = 15\n"
        "softening = 5\nrolling_stiffness = 0\nrolling_friction = 0.3\n",
        ":7: key 'material.rolling_stiffness': expected a value in (0, inf]"},
+      {"[material]\nlaw = \"glass\"\n", ":2: key 'material.law': expected one of \"elastic\", \"concrete\", \"brittle\""},
+      {"[material]\nlaw = \"brittle\"\ntensile_strength = 3e6\ncohesion = 6e6\ncontact_friction_angle = 15\n"
+       "softening = 5\n",
+       ":6: key 'material.softening': the brittle law has no softening"},
+      {"[material]\nlaw = \"brittle\"\ntensile_strength = 3e6\n",
+       "key 'material.cohesion': the brittle law needs tensile_strength, cohesion (its shear strength)"},
+      {"[material]\nlaw = \"brittle\"\n", ":2: key 'material.law': the brittle law needs tensile_strength"},
+      {"[material]\nlaw = \"concrete\"\n", ":2: key 'material.law': the concrete law needs tensile_strength"},
+      {"[material]\nlaw = \"elastic\"\ntensile_strength = 3e6\ncohesion = 6e6\nfriction_angle = 15\n"
+       "contact_friction_angle = 15\nsoftening = 5\n",
+       ":2: key 'material.law': elastic links never break"},
+      {"[material]\nlaw = \"brittle\"\ntensile_strength = 3e6\ncohesion = 6e6\ncontact_friction_angle = 15\n"
+       "[calibration]\nfracture_energy = 100\n",
+       ":7: key 'calibration.fracture_energy': identifying T, C0 or xi needs the concrete law"},
       {"[material]\ncontact_restitution = 0.5\n",
        ":2: key 'material.contact_restitution': the contact damping acts between DEs that touch without a link"},
       {"[material]\ntensile_strength = 3e6\ncohesion = 6e6\nfriction_angle = 15\ncontact_friction_angle = 15\n"

@@ -1,5 +1,11 @@
 #include "demix/dem/cohesive_links.hpp"
 
+#include <stdexcept>
+#include <string>
+
+#include "demix/core/error.hpp"
+#include "demix/dem/link_laws.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -49,11 +55,18 @@ std::size_t LinkFracture::n_broken(LinkBreak how) const {
 }
 
 void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& c, const StrainRateLaw& rate,
-                    double contactFriction, const RollingParams& rolling, double contactDampingRatio) {
-  validate(c);
+                    double contactFriction, const RollingParams& rolling, double contactDampingRatio, LinkLaw law) {
+  const LinkLawKernel& kernel = linkLaw(law);
+  if (kernel.softens) validate(c);  // else xi is not the law's: only the strengths
+  else validate(ConcreteParams{c.tensileStrength, c.cohesion, 0.0, 1.0});
   validate(rate);
   validate(rolling);
-  l.law = LinkLaw::Concrete;
+  if (!kernel.breaks) throw std::logic_error("enableFracture with a law that does not break links");
+  if (rate.enabled && !kernel.rateDependent)
+    throw InputError(std::string("material.strain_rate_*: the ") + kernel.name + " law does not depend on the strain rate");
+  if (rolling.enabled() && law == LinkLaw::Brittle)
+    throw InputError("material.rolling_*: the brittle law's broken pairs are plain contacts, without rolling resistance");
+  l.law = law;
   LinkFracture& f = l.fracture;
   f.tanFriction = std::tan(c.frictionAngle);
   f.tanContactFriction = std::tan(contactFriction);

@@ -22,9 +22,10 @@ enum LinkBreak : std::uint8_t { kIntact = 0, kBrokenInTension = 1, kBrokenInShea
 enum class LinkLaw : std::uint8_t {
   Elastic,   ///< Eq. (1): elastic for ever
   Concrete,  ///< Eqs. (2)-(5): brittle in tension with softening, Mohr-Coulomb in shear
+  Brittle,   ///< Eq. (1) until S_int T in tension or S_int C0 in shear, then broken (laws/brittle_link.hpp)
 };
 
-/// Strength and history of the links under the concrete law.
+/// Strength and history of the links under a law that breaks them.
 struct LinkFracture {
   double tanFriction = 0;            ///< tan(Phi_i) [-]
   double tanContactFriction = 0;     ///< tan(Phi_c): a broken link that bears slides at this [-]
@@ -66,9 +67,10 @@ struct CohesiveLinks {
   /// particle is I, 1 if J), in increasing link order.
   std::vector<int> adjacencyStart, adjacency;
   LinkLaw law = LinkLaw::Elastic;
-  LinkFracture fracture;                 ///< filled under the concrete law
+  LinkFracture fracture;                 ///< filled under a law that breaks links
 
-  bool canBreak() const { return law == LinkLaw::Concrete; }
+  /// Its law breaks links (link_laws.cpp): LinkFracture is filled.
+  bool canBreak() const;
   std::size_t size() const { return ends.size(); }
   /// Links per particle on average.
   double perParticle(std::size_t nParticles) const { return nParticles ? 2.0 * size() / nParticles : 0.0; }
@@ -77,12 +79,13 @@ struct CohesiveLinks {
 /// Link every pair with centre distance < range x (R_I + R_J), stiffness from Eq. (1).
 CohesiveLinks createLinks(const Particles& p, double range, const MicroMacroParams& params);
 
-/// Switch the links to the concrete law (Eqs. (2)-(5)) with these strengths;
+/// Switch the links to a law that breaks them (`law`: the concrete law,
+/// Eqs. (2)-(5), or the brittle one) with these strengths;
 /// a broken link that bears slides at tan(contactFriction) (Phi_c, rad)
 /// and resists rolling as `rolling` says (dem/laws/rolling.hpp), with a
 /// normal dashpot of damping ratio `contactDampingRatio` (0: none).
 void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& strength,
                     const StrainRateLaw& rate = {}, double contactFriction = 0, const RollingParams& rolling = {},
-                    double contactDampingRatio = 0);
+                    double contactDampingRatio = 0, LinkLaw law = LinkLaw::Concrete);
 
 }  // namespace demix

@@ -6,8 +6,10 @@ namespace demix {
 
 namespace {
 constexpr LinkLawKernel kLinkLaws[] = {
-    {LinkLaw::Elastic, "elastic", updateElasticLinks},
-    {LinkLaw::Concrete, "concrete", updateConcreteLinks},
+    //                          breaks softens rate-dependent
+    {LinkLaw::Elastic, "elastic", false, false, false, updateElasticLinks},
+    {LinkLaw::Concrete, "concrete", true, true, true, updateConcreteLinks},
+    {LinkLaw::Brittle, "brittle", true, false, false, updateBrittleLinks},
 };
 }  // namespace
 
@@ -18,5 +20,13 @@ const LinkLawKernel& linkLaw(LinkLaw law) {
     if (k.law == law) return k;
   throw std::logic_error("link law without a kernel");
 }
+
+const LinkLawKernel* linkLawNamed(std::string_view name) {
+  for (const auto& k : kLinkLaws)
+    if (name == k.name) return &k;
+  return nullptr;
+}
+
+bool CohesiveLinks::canBreak() const { return linkLaw(law).breaks; }
 
 }  // namespace demix

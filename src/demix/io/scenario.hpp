@@ -32,7 +32,11 @@ struct MaterialSection {
   std::optional<double> poissonRatio;  ///< [-]
   std::optional<double> alpha, beta, gamma;  ///< packing parameters of Eq. (1) [-]
   std::string calibration;             ///< file with alpha, beta, gamma (from `demix calibrate`)
-  // Fracture (seed Eqs. (2)-(5)): all five or none.
+  /// The link law, by its name in dem/link_laws.cpp: "elastic", "concrete"
+  /// (seed Eqs. (2)-(5)) or "brittle"; not given: concrete with its keys.
+  std::string law;
+  // Fracture (seed Eqs. (2)-(5)): all five or none; the brittle law takes
+  // tensile_strength, cohesion and contact_friction_angle.
   std::optional<double> tensileStrength;       ///< T [Pa]
   std::optional<double> cohesion;              ///< C0 [Pa]
   std::optional<double> frictionAngle;         ///< Phi_i [rad] (given in degrees)

@@ -2,7 +2,7 @@
 // The whole state of a simulation and its explicit central-difference step.
 // A step reads as its phases: every force contributor computes its forces
 // (forces/table.cpp: cohesive links, contacts, platens, FE internal forces,
-// DE-FE contact, gravity) -> the contributors' forces are summed on each DE
+// DE-FE contact, bar contact, bond links, gravity) -> their forces are summed on each DE
 // in table order -> zone velocities (force control) -> per particle,
 // integrate (imposed components follow their zone) -> FE nodes -> zone
 // reactions and work.

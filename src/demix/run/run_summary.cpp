@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "demix/dem/contacts.hpp"
+#include "demix/dem/link_laws.hpp"
 #include "demix/fem/fe_model.hpp"
 
 namespace demix {
@@ -13,7 +14,8 @@ namespace demix {
 nlohmann::json materialJson(const MicroMacroParams& m, const DemControls& c) {
   nlohmann::json j = {{"young_modulus", m.youngModulus}, {"poisson_ratio", m.poissonRatio}, {"alpha", m.alpha},
                       {"beta", m.beta},  {"gamma", m.gamma}, {"density", c.density},
-                      {"interaction_range", c.interactionRange}};
+                      {"interaction_range", c.interactionRange},
+                      {"law", linkLaw(c.fracture ? c.law : LinkLaw::Elastic).name}};
   if (const auto& f = c.fracture) {
     constexpr double deg = 180 / std::numbers::pi;
     j["tensile_strength"] = f->tensileStrength;

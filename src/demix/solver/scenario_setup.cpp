@@ -1,5 +1,7 @@
 #include "demix/solver/scenario_setup.hpp"
 
+#include "demix/dem/link_laws.hpp"
+
 #include <fmt/format.h>
 
 #include <chrono>
@@ -139,12 +141,13 @@ DemControls demControls(const Scenario& s) {
   const auto& m = s.material;
   if (m.tensileStrength) {
     c.fracture = ConcreteParams{*m.tensileStrength, *m.cohesion, *m.frictionAngle, *m.softening};
+    c.law = linkLawNamed(m.law)->law;
     c.contactFrictionAngle = *m.contactFrictionAngle;
     c.strainRate = m.strainRate;
     c.rolling = m.rolling;
     c.contactRestitution = m.contactRestitution;
     try {
-      validate(*c.fracture);
+      if (linkLaw(c.law).softens) validate(*c.fracture);  // the brittle law has no xi to check
     } catch (const InputError& e) {
       throw InputError(s.path + ": " + e.what());
     }

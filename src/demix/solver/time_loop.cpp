@@ -40,7 +40,8 @@ DemSetup prepareDem(const Assembly& sample, const MicroMacroParams& material, co
     if (!(c.contactRestitution >= minContactRestitution() && c.contactRestitution <= 1))
       throw InputError("material.contact_restitution must lie in [" + std::to_string(minContactRestitution()) + ", 1]");
     const double zeta = contactDampingRatio(c.contactRestitution);
-    enableFracture(l, p, *c.fracture, c.strainRate, c.contactFrictionAngle, c.rolling, zeta);
+    enableFracture(l, p, *c.fracture, c.strainRate, c.contactFrictionAngle, c.rolling, zeta,
+                   c.law);
     double rmin = 1e300;
     for (double r : p.radius) rmin = std::min(rmin, r);
     contacts = ContactParams{material, std::tan(c.contactFrictionAngle), 0.2 * rmin, c.rolling, zeta};

@@ -45,7 +45,8 @@ struct DemControls {
   double timeStepSafety = 0.5;     ///< [-]
   int samples = 200;               ///< time-series rows over the run
   int frames = 0;                  ///< ParaView frames over the run (0: none)
-  std::optional<ConcreteParams> fracture;  ///< concrete law; elastic links without it
+  std::optional<ConcreteParams> fracture;  ///< strengths of a law that breaks links; elastic links without it
+  LinkLaw law = LinkLaw::Concrete;         ///< with fracture: concrete or brittle
   double contactFrictionAngle = 0;         ///< Phi_c [rad], with fracture
   StrainRateLaw strainRate;                ///< with fracture; off by default
   RollingParams rolling;                   ///< of broken links and contacts; off by default

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "demix/dem/laws/contact_damping.hpp"
+#include "demix/dem/link_laws.hpp"
 
 namespace demix::scenario_input {
 
@@ -27,22 +28,51 @@ void readMaterial(const Input& in, Scenario& s) {
     m.calibration = in.pathKey("material.calibration");
   }
 
-  if (r.allOrNone({"material.tensile_strength", "material.cohesion", "material.friction_angle",
-                   "material.contact_friction_angle", "material.softening"},
-                  "fracture needs all of tensile_strength, cohesion, friction_angle, contact_friction_angle, softening")) {
+  // The link law: by name, else the concrete law when its keys are given.
+  if (r.has("material.law")) {
+    std::vector<std::string> names;
+    for (const LinkLawKernel& k : linkLaws()) names.push_back(k.name);
+    m.law = r.string("material.law", "", names);
+  }
+  const toml::node* lawNode = root.at_path("material.law").node();
+  if (m.law == "brittle") {
+    for (const char* key : {"material.softening", "material.friction_angle"})
+      if (r.has(key))
+        r.fail(root.at_path(key).node(), key, "the brittle law has no softening, and its shear strength is C0 "
+               "alone: leave it out, or choose material.law = \"concrete\"");
+    if (!r.allOrNone({"material.tensile_strength", "material.cohesion", "material.contact_friction_angle"},
+                     "the brittle law needs tensile_strength, cohesion (its shear strength) and "
+                     "contact_friction_angle (of the broken pairs)"))
+      r.fail(lawNode, "material.law", "the brittle law needs tensile_strength, cohesion and contact_friction_angle");
+    m.tensileStrength = r.number("material.tensile_strength", 0, 0, kInf);
+    m.cohesion = r.number("material.cohesion", 0, 0, kInf);
+    m.frictionAngle = 0.0;
+    m.softening = 0.0;
+    m.contactFrictionAngle = kDeg * r.number("material.contact_friction_angle", 0, 0, 90, false, true);
+  } else if (r.allOrNone({"material.tensile_strength", "material.cohesion", "material.friction_angle",
+                          "material.contact_friction_angle", "material.softening"},
+                         "fracture needs all of tensile_strength, cohesion, friction_angle, contact_friction_angle, "
+                         "softening")) {
+    if (m.law == "elastic")
+      r.fail(lawNode, "material.law", "elastic links never break: leave out tensile_strength, cohesion, "
+             "friction_angle, contact_friction_angle and softening, or choose \"concrete\" or \"brittle\"");
     m.tensileStrength = r.number("material.tensile_strength", 0, 0, kInf);
     m.cohesion = r.number("material.cohesion", 0, 0, kInf);
     m.frictionAngle = kDeg * r.number("material.friction_angle", 0, 0, 90, false, true);
     m.contactFrictionAngle = kDeg * r.number("material.contact_friction_angle", 0, 0, 90, false, true);
     m.softening = r.number("material.softening", 0, 0, kInf, true);
+  } else if (m.law == "concrete") {
+    r.fail(lawNode, "material.law", "the concrete law needs tensile_strength, cohesion, friction_angle, "
+           "contact_friction_angle and softening");
   }
+  if (m.law.empty()) m.law = m.tensileStrength ? "concrete" : "elastic";
   if (r.allOrNone({"material.strain_rate_threshold", "material.strain_rate_break", "material.strain_rate_slopes",
                    "material.strain_rate_filter"},
                   "the strain-rate law needs strain_rate_threshold, strain_rate_break, strain_rate_slopes, "
                   "strain_rate_filter")) {
-    if (!m.tensileStrength)
+    if (m.law != "concrete")
       r.fail(root.at_path("material.strain_rate_threshold").node(), "material.strain_rate_threshold",
-             "the strain-rate law scales T and C0: give the concrete law's keys too");
+             "the strain-rate law scales the concrete law's T and C0: give the concrete law's keys too");
     auto& law = m.strainRate;
     law.enabled = true;
     law.threshold = r.number("material.strain_rate_threshold", 1, 0, kInf, true);
@@ -80,7 +110,7 @@ void readMaterial(const Input& in, Scenario& s) {
   }
   if (r.allOrNone({"material.rolling_stiffness", "material.rolling_friction"},
                   "rolling resistance needs rolling_stiffness and rolling_friction")) {
-    if (!m.tensileStrength)
+    if (m.law != "concrete")
       r.fail(root.at_path("material.rolling_stiffness").node(), "material.rolling_stiffness",
              "rolling resistance acts between DEs that touch without a link: give the concrete law's keys too");
     m.rolling.stiffness = r.number("material.rolling_stiffness", 0, 0, kInf, true);
