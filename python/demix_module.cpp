@@ -18,6 +18,7 @@
 #include "demix/fem/fe_model.hpp"
 #include "demix/io/checkpoint.hpp"
 #include "demix/io/scenario.hpp"
+#include "demix/model/model.hpp"
 #include "demix/run/calibration_run.hpp"
 #include "demix/run/run.hpp"
 #include "demix/solver/scenario_setup.hpp"
@@ -123,6 +124,9 @@ py::dict energiesOf(const Model& m) {
   d["bond"] = e.bond;
   d["fe_kinetic"] = e.feKinetic;
   d["fe_strain"] = e.feStrain;
+  const auto table = forceContributors();  // what contributors that count their own dissipated (damping)
+  for (std::size_t k = 0; k < table.size(); ++k)
+    if (table[k].dissipated && table[k].present(m.stores())) d[table[k].name] = e.byContributor[k];
   return d;
 }
 
@@ -206,7 +210,7 @@ PYBIND11_MODULE(demix, mod) {
       .def("energies", [](PyModel& m) { return energiesOf(m.m()); },
            "the energy balance now [J]: kinetic, elastic, work (of the zones, platens, drives and gravity), "
            "and what was dissipated: fracture (the links' softening and rupture), friction (DE-DE), "
-           "fe_friction (DE-FE, FE-FE), fe_plastic (the bars), bond; fe_kinetic and fe_strain are the FE "
+           "fe_friction (DE-FE, FE-FE), fe_plastic (the bars), bond, and damping when [damping] is on; fe_kinetic and fe_strain are the FE "
            "model's shares of kinetic and elastic (docs/summary.md)")
       .def_property_readonly("particles", [](PyModel& m) { return m.m().particles().size(); }, "number of DEs")
       .def_property_readonly("positions", [](py::object self) {

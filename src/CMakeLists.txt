@@ -37,6 +37,7 @@ add_library(demix
   demix/model/forces/bar_contact.cpp
   demix/model/forces/bond.cpp
   demix/model/forces/contacts.cpp
+  demix/model/forces/damping.cpp
   demix/model/forces/fe_contact.cpp
   demix/model/forces/fe_internal.cpp
   demix/model/forces/gravity.cpp

@@ -24,6 +24,7 @@
 #include "demix/core/error.hpp"
 #include "demix/core/interrupt.hpp"
 #include "demix/core/progress.hpp"
+#include "demix/io/scenario.hpp"
 
 int main(int argc, char** argv) {
   using namespace demix;
@@ -62,6 +63,11 @@ int main(int argc, char** argv) {
   auto* calibrate = scenarioCommand("calibrate", "Identify alpha, beta, gamma for the scenario's E and nu, then what "
                                                  "[calibration] asks: T, xi, C0, or the bond's lambda_a");
 
+  std::string keysSection;
+  auto* keys = app.add_subcommand("keys", "List the scenario keys that the force contributors declare "
+                                          "([damping], ...), with units, defaults and ranges (Markdown)");
+  keys->add_option("section", keysSection, "Only this section's keys");
+
   std::string assembly, meshFile;
   double range = 1.2;
   auto* metrics = app.add_subcommand("metrics", "Packing metrics of a saved assembly (JSON on stdout)");
@@ -87,6 +93,10 @@ int main(int argc, char** argv) {
     if (*run) return cli::run(args);
     if (*calibrate) return cli::calibrate(args);
     if (*metrics) return cli::metrics(assembly, meshFile, range);
+    if (*keys) {
+      fmt::print("{}", declaredKeysTable(keysSection));
+      return 0;
+    }
   } catch (const Interrupted& e) {
     // Unwinding removed the staging folder; an earlier result is as it was.
     fmt::print(stderr, "\ndemix: {}; stopped, no results written\n", e.what());

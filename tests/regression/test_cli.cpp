@@ -534,3 +534,19 @@ TEST_F(Cli, NooruMohamedCracksStartAtBothNotches) {
     EXPECT_NEAR(path[0][1].get<double>(), 0.1, 0.015) << side;  // y of the first 10 mm column past the tip
   }
 }
+
+TEST_F(Cli, TheDeclaredKeysInTheDocsAreCurrent) {
+  // docs/scenario.md carries `demix keys` between its markers: regenerate
+  // it with build/demix keys when a contributor's declaration changes.
+  const CommandResult r = demix("keys");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(std::string(DEMIX_SOURCE_DIR) + "/docs/scenario.md");
+  std::stringstream doc;
+  doc << in.rdbuf();
+  const std::string text = doc.str(), begin = "<!-- demix keys: begin -->\n", end = "<!-- demix keys: end -->";
+  const auto a = text.find(begin), b = text.find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  EXPECT_EQ(text.substr(a + begin.size(), b - a - begin.size()), read("stdout.txt"));
+  EXPECT_NE(demix("keys loading").err.find("no contributor declares keys in [loading]"), std::string::npos);
+}

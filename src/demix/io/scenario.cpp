@@ -1,5 +1,7 @@
 #include "demix/io/scenario.hpp"
 
+#include "demix/model/force_contributor.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -105,6 +107,8 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   s.title = r.string("title", "");
   for (const char* sec : {"geometry", "packing", "material", "dem", "loading", "fem", "calibration", "output"})
     r.markSection(sec);
+  for (const ContributorKey* k : contributorKeys())  // their sections too: [damping]
+    r.markSection(std::string(k->path).substr(0, std::string(k->path).find('.')));
   readGeometry(in, s);
   readPacking(in, s);
   readMaterial(in, s);  // now: mistakes surface before any long work
@@ -113,9 +117,25 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   readFem(in, s);
   readCalibrationSection(in, s);
   readOutput(in, s);
+  for (const ContributorKey* k : contributorKeys())
+    s.contributorKeys[k->path] = r.number(k->path, k->byDefault, k->lo, k->hi, false, k->hiOpen);
 
   r.rejectUnknown();
   return s;
+}
+
+std::string declaredKeysTable(const std::string& section) {
+  std::string out = "| key | unit | default | range | what |\n|---|---|---|---|---|\n";
+  bool any = false;
+  for (const ContributorKey* k : contributorKeys()) {
+    const std::string path = k->path;
+    if (!section.empty() && path.substr(0, path.find('.')) != section) continue;
+    any = true;
+    out += fmt::format("| `{}` | {} | {:g} | [{:g}, {:g}{} | {} |\n", path, k->unit, k->byDefault, k->lo, k->hi,
+                       k->hiOpen ? ")" : "]", k->doc);
+  }
+  if (!any) throw InputError("demix keys " + section + ": no contributor declares keys in [" + section + "]");
+  return out;
 }
 
 const char* loadingTestName(LoadingTest t) {

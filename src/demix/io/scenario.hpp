@@ -15,6 +15,7 @@
 #include "demix/loading/zones.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
 #include "demix/packing/sphere_padder.hpp"
+#include "demix/model/contributor_key.hpp"
 
 namespace demix {
 
@@ -56,6 +57,11 @@ struct DemSection {
 /// own zones, platens and FE drives.
 enum class LoadingTest { None, Compression, Tension, Shear, Zones };
 /// Its name in scenario files and summary.json ("" for None).
+/// The keys the force contributors declare (model/force_contributor.hpp), as
+/// the Markdown table `demix keys` prints and docs/scenario.md carries;
+/// `section` ("damping") keeps only its own, "" all.
+std::string declaredKeysTable(const std::string& section = "");
+
 const char* loadingTestName(LoadingTest t);
 
 struct LoadingSection {
@@ -132,6 +138,9 @@ struct Scenario {
   FemSection fem;                 ///< [fem]: steel and other FE parts, for test = "zones"
   CalibrationSection calibration;
   OutputSection output;
+  /// The keys the force contributors declare (damping.*), each with its
+  /// value: the scenario's, else its default.
+  ContributorKeys contributorKeys;
   std::vector<std::string> warnings;  ///< what is valid but likely not meant (a platen moving away, ...)
 };
 

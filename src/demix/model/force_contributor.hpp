@@ -8,11 +8,16 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "demix/core/state_archive.hpp"
+#include "demix/model/contributor_key.hpp"
 #include "demix/model/stores.hpp"
 
 namespace demix {
+
+/// The table's length is bounded so that Energies holds a fixed array.
+constexpr std::size_t kMaxContributors = 16;
 
 struct CriticalStep {
   double step = std::numeric_limits<double>::infinity();  ///< [s]; infinite: sets no bound
@@ -34,9 +39,21 @@ struct ForceContributor {
   CriticalStep (*criticalStep)(const Stores&);
   /// Its history, for checkpoints (null: it keeps none).
   void (*archive)(Stores&, StateArchive&);
+  // A contributor that the scenario switches on by keys of its own declares
+  // them, sets itself up from them, and says what it dissipates: the Model,
+  // the energy balance, series.csv, summary.json and Python then carry it
+  // without knowing it.
+  std::span<const ContributorKey> keys = {};
+  /// Set up in the built model from its keys' values (null: nothing to set).
+  void (*attach)(Stores&, const ContributorKeys&) = nullptr;
+  /// Energy it has dissipated since t = 0 [J] (null: none); "<name>_energy"
+  /// in series.csv and summary.json, `name` in Python's energies().
+  double (*dissipated)(const Stores&) = nullptr;
 };
 
 /// The contributors of a step, in the order they act.
 std::span<const ForceContributor> forceContributors();
+/// Every key the contributors declare, in table order.
+std::vector<const ContributorKey*> contributorKeys();
 
 }  // namespace demix

@@ -267,8 +267,13 @@ Energies Model::energies() const {
       if (!zone.imposed[a] && !zone.driven[a]) free += p.velocity[i][a] * p.velocity[i][a];
     return 0.5 * p.mass[i] * free + spin;
   });
-  for (const ForceContributor& c : forceContributors())
-    if (c.energy && c.present(s_)) e.elastic += c.energy(s_);
+  const auto contributors = forceContributors();
+  for (std::size_t k = 0; k < contributors.size(); ++k) {
+    const ForceContributor& c = contributors[k];
+    if (!c.present(s_)) continue;
+    if (c.energy) e.elastic += c.energy(s_);
+    if (c.dissipated) e.byContributor[k] = c.dissipated(s_);
+  }
   e.work = s_.work;
   if (s_.links.canBreak()) {
     const LinkFracture& f = s_.links.fracture;
@@ -295,6 +300,11 @@ Energies Model::energies() const {
     e.work += f.work;
   }
   return e;
+}
+
+void Model::configure(const ContributorKeys& keys) {
+  for (const ForceContributor& c : forceContributors())
+    if (c.attach) c.attach(s_, keys);
 }
 
 void Model::archive(StateArchive& a) {

@@ -9,6 +9,7 @@
 // Loops over links and particles run in parallel with OpenMP; each writes
 // only its own entries and sums in a fixed order, so results are the same
 // bit for bit on any number of threads. A step allocates nothing.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct Energies {
   double bond = 0;        ///< dissipated by the steel-concrete bond links [J]
   double fePlastic = 0;   ///< dissipated by the bars' plasticity [J]
   double feKinetic = 0, feStrain = 0;  ///< parts of the above from the FE model [J]
+  /// What each contributor that declares `dissipated` has dissipated, by its
+  /// index in forceContributors() (0 where absent) [J].
+  std::array<double, kMaxContributors> byContributor{};
 };
 
 /// What sets the step, decided once every store is in the model.
@@ -76,6 +80,9 @@ class Model {
     for (long k = 0; k < steps; ++k) step();
   }
   Energies energies() const;
+  /// Set up the contributors that the scenario switches on by their own keys
+  /// (ForceContributor::keys, attach); before decideTimeStep.
+  void configure(const ContributorKeys& keys);
 
   /// Wall time of the step's parts, from profileSteps(true) on: each force
   /// contributor present (by name), the sum on the DEs ("gather"), the DEs'

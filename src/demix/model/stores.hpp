@@ -2,7 +2,9 @@
 // Everything a step reads and writes, in one place: the stores of a Model.
 // Force contributors (forces/) and checkpoints see these; users of a Model
 // go through its accessors.
+#include <map>
 #include <memory>
+#include <string>
 #include <optional>
 #include <vector>
 
@@ -42,11 +44,29 @@ struct Stores {
   double work = 0;                      ///< of zones and platens since t = 0 [J]
   std::vector<int> zoneOf;              ///< per particle: zone index or -1
   std::vector<double> zoneRate;         ///< d profile / dt over the current step, per zone
+  /// The state of the contributors that keep their own (forces/damping.cpp),
+  /// by contributor name: set by their attach(), found by ownState().
+  std::map<std::string, std::shared_ptr<void>> own;
 
   Stores();
   ~Stores();
   Stores(Stores&&) noexcept;
   Stores& operator=(Stores&&) noexcept;
 };
+
+/// A contributor's own state, or null before its attach() made it. Shallow
+/// const: a gather may write its own DEs' entries through it.
+template <class T>
+T* ownState(const Stores& s, const std::string& name) {
+  const auto it = s.own.find(name);
+  return it == s.own.end() ? nullptr : static_cast<T*>(it->second.get());
+}
+template <class T>
+T& makeOwnState(Stores& s, const std::string& name) {
+  auto state = std::make_shared<T>();
+  T& t = *state;
+  s.own[name] = std::move(state);
+  return t;
+}
 
 }  // namespace demix

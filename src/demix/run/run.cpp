@@ -96,6 +96,7 @@ struct Run::Impl {
   std::unique_ptr<ZoneRun> zoneRun;
   std::vector<std::vector<int>> probeDes;  // per [[output.probe]]
   std::vector<FeProbe> feProbes;           // per [[fem.probe]]
+  std::vector<std::size_t> dissipating;    // contributors present that count their own dissipation
   double loopSeconds = 0;
   bool failed = false;
   nlohmann::json summary;  // once finished
@@ -137,20 +138,38 @@ struct Run::Impl {
     out->dir().commit();
   }
 
+  // The dissipation of each contributor that counts its own (damping): a
+  // column "<name>_energy" after the energies.
+  void findDissipating() {
+    const auto table = forceContributors();
+    for (std::size_t k = 0; k < table.size(); ++k)
+      if (table[k].dissipated && table[k].present(model().stores())) dissipating.push_back(k);
+  }
+  std::string dissipationColumns() const {
+    std::string h;
+    for (std::size_t k : dissipating) h += fmt::format(",{}_energy", forceContributors()[k].name);
+    return h;
+  }
+  std::string dissipationValues(const Energies& e) const {
+    std::string row;
+    for (std::size_t k : dissipating) row += fmt::format(",{:.9g}", e.byContributor[k]);
+    return row;
+  }
   std::string labColumns() const {
-    return fmt::format("time,nominal_strain,stress,kinetic_energy,elastic_energy,work,kinetic_to_elastic{}\n",
-                       controls.fracture ? ",fracture_energy,friction_energy" : "");
+    return fmt::format("time,nominal_strain,stress,kinetic_energy,elastic_energy,work,kinetic_to_elastic{}{}\n",
+                       controls.fracture ? ",fracture_energy,friction_energy" : "", dissipationColumns());
   }
   std::string labRow(const Model& m, const LabSample& x) const {
     std::string row = fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g}", m.time(), x.nominalStrain,
                                   x.stress, x.energy.kinetic, x.energy.elastic, x.energy.work,
                                   x.energy.elastic > 0 ? x.energy.kinetic / x.energy.elastic : 0.0);
     if (controls.fracture) row += fmt::format(",{:.9g},{:.9g}", x.energy.fracture, x.energy.friction);
-    return row + "\n";
+    return row + dissipationValues(x.energy) + "\n";
   }
   std::string zoneColumns() const {
     std::string h = "time,kinetic_energy,elastic_energy,work";
     if (controls.fracture) h += ",fracture_energy,friction_energy";
+    h += dissipationColumns();
     for (const auto& z : s.loading.zones) h += fmt::format(",{0}_fx,{0}_fy,{0}_fz", z.name);
     for (const auto& w : s.loading.platens) h += fmt::format(",{0}_fx,{0}_fy,{0}_fz", w.name);
     for (const auto& d : s.fem.drives) h += fmt::format(",{0}_fx,{0}_fy,{0}_fz", d.name);
@@ -168,6 +187,7 @@ struct Run::Impl {
     const auto vec = [](const Vec3& v) { return fmt::format(",{:.9g},{:.9g},{:.9g}", v.x(), v.y(), v.z()); };
     std::string row = fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}", m.time(), e.kinetic, e.elastic, e.work);
     if (controls.fracture) row += fmt::format(",{:.9g},{:.9g}", e.fracture, e.friction);
+    row += dissipationValues(e);
     for (const auto& z : m.zones()) row += vec(z.reaction);
     for (const auto& w : m.platens()) row += vec(w.reaction);
     if (const FeModel* fe = m.fem()) {
@@ -274,12 +294,13 @@ Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<
   if (lab) {
     LabObserver obs;
     if (I.out) {
-      I.out->series(I.labColumns());
       obs.sample = [&I](const Model& m, const LabSample& x) { I.out->series(I.labRow(m, x)); };
       if (vtk) obs.frame = [&I](const Model& m, int frame) { I.out->frame(m, frame); };
     }
     obs.progress = [&I](long step, long total, double time) { I.showProgress(step, total, time); };
     I.lab = std::make_unique<LabTest>(a, I.material, labTestSpec(s), I.controls, std::move(obs));
+    I.findDissipating();
+    if (I.out) I.out->series(I.labColumns());
     return;
   }
 
@@ -299,7 +320,6 @@ Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<
     hooks.restore = [&I](Model& m, RunCounters& c) {
       readCheckpoint(I.o.restart, [&](StateArchive& ar) { I.archive(ar, m, c, false); });
     };
-  if (I.out && !restart) I.out->series(I.zoneColumns());
   hooks.sample = [&I](const Model& m, const Energies& e) {
     if (I.out) I.out->series(I.zoneRow(m, e));
     else if (I.bond) I.bond->sample(m);  // its peaks, for the summary
@@ -316,6 +336,8 @@ Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<
   I.zone->model.profileSteps(true);
   I.probeDes = probeParticles(s, I.zone->model.particles());
   if (const FeModel* fe = I.zone->model.fem()) I.feProbes = resolveProbes(*fe, s.fem.probes);
+  I.findDissipating();
+  if (I.out && !restart) I.out->series(I.zoneColumns());
   I.zoneRun = std::make_unique<ZoneRun>(*I.zone, std::move(hooks));
 }
 
@@ -426,6 +448,8 @@ nlohmann::json Run::finish() {
     lines.push_back(fmt::format("{} steps{}", r.steps, why) +
                     (I.out ? "; results in " + folder().string() + "/" : ""));
   }
+  const Energies e = I.model().energies();
+  for (std::size_t k : I.dissipating) j["result"][std::string(forceContributors()[k].name) + "_energy"] = e.byContributor[k];
   const char* plot = I.lab ? "plot_run.py" : "plot_zones.py";
   if (I.out) {
     j["files"] = I.out->files();

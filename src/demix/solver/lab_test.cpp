@@ -85,6 +85,7 @@ LabTest::LabTest(const Assembly& sample, const MicroMacroParams& material, const
   solver_ = std::make_unique<Model>(std::move(setup.particles), std::move(setup.links), std::move(zones));
   Model& solver = *solver_;
   if (setup.contacts) solver.enableContacts(*setup.contacts);
+  solver.configure(c.contributorKeys);
   const double dt = solver.decideTimeStep(c.timeStep, c.timeStepSafety).timeStep;
   const double total = ramp * (1 + spec.hold);
   const long steps = std::max(1L, long(std::ceil(total / dt)));

@@ -138,6 +138,7 @@ DemControls demControls(const Scenario& s) {
   c.timeStepSafety = s.dem.timeStepSafety;
   c.samples = s.output.samples;
   c.frames = s.output.vtk ? s.output.frames : 0;
+  c.contributorKeys = s.contributorKeys;
   const auto& m = s.material;
   if (m.tensileStrength) {
     c.fracture = ConcreteParams{*m.tensileStrength, *m.cohesion, *m.frictionAngle, *m.softening};

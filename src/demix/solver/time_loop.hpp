@@ -51,6 +51,7 @@ struct DemControls {
   StrainRateLaw strainRate;                ///< with fracture; off by default
   RollingParams rolling;                   ///< of broken links and contacts; off by default
   double contactRestitution = 1;           ///< of their normal dashpot (dem/laws/contact_damping.hpp); 1: none
+  ContributorKeys contributorKeys;         ///< the keys force contributors declare (damping.*)
 };
 
 /// Spheres at rest and their links; the Model decides the time step once

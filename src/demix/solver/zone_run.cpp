@@ -75,6 +75,7 @@ ZoneModel buildZoneModel(const Assembly& sample, const MicroMacroParams& materia
     solver.attachBond(laws);
   }
   if (const BondLinks* b = solver.bond()) r.bondLinks = b->size();
+  solver.configure(c.contributorKeys);
   const TimeStepChoice step = solver.decideTimeStep(c.timeStep, c.timeStepSafety);
   r.timeStep = step.timeStep;
   r.timeStepLimit = step.critical.limitedBy;

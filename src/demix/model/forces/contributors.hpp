@@ -20,6 +20,7 @@ extern const ForceContributor kFeContact;      // fe_contact.cpp
 extern const ForceContributor kBarContact;     // bar_contact.cpp
 extern const ForceContributor kBond;          // bond.cpp
 extern const ForceContributor kGravity;        // gravity.cpp
+extern const ForceContributor kDamping;        // damping.cpp
 
 /// Add to F[i], T[i] for i in [begin, end) what pair interactions listed in
 /// CSR form (entries pair * 2 + side, side 1 when the particle is J) exert,

@@ -14,7 +14,9 @@ const ForceContributor* const kTable[] = {
     &forces::kBarContact,     // FE-FE: bars against solids and rigid bodies
     &forces::kBond,           // steel-concrete bond links, seed Eqs. (6)-(7)
     &forces::kGravity,        // on the DEs
+    &forces::kDamping,        // last: Cundall's acts on the whole unbalanced force
 };
+static_assert(std::size(kTable) <= kMaxContributors, "raise kMaxContributors");
 std::vector<ForceContributor> table() {
   std::vector<ForceContributor> t;
   for (const ForceContributor* c : kTable) t.push_back(*c);
@@ -25,6 +27,13 @@ std::vector<ForceContributor> table() {
 std::span<const ForceContributor> forceContributors() {
   static const std::vector<ForceContributor> t = table();  // copied once: the entries live in other files
   return t;
+}
+
+std::vector<const ContributorKey*> contributorKeys() {
+  std::vector<const ContributorKey*> keys;
+  for (const ForceContributor& c : forceContributors())
+    for (const ContributorKey& k : c.keys) keys.push_back(&k);
+  return keys;
 }
 
 }  // namespace demix
