@@ -470,6 +470,7 @@ TEST(Fragments, HandMadeGraphs) {
   CohesiveLinks l;
   l.ends = {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {5, 6}};
   l.law = LinkLaw::Concrete;
+  l.breaks = true;
   l.fracture.broken.assign(5, 0);
   l.adjacencyStart = {0, 1, 3, 5, 7, 8, 9, 10, 10};  // DE 7 has none
   l.adjacency = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
@@ -517,6 +518,7 @@ TEST(Fragments, ThreeLinkCorePeelsPinJointedChains) {
   for (std::size_t k = 0; k < l.ends.size(); ++k)
     for (int side = 0; side < 2; ++side) l.adjacency[fill[l.ends[k][side]]++] = int(2 * k + side);
   l.law = LinkLaw::Concrete;
+  l.breaks = true;
   l.fracture.broken.assign(l.ends.size(), 0);
   std::vector<double> mass(n, 1.0);
   EXPECT_EQ(findFragments(l, mass).size, (std::vector<std::size_t>{11}));

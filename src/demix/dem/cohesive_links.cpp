@@ -67,6 +67,7 @@ void enableFracture(CohesiveLinks& l, const Particles& p, const ConcreteParams& 
   if (rolling.enabled() && law == LinkLaw::Brittle)
     throw InputError("material.rolling_*: the brittle law's broken pairs are plain contacts, without rolling resistance");
   l.law = law;
+  l.breaks = kernel.breaks;
   LinkFracture& f = l.fracture;
   f.tanFriction = std::tan(c.frictionAngle);
   f.tanContactFriction = std::tan(contactFriction);

@@ -69,8 +69,10 @@ struct CohesiveLinks {
   LinkLaw law = LinkLaw::Elastic;
   LinkFracture fracture;                 ///< filled under a law that breaks links
 
-  /// Its law breaks links (link_laws.cpp): LinkFracture is filled.
-  bool canBreak() const;
+  /// Its law breaks links: what the law table says of it (link_laws.cpp),
+  /// kept here by enableFracture for the loops that ask per pair.
+  bool canBreak() const { return breaks; }
+  bool breaks = false;
   std::size_t size() const { return ends.size(); }
   /// Links per particle on average.
   double perParticle(std::size_t nParticles) const { return nParticles ? 2.0 * size() / nParticles : 0.0; }

@@ -27,6 +27,4 @@ const LinkLawKernel* linkLawNamed(std::string_view name) {
   return nullptr;
 }
 
-bool CohesiveLinks::canBreak() const { return linkLaw(law).breaks; }
-
 }  // namespace demix

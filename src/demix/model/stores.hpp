@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <optional>
 #include <vector>
 
@@ -46,7 +47,7 @@ struct Stores {
   std::vector<double> zoneRate;         ///< d profile / dt over the current step, per zone
   /// The state of the contributors that keep their own (forces/damping.cpp),
   /// by contributor name: set by their attach(), found by ownState().
-  std::map<std::string, std::shared_ptr<void>> own;
+  std::map<std::string, std::shared_ptr<void>, std::less<>> own;
 
   Stores();
   ~Stores();
@@ -57,7 +58,7 @@ struct Stores {
 /// A contributor's own state, or null before its attach() made it. Shallow
 /// const: a gather may write its own DEs' entries through it.
 template <class T>
-T* ownState(const Stores& s, const std::string& name) {
+T* ownState(const Stores& s, std::string_view name) {
   const auto it = s.own.find(name);
   return it == s.own.end() ? nullptr : static_cast<T*>(it->second.get());
 }
