@@ -139,6 +139,18 @@ def test_run_with_a_callback_that_stops(zones):
     assert m.damage.shape == (m.particles,) and m.fragment_ids.min() >= 0
 
 
+def test_the_damping_is_switched_on_by_its_keys_and_counted(tmp_path):
+    path = tmp_path / "zones.toml"
+    path.write_text(ZONES)
+    m = demix.build_model(demix.load_scenario(str(path), {"damping.non_viscous": 0.4}))
+    assert "damping" not in demix.build_model(demix.load_scenario(str(path))).energies()
+    m.run()
+    e = m.energies()
+    assert e["damping"] > 0
+    summary = m.finish()
+    assert summary["result"]["damping_energy"] == e["damping"]
+
+
 def test_a_checkpoint_restores_bit_for_bit(tmp_path, zones):
     # Gmsh numbers a box's mesh in an order that follows heap addresses, so
     # two paddings of one scenario in one process may differ: both models

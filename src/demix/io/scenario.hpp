@@ -25,6 +25,8 @@ struct GeometrySection {
   double elementSize = 0;          ///< target tet edge [m] (0: from tets_per_edge)
   int tetsPerEdge = 0;             ///< tets along the shape's reference length
   std::string meshFile;            ///< for shape = "mesh_file", resolved against the scenario's folder
+  /// The geometry is read from `meshFile`, not meshed from a built-in shape.
+  bool fromMeshFile() const { return shape == "mesh_file"; }
 };
 
 struct MaterialSection {

@@ -49,14 +49,14 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
   const double limit = maxMemoryGiB * double(1 << 30);
   // What sets the size, for the message: the key the user would change.
   const auto& g = s.geometry;
-  const std::string sizeKey = g.shape == "mesh_file"     ? "geometry.file = \"" + g.meshFile + "\""
+  const std::string sizeKey = g.fromMeshFile()     ? "geometry.file = \"" + g.meshFile + "\""
                               : g.elementSize > 0       ? fmt::format("geometry.element_size = {:g}", g.elementSize)
                               : g.tetsPerEdge > 0       ? fmt::format("geometry.tets_per_edge = {}", g.tetsPerEdge)
                               : s.packing.rmin > 0      ? fmt::format("packing.rmin = {:g}", s.packing.rmin)
                                                         : std::string("geometry.size");
   auto t0 = std::chrono::steady_clock::now();
   double h = 0;
-  if (g.shape == "mesh_file") {
+  if (g.fromMeshFile()) {
     mesh = readGmshFile(g.meshFile);
   } else {
     h = targetElementSize(s);
@@ -71,7 +71,7 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
   const double tMesh = secondsSince(t0);
   EdgeStats edges = edgeStats(mesh);
   RadiusRange radii = resolveRadii(mesh, s.packing);
-  if (g.shape == "mesh_file")
+  if (g.fromMeshFile())
     if (std::string w = unitsWarning(mesh.bounds().size().maxCoeff()); !w.empty())
       note(fmt::format("warning: {}: {}", g.meshFile, w));
   guardSize(estimateSize(mesh.volume(), 0, 0.5 * (radii.rmin + radii.rmax), double(mesh.n_tets())), limit,
@@ -82,7 +82,7 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
   PaddingReport report;
   Assembly a = padMesh(mesh, s.packing, &report);
   const double tPad = secondsSince(t1);
-  info["mesh"] = {{"source", s.geometry.shape == "mesh_file" ? s.geometry.meshFile : s.geometry.shape},
+  info["mesh"] = {{"source", s.geometry.fromMeshFile() ? s.geometry.meshFile : s.geometry.shape},
                   {"element_size", h},
                   {"nodes", mesh.n_nodes()},
                   {"tets", mesh.n_tets()},

@@ -29,7 +29,7 @@ void readGeometry(const Input& in, Scenario& s) {
       r.fail(root.at_path("geometry.shape").node(), "geometry.file", "shape = \"mesh_file\" needs the key file = \"path.msh\"");
     g.meshFile = in.pathKey("geometry.file");
   }
-  if (g.shape != "mesh_file") {
+  if (!g.fromMeshFile()) {
     if (r.has("geometry.element_size") && r.has("geometry.tets_per_edge"))
       r.fail(root.at_path("geometry.tets_per_edge").node(), "geometry.tets_per_edge",
              "give either element_size or tets_per_edge, not both");
