@@ -10,6 +10,7 @@
 #include "demix/dem/laws/elastic_link.hpp"
 #include "demix/dem/laws/rolling.hpp"
 #include "demix/dem/laws/strain_rate.hpp"
+#include "demix/dem/link_law.hpp"
 #include "demix/dem/particles.hpp"
 
 namespace demix {
@@ -17,13 +18,6 @@ namespace demix {
 /// How a link broke: at D_max in tension (Eq. (4)), or by the shear
 /// criterion (Eq. (2)). Zero while it holds.
 enum LinkBreak : std::uint8_t { kIntact = 0, kBrokenInTension = 1, kBrokenInShear = 2 };
-
-/// The law the links follow: a choice in one table (dem/link_laws.hpp).
-enum class LinkLaw : std::uint8_t {
-  Elastic,   ///< Eq. (1): elastic for ever
-  Concrete,  ///< Eqs. (2)-(5): brittle in tension with softening, Mohr-Coulomb in shear
-  Brittle,   ///< Eq. (1) until S_int T in tension or S_int C0 in shear, then broken (laws/brittle_link.hpp)
-};
 
 /// Strength and history of the links under a law that breaks them.
 struct LinkFracture {

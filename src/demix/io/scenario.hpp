@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "demix/dem/link_law.hpp"
 #include "demix/dem/laws/rolling.hpp"
 #include "demix/dem/laws/strain_rate.hpp"
 #include "demix/fem/fe_spec.hpp"
@@ -35,9 +36,9 @@ struct MaterialSection {
   std::optional<double> poissonRatio;  ///< [-]
   std::optional<double> alpha, beta, gamma;  ///< packing parameters of Eq. (1) [-]
   std::string calibration;             ///< file with alpha, beta, gamma (from `demix calibrate`)
-  /// The link law, by its name in dem/link_laws.cpp: "elastic", "concrete"
-  /// (seed Eqs. (2)-(5)) or "brittle"; not given: concrete with its keys.
-  std::string law;
+  /// The link law, given by its name in dem/link_laws.cpp (material.law:
+  /// "elastic", "concrete", "brittle"); not given: concrete with its keys.
+  LinkLaw law = LinkLaw::Elastic;
   // Fracture (seed Eqs. (2)-(5)): all five or none; the brittle law takes
   // tensile_strength, cohesion and contact_friction_angle.
   std::optional<double> tensileStrength;       ///< T [Pa]

@@ -142,7 +142,7 @@ DemControls demControls(const Scenario& s) {
   const auto& m = s.material;
   if (m.tensileStrength) {
     c.fracture = ConcreteParams{*m.tensileStrength, *m.cohesion, *m.frictionAngle, *m.softening};
-    c.law = linkLawNamed(m.law)->law;
+    c.law = m.law;
     c.contactFrictionAngle = *m.contactFrictionAngle;
     c.strainRate = m.strainRate;
     c.rolling = m.rolling;

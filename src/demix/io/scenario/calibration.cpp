@@ -82,7 +82,7 @@ void readCalibrationSection(const Input& in, Scenario& s) {
   for (auto [key, target] : {std::pair{"calibration.compressive_strength", s.calibration.compressiveStrength},
                              {"calibration.fracture_energy", s.calibration.fractureEnergy},
                              {"calibration.tensile_strength", s.calibration.tensileStrength}})
-    if (target > 0 && m.law != "concrete")
+    if (target > 0 && m.law != LinkLaw::Concrete)
       r.fail(root.at_path(key).node(), key,
              "identifying T, C0 or xi needs the concrete law: give material.tensile_strength, cohesion, "
              "friction_angle, contact_friction_angle, softening (first guesses of the identified ones)");

@@ -29,13 +29,14 @@ void readMaterial(const Input& in, Scenario& s) {
   }
 
   // The link law: by name, else the concrete law when its keys are given.
+  std::optional<LinkLaw> named;
   if (r.has("material.law")) {
     std::vector<std::string> names;
     for (const LinkLawKernel& k : linkLaws()) names.push_back(k.name);
-    m.law = r.string("material.law", "", names);
+    named = linkLawNamed(r.string("material.law", "", names))->law;
   }
   const toml::node* lawNode = root.at_path("material.law").node();
-  if (m.law == "brittle") {
+  if (named == LinkLaw::Brittle) {
     for (const char* key : {"material.softening", "material.friction_angle"})
       if (r.has(key))
         r.fail(root.at_path(key).node(), key, "the brittle law has no softening, and its shear strength is C0 "
@@ -53,7 +54,7 @@ void readMaterial(const Input& in, Scenario& s) {
                           "material.contact_friction_angle", "material.softening"},
                          "fracture needs all of tensile_strength, cohesion, friction_angle, contact_friction_angle, "
                          "softening")) {
-    if (m.law == "elastic")
+    if (named == LinkLaw::Elastic)
       r.fail(lawNode, "material.law", "elastic links never break: leave out tensile_strength, cohesion, "
              "friction_angle, contact_friction_angle and softening, or choose \"concrete\" or \"brittle\"");
     m.tensileStrength = r.number("material.tensile_strength", 0, 0, kInf);
@@ -61,16 +62,16 @@ void readMaterial(const Input& in, Scenario& s) {
     m.frictionAngle = kDeg * r.number("material.friction_angle", 0, 0, 90, false, true);
     m.contactFrictionAngle = kDeg * r.number("material.contact_friction_angle", 0, 0, 90, false, true);
     m.softening = r.number("material.softening", 0, 0, kInf, true);
-  } else if (m.law == "concrete") {
+  } else if (named == LinkLaw::Concrete) {
     r.fail(lawNode, "material.law", "the concrete law needs tensile_strength, cohesion, friction_angle, "
            "contact_friction_angle and softening");
   }
-  if (m.law.empty()) m.law = m.tensileStrength ? "concrete" : "elastic";
+  m.law = named ? *named : m.tensileStrength ? LinkLaw::Concrete : LinkLaw::Elastic;
   if (r.allOrNone({"material.strain_rate_threshold", "material.strain_rate_break", "material.strain_rate_slopes",
                    "material.strain_rate_filter"},
                   "the strain-rate law needs strain_rate_threshold, strain_rate_break, strain_rate_slopes, "
                   "strain_rate_filter")) {
-    if (m.law != "concrete")
+    if (m.law != LinkLaw::Concrete)
       r.fail(root.at_path("material.strain_rate_threshold").node(), "material.strain_rate_threshold",
              "the strain-rate law scales the concrete law's T and C0: give the concrete law's keys too");
     auto& law = m.strainRate;
@@ -110,7 +111,7 @@ void readMaterial(const Input& in, Scenario& s) {
   }
   if (r.allOrNone({"material.rolling_stiffness", "material.rolling_friction"},
                   "rolling resistance needs rolling_stiffness and rolling_friction")) {
-    if (m.law != "concrete")
+    if (m.law != LinkLaw::Concrete)
       r.fail(root.at_path("material.rolling_stiffness").node(), "material.rolling_stiffness",
              "rolling resistance acts between DEs that touch without a link: give the concrete law's keys too");
     m.rolling.stiffness = r.number("material.rolling_stiffness", 0, 0, kInf, true);
