@@ -163,6 +163,7 @@ TEST(Damping, NonViscousTakesLambdaOfTheForceAgainstTheMotion) {
   // share is lambda of the work done against the motion.
   const Energies e = m.energies();
   const double damping = e.byContributor[indexOf("damping")];
+  // 3 %: the first step, undamped, is 1 of 50 (2 % of the travel), and the work is read from positions.
   EXPECT_NEAR(e.work, e.kinetic + damping, 0.03 * e.work);
   EXPECT_NEAR(damping / e.work, lambda, 0.03);
 }
@@ -175,7 +176,8 @@ TEST(Damping, ABlockClosesTheBalanceRestartsBitForBitAndGivesTheSameBitsOnTwoThr
     m.run(600);
     const Energies e = m.energies();
     const double damping = e.byContributor[indexOf("damping")];
-    EXPECT_GT(damping, 0.3 * (e0.kinetic + e0.elastic));  // it took much of the motion
+    EXPECT_GT(damping, 0.3 * (e0.kinetic + e0.elastic));  // it took much of the motion (0 without it)
+    // 3 %: the undamped block's own wobble of kinetic + elastic (ExplicitLoop.FreeVibrationConservesEnergy).
     EXPECT_NEAR(e.kinetic + e.elastic + damping, e0.kinetic + e0.elastic, 0.03 * (e0.kinetic + e0.elastic));
   }
   {  // a checkpoint in the middle: the state, the damping's work with it

@@ -161,16 +161,24 @@ TEST(ConcreteLink, BadStrengthsNameTheKey) {
   EXPECT_NE(msg(p).find("material.tensile_strength"), std::string::npos);
 }
 
+namespace {
+// Step the pair until its link breaks (at most 40,000 steps): the step it
+// broke at (-1: it held) and the largest normal force it carried.
+std::pair<long, double> stepUntilBroken(Model& s) {
+  double peak = 0;
+  for (long k = 0; k < 40000; ++k) {
+    s.step();
+    peak = std::max(peak, s.links().forces[0].normalForce);
+    if (s.links().fracture.broken[0]) return {k, peak};
+  }
+  return {-1, peak};
+}
+}  // namespace
+
 TEST(ConcreteLink, TwoSpheresPulledApartBreakAtDmax) {
   Model s = pulledPair(1e-3, {}, 3e-7);  // 1 mm/s, below the pair's critical step of 3.5e-7 s
   const double peakStretch = s.links().fracture.tensileForce[0] / s.links().state[0].kn;
-  double peak = 0;
-  long brokeAt = -1;
-  for (long k = 0; k < 40000 && brokeAt < 0; ++k) {
-    s.step();
-    peak = std::max(peak, s.links().forces[0].normalForce);
-    if (s.links().fracture.broken[0]) brokeAt = k;
-  }
+  const auto [brokeAt, peak] = stepUntilBroken(s);
   ASSERT_GT(brokeAt, 0);
   EXPECT_NEAR(peak, s.links().fracture.tensileForce[0], 1e-3 * s.links().fracture.tensileForce[0]);
   // Stretch at rupture: (1 + xi) times the peak stretch (one step of 0.3 nm of slack).
@@ -338,17 +346,11 @@ TEST(BrittleLink, TwoSpheresPulledApartBreakAtTheirStrengthAndTheBalanceCloses) 
   Model s = pulledPair(1e-3, {}, 3e-7, Vec3::UnitX(), false, LinkLaw::Brittle);
   ASSERT_TRUE(s.links().canBreak());
   const double ft = s.links().fracture.tensileForce[0], kn = s.links().state[0].kn;
-  double peak = 0;
-  long brokeAt = -1;
-  for (long k = 0; k < 40000 && brokeAt < 0; ++k) {
-    s.step();
-    peak = std::max(peak, s.links().forces[0].normalForce);
-    if (s.links().fracture.broken[0]) brokeAt = k;
-  }
+  const auto [brokeAt, peak] = stepUntilBroken(s);
   ASSERT_GT(brokeAt, 0);
   EXPECT_EQ(s.links().fracture.broken[0], kBrokenInTension);
   EXPECT_LT(peak, ft);  // elastic below it, with no softening branch
-  EXPECT_GT(peak, 0.99 * ft);
+  EXPECT_GT(peak, 0.99 * ft);  // within a step's stretch of it: 1 mm/s x 0.3 us, about 0.5 % of T's stretch
   s.run(10);
   EXPECT_EQ(s.links().forces[0].normalForce, 0.0);
   // It dissipated what it held: (S_int T)^2 / (2 K_N), or up to a step's

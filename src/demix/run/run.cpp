@@ -99,6 +99,7 @@ struct Run::Impl {
   std::vector<std::size_t> dissipating;    // contributors present that count their own dissipation
   double loopSeconds = 0;
   bool failed = false;
+  bool uniaxial = false;   // a lab test's kind, for the lines at the end
   nlohmann::json summary;  // once finished
 
   Model& model() { return lab ? lab->model() : zone->model; }
@@ -235,7 +236,7 @@ struct Run::Impl {
     if (bond) bond->archive(a);
   }
   void checkSameScenario(const CheckpointInfo& saved, const std::string& file) const {
-    std::string why = scenarioDifference(saved.scenarioText, fileText(s.path));
+    std::string why = scenarioDifference(saved.scenarioText, scenarioText);  // as this run read it
     if (why.empty() && saved.overrides != joined(o.overrides))
       why = "the --set options differ (overrides, in Python): saved [" + saved.overrides + "], now [" + joined(o.overrides) + "]";
     if (!why.empty())
@@ -298,7 +299,9 @@ Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<
       if (vtk) obs.frame = [&I](const Model& m, int frame) { I.out->frame(m, frame); };
     }
     obs.progress = [&I](long step, long total, double time) { I.showProgress(step, total, time); };
-    I.lab = std::make_unique<LabTest>(a, I.material, labTestSpec(s), I.controls, std::move(obs));
+    const LabTestSpec spec = labTestSpec(s);
+    I.uniaxial = spec.kind == LabTestSpec::Kind::Uniaxial;
+    I.lab = std::make_unique<LabTest>(a, I.material, spec, I.controls, std::move(obs));
     I.findDissipating();
     if (I.out) I.out->series(I.labColumns());
     return;
@@ -395,7 +398,7 @@ nlohmann::json Run::finish() {
   if (I.lab) {
     const LabTestResult r = I.lab->result();
     I.closeOutputs();
-    const bool uniaxial = labTestSpec(I.s).kind == LabTestSpec::Kind::Uniaxial;
+    const bool uniaxial = I.uniaxial;
     j["result"] = toJson(r);
     if (I.controls.fracture) {
       j["result"].update(toJson(r.fragments));
