@@ -126,7 +126,7 @@ py::dict energiesOf(const Model& m) {
   d["fe_strain"] = e.feStrain;
   const auto table = forceContributors();  // what contributors that count their own dissipated (damping)
   for (std::size_t k = 0; k < table.size(); ++k)
-    if (table[k].dissipated && table[k].present(m.stores())) d[table[k].name] = e.byContributor[k];
+    if (hasOwnLoss(table[k]) && table[k].present(m.stores())) d[table[k].name] = e.byContributor[k];
   return d;
 }
 

@@ -64,9 +64,11 @@ int main(int argc, char** argv) {
                                                  "[calibration] asks: T, xi, C0, or the bond's lambda_a");
 
   std::string keysSection;
-  auto* keys = app.add_subcommand("keys", "List the scenario keys that the force contributors declare "
+  auto* keys = app.add_subcommand("keys", "List the scenario keys, as demix declares them "
                                           "([damping], ...), with units, defaults and ranges (Markdown)");
-  keys->add_option("section", keysSection, "Only this section's keys");
+  keys->add_option("section", keysSection, "Only this section's keys, and those of the sections under it (\"top\": the keys outside any section)");
+  bool keysAlone = false;
+  keys->add_flag("--alone", keysAlone, "Not the sections under it (one table, as docs/scenario.md has it)");
 
   std::string assembly, meshFile;
   double range = 1.2;
@@ -94,7 +96,7 @@ int main(int argc, char** argv) {
     if (*calibrate) return cli::calibrate(args);
     if (*metrics) return cli::metrics(assembly, meshFile, range);
     if (*keys) {
-      fmt::print("{}", declaredKeysTable(keysSection));
+      fmt::print("{}", declaredKeysTable(keysSection, keysAlone));
       return 0;
     }
   } catch (const Interrupted& e) {

@@ -12,12 +12,17 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
+
+#include "demix/io/scenario.hpp"
 
 namespace fs = std::filesystem;
 
 using Cli = demix::test_support::CliTest;
 using demix::test_support::CommandResult;
+using demix::ScenarioKey;
+using demix::scenarioKeys;
 
 TEST_F(Cli, PackWritesAssemblyVtkMetricsAndPlots) {
   write("box.toml",
@@ -334,15 +339,15 @@ TEST_F(Cli, BrazilianStageIdentifiesT) {
   std::ifstream csv(dir_ / "run/series.csv");
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "time,kinetic_energy,elastic_energy,work,fracture_energy,friction_energy,top_fx,top_fy,top_fz,bottom_fx,"
-                  "bottom_fy,bottom_fz");
+  EXPECT_EQ(line, "time,kinetic_energy,elastic_energy,work,fracture_energy,friction_energy,platens_energy,top_fx,top_fy,"
+                  "top_fz,bottom_fx,bottom_fy,bottom_fz");
   double p = 0;
   while (std::getline(csv, line)) {
     std::vector<double> v;
     std::istringstream row(line);
     for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
-    ASSERT_EQ(v.size(), 12u);
-    p = std::max(p, 0.5 * (std::hypot(v[6], v[7], v[8]) + std::hypot(v[9], v[10], v[11])));
+    ASSERT_EQ(v.size(), 13u);
+    p = std::max(p, 0.5 * (std::hypot(v[7], v[8], v[9]) + std::hypot(v[10], v[11], v[12])));
   }
   const double measured = j["splitting_strength_measured"].get<double>();
   EXPECT_NEAR(2 * p / (3.141592653589793 * 0.16 * 0.04), measured, 1e-7 * measured);
@@ -536,17 +541,33 @@ TEST_F(Cli, NooruMohamedCracksStartAtBothNotches) {
 }
 
 TEST_F(Cli, TheDeclaredKeysInTheDocsAreCurrent) {
-  // docs/scenario.md carries `demix keys` between its markers: regenerate
-  // it with build/demix keys when a contributor's declaration changes.
-  const CommandResult r = demix("keys");
-  ASSERT_EQ(r.status, 0) << r.err;
+  // docs/scenario.md carries `demix keys SECTION --alone` between one pair of
+  // markers per section: regenerate them with scripts/update-key-docs.py
+  // when a declaration changes.
   std::ifstream in(std::string(DEMIX_SOURCE_DIR) + "/docs/scenario.md");
   std::stringstream doc;
   doc << in.rdbuf();
-  const std::string text = doc.str(), begin = "<!-- demix keys: begin -->\n", end = "<!-- demix keys: end -->";
-  const auto a = text.find(begin), b = text.find(end);
-  ASSERT_NE(a, std::string::npos);
-  ASSERT_NE(b, std::string::npos);
-  EXPECT_EQ(text.substr(a + begin.size(), b - a - begin.size()), read("stdout.txt"));
-  EXPECT_NE(demix("keys loading").err.find("no contributor declares keys in [loading]"), std::string::npos);
+  const std::string text = doc.str();
+  std::set<std::string> documented;
+  for (std::size_t at = text.find("<!-- demix keys "); at != std::string::npos; at = text.find("<!-- demix keys ", at + 1)) {
+    const std::size_t colon = text.find(": begin -->\n", at);
+    if (colon == std::string::npos || text.compare(at, 16, "<!-- demix keys ") != 0) continue;
+    const std::string section = text.substr(at + 16, colon - at - 16);
+    if (section.find(' ') != std::string::npos) continue;  // an end marker
+    const std::string begin = "<!-- demix keys " + section + ": begin -->\n",
+                      end = "<!-- demix keys " + section + ": end -->";
+    const std::size_t b = text.find(end, at);
+    ASSERT_NE(b, std::string::npos) << section;
+    EXPECT_TRUE(documented.insert(section).second) << section << " has two tables";
+    const CommandResult r = demix("keys " + section + " --alone");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(text.substr(at + begin.size(), b - at - begin.size()), read("stdout.txt")) << section;
+  }
+  for (const ScenarioKey* k : scenarioKeys()) {
+    const std::string section = k->section().empty() ? "top" : k->section();
+    EXPECT_TRUE(documented.count(section)) << "docs/scenario.md has no table of [" << section << "]";
+  }
+  EXPECT_NE(demix("keys nope").err.find("no key is declared in [nope]"), std::string::npos);
+  ASSERT_EQ(demix("keys loading").status, 0);
+  EXPECT_NE(read("stdout.txt").find("**[[loading.zone]]**"), std::string::npos);  // and the sections under it
 }

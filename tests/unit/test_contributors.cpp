@@ -1,11 +1,14 @@
 // The force-contributor table's conformance (what every entry declares),
-// and the damping contributor against hand calculations: the entry that
+// the damping contributor against hand calculations (the entry that
 // the table alone wires into the scenario, the balance, the checkpoints
-// and the outputs.
+// and the outputs), and every entry on one case that has them all.
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <cmath>
+#include <cstring>
+#include <map>
+#include <memory>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -14,11 +17,13 @@
 
 #include "demix/core/error.hpp"
 #include "demix/dem/time_step.hpp"
+#include "demix/fem/fe_model.hpp"
 #include "demix/io/checkpoint.hpp"
 #include "demix/io/scenario.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
 #include "demix/model/model.hpp"
 #include "demix/packing/sphere_padder.hpp"
+#include "demix/run/run.hpp"
 #include "support.hpp"
 
 using namespace demix;
@@ -33,9 +38,9 @@ fs::path scenarioFile(const std::string& name, const std::string& text) {
 }
 
 // A value inside the key's range, away from its default.
-double insideRange(const ContributorKey& k) {
-  const double hi = std::min(k.hi, k.lo + 1);
-  return k.lo + 0.375 * (hi - k.lo);
+double insideRange(const ScenarioKey& k) {
+  const double hi = std::min(k.range.hi, k.range.lo + 1);
+  return k.range.lo + 0.375 * (hi - k.range.lo);
 }
 
 // One free DE of 1 mm, nothing linked: what the damping does, alone.
@@ -81,7 +86,7 @@ std::size_t indexOf(const char* name) {
 
 }  // namespace
 
-TEST(ContributorTable, EveryEntryIsNamedOnceAndEveryKeyHasAUnitADocAndADefaultInItsRange) {
+TEST(ContributorTable, EveryEntryIsNamedOnceAndItsKeysAreItsOwn) {
   std::set<std::string> names, paths;
   for (const ForceContributor& c : forceContributors()) {
     ASSERT_NE(c.name, nullptr);
@@ -89,39 +94,69 @@ TEST(ContributorTable, EveryEntryIsNamedOnceAndEveryKeyHasAUnitADocAndADefaultIn
     ASSERT_NE(c.present, nullptr) << c.name;
     ASSERT_NE(c.compute, nullptr) << c.name;
     if (!c.keys.empty()) EXPECT_NE(c.attach, nullptr) << c.name << " declares keys but nothing reads them";
-    for (const ContributorKey& k : c.keys) {
-      const std::string path = k.path;
-      EXPECT_TRUE(paths.insert(path).second) << path;
-      EXPECT_NE(path.find('.'), std::string::npos) << path << ": a key lives in a section";
-      EXPECT_EQ(std::string(k.unit).front(), '[') << path << ": its unit, [-] if none";
-      EXPECT_GT(std::string(k.doc).size(), 20u) << path << ": one line of documentation";
-      EXPECT_LE(k.lo, k.byDefault) << path;
-      if (k.hiOpen) EXPECT_LT(k.byDefault, k.hi) << path;
-      else EXPECT_LE(k.byDefault, k.hi) << path;
-    }
+    for (const ScenarioKey& k : c.keys) EXPECT_TRUE(paths.insert(k.path).second) << k.path;
   }
   EXPECT_LE(forceContributors().size(), kMaxContributors);
   EXPECT_FALSE(paths.empty());
 }
 
+TEST(ScenarioKeys, EveryDeclaredKeyHasOneDeclarationAUnitADocAndADefaultOrSaysWhy) {
+  std::set<std::string> paths;
+  for (const ScenarioKey* k : scenarioKeys()) {
+    const std::string path = k->path;
+    EXPECT_TRUE(paths.insert(path).second) << path << " is declared twice";
+    EXPECT_GT(std::string(k->doc).size(), 10u) << path << ": one line of documentation";
+    if (k->numeric()) {
+      EXPECT_EQ(std::string(k->unit).front(), '[') << path << ": its unit, [-] if none";
+      const KeyRange& r = k->range;
+      EXPECT_TRUE(r.lo < r.hi) << path;
+      const bool inside = (r.loOpen ? k->byDefault > r.lo : k->byDefault >= r.lo) &&
+                          (r.hiOpen ? k->byDefault < r.hi : k->byDefault <= r.hi);
+      // A default outside the range stands for "not given" (0 for a required key, -1 for "as ramp"): the docs say what it means.
+      if (!inside) EXPECT_NE(k->shown, nullptr) << path << ": its default " << k->byDefault << " is outside its range";
+    } else {
+      EXPECT_GT(std::string(k->unit).size(), 2u) << path << ": what it holds";
+      EXPECT_NE(k->shown, nullptr) << path << ": its default, in words";
+    }
+  }
+  for (const ScenarioKey* k : contributorKeys()) EXPECT_TRUE(paths.count(k->path)) << k->path;
+}
+
+TEST(ScenarioKeys, ANumberIsCheckedAgainstItsDeclaredRangeWithTheKeyInTheMessage) {
+  // Keys read whatever else the scenario says: each refused out of its range, by its declaration alone.
+  for (const char* path : {"dem.time_step_safety", "packing.overlap_tolerance", "calibration.tolerance", "output.frames",
+                           "loading.strain", "fem.damping", "damping.non_viscous"}) {
+    const ScenarioKey* k = nullptr;
+    for (const ScenarioKey* o : scenarioKeys())
+      if (std::string(o->path) == path) k = o;
+    ASSERT_NE(k, nullptr) << path;
+    const std::string p = path, section = p.substr(0, p.find('.')), key = p.substr(p.find('.') + 1);
+    const std::string bad = "[" + section + "]\n" + key + " = " + (k->type == KeyType::Integer ? "-5" : "-0.5") + "\n";
+    const std::string e = test_support::errorOf([&] { loadScenario(scenarioFile("bad.toml", bad).string()); });
+    EXPECT_NE(e.find("key '" + p + "': expected " + (k->type == KeyType::Integer ? "an integer in" : "a value in")),
+              std::string::npos)
+        << e;
+  }
+}
+
 TEST(ContributorTable, EveryDeclaredKeyIsReadFromTheScenarioAndCheckedAgainstItsRange) {
   std::string text;
   std::string section;
-  for (const ContributorKey* k : contributorKeys()) {
+  for (const ScenarioKey* k : contributorKeys()) {
     const std::string path = k->path, sec = path.substr(0, path.find('.'));
     if (sec != section) text += "[" + sec + "]\n", section = sec;
     text += path.substr(path.find('.') + 1) + " = " + std::to_string(insideRange(*k)) + "\n";
   }
   const Scenario s = loadScenario(scenarioFile("keys.toml", text).string());
-  for (const ContributorKey* k : contributorKeys())
+  for (const ScenarioKey* k : contributorKeys())
     EXPECT_NEAR(s.contributorKeys.at(k->path), insideRange(*k), 1e-6) << k->path;
   // Left out: its default. Out of range: refused, naming the key.
   const Scenario none = loadScenario(scenarioFile("none.toml", "title = \"x\"\n").string());
-  for (const ContributorKey* k : contributorKeys()) EXPECT_EQ(none.contributorKeys.at(k->path), k->byDefault);
-  const ContributorKey* first = contributorKeys().front();
+  for (const ScenarioKey* k : contributorKeys()) EXPECT_EQ(none.contributorKeys.at(k->path), k->byDefault);
+  const ScenarioKey* first = contributorKeys().front();
   const std::string path = first->path;
   const std::string bad = "[" + path.substr(0, path.find('.')) + "]\n" + path.substr(path.find('.') + 1) + " = " +
-                          std::to_string(first->lo - 1) + "\n";
+                          std::to_string(first->range.lo - 1) + "\n";
   const std::string e = test_support::errorOf([&] { loadScenario(scenarioFile("bad.toml", bad).string()); });
   EXPECT_NE(e.find("key '" + path + "': expected a value in"), std::string::npos) << e;
 }
@@ -202,5 +237,264 @@ TEST(Damping, ABlockClosesTheBalanceRestartsBitForBitAndGivesTheSameBitsOnTwoThr
     for (const Vec3& x : m.particles().position) out.insert(out.end(), {x.x(), x.y(), x.z()});
     out.push_back(m.energies().byContributor[indexOf("damping")]);
     return out;
+  });
+}
+
+// ---------------------------------------------------------------------------
+// Every entry of the table, on one small case in which each acts: a
+// reinforced block on a fixed base, pushed by a platen, struck by an FE
+// head, its bar's end against a rigid plate, under gravity, damped. A new
+// contributor must act here too (the first test says so), and then meets
+// the balance, checkpoint and thread checks below without a line more.
+
+namespace {
+
+const char* kEveryContributor = R"(title = "every force contributor"
+
+[geometry]
+shape = "box"
+size = [0.3, 0.1, 0.1]
+
+[packing]
+rmin = 0.006
+rmax = 0.018
+accept_thin_members = "a conformance test, not a result"
+
+[material]
+density = 2400
+young_modulus = 30e9
+poisson_ratio = 0.21
+alpha = 3.7051902669718886
+beta = 2.424714822502708
+gamma = 2.424714822502708
+tensile_strength = 5.8e6
+cohesion = 12.15e6
+friction_angle = 15
+contact_friction_angle = 38.66
+softening = 5.82
+
+[loading]
+test = "zones"
+duration = 2e-4
+gravity = [0, 0, -9.81]
+
+[[loading.zone]]
+name = "base"
+face = "zmin"
+thickness = 0.02
+velocity = [0, 0, 0]
+
+[[loading.platen]]
+name = "east"
+point = [0.3, 0, 0]
+normal = [-1, 0, 0]
+velocity = [-2, 0, 0]
+ramp = 2e-5
+
+[damping]
+non_viscous = 0.05
+
+[fem]
+contact_friction_angle = 30
+
+[[fem.material]]
+name = "steel"
+density = 7850
+young_modulus = 210e9
+poisson_ratio = 0.3
+yield_stress = 500e6
+tangent_modulus = 2e9
+
+[[fem.bar]]
+name = "bar"
+material = "steel"
+points = [[0.02, 0.05, 0.05], [0.32, 0.05, 0.05]]
+diameter = 0.012
+element_size = 0.02
+
+[fem.bond]
+fck = 30e6
+clear_rib_spacing = 0.007
+slip_stiffness = 2e11
+normal_stiffness = 2e11
+tensile_strength = 3e6
+compressive_strength = 60e6
+
+[[fem.solid]]
+name = "plate"
+material = "steel"
+shape = "box"
+origin = [0.319, 0.04, 0.04]
+size = [0.03, 0.02, 0.02]
+element_size = 0.01
+rigid = true
+
+[[fem.solid]]
+name = "head"
+material = "steel"
+shape = "cylinder"
+diameter = 0.04
+length = 0.04
+origin = [0.1, 0.05, 0.1]
+element_size = 0.01
+velocity = [0, 0, -20]
+touch = [0, 0, -1]
+
+[output]
+samples = 20
+frames = 0
+)";
+
+Scenario everyContributor() {
+  static const fs::path file = scenarioFile("every.toml", kEveryContributor);
+  return loadScenario(file.string());
+}
+
+std::unique_ptr<Run> everyContributorRun() {
+  RunOptions o;
+  o.write = false;
+  o.progress = false;
+  return std::make_unique<Run>(everyContributor(), o);
+}
+
+// The balance: kinetic + stored + every dissipated term - work [J].
+double balance(const Energies& e) {
+  double d = e.fracture + e.friction + e.feFriction + e.fePlastic + e.bond;
+  for (double own : e.byContributor) d += own;
+  return e.kinetic + e.elastic + d - e.work;
+}
+
+// An archive that keeps every dataset in memory, by its group path.
+class MemoryArchive : public StateArchive {
+ public:
+  std::map<std::string, std::vector<unsigned char>> data;
+  bool load = false;
+  bool loading() const override { return load; }
+  void enter(const std::string& g) override { path_.push_back(g); }
+  void leave() override { path_.pop_back(); }
+  [[noreturn]] void fail(const std::string& name, const std::string& what) override {
+    throw std::runtime_error(where(name.c_str()) + ": " + what);
+  }
+  /// The contributor's group a dataset belongs to ("model/<name>/...").
+  static std::string group(const std::string& path) {
+    const auto a = path.find('/'), b = path.find('/', a + 1);
+    return path.substr(a + 1, b - a - 1);
+  }
+
+ protected:
+  void write(const char* name, ScalarKind kind, std::size_t rows, std::size_t cols, const void* p) override {
+    const std::size_t bytes = rows * cols * size(kind);
+    auto& d = data[where(name)];
+    d.assign(static_cast<const unsigned char*>(p), static_cast<const unsigned char*>(p) + bytes);
+    shapes_[where(name)] = {rows, cols};
+  }
+  std::size_t rows(const char* name, ScalarKind, std::size_t) override {
+    const auto it = shapes_.find(where(name));
+    if (it == shapes_.end()) fail(name, "missing");
+    return it->second.first;
+  }
+  void read(const char* name, void* p) override {
+    const auto& d = data.at(where(name));
+    std::memcpy(p, d.data(), d.size());
+  }
+
+ private:
+  static std::size_t size(ScalarKind k) {
+    return k == ScalarKind::Float64 ? 8 : k == ScalarKind::Int64 ? 8 : k == ScalarKind::Int32 ? 4 : 1;
+  }
+  std::string where(const char* name) const {
+    std::string p;
+    for (const std::string& g : path_) p += g + "/";
+    return p + name;
+  }
+  std::vector<std::string> path_;
+  std::map<std::string, std::pair<std::size_t, std::size_t>> shapes_;
+};
+
+MemoryArchive saved(Model& m) {
+  MemoryArchive a;
+  ArchiveGroup g(a, "model");
+  m.archive(a);
+  return a;
+}
+
+std::vector<double> stateOf(const Model& m) {
+  std::vector<double> out;
+  for (const Vec3& x : m.particles().position) out.insert(out.end(), {x.x(), x.y(), x.z()});
+  for (const Vec3& x : m.fem()->nodes.position) out.insert(out.end(), {x.x(), x.y(), x.z()});
+  const Energies e = m.energies();
+  out.insert(out.end(), {e.kinetic, e.elastic, e.work, e.fracture, e.friction, e.feFriction, e.fePlastic, e.bond});
+  out.insert(out.end(), e.byContributor.begin(), e.byContributor.end());
+  return out;
+}
+
+}  // namespace
+
+TEST(EveryContributor, EachEntryOfTheTableActsInTheSmallCase) {
+  const auto run = everyContributorRun();
+  for (const ForceContributor& c : forceContributors())
+    EXPECT_TRUE(c.present(run->model().stores())) << c.name << ": add what it needs to kEveryContributor";
+}
+
+TEST(EveryContributor, TheEnergiesTheEntriesReportCloseTheBalance) {
+  const auto run = everyContributorRun();
+  Model& m = run->model();
+  const Energies e0 = m.energies();
+  const double start = balance(e0);  // the head's kinetic energy, and gravity's nothing yet
+  EXPECT_GT(e0.kinetic, 70.0);
+  m.run(900);
+  const Energies e = m.energies();
+  // Every entry took its part: the work went into springs and was dissipated.
+  for (double term : {e.fracture, e.friction, e.feFriction, e.fePlastic, e.bond}) EXPECT_GT(term, 0.0);
+  const auto table = forceContributors();
+  for (std::size_t k = 0; k < table.size(); ++k)
+    if (hasOwnLoss(table[k])) EXPECT_GT(e.byContributor[k], 0.0) << table[k].name;
+  EXPECT_GT(e.work, 4 * start);
+  // 1 %: the balance of a discrete step that breaks links and opens contacts (measured: 0.07 %).
+  EXPECT_NEAR(balance(e), start, 0.01 * (start + e.work)) << "kinetic " << e.kinetic << ", elastic " << e.elastic
+                                                          << ", work " << e.work;
+}
+
+// Gmsh numbers the nodes on a shape's corners by where its geometry lies in
+// memory, so a second build of the same scenario in one process may pack
+// differently: the round trips below go through one model.
+TEST(EveryContributor, EachEntrysStateRoundTripsBitForBit) {
+  const auto run = everyContributorRun();
+  Model& m = run->model();
+  m.run(300);
+  MemoryArchive first = saved(m);
+  m.run(200);
+  const std::vector<double> straight = stateOf(m);
+  first.load = true;
+  {
+    ArchiveGroup g(first, "model");
+    m.archive(first);
+  }
+  const MemoryArchive again = saved(m);
+  std::set<std::string> groups;
+  for (const auto& [path, bytes] : first.data) {
+    groups.insert(MemoryArchive::group(path));
+    ASSERT_TRUE(again.data.count(path)) << path;
+    EXPECT_TRUE(again.data.at(path) == bytes) << path << " differs after a round trip";
+  }
+  for (const ForceContributor& c : forceContributors())
+    if (c.archive) EXPECT_TRUE(groups.count(c.name)) << c.name << " saved nothing";
+  m.run(200);
+  const std::vector<double> restarted = stateOf(m);
+  ASSERT_EQ(straight.size(), restarted.size());
+  for (std::size_t i = 0; i < straight.size(); ++i) ASSERT_EQ(straight[i], restarted[i]) << "entry " << i;
+}
+
+TEST(EveryContributor, OneAndTwoThreadsGiveTheSameBits) {
+  const auto run = everyContributorRun();
+  Model& m = run->model();
+  MemoryArchive start = saved(m);
+  start.load = true;
+  test_support::expectSameBitsOnOneAndTwoThreads([&](int threads) {
+    omp_set_num_threads(threads);
+    ArchiveGroup g(start, "model");
+    m.archive(start);
+    m.run(500);
+    return stateOf(m);
   });
 }

@@ -19,6 +19,8 @@ namespace demix {
 namespace {
 using namespace scenario_input;
 
+const ScenarioKey kTitleKey{"title", "string", "\"\"", "copied to summary.json and plots", KeyType::Text};
+
 // How an error names an override: as the user wrote it, on the command line
 // (--set key=value) or in Python (overrides["key"] = value).
 std::string overrideName(const std::string& assignment, OverrideStyle style) {
@@ -105,10 +107,8 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   Scenario s;
   s.path = path;
   s.title = r.string("title", "");
-  for (const char* sec : {"geometry", "packing", "material", "dem", "loading", "fem", "calibration", "output"})
-    r.markSection(sec);
-  for (const ContributorKey* k : contributorKeys())  // their sections too: [damping]
-    r.markSection(std::string(k->path).substr(0, std::string(k->path).find('.')));
+  for (const ScenarioKey* k : scenarioKeys())  // every section a key is declared in ([damping] too)
+    if (const std::string p = k->path; p.find('.') != std::string::npos) r.markSection(p.substr(0, p.find('.')));
   readGeometry(in, s);
   readPacking(in, s);
   readMaterial(in, s);  // now: mistakes surface before any long work
@@ -117,24 +117,90 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
   readFem(in, s);
   readCalibrationSection(in, s);
   readOutput(in, s);
-  for (const ContributorKey* k : contributorKeys())
-    s.contributorKeys[k->path] = r.number(k->path, k->byDefault, k->lo, k->hi, false, k->hiOpen);
+  for (const ScenarioKey* k : contributorKeys()) s.contributorKeys[k->path] = r.number(k->path);
 
   r.rejectUnknown();
   return s;
 }
 
-std::string declaredKeysTable(const std::string& section) {
-  std::string out = "| key | unit | default | range | what |\n|---|---|---|---|---|\n";
-  bool any = false;
-  for (const ContributorKey* k : contributorKeys()) {
-    const std::string path = k->path;
-    if (!section.empty() && path.substr(0, path.find('.')) != section) continue;
-    any = true;
-    out += fmt::format("| `{}` | {} | {:g} | [{:g}, {:g}{} | {} |\n", path, k->unit, k->byDefault, k->lo, k->hi,
-                       k->hiOpen ? ")" : "]", k->doc);
+std::vector<const ScenarioKey*> scenarioKeys() {
+  std::vector<const ScenarioKey*> keys{&kTitleKey};
+  for (auto section : {geometryKeys, packingKeys, materialKeys, demKeys, loadingKeys, femKeys, calibrationKeys,
+                       outputKeys})
+    for (const ScenarioKey& k : section()) keys.push_back(&k);
+  for (const ScenarioKey* k : contributorKeys()) keys.push_back(k);
+  return keys;
+}
+
+namespace scenario_input {
+const ScenarioKey* findScenarioKey(const std::string& path) {
+  static const std::map<std::string, const ScenarioKey*> byPath = [] {
+    std::map<std::string, const ScenarioKey*> m;
+    for (const ScenarioKey* k : scenarioKeys())
+      if (!m.emplace(k->path, k).second) throw std::logic_error(std::string("scenario key declared twice: ") + k->path);
+    return m;
+  }();
+  const auto it = byPath.find(path);
+  return it == byPath.end() ? nullptr : it->second;
+}
+}  // namespace scenario_input
+
+namespace {
+
+std::string numberText(double x) {
+  if (std::abs(x) >= 1e300) return x > 0 ? "inf" : "-inf";  // kInf too
+  return fmt::format("{:g}", x);
+}
+
+// One row: key, unit, what is accepted, default, doc.
+std::string keyRow(const ScenarioKey& k) {
+  const std::string path = k.path, name = path.substr(path.rfind('.') + 1);
+  std::string unit, accepted, byDefault = k.shown ? k.shown : numberText(k.byDefault);
+  if (k.numeric()) {
+    unit = k.unit;
+    const KeyRange& r = k.range;
+    accepted = std::isinf(r.lo) && std::isinf(r.hi)
+                   ? "any"
+                   : fmt::format("{}{}, {}{}", r.loOpen ? "(" : "[", numberText(r.lo), numberText(r.hi),
+                                 r.hiOpen ? ")" : "]");
+    if (k.type == KeyType::Integer) accepted = "integer in " + accepted;
+  } else {
+    accepted = k.unit;
   }
-  if (!any) throw InputError("demix keys " + section + ": no contributor declares keys in [" + section + "]");
+  std::string doc;
+  for (const char* c = k.doc; *c; ++c) doc += *c == '|' ? std::string("\\|") : std::string(1, *c);  // not a cell's end
+  return fmt::format("| `{}` | {} | {} | {} | {} |\n", name, unit, accepted, byDefault, doc);
+}
+
+}  // namespace
+
+std::string declaredKeysTable(const std::string& section, bool alone) {
+  std::vector<std::string> sections;  // in declaration order
+  std::map<std::string, std::vector<const ScenarioKey*>> keysOf;
+  for (const ScenarioKey* k : scenarioKeys()) {
+    const std::string sec = k->section();
+    const bool wanted = section.empty() || (section == "top" ? sec.empty()
+                                                             : sec == section || (!alone && sec.rfind(section + ".", 0) == 0));
+    if (!wanted) continue;
+    if (!keysOf.count(sec)) sections.push_back(sec);
+    keysOf[sec].push_back(k);
+  }
+  if (sections.empty()) {
+    std::set<std::string> all;
+    for (const ScenarioKey* k : scenarioKeys()) all.insert(k->section().substr(0, k->section().find('.')));
+    std::string names = "top";
+    for (const std::string& a : all)
+      if (!a.empty()) names += ", " + a;
+    throw InputError("demix keys " + section + ": no key is declared in [" + section + "]; the sections are " + names);
+  }
+  std::string out;
+  for (const std::string& sec : sections) {
+    const ScenarioKey* table = findScenarioKey(sec);
+    const std::string title = sec.empty() ? "top level" : table && table->type == KeyType::Tables ? "[[" + sec + "]]" : "[" + sec + "]";
+    if (!out.empty()) out += "\n";
+    out += "| **" + title + "** | unit | accepted | default | what |\n|---|---|---|---|---|\n";
+    for (const ScenarioKey* k : keysOf[sec]) out += keyRow(*k);
+  }
   return out;
 }
 

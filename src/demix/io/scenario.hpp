@@ -16,7 +16,7 @@
 #include "demix/loading/zones.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
 #include "demix/packing/sphere_padder.hpp"
-#include "demix/model/contributor_key.hpp"
+#include "demix/core/scenario_key.hpp"
 
 namespace demix {
 
@@ -60,12 +60,18 @@ struct DemSection {
 /// own zones, platens and FE drives.
 enum class LoadingTest { None, Compression, Tension, Shear, Zones };
 /// Its name in scenario files and summary.json ("" for None).
-/// The keys the force contributors declare (model/force_contributor.hpp), as
-/// the Markdown table `demix keys` prints and docs/scenario.md carries;
-/// `section` ("damping") keeps only its own, "" all.
-std::string declaredKeysTable(const std::string& section = "");
-
 const char* loadingTestName(LoadingTest t);
+
+/// Every scenario key demix knows, as its sections (io/scenario/*.cpp) and
+/// the force contributors (model/forces/) declare them, in that order.
+std::vector<const ScenarioKey*> scenarioKeys();
+/// The keys of `section` and of the sections under it ("loading": also
+/// [[loading.zone]], [loading.settle]...; "top": the keys outside any
+/// section; "": all), one Markdown table per section: what `demix keys`
+/// prints and docs/scenario.md carries between its markers (`alone`: that
+/// section's table only, as each marker holds one). Throws InputError for
+/// a section without keys.
+std::string declaredKeysTable(const std::string& section = "", bool alone = false);
 
 struct LoadingSection {
   LoadingTest test = LoadingTest::None;

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "demix/core/state_archive.hpp"
-#include "demix/model/contributor_key.hpp"
+#include "demix/core/scenario_key.hpp"
 #include "demix/model/stores.hpp"
 
 namespace demix {
@@ -19,9 +19,23 @@ namespace demix {
 /// The table's length is bounded so that Energies holds a fixed array.
 constexpr std::size_t kMaxContributors = 16;
 
+/// What a contributor reads beyond a process's own DEs and nodes (to come
+/// with runs spread over several processes).
+struct NeighbourNeeds;
+
 struct CriticalStep {
   double step = std::numeric_limits<double>::infinity();  ///< [s]; infinite: sets no bound
   std::string limitedBy;  ///< what sets it, for messages ("DEM", "bar 'rebar' element 3", ...)
+};
+
+/// The terms of the energy balance that contributors dissipate into: each
+/// a column of series.csv and an entry of summary.json; `Own` is the
+/// contributor's own term, "<name>_energy" (the damping's).
+enum class Loss : unsigned char { Fracture, Friction, FeFriction, FePlastic, Bond, Own };
+
+struct Dissipation {
+  Loss into;
+  double (*joules)(const Stores&);  ///< dissipated since t = 0 [J]
 };
 
 struct ForceContributor {
@@ -39,21 +53,28 @@ struct ForceContributor {
   CriticalStep (*criticalStep)(const Stores&);
   /// Its history, for checkpoints (null: it keeps none).
   void (*archive)(Stores&, StateArchive&);
+  /// What it dissipates, and into which term of the balance (empty: nothing).
+  /// Model::energies sums them over the table; a contributor's `Own` term is
+  /// "<name>_energy" in series.csv and summary.json, `name` in Python.
+  std::span<const Dissipation> dissipates = {};
   // A contributor that the scenario switches on by keys of its own declares
-  // them, sets itself up from them, and says what it dissipates: the Model,
-  // the energy balance, series.csv, summary.json and Python then carry it
-  // without knowing it.
-  std::span<const ContributorKey> keys = {};
+  // them and sets itself up from them: the Model, the energy balance,
+  // series.csv, summary.json and Python then carry it without knowing it.
+  std::span<const ScenarioKey> keys = {};
   /// Set up in the built model from its keys' values (null: nothing to set).
   void (*attach)(Stores&, const ContributorKeys&) = nullptr;
-  /// Energy it has dissipated since t = 0 [J] (null: none); "<name>_energy"
-  /// in series.csv and summary.json, `name` in Python's energies().
-  double (*dissipated)(const Stores&) = nullptr;
+  /// What it reads of the DEs and FE nodes that a process of a run spread
+  /// over several would not own (null everywhere for now: every run holds
+  /// the whole model, and needs nothing of neighbours).
+  void (*neighbourNeeds)(const Stores&, NeighbourNeeds&) = nullptr;
 };
+
+/// Whether `c` counts a term of its own ("<name>_energy").
+bool hasOwnLoss(const ForceContributor& c);
 
 /// The contributors of a step, in the order they act.
 std::span<const ForceContributor> forceContributors();
 /// Every key the contributors declare, in table order.
-std::vector<const ContributorKey*> contributorKeys();
+std::vector<const ScenarioKey*> contributorKeys();
 
 }  // namespace demix

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "demix/core/error.hpp"
 #include "demix/coupling/bond_links.hpp"
@@ -82,6 +83,7 @@ void Model::addPlaten(Platen w, const MicroMacroParams& m) {
   w.shearStiffnessRatio = unit.shear / unit.normal;
   w.shear.assign(p.size(), Vec3::Zero());
   w.force.assign(p.size(), Vec3::Zero());
+  w.frictionWork.assign(p.size(), 0.0);
   s_.platens.push_back(std::move(w));
 }
 
@@ -250,6 +252,18 @@ Model::StepProfile Model::stepProfile() const {
   return p;
 }
 
+double& Energies::term(Loss loss) {
+  switch (loss) {
+    case Loss::Fracture: return fracture;
+    case Loss::Friction: return friction;
+    case Loss::FeFriction: return feFriction;
+    case Loss::FePlastic: return fePlastic;
+    case Loss::Bond: return bond;
+    case Loss::Own: break;
+  }
+  throw std::logic_error("Energies::term: a contributor's own term is byContributor");
+}
+
 Energies Model::energies() const {
   const Particles& p = s_.particles;
   Energies e;
@@ -272,15 +286,10 @@ Energies Model::energies() const {
     const ForceContributor& c = contributors[k];
     if (!c.present(s_)) continue;
     if (c.energy) e.elastic += c.energy(s_);
-    if (c.dissipated) e.byContributor[k] = c.dissipated(s_);
+    for (const Dissipation& d : c.dissipates)
+      (d.into == Loss::Own ? e.byContributor[k] : e.term(d.into)) += d.joules(s_);
   }
   e.work = s_.work;
-  if (s_.links.canBreak()) {
-    const LinkFracture& f = s_.links.fracture;
-    e.fracture = deterministicSum(f.fractureWork.size(), [&](std::size_t k) { return f.fractureWork[k]; });
-    e.friction = deterministicSum(f.frictionWork.size(), [&](std::size_t k) { return f.frictionWork[k]; });
-  }
-  if (s_.contacts) e.friction += s_.contacts->frictionEnergy();
   if (s_.gravity.squaredNorm() > 0)  // the work of constant gravity: its potential energy lost
     e.work += deterministicSum(p.size(), [&](std::size_t i) {
       return p.mass[i] * s_.gravity.dot(p.position[i] - p.initialPosition[i]);
@@ -289,13 +298,7 @@ Energies Model::energies() const {
     const FeEnergies f = s_.fe->energies();
     e.feKinetic = f.kinetic;
     e.feStrain = f.strain + s_.feContact->energy();
-    e.feFriction = s_.feContact->frictionEnergy();
-    if (s_.barContact) {
-      e.feStrain += s_.barContact->energy();
-      e.feFriction += s_.barContact->frictionEnergy();
-    }
-    e.fePlastic = f.plastic;
-    if (s_.bond) e.bond = bondDissipation(*s_.bond);
+    if (s_.barContact) e.feStrain += s_.barContact->energy();
     e.kinetic += f.kinetic;
     e.work += f.work;
   }

@@ -2,7 +2,7 @@
 // The whole state of a simulation and its explicit central-difference step.
 // A step reads as its phases: every force contributor computes its forces
 // (forces/table.cpp: cohesive links, contacts, platens, FE internal forces,
-// DE-FE contact, bar contact, bond links, gravity) -> their forces are summed on each DE
+// DE-FE contact, bar contact, bond links, gravity, damping) -> their forces are summed on each DE
 // in table order -> zone velocities (force control) -> per particle,
 // integrate (imposed components follow their zone) -> FE nodes -> zone
 // reactions and work.
@@ -31,9 +31,12 @@ struct Energies {
   double bond = 0;        ///< dissipated by the steel-concrete bond links [J]
   double fePlastic = 0;   ///< dissipated by the bars' plasticity [J]
   double feKinetic = 0, feStrain = 0;  ///< parts of the above from the FE model [J]
-  /// What each contributor that declares `dissipated` has dissipated, by its
-  /// index in forceContributors() (0 where absent) [J].
+  /// What each contributor with a term of its own (Loss::Own) has
+  /// dissipated, by its index in forceContributors() (0 where absent) [J].
   std::array<double, kMaxContributors> byContributor{};
+
+  /// The term a contributor's Dissipation goes to (not Loss::Own).
+  double& term(Loss loss);
 };
 
 /// What sets the step, decided once every store is in the model.

@@ -144,7 +144,7 @@ struct Run::Impl {
   void findDissipating() {
     const auto table = forceContributors();
     for (std::size_t k = 0; k < table.size(); ++k)
-      if (table[k].dissipated && table[k].present(model().stores())) dissipating.push_back(k);
+      if (hasOwnLoss(table[k]) && table[k].present(model().stores())) dissipating.push_back(k);
   }
   std::string dissipationColumns() const {
     std::string h;

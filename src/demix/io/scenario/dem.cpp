@@ -3,13 +3,24 @@
 
 namespace demix::scenario_input {
 
+namespace {
+const ScenarioKey kKeys[] = {
+    {"dem.time_step", "[s]", 0, {0, kInf},
+     "0: `time_step_safety` x the critical step (docs/dem.md); a step above the smallest critical step (the DEM's or "
+     "an FE part's) is refused"},
+    {"dem.time_step_safety", "[-]", 0.5, {0, 1, true}, "of the critical step, when `time_step` is 0"},
+};
+}  // namespace
+
+std::span<const ScenarioKey> demKeys() { return kKeys; }
+
 void readDem(const Input& in, Scenario& s) {
   Reader& r = in.r;
   [[maybe_unused]] const toml::table& root = in.root;
   [[maybe_unused]] const std::string& path = in.path;
   [[maybe_unused]] const auto& given = in.given;
-  s.dem.timeStep = r.number("dem.time_step", 0, 0, kInf);
-  s.dem.timeStepSafety = r.number("dem.time_step_safety", 0.5, 0, 1, true);
+  s.dem.timeStep = r.number("dem.time_step");
+  s.dem.timeStepSafety = r.number("dem.time_step_safety");
 }
 
 }  // namespace demix::scenario_input

@@ -10,17 +10,70 @@
 
 namespace demix::scenario_input {
 
+namespace {
+const ScenarioKey kKeys[] = {
+    {"material.density", "[kg/m^3]", 0, {0, kInf, true}, "the concrete's", KeyType::Number,
+     "required by run, calibrate"},
+    {"material.young_modulus", "[Pa]", 0, {0, kInf, true}, "E; the target of `calibrate`", KeyType::Number,
+     "required"},
+    {"material.poisson_ratio", "[-]", 0, {-1, 0.5, true, true}, "nu; the target of `calibrate` (in (0, 0.5) there)",
+     KeyType::Number, "required"},
+    {"material.alpha", "[-]", 0, {}, "packing parameter of Eq. (1); alpha, beta, gamma must give K_N > 0 and K_S >= 0",
+     KeyType::Number, "required by run"},
+    {"material.beta", "[-]", 0, {}, "packing parameter of Eq. (1)", KeyType::Number, "required by run"},
+    {"material.gamma", "[-]", 0, {}, "packing parameter of Eq. (1)", KeyType::Number, "required by run"},
+    {"material.calibration", "path", "-",
+     "a `calibration.toml` from `demix calibrate`, for alpha, beta, gamma (not both)", KeyType::Text},
+    {"material.law", "\"elastic\", \"concrete\", \"brittle\"", "concrete with its five keys, else elastic",
+     "the link law (docs/fracture.md). \"brittle\": Eq. (1) until S_int T in tension or S_int C0 in shear, then "
+     "broken, with no softening; it takes `tensile_strength`, `cohesion` and `contact_friction_angle`, and refuses "
+     "`friction_angle`, `softening`, the strain-rate law and rolling resistance", KeyType::Text},
+    {"material.tensile_strength", "[Pa]", 0, {0, kInf},
+     "T; with the four below, turns on the concrete law (docs/fracture.md)", KeyType::Number, "-"},
+    {"material.cohesion", "[Pa]", 0, {0, kInf}, "C0; the brittle law's shear strength", KeyType::Number, "-"},
+    {"material.friction_angle", "[deg]", 0, {0, 90, false, true}, "Phi_i: the links' internal friction in shear", KeyType::Number, "-"},
+    {"material.contact_friction_angle", "[deg]", 0, {0, 90, false, true}, "Phi_c: contacts after rupture and platens",
+     KeyType::Number, "-"},
+    {"material.softening", "[-]", 0, {0, kInf, true}, "xi: the softening slope is K_N / xi (Eq. (4), docs/fracture.md)", KeyType::Number, "-"},
+    {"material.strain_rate_threshold", "[1/s]", 1, {0, kInf, true},
+     "rate below which the strengths are static; with the three below, turns on the strain-rate law "
+     "(docs/fracture.md)", KeyType::Number, "off"},
+    {"material.strain_rate_break", "[1/s]", 10, {0, kInf, true}, "start of the second segment; above the threshold",
+     KeyType::Number, "off"},
+    {"material.strain_rate_slopes", "[s1, s2] >= 0", "off", "slopes of log(DIF) against log(rate)", KeyType::Numbers},
+    {"material.strain_rate_filter", "[-]", 0.01, {0, 1, true},
+     "weight of each new sample in the IIR filter of the link's rate", KeyType::Number, "off"},
+    {"material.cohesion_strain_rate_break", "[1/s]", 10, {0, kInf, true},
+     "C0's own break (with the slopes below, both or neither; the threshold and the filter are shared)",
+     KeyType::Number, "T's"},
+    {"material.cohesion_strain_rate_slopes", "[s1, s2] >= 0", "T's", "C0's own slopes", KeyType::Numbers},
+    {"material.rolling_stiffness", "[-]", 0, {0, kInf, true},
+     "beta_r: rolling spring k_r = beta_r K_S Rbar^2 between DEs that touch without an intact link; with the one "
+     "below, turns on rolling resistance (docs/fracture.md, needs the concrete law)", KeyType::Number, "off"},
+    {"material.rolling_friction", "[-]", 0, {0, kInf}, "eta_r: the rolling moment is capped at eta_r Rbar |F_n|",
+     KeyType::Number, "off"},
+    {"material.rolling_damping", "[-]", 0, {0, 0.99},
+     "zeta_r: a dashpot beside the rolling spring, c_r = 2 zeta_r sqrt(I_r k_r), while the moment is below its cap "
+     "(needs the two above)", KeyType::Number, "0 (off)"},
+    {"material.contact_restitution", "[-]", 1, {0, 1},
+     "e: restitution of a free head-on collision between DEs that touch without an intact link; a normal dashpot "
+     "that never pulls, so at least 0.137 (docs/fracture.md, needs the concrete law)", KeyType::Number, "1 (off)"},
+};
+}  // namespace
+
+std::span<const ScenarioKey> materialKeys() { return kKeys; }
+
 void readMaterial(const Input& in, Scenario& s) {
   Reader& r = in.r;
   [[maybe_unused]] const toml::table& root = in.root;
   [[maybe_unused]] const std::string& path = in.path;
   [[maybe_unused]] const auto& given = in.given;
   auto& m = s.material;
-  if (r.has("material.density")) m.density = r.number("material.density", 0, 0, kInf, true);
-  if (r.has("material.young_modulus")) m.youngModulus = r.number("material.young_modulus", 0, 0, kInf, true);
-  if (r.has("material.poisson_ratio")) m.poissonRatio = r.number("material.poisson_ratio", 0, -1, 0.5, true, true);
+  if (r.has("material.density")) m.density = r.number("material.density");
+  if (r.has("material.young_modulus")) m.youngModulus = r.number("material.young_modulus");
+  if (r.has("material.poisson_ratio")) m.poissonRatio = r.number("material.poisson_ratio");
   for (auto [key, field] : {std::pair{"material.alpha", &m.alpha}, {"material.beta", &m.beta}, {"material.gamma", &m.gamma}})
-    if (r.has(key)) *field = r.number(key, 0, -kInf, kInf);
+    if (r.has(key)) *field = r.number(key);
   if (r.has("material.calibration")) {
     if (m.alpha || m.beta || m.gamma)
       r.fail(root.at_path("material.calibration").node(), "material.calibration",
@@ -45,11 +98,11 @@ void readMaterial(const Input& in, Scenario& s) {
                      "the brittle law needs tensile_strength, cohesion (its shear strength) and "
                      "contact_friction_angle (of the broken pairs)"))
       r.fail(lawNode, "material.law", "the brittle law needs tensile_strength, cohesion and contact_friction_angle");
-    m.tensileStrength = r.number("material.tensile_strength", 0, 0, kInf);
-    m.cohesion = r.number("material.cohesion", 0, 0, kInf);
+    m.tensileStrength = r.number("material.tensile_strength");
+    m.cohesion = r.number("material.cohesion");
     m.frictionAngle = 0.0;
     m.softening = 0.0;
-    m.contactFrictionAngle = kDeg * r.number("material.contact_friction_angle", 0, 0, 90, false, true);
+    m.contactFrictionAngle = kDeg * r.number("material.contact_friction_angle");
   } else if (r.allOrNone({"material.tensile_strength", "material.cohesion", "material.friction_angle",
                           "material.contact_friction_angle", "material.softening"},
                          "fracture needs all of tensile_strength, cohesion, friction_angle, contact_friction_angle, "
@@ -57,11 +110,11 @@ void readMaterial(const Input& in, Scenario& s) {
     if (named == LinkLaw::Elastic)
       r.fail(lawNode, "material.law", "elastic links never break: leave out tensile_strength, cohesion, "
              "friction_angle, contact_friction_angle and softening, or choose \"concrete\" or \"brittle\"");
-    m.tensileStrength = r.number("material.tensile_strength", 0, 0, kInf);
-    m.cohesion = r.number("material.cohesion", 0, 0, kInf);
-    m.frictionAngle = kDeg * r.number("material.friction_angle", 0, 0, 90, false, true);
-    m.contactFrictionAngle = kDeg * r.number("material.contact_friction_angle", 0, 0, 90, false, true);
-    m.softening = r.number("material.softening", 0, 0, kInf, true);
+    m.tensileStrength = r.number("material.tensile_strength");
+    m.cohesion = r.number("material.cohesion");
+    m.frictionAngle = kDeg * r.number("material.friction_angle");
+    m.contactFrictionAngle = kDeg * r.number("material.contact_friction_angle");
+    m.softening = r.number("material.softening");
   } else if (named == LinkLaw::Concrete) {
     r.fail(lawNode, "material.law", "the concrete law needs tensile_strength, cohesion, friction_angle, "
            "contact_friction_angle and softening");
@@ -76,8 +129,8 @@ void readMaterial(const Input& in, Scenario& s) {
              "the strain-rate law scales the concrete law's T and C0: give the concrete law's keys too");
     auto& law = m.strainRate;
     law.enabled = true;
-    law.threshold = r.number("material.strain_rate_threshold", 1, 0, kInf, true);
-    law.breakRate = r.number("material.strain_rate_break", 10, 0, kInf, true);
+    law.threshold = r.number("material.strain_rate_threshold");
+    law.breakRate = r.number("material.strain_rate_break");
     if (law.breakRate <= law.threshold)
       r.fail(root.at_path("material.strain_rate_break").node(), "material.strain_rate_break",
              "must be larger than strain_rate_threshold");
@@ -96,11 +149,11 @@ void readMaterial(const Input& in, Scenario& s) {
       return std::pair{*low, *high};
     };
     std::tie(law.slopeLow, law.slopeHigh) = twoSlopes("material.strain_rate_slopes");
-    law.filter = r.number("material.strain_rate_filter", 0.01, 0, 1, true);
+    law.filter = r.number("material.strain_rate_filter");
     if (r.allOrNone({"material.cohesion_strain_rate_break", "material.cohesion_strain_rate_slopes"},
                     "C0's own strain-rate law needs cohesion_strain_rate_break and cohesion_strain_rate_slopes")) {
       law.cohesionOwn = true;
-      law.cohesionBreakRate = r.number("material.cohesion_strain_rate_break", 10, 0, kInf, true);
+      law.cohesionBreakRate = r.number("material.cohesion_strain_rate_break");
       if (law.cohesionBreakRate <= law.threshold)
         r.fail(root.at_path("material.cohesion_strain_rate_break").node(), "material.cohesion_strain_rate_break",
                "must be larger than strain_rate_threshold");
@@ -114,9 +167,9 @@ void readMaterial(const Input& in, Scenario& s) {
     if (m.law != LinkLaw::Concrete)
       r.fail(root.at_path("material.rolling_stiffness").node(), "material.rolling_stiffness",
              "rolling resistance acts between DEs that touch without a link: give the concrete law's keys too");
-    m.rolling.stiffness = r.number("material.rolling_stiffness", 0, 0, kInf, true);
-    m.rolling.friction = r.number("material.rolling_friction", 0, 0, kInf);
-    m.rolling.damping = r.number("material.rolling_damping", 0, 0, 0.99);
+    m.rolling.stiffness = r.number("material.rolling_stiffness");
+    m.rolling.friction = r.number("material.rolling_friction");
+    m.rolling.damping = r.number("material.rolling_damping");
   } else if (r.has("material.rolling_damping")) {
     r.fail(root.at_path("material.rolling_damping").node(), "material.rolling_damping",
            "damps the rolling resistance: give rolling_stiffness and rolling_friction too");
@@ -126,7 +179,7 @@ void readMaterial(const Input& in, Scenario& s) {
     if (!m.tensileStrength)
       r.fail(node, "material.contact_restitution",
              "the contact damping acts between DEs that touch without a link: give the concrete law's keys too");
-    m.contactRestitution = r.number("material.contact_restitution", 1, 0, 1);
+    m.contactRestitution = r.number("material.contact_restitution");
     if (m.contactRestitution < minContactRestitution())
       r.fail(node, "material.contact_restitution",
              fmt::format("expected at least {:.3f}", std::ceil(1000 * minContactRestitution()) / 1000) +

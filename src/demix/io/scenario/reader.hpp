@@ -13,13 +13,30 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "demix/core/error.hpp"
+#include "demix/core/scenario_key.hpp"
 #include "demix/io/scenario.hpp"
 
 namespace demix::scenario_input {
+
+/// The declaration of `path` ("material.cohesion", "fem.bar.diameter"), or
+/// null: io/scenario.cpp gathers every section's and contributor's.
+const ScenarioKey* findScenarioKey(const std::string& path);
+
+// Each section's declarations, beside the function that reads it.
+std::span<const ScenarioKey> geometryKeys();
+std::span<const ScenarioKey> packingKeys();
+std::span<const ScenarioKey> materialKeys();
+std::span<const ScenarioKey> demKeys();
+std::span<const ScenarioKey> loadingKeys();
+std::span<const ScenarioKey> femKeys();
+std::span<const ScenarioKey> calibrationKeys();
+std::span<const ScenarioKey> outputKeys();
 
 // Reads typed values by dotted key, remembers which keys were read, and
 // rejects the rest at the end: one message per mistake, with its line.
@@ -27,23 +44,49 @@ class Reader {
  public:
   /// `overrides`: key -> "--set key=value" for the keys given on the command
   /// line, so that their mistakes are blamed on --set, not on the file.
+  /// `table`: the declared section of a [[table]]'s reader ("fem.bar."),
+  /// where `prefix` names the table for messages ("fem.bar[2].").
   Reader(const toml::table& root, std::string file, std::string prefix = "",
-         const std::map<std::string, std::string>* overrides = nullptr)
-      : root_(root), file_(std::move(file)), prefix_(std::move(prefix)), overrides_(overrides) {}
+         const std::map<std::string, std::string>* overrides = nullptr, std::string table = "")
+      : root_(root), file_(std::move(file)), prefix_(std::move(prefix)), table_(std::move(table)),
+        overrides_(overrides) {}
 
   bool has(const std::string& key) const { return bool(root_.at_path(key).node()); }
 
-  double number(const std::string& key, double def, double lo, double hi, bool loOpen = false,
-                bool hiOpen = false) {
+  /// The key's declaration; reading a key nobody declared is a bug of demix.
+  const ScenarioKey& declared(const std::string& key) const {
+    const ScenarioKey* k = findScenarioKey(table_ + key);
+    if (!k) throw std::logic_error("scenario key '" + table_ + key + "' is read but not declared (io/scenario)");
+    return *k;
+  }
+
+  /// A declared number: its default when absent, else checked against its range.
+  double number(const std::string& key) { return numberOr(key, declared(key).byDefault); }
+  /// The same with a default that depends on other keys.
+  double numberOr(const std::string& key, double def) {
+    const ScenarioKey& k = declared(key);
     const toml::node* n = take(key);
     if (!n) return def;
     double v;
     if (auto f = n->as_floating_point()) v = f->get();
     else if (auto i = n->as_integer()) v = double(i->get());
     else fail(n, key, "expected a number");
-    bool ok = (loOpen ? v > lo : v >= lo) && (hiOpen ? v < hi : v <= hi);
-    if (!ok) fail(n, key, "expected a value in " + range(lo, hi, loOpen, hiOpen) + ", got " + toml_value(v));
+    const KeyRange& r = k.range;
+    bool ok = (r.loOpen ? v > r.lo : v >= r.lo) && (r.hiOpen ? v < r.hi : v <= r.hi);
+    if (!ok) fail(n, key, "expected a value in " + range(r.lo, r.hi, r.loOpen, r.hiOpen) + ", got " + toml_value(v));
     return v;
+  }
+  /// A declared integer: its default when absent, else checked against its range.
+  std::int64_t integer(const std::string& key) {
+    const ScenarioKey& k = declared(key);
+    const toml::node* n = take(key);
+    if (!n) return std::int64_t(k.byDefault);
+    auto i = n->as_integer();
+    if (!i) fail(n, key, "expected an integer");
+    if (double(i->get()) < k.range.lo || double(i->get()) > k.range.hi)
+      fail(n, key, "expected an integer in [" + integerText(k.range.lo) + ", " + integerText(k.range.hi) + "], got " +
+                       std::to_string(i->get()));
+    return i->get();
   }
 
   /// A non-empty list of numbers, each in the range; empty if absent.
@@ -74,17 +117,6 @@ class Reader {
       out.push_back(el.as_string()->get());
     }
     return out;
-  }
-
-  std::int64_t integer(const std::string& key, std::int64_t def, std::int64_t lo, std::int64_t hi) {
-    const toml::node* n = take(key);
-    if (!n) return def;
-    auto i = n->as_integer();
-    if (!i) fail(n, key, "expected an integer");
-    if (i->get() < lo || i->get() > hi)
-      fail(n, key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                       std::to_string(i->get()));
-    return i->get();
   }
 
   bool boolean(const std::string& key, bool def) {
@@ -181,7 +213,8 @@ class Reader {
     if (!arr || !arr->is_array_of_tables()) fail(n, key, "expected [[" + key + "]] tables");
     int k = 0;
     for (const auto& el : *arr) {
-      Reader sub(*el.as_table(), file_, prefix_ + key + "[" + std::to_string(++k) + "].", overrides_);
+      Reader sub(*el.as_table(), file_, prefix_ + key + "[" + std::to_string(++k) + "].", overrides_,
+                 table_ + key + ".");
       f(sub, el);
       sub.rejectUnknown();
     }
@@ -212,14 +245,17 @@ class Reader {
   void forOneOrEachTable(const std::string& key, F&& f) {
     const toml::node* n = root_.at_path(key).node();
     if (!n || !n->is_table()) return forEachTable(key, f);
-    Reader sub(*n->as_table(), file_, prefix_ + key + ".", overrides_);
+    Reader sub(*n->as_table(), file_, prefix_ + key + ".", overrides_, table_ + key + ".");
     f(sub, *n);
     sub.rejectUnknown();
     markTree(*n->as_table(), key);
   }
 
   /// Mark a key as read (for arrays handled by the caller).
-  void markUsed(const std::string& key) { used_.insert(key); }
+  void markUsed(const std::string& key) {
+    declared(key);
+    used_.insert(key);
+  }
 
   Vec3 vec3(const std::string& key, const Vec3& def) {
     const toml::node* n = take(key);
@@ -239,6 +275,7 @@ class Reader {
 
  private:
   const toml::node* take(const std::string& key) {
+    declared(key);
     auto n = root_.at_path(key).node();
     asked_.insert(key);
     if (n) used_.insert(key);
@@ -302,6 +339,9 @@ class Reader {
     s << v;
     return s.str();
   }
+  static std::string integerText(double x) {
+    return x >= 9.2e18 ? std::string("inf") : std::to_string(std::int64_t(x));
+  }
   static std::string range(double lo, double hi, bool lo_open, bool hi_open) {
     auto f = [](double x) { return x >= 1e300 ? std::string("inf") : toml_value(x); };
     return std::string(lo_open ? "(" : "[") + f(lo) + ", " + f(hi) + (hi_open ? ")" : "]");
@@ -318,6 +358,7 @@ class Reader {
   const toml::table& root_;
   std::string file_;
   std::string prefix_;
+  std::string table_;  ///< the declared section of a [[table]]'s keys, "fem.bar."; "" at the root
   const std::map<std::string, std::string>* overrides_;
   std::set<std::string> used_;
   std::set<std::string> asked_;  ///< every key looked up, present or not: the keys this reader knows

@@ -5,6 +5,10 @@
 
 namespace demix::forces {
 
+namespace {
+const Dissipation kDissipates[] = {{Loss::FeFriction, [](const Stores& s) { return s.barContact->frictionEnergy(); }}};
+}  // namespace
+
 const ForceContributor kBarContact{
     "bar_contact",
     [](const Stores& s) { return s.barContact != nullptr; },
@@ -13,6 +17,7 @@ const ForceContributor kBarContact{
     [](const Stores& s) { return s.barContact->energy(); },
     nullptr,  // the penalty is capped against the step itself
     [](Stores& s, StateArchive& a) { s.barContact->archive(a); },
+    kDissipates,
 };
 
 }  // namespace demix::forces

@@ -30,6 +30,8 @@ CriticalStep criticalStep(const Stores& s) {
   return c;
 }
 
+const Dissipation kDissipates[] = {{Loss::Bond, [](const Stores& s) { return bondDissipation(*s.bond); }}};
+
 }  // namespace
 
 const ForceContributor kBond{
@@ -44,6 +46,7 @@ const ForceContributor kBond{
     [](const Stores& s) { return bondEnergy(*s.bond); },
     criticalStep,
     [](Stores& s, StateArchive& a) { s.bond->archive(a); },
+    kDissipates,
 };
 
 }  // namespace demix::forces

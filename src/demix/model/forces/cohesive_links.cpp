@@ -79,6 +79,21 @@ void archiveLinks(Stores& s, StateArchive& a) {
     a.fail("rolling_spring", "the saved rolling dashpot differs from the scenario's (material.rolling_damping)");
 }
 
+// Softening and rupture, and the broken links' bearing sliding: counted
+// only by laws that break.
+const Dissipation kDissipates[] = {
+    {Loss::Fracture,
+     [](const Stores& s) {
+       const auto& w = s.links.fracture.fractureWork;
+       return s.links.canBreak() ? deterministicSum(w.size(), [&](std::size_t k) { return w[k]; }) : 0.0;
+     }},
+    {Loss::Friction,
+     [](const Stores& s) {
+       const auto& w = s.links.fracture.frictionWork;
+       return s.links.canBreak() ? deterministicSum(w.size(), [&](std::size_t k) { return w[k]; }) : 0.0;
+     }},
+};
+
 }  // namespace
 
 const ForceContributor kCohesiveLinks{
@@ -119,6 +134,7 @@ const ForceContributor kCohesiveLinks{
       return CriticalStep{t.critical, "DEM"};
     },
     archiveLinks,
+    kDissipates,
 };
 
 }  // namespace demix::forces

@@ -64,6 +64,8 @@ void archive(Stores& s, StateArchive& a) {
   a.value("builds", c.builds);
 }
 
+const Dissipation kDissipates[] = {{Loss::Friction, [](const Stores& s) { return s.contacts->frictionEnergy(); }}};
+
 }  // namespace
 
 const ForceContributor kContacts{
@@ -85,6 +87,7 @@ const ForceContributor kContacts{
     },
     nullptr,  // contact springs are as stiff as the links, which set the step
     archive,
+    kDissipates,
 };
 
 }  // namespace demix::forces

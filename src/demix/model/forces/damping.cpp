@@ -22,11 +22,11 @@ namespace {
 
 constexpr const char* kName = "damping";
 
-const ContributorKey kKeys[] = {
-    {"damping.non_viscous", "[-]", 0, 0, 1, true,
+const ScenarioKey kKeys[] = {
+    {"damping.non_viscous", "[-]", 0, {0, 1, false, true},
      "Cundall's non-viscous damping lambda: each force and moment component reduced by lambda times its "
      "magnitude against the motion (YADE's 0.4 for quasi-static CPM runs); 0: none"},
-    {"damping.mass_proportional", "[1/s]", 0, 0, std::numeric_limits<double>::infinity(), false,
+    {"damping.mass_proportional", "[1/s]", 0, {0, std::numeric_limits<double>::infinity()},
      "mass-proportional viscous damping c: F = -c m v, M = -c I w (a damping ratio c / (2 omega) at omega); "
      "the time step stays below 2 / c; 0: none"},
 };
@@ -92,6 +92,8 @@ double dissipated(const Stores& s) {
   return deterministicSum(d.work.size(), [&](std::size_t i) { return d.work[i]; });
 }
 
+const Dissipation kDissipates[] = {{Loss::Own, dissipated}};
+
 }  // namespace
 
 const ForceContributor kDamping{
@@ -102,9 +104,9 @@ const ForceContributor kDamping{
     nullptr,  // stores nothing
     criticalStep,
     archive,
+    kDissipates,
     kKeys,
     attach,
-    dissipated,
 };
 
 }  // namespace demix::forces

@@ -5,6 +5,10 @@
 
 namespace demix::forces {
 
+namespace {
+const Dissipation kDissipates[] = {{Loss::FeFriction, [](const Stores& s) { return s.feContact->frictionEnergy(); }}};
+}  // namespace
+
 const ForceContributor kFeContact{
     "fe_contact",
     [](const Stores& s) { return s.feContact != nullptr; },
@@ -18,6 +22,7 @@ const ForceContributor kFeContact{
     [](const Stores& s) { return s.feContact->energy(); },
     nullptr,  // the penalty is capped against the step itself (coupling/fe_contact.hpp)
     [](Stores& s, StateArchive& a) { s.feContact->archive(a); },
+    kDissipates,
 };
 
 }  // namespace demix::forces

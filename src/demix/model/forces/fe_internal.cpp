@@ -4,6 +4,10 @@
 
 namespace demix::forces {
 
+namespace {
+const Dissipation kDissipates[] = {{Loss::FePlastic, [](const Stores& s) { return s.fe->energies().plastic; }}};
+}  // namespace
+
 const ForceContributor kFeInternal{
     "fe_internal",
     [](const Stores& s) { return s.fe != nullptr; },
@@ -16,6 +20,7 @@ const ForceContributor kFeInternal{
       return c;
     },
     [](Stores& s, StateArchive& a) { s.fe->archive(a); },
+    kDissipates,
 };
 
 }  // namespace demix::forces

@@ -2,6 +2,7 @@
 // own entry); reactions summed in DE order.
 #include <cmath>
 
+#include "demix/model/deterministic_sum.hpp"
 #include "demix/model/forces/contributors.hpp"
 
 namespace demix::forces {
@@ -19,7 +20,7 @@ void compute(Stores& s) {
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       const double k = w.stiffness[i];
       w.force[i] = platenForce(k, k * w.shearStiffnessRatio, w.tanFriction, at, w.normal, vw, p.position[i], p.radius[i],
-                               p.velocity[i], p.angularVelocity[i], dt, w.shear[i]);
+                               p.velocity[i], p.angularVelocity[i], dt, w.shear[i], w.frictionWork[i]);
     }
     Vec3 r = Vec3::Zero();
     for (std::ptrdiff_t i = 0; i < n; ++i) r += w.force[i];
@@ -49,8 +50,28 @@ void archive(Stores& s, StateArchive& a) {
     a.array("stiffness", w.stiffness);
     a.array("shear", w.shear);
     a.array("force", w.force);
+    a.array("friction_work", w.frictionWork);
   }
 }
+
+// The springs of every platen, DE by DE in a fixed order.
+double energy(const Stores& s) {
+  double e = 0;
+  for (const Platen& w : s.platens)
+    e += deterministicSum(w.force.size(), [&](std::size_t i) {
+      return platenEnergy(w.stiffness[i], w.stiffness[i] * w.shearStiffnessRatio, w.normal, w.force[i]);
+    });
+  return e;
+}
+
+// Sliding on the platens: a term of its own, "platens_energy".
+const Dissipation kDissipates[] = {{Loss::Own, [](const Stores& s) {
+                                      double e = 0;
+                                      for (const Platen& w : s.platens)
+                                        e += deterministicSum(w.frictionWork.size(),
+                                                              [&](std::size_t i) { return w.frictionWork[i]; });
+                                      return e;
+                                    }}};
 
 }  // namespace
 
@@ -59,9 +80,10 @@ const ForceContributor kPlatens{
     [](const Stores& s) { return !s.platens.empty(); },
     compute,
     gather,
-    nullptr,  // the springs of a platen are not counted in the elastic energy
+    energy,
     nullptr,  // as stiff as a link of the DE's own radius: the links set the step
     archive,
+    kDissipates,
 };
 
 }  // namespace demix::forces

@@ -29,10 +29,16 @@ std::span<const ForceContributor> forceContributors() {
   return t;
 }
 
-std::vector<const ContributorKey*> contributorKeys() {
-  std::vector<const ContributorKey*> keys;
+bool hasOwnLoss(const ForceContributor& c) {
+  for (const Dissipation& d : c.dissipates)
+    if (d.into == Loss::Own) return true;
+  return false;
+}
+
+std::vector<const ScenarioKey*> contributorKeys() {
+  std::vector<const ScenarioKey*> keys;
   for (const ForceContributor& c : forceContributors())
-    for (const ContributorKey& k : c.keys) keys.push_back(&k);
+    for (const ScenarioKey& k : c.keys) keys.push_back(&k);
   return keys;
 }
 
