@@ -10,6 +10,8 @@ add_library(demix
   demix/calibration/tensile_calibration.cpp
   demix/core/child_process.cpp
   demix/core/error.cpp
+  demix/core/file_write.cpp
+  demix/core/stage.cpp
   demix/core/interrupt.cpp
   demix/dem/cohesive_links.cpp
   demix/dem/contacts.cpp

@@ -16,6 +16,9 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include <new>
+#include <string>
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -24,6 +27,7 @@
 #include "demix/core/error.hpp"
 #include "demix/core/interrupt.hpp"
 #include "demix/core/progress.hpp"
+#include "demix/core/stage.hpp"
 #include "demix/io/scenario.hpp"
 
 int main(int argc, char** argv) {
@@ -58,8 +62,9 @@ int main(int argc, char** argv) {
                   "Save the whole state every T seconds of simulated time, or every N steps with 'Nsteps' "
                   "(zone runs); SIGINT/SIGTERM also save it");
   run->add_option("--restart", args.restart,
-                  "Go on from a checkpoint.h5 (in the staging folder of a run that stopped), with the same "
-                  "scenario and --set options");
+                  "Go on from a checkpoint.h5: in the staging folder of a run that stopped (the same scenario and "
+                  "--set options), or in a finished result, into a new folder given with -o (loading.duration, the "
+                  "[output] keys and --checkpoint-every may change)");
   auto* calibrate = scenarioCommand("calibrate", "Identify alpha, beta, gamma for the scenario's E and nu, then what "
                                                  "[calibration] asks: T, xi, C0, or the bond's lambda_a");
 
@@ -106,6 +111,15 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     fmt::print(stderr, "demix: error: {}\n", e.what());
     return 2;
+  } catch (const FileError& e) {  // a full disk, an I/O error: the message says what is kept, and how to go on
+    std::string lines = e.what();
+    for (std::size_t at = lines.find('\n'); at != std::string::npos; at = lines.find('\n', at + 1))
+      lines.replace(at, 1, "\ndemix: ");
+    fmt::print(stderr, "demix: error: {}\n", lines);
+    return 5;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "demix: error: {}\n", outOfMemoryMessage());
+    return 6;
   } catch (const std::exception& e) {
     fmt::print(stderr, "demix: internal error: {}\n", e.what());
     return 3;

@@ -3,6 +3,7 @@
 // the table alone wires into the scenario, the balance, the checkpoints
 // and the outputs), and every entry on one case that has them all.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <omp.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <memory>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <set>
 #include <string>
@@ -497,4 +499,59 @@ TEST(EveryContributor, OneAndTwoThreadsGiveTheSameBits) {
     m.run(500);
     return stateOf(m);
   });
+}
+
+namespace {
+// Every dataset of a checkpoint with data, and where its first chunk lies in the file.
+herr_t findChunk(hid_t obj, const char* name, const H5O_info_t* info, void* out) {
+  if (info->type != H5O_TYPE_DATASET) return 0;
+  const hid_t set = H5Dopen2(obj, name, H5P_DEFAULT);
+  const hid_t space = H5Dget_space(set);
+  hsize_t chunks = 0;
+  if (H5Dget_num_chunks(set, space, &chunks) >= 0 && chunks > 0) {
+    hsize_t offset[2];
+    unsigned mask = 0;
+    haddr_t address = 0;
+    hsize_t size = 0;
+    if (H5Dget_chunk_info(set, space, 0, offset, &mask, &address, &size) >= 0)
+      static_cast<std::map<std::string, std::pair<haddr_t, hsize_t>>*>(out)->emplace(name, std::pair{address, size});
+  }
+  H5Sclose(space);
+  H5Dclose(set);
+  return 0;
+}
+}  // namespace
+
+// A disk, a copy or a transfer that flips bytes: every dataset carries a
+// checksum, and a flipped byte anywhere in one's data is refused, naming it.
+TEST(EveryContributor, AFlippedByteInAnyDatasetIsRefusedNamingIt) {
+  const auto run = everyContributorRun();
+  Model& m = run->model();
+  m.run(50);
+  const fs::path file = fs::temp_directory_path() / "demix_flipped.h5";
+  writeCheckpoint(file, CheckpointInfo{"test", "flip", "", "", m.steps(), m.time()}, test_support::modelArchive(m));
+  std::map<std::string, std::pair<haddr_t, hsize_t>> chunks;
+  {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the empty datasets are not chunked: no error stack for them
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_INC, findChunk, &chunks, H5O_INFO_BASIC);
+    H5Fclose(f);
+  }
+  std::ifstream in(file, std::ios::binary);
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::set<std::string> groups;  // one dataset of each group of the model is enough to say it of all
+  const fs::path bad = fs::temp_directory_path() / "demix_flipped_bad.h5";
+  for (const auto& [name, where] : chunks) {
+    if (name.rfind("model/", 0) != 0 || !groups.insert(MemoryArchive::group(name)).second) continue;
+    std::string bytes = good;
+    bytes[where.first + where.second / 2] ^= 0x5a;
+    std::ofstream(bad, std::ios::binary) << bytes;
+    const std::string e = test_support::errorOf([&] { readCheckpoint(bad, test_support::modelArchive(m)); });
+    EXPECT_NE(e.find("/" + name + ": cannot read the dataset: its checksum does not match"), std::string::npos)
+        << name << ": " << e;
+  }
+  for (const char* g : {"particles", "cohesive_links", "contacts", "fe_internal", "bond", "damping", "platens"})
+    EXPECT_TRUE(groups.count(g)) << g;
+  readCheckpoint(file, test_support::modelArchive(m));  // the file as written reads back
 }

@@ -1,7 +1,7 @@
 #include "demix/io/assembly_file.hpp"
 
 #include <fmt/format.h>
-#include <fmt/os.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <charconv>
@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "demix/core/error.hpp"
+#include "demix/core/file_write.hpp"
 #include "demix/geometry/pair_search.hpp"
 
 namespace demix {
@@ -51,7 +52,7 @@ void checkOverlaps(const Assembly& a, const std::function<std::string(std::size_
 }
 
 void saveAssembly(const Assembly& a, const std::string& path) {
-  auto out = fmt::output_file(path);
+  TextFile out(path);
   out.print("{} {}\n", kMagic, kVersion);
   out.print("# the meshed volume the spheres fill [m^3] (0: not known); the DE masses come from it\n");
   out.print("volume {}\n", a.volume);
@@ -59,6 +60,7 @@ void saveAssembly(const Assembly& a, const std::string& path) {
   out.print("count {}\n", a.size());
   for (std::size_t i = 0; i < a.size(); ++i)
     out.print("{} {} {} {} {}\n", a.center[i].x(), a.center[i].y(), a.center[i].z(), a.radius[i], a.group[i]);
+  out.close();
 }
 
 Assembly loadAssembly(const std::string& path) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "demix/core/error.hpp"
+#include "demix/core/file_write.hpp"
 
 namespace demix {
 
@@ -46,7 +47,7 @@ void writeCalibrationFile(const std::filesystem::path& file, const CalibrationFi
   std::ofstream out(file);
   out << text;
   out.close();
-  if (!out) throw FileError(file.string() + ": cannot write the calibration file");
+  if (!out) throwWriteError(file, errno);
 }
 
 }  // namespace demix

@@ -1,15 +1,15 @@
 #include "demix/io/checkpoint.hpp"
 
-#include <fcntl.h>
 #include <hdf5.h>
-#include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <sstream>
 #include <vector>
 
 #include "demix/core/error.hpp"
+#include "demix/core/file_write.hpp"
 
 namespace fs = std::filesystem;
 
@@ -122,14 +122,25 @@ class Hdf5Archive final : public StateArchive {
   }
 
  protected:
+  // Each dataset in chunks of about 1 MiB, each with its Fletcher-32
+  // checksum, which HDF5 verifies as it reads them (empty ones hold nothing).
   void write(const char* name, ScalarKind kind, std::size_t rows, std::size_t cols, const void* data) override {
+    const int rank = cols == 1 ? 1 : 2;
     const hsize_t dims[2] = {rows, cols};
-    const hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
-    const hid_t set = H5Dcreate2(groups_.back(), name, memoryType(kind), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t space = H5Screate_simple(rank, dims, nullptr);
+    const hid_t layout = H5Pcreate(H5P_DATASET_CREATE);
+    if (rows > 0) {
+      const std::size_t rowBytes = cols * H5Tget_size(memoryType(kind));
+      const hsize_t chunk[2] = {std::clamp<hsize_t>((1u << 20) / rowBytes, 1, rows), cols};
+      H5Pset_chunk(layout, rank, chunk);
+      H5Pset_fletcher32(layout);
+    }
+    const hid_t set = H5Dcreate2(groups_.back(), name, memoryType(kind), space, H5P_DEFAULT, layout, H5P_DEFAULT);
     const bool ok = set >= 0 && (rows == 0 || H5Dwrite(set, memoryType(kind), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0);
     if (set >= 0) H5Dclose(set);
+    H5Pclose(layout);
     H5Sclose(space);
-    if (!ok) fail(name, "cannot write the dataset (disk full?)");
+    if (!ok) fail(name, "cannot build the dataset in memory (out of memory?)");
   }
 
   std::size_t rows(const char* name, ScalarKind kind, std::size_t cols) override {
@@ -164,7 +175,9 @@ class Hdf5Archive final : public StateArchive {
     H5Tclose(type);
     H5Dclose(open_);
     open_ = -1;
-    if (!ok) fail(name, "cannot read the dataset (truncated file?)");
+    if (!ok)
+      fail(name, "cannot read the dataset: its checksum does not match, or the file is cut short (a disk, a copy or a "
+                 "transfer changed its bytes); restart from an earlier copy");
   }
 
  private:
@@ -218,36 +231,42 @@ hid_t openCheckpoint(const fs::path& file, CheckpointInfo& info) {
 
 }  // namespace
 
+// The file is built in memory (HDF5's core driver, without a backing store)
+// and written by demix in one piece: a disk that fills up fails a write of
+// ours, whose cause is reported, never HDF5 half-way through its metadata
+// (whose broken file then crashed the library at exit).
 void writeCheckpoint(const fs::path& file, const CheckpointInfo& info, const std::function<void(StateArchive&)>& body) {
   quietHdf5();
-  const fs::path tmp = file.string() + ".tmp";
-  const std::string name = tmp.string();
-  const hid_t f = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) throw FileError(name + ": cannot create the checkpoint file");
+  const std::string name = file.string();
+  const hid_t access = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_fapl_core(access, std::size_t(64) << 20, false);
+  const hid_t f = H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access);
+  H5Pclose(access);
+  if (f < 0) throw FileError(name + ": cannot build the checkpoint in memory");
+  std::vector<char> image;
   try {
     setStringAttribute(f, "format", kCheckpointFormat);
     setIntAttribute(f, "version", kCheckpointVersion);
     setStringAttribute(f, "demix_version", info.demixVersion);
     setStringAttribute(f, "run_id", info.runId);
-    Hdf5Archive a(f, false, name);
-    CheckpointInfo h = info;
-    header(a, h);
-    body(a);
+    {
+      Hdf5Archive a(f, false, name);
+      CheckpointInfo h = info;
+      header(a, h);
+      body(a);
+    }
+    if (H5Fflush(f, H5F_SCOPE_LOCAL) < 0) throw FileError(name + ": cannot complete the checkpoint in memory");
+    const ssize_t size = H5Fget_file_image(f, nullptr, 0);
+    if (size <= 0) throw FileError(name + ": cannot complete the checkpoint in memory");
+    image.resize(std::size_t(size));
+    if (H5Fget_file_image(f, image.data(), image.size()) != size)
+      throw FileError(name + ": cannot complete the checkpoint in memory");
   } catch (...) {
     H5Fclose(f);
-    fs::remove(tmp);
     throw;
   }
-  if (H5Fclose(f) < 0) {
-    fs::remove(tmp);
-    throw FileError(name + ": cannot complete the checkpoint file (disk full?)");
-  }
-  // On disk before it replaces the previous one.
-  if (int fd = ::open(name.c_str(), O_RDONLY); fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-  fs::rename(tmp, file);
+  H5Fclose(f);
+  writeFileAtomically(file, image);
 }
 
 CheckpointInfo readCheckpointInfo(const fs::path& file) {

@@ -14,7 +14,7 @@
 namespace demix {
 
 inline constexpr const char* kCheckpointFormat = "demix-checkpoint";
-inline constexpr int kCheckpointVersion = 6;  // 2: rolling resistance's moments; 3: FE-FE contact; 4: settle window; 5: bars' face strain; 6: rolling dashpot
+inline constexpr int kCheckpointVersion = 7;  // 2: rolling resistance's moments; 3: FE-FE contact; 4: settle window; 5: bars' face strain; 6: rolling dashpot; 7: checksums, platens' friction work
 
 struct CheckpointInfo {
   std::string demixVersion;

@@ -14,6 +14,7 @@
 #include <set>
 
 #include "demix/core/error.hpp"
+#include "demix/core/file_write.hpp"
 
 namespace demix {
 
@@ -56,11 +57,12 @@ void writeMarker(const fs::path& dir, const std::string& runId, const std::strin
   {
     std::ofstream out(tmp);
     out << j.dump(1) << "\n";
-    if (!out) throw InputError(tmp.string() + ": cannot write the result marker");
+    out.close();
+    checkWritten(out, tmp);
   }
   std::error_code ec;
   fs::rename(tmp, dir / kResultMarker, ec);
-  if (ec) throw InputError((dir / kResultMarker).string() + ": cannot write the result marker (" + ec.message() + ")");
+  if (ec) throwWriteError(dir / kResultMarker, ec.value());
 }
 
 // The entries of `dir` that its marker does not list (the marker aside).

@@ -9,6 +9,7 @@
 #include <optional>
 #include <map>
 #include <set>
+#include <sstream>
 #include <fmt/format.h>
 
 #include "demix/core/error.hpp"
@@ -121,6 +122,47 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
 
   r.rejectUnknown();
   return s;
+}
+
+namespace {
+std::string firstDifference(const toml::table& a, const toml::table& b, const std::string& prefix,
+                            const std::vector<std::string>& mayChange) {
+  std::set<std::string> keys;
+  for (const auto& [k, v] : a) keys.insert(std::string(k.str()));
+  for (const auto& [k, v] : b) keys.insert(std::string(k.str()));
+  for (const std::string& k : keys) {
+    const std::string path = prefix.empty() ? k : prefix + "." + k;
+    if (std::find(mayChange.begin(), mayChange.end(), path) != mayChange.end()) continue;
+    const toml::node* x = a.get(k);
+    const toml::node* y = b.get(k);
+    if (!x || !y) return path;
+    if (x->is_table() && y->is_table()) {
+      if (std::string d = firstDifference(*x->as_table(), *y->as_table(), path, mayChange); !d.empty()) return d;
+      continue;
+    }
+    std::ostringstream sx, sy;  // values compared as TOML writes them
+    x->visit([&](const auto& v) { sx << v; });
+    y->visit([&](const auto& v) { sy << v; });
+    if (sx.str() != sy.str()) return path;
+  }
+  return "";
+}
+}  // namespace
+
+std::string changedScenarioKey(const std::string& textA, const std::vector<std::string>& overridesA,
+                               const std::string& textB, const std::vector<std::string>& overridesB,
+                               const std::vector<std::string>& mayChange) {
+  const auto tableOf = [](const std::string& text, const std::vector<std::string>& overrides) {
+    toml::table t;
+    try {
+      t = toml::parse(text);
+    } catch (const toml::parse_error& e) {
+      throw InputError(std::string("not valid TOML: ") + std::string(e.description()));
+    }
+    for (const auto& o : overrides) applyOverride(t, o, OverrideStyle::CommandLine);
+    return t;
+  };
+  return firstDifference(tableOf(textA, overridesA), tableOf(textB, overridesB), "", mayChange);
 }
 
 std::vector<const ScenarioKey*> scenarioKeys() {

@@ -161,6 +161,14 @@ std::string tomlString(const std::string& text);
 /// Where overrides come from: errors name them as the user wrote them.
 enum class OverrideStyle { CommandLine, Python };
 
+/// The first key (dotted, "material.cohesion") whose value differs between
+/// two scenarios, each a file's text with its overrides applied, leaving out
+/// the keys in `mayChange` and the sections under them ("output": all of
+/// [output]); "" when none does.
+std::string changedScenarioKey(const std::string& textA, const std::vector<std::string>& overridesA,
+                               const std::string& textB, const std::vector<std::string>& overridesB,
+                               const std::vector<std::string>& mayChange);
+
 /// Parse and validate. `overrides` are "dotted.key=toml-value" strings
 /// (from --set, or a Python dict) applied over the file before validation.
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides = {},

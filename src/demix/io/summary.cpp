@@ -1,12 +1,12 @@
 #include "demix/io/summary.hpp"
 
-#include <fmt/os.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
+#include "demix/core/file_write.hpp"
 #include "demix/mesh/tet_mesh.hpp"
 #include "demix/packing/metrics.hpp"
 #include "demix/packing/sphere_padder.hpp"
@@ -50,7 +50,8 @@ nlohmann::json toJson(const PaddingReport& r) {
 void writeJson(const nlohmann::json& j, const std::string& path) {
   std::ofstream out(path);
   out << j.dump(2) << "\n";
-  if (!out) throw InputError(path + ": cannot write");
+  out.close();
+  if (!out) throwWriteError(path, errno);
 }
 
 nlohmann::json readJson(const std::string& path) {
@@ -64,12 +65,13 @@ nlohmann::json readJson(const std::string& path) {
 }
 
 void writeFragmentsCsv(const Fragments& f, const std::string& path) {
-  auto out = fmt::output_file(path);
+  TextFile out(path);
   out.print("fragment,particles,mass,x,y,z\n");
   for (std::size_t k = 0; k < f.n_fragments(); ++k) {
     const Vec3 c = k < f.centre.size() ? f.centre[k] : Vec3::Zero();
     out.print("{},{},{:.9g},{:.9g},{:.9g},{:.9g}\n", k, f.size[k], f.mass[k], c.x(), c.y(), c.z());
   }
+  out.close();
 }
 
 }  // namespace demix

@@ -8,9 +8,13 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkUnstructuredGrid.h>
+#include <cerrno>
+
+#include <vtkErrorCode.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include "demix/core/error.hpp"
+#include "demix/core/file_write.hpp"
 
 namespace demix {
 
@@ -20,7 +24,9 @@ void write(vtkUnstructuredGrid* grid, const std::string& path) {
   w->SetFileName(path.c_str());
   w->SetInputData(grid);
   w->SetDataModeToBinary();
-  if (w->Write() != 1) throw InputError(path + ": cannot write VTK file");
+  const bool ok = w->Write() == 1;  // VTK's writer may return 1 with a file it could not write
+  if (!ok || w->GetErrorCode() != vtkErrorCode::NoError)
+    throwWriteError(path, w->GetErrorCode() == vtkErrorCode::OutOfDiskSpaceError ? ENOSPC : errno);
 }
 }  // namespace
 

@@ -11,6 +11,9 @@
 #include <vtkPoints.h>
 #include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
+#include <cerrno>
+
+#include <vtkErrorCode.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <array>
@@ -21,6 +24,7 @@
 
 #include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
+#include "demix/core/file_write.hpp"
 #include "demix/coupling/bond_links.hpp"
 #include "demix/fem/fe_model.hpp"
 
@@ -45,7 +49,10 @@ void write(vtkUnstructuredGrid* grid, const std::string& path) {
   w->SetInputData(grid);
   w->SetDataModeToAppended();
   w->EncodeAppendedDataOff();
-  if (w->Write() != 1) throw InputError(path + ": cannot write VTK file");
+  // VTK's writer may return 1 with a file it could not write: its error code says so.
+  const bool ok = w->Write() == 1;
+  if (!ok || w->GetErrorCode() != vtkErrorCode::NoError)
+    throwWriteError(path, w->GetErrorCode() == vtkErrorCode::OutOfDiskSpaceError ? ENOSPC : errno);
 }
 
 vtkNew<vtkPoints> pointsOf(const Particles& p) {
@@ -310,7 +317,7 @@ void PvdSeries::writeIndex() const {
         out << fmt::format("    <DataSet timestep=\"{:.9g}\" part=\"{}\" name=\"{}\" file=\"{}\"/>\n", e.time,
                            only < 0 ? e.part : 0, kPartNames[std::size_t(e.part)], e.file);
     out << "  </Collection>\n</VTKFile>\n";
-    if (!out) throw InputError((dir_ / file).string() + ": cannot write");
+    if (!out) throwWriteError(dir_ / file, errno);
   };
   index(name_ + ".pvd", -1);
   for (int part : partsWritten()) index(name_ + "_" + kPartNames[std::size_t(part)] + ".pvd", part);

@@ -20,6 +20,7 @@
 #include <unordered_map>
 
 #include "demix/core/error.hpp"
+#include "demix/core/file_write.hpp"
 #include "demix/core/interrupt.hpp"
 
 namespace demix {
@@ -514,7 +515,11 @@ void writeGmshFile(const TetMesh& mesh, const std::string& path, bool binary) {
   gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
   gmsh::option::setNumber("Mesh.Binary", binary ? 1 : 0);
   if (tetsOf.count(0)) gmsh::option::setNumber("Mesh.SaveAll", 1);  // keep tets outside any group
-  gmsh::write(path);
+  try {
+    gmsh::write(path);
+  } catch (...) {  // a full disk, a folder that went away
+    throwWriteError(path, errno);
+  }
 }
 
 }  // namespace demix

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "demix/core/error.hpp"
+#include "demix/core/stage.hpp"
 
 namespace demix {
 
@@ -31,7 +32,15 @@ SizeEstimate estimateSize(double volume, double elementSize, double meanRadius, 
   return e;
 }
 
+SizeEstimate estimateRunSize(double particles) {
+  SizeEstimate e;
+  e.particles = particles;
+  e.bytes = kBaseBytes + kBytesPerParticle * particles;
+  return e;
+}
+
 void guardSize(const SizeEstimate& e, double limitBytes, const std::string& what) {
+  noteMemoryEstimate(e.bytes, limitBytes);  // for the message if memory runs out all the same
   if (std::isfinite(e.bytes) && e.bytes <= limitBytes) return;
   auto count = [](double n) { return std::isfinite(n) && n < 1e15 ? fmt::format("{:.3g}", n) : std::string("too many"); };
   throw InputError(fmt::format("{} asks for about {} tetrahedra and {} DEs, which needs about {} GiB; the limit is "

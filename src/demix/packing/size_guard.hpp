@@ -17,6 +17,8 @@ struct SizeEstimate {
 /// From the structure's volume [m^3], the element size [m] (0: already
 /// meshed, then `tets` is known) and the mean DE radius [m].
 SizeEstimate estimateSize(double volume, double elementSize, double meanRadius, double knownTets = 0);
+/// A run of `particles` DEs already packed (an assembly file).
+SizeEstimate estimateRunSize(double particles);
 
 /// InputError if `e` needs more than `limitBytes`; the message gives the
 /// estimate, `what` (what sets the size, e.g. "geometry.tets_per_edge = 1000")

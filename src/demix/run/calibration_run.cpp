@@ -1,7 +1,6 @@
 #include "demix/run/calibration_run.hpp"
 
 #include <fmt/format.h>
-#include <fmt/os.h>
 
 #include <memory>
 #include <numbers>
@@ -13,6 +12,7 @@
 #include "demix/calibration/strength_calibration.hpp"
 #include "demix/calibration/tensile_calibration.hpp"
 #include "demix/core/error.hpp"
+#include "demix/core/file_write.hpp"
 #include "demix/core/progress.hpp"
 #include "demix/io/calibration_file.hpp"
 #include "demix/io/output_dir.hpp"
@@ -36,7 +36,7 @@ struct ZoneStage {
   TetMesh mesh;
   nlohmann::json info;
   Assembly sample;
-  fmt::ostream csv;
+  TextFile csv;
   nlohmann::json history = nlohmann::json::array();  ///< one entry per test
   std::unique_ptr<Progress> bar;
   LoopHooks hooks;
@@ -46,7 +46,7 @@ struct ZoneStage {
         controls(demControls(s)),
         out(outputOf(s, o), "calibrate", s.path),
         sample(obtainAssembly(s, o.maxMemoryGiB, mesh, info, o.note)),
-        csv(fmt::output_file(out.file("calibration.csv").string())) {
+        csv(out.file("calibration.csv")) {
     controls.frames = 0;
     csv.print("{}\n", csvHeader);
     hooks.progress = [this, test](long step, long total, double time) {
@@ -217,7 +217,7 @@ nlohmann::json calibratePullOut(const Scenario& s, const CalibrationOptions& o) 
   const FeBondSpec& given = s.fem.bonds[law];
   const std::vector<double> stiffnesses = cal.slipStiffnesses.empty() ? std::vector<double>{given.slipStiffness}
                                                                        : cal.slipStiffnesses;
-  auto curves = fmt::output_file(z.out.file("pullout_curves.csv").string());
+  TextFile curves(z.out.file("pullout_curves.csv"));
   curves.print("test,interaction_factor,slip_stiffness,free_end_slip,mean_bond_stress\n");
   auto onStep = [&](const PullOutStep& st) {
     z.testDone();
@@ -295,7 +295,7 @@ nlohmann::json runCalibration(const Scenario& s, const CalibrationOptions& o) {
   nlohmann::json info;
   Assembly a = obtainAssembly(s, o.maxMemoryGiB, mesh, info, o.note);
 
-  auto csv = fmt::output_file(out.file("calibration.csv").string());
+  TextFile csv(out.file("calibration.csv"));
   csv.print("iteration,shear_ratio,scale,alpha,beta,gamma,young_modulus,poisson_ratio,kinetic_to_elastic,steps\n");
   int iteration = 0;
   nlohmann::json history = nlohmann::json::array();

@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "demix/core/error.hpp"
+#include "demix/core/file_write.hpp"
+#include "demix/core/stage.hpp"
 #include "demix/core/interrupt.hpp"
 #include "demix/core/progress.hpp"
 #include "demix/coupling/fe_setup.hpp"
@@ -32,6 +34,15 @@ std::string fileText(const std::string& path) {
   std::stringstream t;
   t << in.rdbuf();
   return t.str();
+}
+
+// What going on from a finished result may change: how long it runs, and what it writes.
+const std::vector<std::string> kMayChangeGoingOn = {"loading.duration", "output"};
+
+// `folder` is the committed result of run `runId` (not its staging folder).
+bool isFinishedResultOf(const fs::path& folder, const std::string& runId) {
+  const std::string name = folder.filename().string();
+  return !runId.empty() && name.find(".demix-staging-") == std::string::npos && resultRunId(folder) == runId;
 }
 
 std::string joined(const std::vector<std::string>& overrides) {
@@ -219,6 +230,27 @@ struct Run::Impl {
 
   // The groups of a checkpoint: the Model, the loop, and (demix run's own,
   // in its staging folder) the outputs' lengths and the bond peaks.
+  // The run's checkpoint in its staging folder: the Model, the loop and the outputs' lengths.
+  void saveRunCheckpoint(Model& m, const RunCounters& c) {
+    const CheckpointInfo head{DEMIX_VERSION, out->dir().runId(), scenarioText, joined(o.overrides), c.step, m.time()};
+    writeCheckpoint(out->dir().file("checkpoint.h5"), head, [&](StateArchive& ar) {
+      RunCounters copy = c;  // archive() also loads, so it takes its own copy to save
+      archive(ar, m, copy, true);
+    });
+  }
+  // Going on from a finished result into a new folder: the files the run
+  // appends to, copied from it (the result itself stays as it was).
+  static void copyAppendedOutputs(const fs::path& from, const OutputDir& to) {
+    try {
+      for (const char* name : {"series.csv", "bar_profile.csv"})
+        if (fs::exists(from / name)) fs::copy_file(from / name, to.file(name));
+      for (const auto& e : fs::directory_iterator(from))
+        if (e.path().extension() == ".pvd") fs::copy_file(e.path(), to.file(e.path().filename().string()));
+      if (fs::is_directory(from / "frames")) fs::copy(from / "frames", to.file("frames"), fs::copy_options::recursive);
+    } catch (const fs::filesystem_error& e) {
+      throwWriteError(e.path2().empty() ? e.path1() : e.path2(), e.code().value());
+    }
+  }
   void archive(StateArchive& a, Model& m, RunCounters& c, bool outputs) {
     {
       ArchiveGroup g(a, "model");
@@ -247,6 +279,7 @@ struct Run::Impl {
 
 Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<Impl>()) {
   Impl& I = *impl_;
+  const Stage stage("building the model");  // the meshing and padding below say their own
   I.s = scenario;
   I.o = std::move(options);
   const Scenario& s = I.s;
@@ -273,13 +306,36 @@ Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<
   }
   const bool vtk = s.output.vtk && I.controls.frames > 0;
   CheckpointInfo saved;
-  if (restart) {
+  const fs::path restartFolder = restart ? fs::weakly_canonical(fs::absolute(o.restart)).parent_path() : fs::path();
+  if (restart) saved = readCheckpointInfo(o.restart);
+  if (restart && isFinishedResultOf(restartFolder, saved.runId)) {
+    // Going on from the final state of a result, into a new one.
+    if (o.output.empty())
+      throw InputError("--restart " + o.restart.string() + ": the checkpoint of a finished result; to go on from it, "
+                       "name a new result folder with -o NEW (the result stays as it was)");
+    if (fs::weakly_canonical(OutputDir::normalise(o.output, s.path)) == restartFolder)
+      throw InputError("-o " + o.output.string() + ": the result the run goes on from; name a new folder");
+    std::vector<std::string> before;
+    for (std::size_t a = 0, b; a < saved.overrides.size(); a = b + 1)
+      if ((b = saved.overrides.find('\n', a)) != a) before.push_back(saved.overrides.substr(a, b - a));
+    if (const std::string key = changedScenarioKey(saved.scenarioText, before, I.scenarioText, o.overrides,
+                                                   kMayChangeGoingOn);
+        !key.empty())
+      throw InputError(s.path + ": key '" + key + "' differs from the scenario of " + o.restart.string() +
+                       "; going on from a result may change only loading.duration, the [output] keys and "
+                       "--checkpoint-every");
+    OutputDir dir(o.output, "run", s.path);
+    Impl::copyAppendedOutputs(restartFolder, dir);
+    I.out = std::make_unique<RunOutputs>(std::move(dir), vtk, I.bond != nullptr, true);
+    readCheckpoint(o.restart, [&](StateArchive& a) { I.archiveOutputs(a); });
+    I.say(fmt::format("going on from the result {} (step {}, t = {:.6g} s) into {}", restartFolder.string(),
+                      saved.step, saved.time, I.out->dir().finalPath().string()));
+  } else if (restart) {
     if (!o.output.empty())
       throw InputError("-o " + o.output.string() + ": a restart writes where its run was going; leave -o out");
-    saved = readCheckpointInfo(o.restart);
     I.checkSameScenario(saved, o.restart.string());
     I.scenarioText = saved.scenarioText;
-    OutputDir dir = OutputDir::resume(fs::absolute(o.restart).parent_path(), saved.runId);
+    OutputDir dir = OutputDir::resume(restartFolder, saved.runId);
     std::error_code ec;
     fs::remove(dir.file("checkpoint.h5.tmp"), ec);  // a checkpoint the run did not finish writing
     I.out = std::make_unique<RunOutputs>(std::move(dir), vtk, I.bond != nullptr, true);
@@ -310,12 +366,7 @@ Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<
   if (I.out && (!o.checkpointEvery.empty() || restart)) {
     I.out->checkpoints = true;
     hooks.checkpoint = [&I](Model& m, const RunCounters& c) {
-      const CheckpointInfo head{DEMIX_VERSION, I.out->dir().runId(), I.scenarioText, joined(I.o.overrides),
-                                c.step, m.time()};
-      writeCheckpoint(I.out->dir().file("checkpoint.h5"), head, [&](StateArchive& ar) {
-        RunCounters copy = c;  // archive() also loads, so it takes its own copy to save
-        I.archive(ar, m, copy, true);
-      });
+      I.saveRunCheckpoint(m, c);
       I.sayDuringRun(fmt::format("checkpoint saved at t = {:.6g} s (step {})", m.time(), c.step));
     };
   }
@@ -357,17 +408,18 @@ fs::path Run::folder() const { return impl_->out ? impl_->out->dir().finalPath()
 
 long Run::advance(long n) {
   Impl& I = *impl_;
-  if (I.failed) throw InputError("this run went unstable; build a new one");
+  if (I.failed) throw InputError("this run stopped (it went unstable, or could not write a file); build a new one");
   if (!I.summary.is_null()) throw InputError("this run is finished; build a new one");
   if (n < 0) n = totalSteps();
   const auto t0 = std::chrono::steady_clock::now();
   long taken = 0;
   try {
+    const Stage stage(fmt::format("running (step {})", steps()));
     taken = I.lab ? I.lab->advance(n) : I.zoneRun->advance(n);
   } catch (const InputError&) {
     throw;
-  } catch (const FileError&) {
-    throw;
+  } catch (const FileError& e) {
+    cannotWrite(e);
   } catch (const Interrupted&) {
     if (checkpoints()) {  // the loop saved the state before it stopped
       I.closeOutputs();
@@ -388,9 +440,39 @@ long Run::advance(long n) {
   return taken;
 }
 
-nlohmann::json Run::finish() {
+// A file the run could not write (a full disk, an I/O error): it stops. Its
+// staging folder stays when it holds a good checkpoint, to go on from once
+// there is room; without one it goes, so that the failure does not leave
+// the disk full.
+void Run::cannotWrite(const FileError& e) {
   Impl& I = *impl_;
-  if (I.failed) throw InputError("this run went unstable; its summary says so");
+  I.failed = true;
+  std::error_code ec;
+  if (!checkpoints() || !fs::exists(checkpointFile(), ec)) throw e;
+  try {
+    I.closeOutputs();
+  } catch (const FileError&) {  // the same full disk: the restart cuts the files back to the checkpoint
+  }
+  I.out->dir().keepForRestart();
+  const CheckpointInfo saved = readCheckpointInfo(checkpointFile());
+  throw FileError(fmt::format("{}\nthe run stopped; its checkpoint of t = {:.6g} s (step {}) is kept in {}\n"
+                              "once there is room, go on with: {}",
+                              e.what(), saved.time, saved.step, checkpointFile().parent_path().string(),
+                              restartCommand()));
+}
+
+nlohmann::json Run::finish() {
+  const Stage stage("writing the results");
+  try {
+    return finishOrThrow();
+  } catch (const FileError& e) {
+    cannotWrite(e);
+  }
+}
+
+nlohmann::json Run::finishOrThrow() {
+  Impl& I = *impl_;
+  if (I.failed) throw InputError("this run stopped (it went unstable, or could not write a file); it has no summary to give");
   if (!I.summary.is_null()) return I.summary;
   nlohmann::json j = I.head();
   j["status"] = "ok";
@@ -427,6 +509,7 @@ nlohmann::json Run::finish() {
     const ZoneRunResult r = I.zoneRun->finish();
     Model& m = I.zone->model;
     if (I.out && I.bond) I.out->profile(m, *I.bond);  // the final state
+    if (checkpoints()) I.saveRunCheckpoint(m, I.zoneRun->counters());  // the result's own: a later run goes on from it
     I.closeOutputs();
     j["result"] = toJson(r);
     if (I.controls.fracture) {

@@ -20,6 +20,8 @@ namespace demix {
 
 class Model;
 
+class FileError;
+
 /// How a run is asked for.
 struct RunOptions {
   bool write = true;                    ///< a result folder with the run's files; false: none at all
@@ -67,7 +69,10 @@ class Run {
   bool done() const;
   /// Up to `n` more steps (n < 0: to the end); the steps taken. Throws
   /// UnstableRun (after writing what was good) when the run goes unstable,
-  /// and Interrupted on a signal (after a checkpoint, when the run saves them).
+  /// Interrupted on a signal (after a checkpoint, when the run saves them),
+  /// and FileError when a file cannot be written (a full disk): the staging
+  /// folder is then kept when it holds a checkpoint, and the message says
+  /// how to go on; without one it is removed.
   long advance(long n = -1);
   /// summary.json at this point (the end, or where the steps stopped): written
   /// with its plots, and the result folder committed, when the run writes.
@@ -87,6 +92,8 @@ class Run {
   bool checkpoints() const;
 
  private:
+  nlohmann::json finishOrThrow();
+  [[noreturn]] void cannotWrite(const FileError& e);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -4,6 +4,7 @@
 
 #include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
+#include "demix/core/file_write.hpp"
 #include "demix/io/summary.hpp"
 #include "demix/io/vtk_series.hpp"
 #include "demix/model/model.hpp"
@@ -16,7 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 void open(std::ofstream& f, const fs::path& path, bool append) {
   f.open(path, append ? std::ios::app : std::ios::trunc);
-  if (!f) throw FileError(path.string() + ": cannot write");
+  checkWritten(f, path);
 }
 
 // A file the run appends to: its length at a checkpoint, and cut back to
@@ -41,6 +42,11 @@ RunOutputs::RunOutputs(OutputDir dir, bool vtkFrames, bool barProfile, bool appe
 }
 
 RunOutputs::~RunOutputs() = default;
+
+void RunOutputs::series(const std::string& text) {
+  csv_ << text;
+  checkWritten(csv_, dir_.file("series.csv"));
+}
 
 void RunOutputs::frame(const Model& m, int frame) {
   if (frames_) frames_->writeFrame(m.time(), frame, m.particles(), m.links(), m.fem(), m.bond());
@@ -67,8 +73,11 @@ void RunOutputs::archive(StateArchive& a) {
 
 void RunOutputs::close() {
   csv_.close();
-  if (barProfile_) profile_.close();
-  if (!csv_) throw FileError(dir_.file("series.csv").string() + ": cannot write");
+  checkWritten(csv_, dir_.file("series.csv"));
+  if (barProfile_) {
+    profile_.close();
+    checkWritten(profile_, dir_.file("bar_profile.csv"));
+  }
 }
 
 nlohmann::json RunOutputs::files() const {

@@ -27,7 +27,8 @@ class RunOutputs {
   RunOutputs(const RunOutputs&) = delete;
   RunOutputs& operator=(const RunOutputs&) = delete;
 
-  void series(const std::string& text) { csv_ << text; }
+  /// A row (or the header); a row that cannot be written stops the run (FileError).
+  void series(const std::string& text);
   void frame(const Model& m, int frame);
   /// bar_profile.csv at the model's time, once per time; the header while
   /// the file is empty (a restart may have cut it back to nothing).

@@ -7,6 +7,7 @@
 #include <chrono>
 
 #include "demix/core/error.hpp"
+#include "demix/core/stage.hpp"
 #include "demix/core/interrupt.hpp"
 #include "demix/dem/particles.hpp"
 #include "demix/io/assembly_file.hpp"
@@ -36,8 +37,13 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
   auto note = [&](const std::string& line) {
     if (say) say(line);
   };
+  const double limit = maxMemoryGiB * double(1 << 30);
   if (!s.assemblyFile.empty()) {
-    Assembly a = loadAssembly(s.assemblyFile);
+    Assembly a = [&] {
+      const Stage stage("reading " + s.assemblyFile);
+      return loadAssembly(s.assemblyFile);
+    }();
+    guardSize(estimateRunSize(double(a.size())), limit, s.path + ": packing.assembly = \"" + s.assemblyFile + "\"");
     info["assembly"] = s.assemblyFile;
     if (!(a.volume > 0))
       note(fmt::format("warning: {}: the meshed volume is not known (a version 1 file), so the DEs weigh only "
@@ -46,7 +52,6 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
     info["mass"] = massInfo(a, s.material.density);
     return a;
   }
-  const double limit = maxMemoryGiB * double(1 << 30);
   // What sets the size, for the message: the key the user would change.
   const auto& g = s.geometry;
   const std::string sizeKey = g.fromMeshFile()     ? "geometry.file = \"" + g.meshFile + "\""
@@ -57,6 +62,7 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
   auto t0 = std::chrono::steady_clock::now();
   double h = 0;
   if (g.fromMeshFile()) {
+    const Stage stage("reading " + g.meshFile);
     mesh = readGmshFile(g.meshFile);
   } else {
     h = targetElementSize(s);
@@ -65,6 +71,7 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
     const double rmean = s.packing.rmin > 0 ? 0.5 * (s.packing.rmin + s.packing.rmax) : h / (2 * s.packing.edgeToDiameter);
     guardSize(estimateSize(g.spec.volume(), h, rmean), limit, s.path + ": " + sizeKey);
     note(fmt::format("meshing {} with element size {:.4g} m", g.shape, h));
+    const Stage stage("meshing the " + g.shape);
     mesh = meshShape(g.spec, h);
   }
   checkInterrupt();
@@ -80,7 +87,10 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
              mesh.n_tets(), edges.mean, radii.rmin, radii.rmax));
   auto t1 = std::chrono::steady_clock::now();
   PaddingReport report;
-  Assembly a = padMesh(mesh, s.packing, &report);
+  Assembly a = [&] {
+    const Stage stage(fmt::format("padding the mesh ({} tets) with spheres", mesh.n_tets()));
+    return padMesh(mesh, s.packing, &report);
+  }();
   const double tPad = secondsSince(t1);
   info["mesh"] = {{"source", s.geometry.fromMeshFile() ? s.geometry.meshFile : s.geometry.shape},
                   {"element_size", h},
