@@ -52,6 +52,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)  # checkpoints (io/checkpoint); the serial build, never MPI
+find_package(ZLIB REQUIRED)  # the checkpoints' CRC-32 per dataset
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
 if(DEMIX_USE_OPENMP)

@@ -101,7 +101,7 @@ set_source_files_properties(demix/run/plot_script.cpp PROPERTIES
 target_link_libraries(demix
   PUBLIC Eigen3::Eigen
   PRIVATE fmt::fmt PkgConfig::TOMLPP nlohmann_json::nlohmann_json ${GMSH_LIBRARY}
-          VTK::CommonCore VTK::CommonDataModel VTK::IOXML PkgConfig::HDF5)
+          VTK::CommonCore VTK::CommonDataModel VTK::IOXML PkgConfig::HDF5 ZLIB::ZLIB)
 if(DEMIX_USE_OPENMP)
   target_link_libraries(demix PUBLIC OpenMP::OpenMP_CXX)
 endif()

@@ -274,6 +274,8 @@ cohesion = 12.15e6
 friction_angle = 15
 contact_friction_angle = 38.66
 softening = 5.82
+rolling_stiffness = 1
+rolling_friction = 0.3
 
 [loading]
 test = "zones"
@@ -457,9 +459,7 @@ TEST(EveryContributor, TheEnergiesTheEntriesReportCloseTheBalance) {
                                                           << ", work " << e.work;
 }
 
-// Gmsh numbers the nodes on a shape's corners by where its geometry lies in
-// memory, so a second build of the same scenario in one process may pack
-// differently: the round trips below go through one model.
+// The round trips go through one model: saved, stepped on, restored, stepped again.
 TEST(EveryContributor, EachEntrysStateRoundTripsBitForBit) {
   const auto run = everyContributorRun();
   Model& m = run->model();
@@ -502,21 +502,14 @@ TEST(EveryContributor, OneAndTwoThreadsGiveTheSameBits) {
 }
 
 namespace {
-// Every dataset of a checkpoint with data, and where its first chunk lies in the file.
-herr_t findChunk(hid_t obj, const char* name, const H5O_info_t* info, void* out) {
+// Every dataset of a checkpoint with data, and where its bytes lie in the file.
+herr_t findData(hid_t obj, const char* name, const H5O_info_t* info, void* out) {
   if (info->type != H5O_TYPE_DATASET) return 0;
   const hid_t set = H5Dopen2(obj, name, H5P_DEFAULT);
-  const hid_t space = H5Dget_space(set);
-  hsize_t chunks = 0;
-  if (H5Dget_num_chunks(set, space, &chunks) >= 0 && chunks > 0) {
-    hsize_t offset[2];
-    unsigned mask = 0;
-    haddr_t address = 0;
-    hsize_t size = 0;
-    if (H5Dget_chunk_info(set, space, 0, offset, &mask, &address, &size) >= 0)
-      static_cast<std::map<std::string, std::pair<haddr_t, hsize_t>>*>(out)->emplace(name, std::pair{address, size});
-  }
-  H5Sclose(space);
+  const haddr_t address = H5Dget_offset(set);
+  const hsize_t size = H5Dget_storage_size(set);
+  if (address != HADDR_UNDEF && size > 0)
+    static_cast<std::map<std::string, std::pair<haddr_t, hsize_t>>*>(out)->emplace(name, std::pair{address, size});
   H5Dclose(set);
   return 0;
 }
@@ -532,10 +525,9 @@ TEST(EveryContributor, AFlippedByteInAnyDatasetIsRefusedNamingIt) {
   writeCheckpoint(file, CheckpointInfo{"test", "flip", "", "", m.steps(), m.time()}, test_support::modelArchive(m));
   std::map<std::string, std::pair<haddr_t, hsize_t>> chunks;
   {
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the empty datasets are not chunked: no error stack for them
     const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     ASSERT_GE(f, 0);
-    H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_INC, findChunk, &chunks, H5O_INFO_BASIC);
+    H5Ovisit2(f, H5_INDEX_NAME, H5_ITER_INC, findData, &chunks, H5O_INFO_BASIC);
     H5Fclose(f);
   }
   std::ifstream in(file, std::ios::binary);
@@ -548,9 +540,16 @@ TEST(EveryContributor, AFlippedByteInAnyDatasetIsRefusedNamingIt) {
     bytes[where.first + where.second / 2] ^= 0x5a;
     std::ofstream(bad, std::ios::binary) << bytes;
     const std::string e = test_support::errorOf([&] { readCheckpoint(bad, test_support::modelArchive(m)); });
-    EXPECT_NE(e.find("/" + name + ": cannot read the dataset: its checksum does not match"), std::string::npos)
-        << name << ": " << e;
+    EXPECT_NE(e.find("/" + name + ": its checksum does not match"), std::string::npos) << name << ": " << e;
   }
+  // 4 KB of zeros turned to 0xff (an idle array: the rolling moments of links that never broke).
+  const auto& [at, size] = chunks.at("model/cohesive_links/rolling_moment");
+  ASSERT_GE(size, 8192u);
+  std::string bytes = good;
+  for (std::size_t k = 0; k < 4096; ++k) bytes[at + size / 2 - 2048 + k] ^= char(0xff);
+  std::ofstream(bad, std::ios::binary) << bytes;
+  const std::string e = test_support::errorOf([&] { readCheckpoint(bad, test_support::modelArchive(m)); });
+  EXPECT_NE(e.find("/model/cohesive_links/rolling_moment: its checksum does not match"), std::string::npos) << e;
   for (const char* g : {"particles", "cohesive_links", "contacts", "fe_internal", "bond", "damping", "platens"})
     EXPECT_TRUE(groups.count(g)) << g;
   readCheckpoint(file, test_support::modelArchive(m));  // the file as written reads back

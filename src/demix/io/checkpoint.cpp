@@ -1,8 +1,10 @@
 #include "demix/io/checkpoint.hpp"
 
 #include <hdf5.h>
+#include <zlib.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <map>
 #include <sstream>
@@ -86,6 +88,37 @@ bool intAttribute(hid_t obj, const char* name, long& value) {
   return ok;
 }
 
+unsigned long crcOf(const void* data, std::size_t bytes) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  const auto* p = static_cast<const Bytef*>(data);
+  for (std::size_t done = 0; done < bytes;) {  // zlib takes at most 4 GiB a call
+    const uInt n = uInt(std::min<std::size_t>(bytes - done, std::size_t(1) << 30));
+    crc = crc32(crc, p + done, n);
+    done += n;
+  }
+  return crc;
+}
+
+bool setCrcAttribute(hid_t set, unsigned long crc) {
+  const std::uint32_t value = std::uint32_t(crc);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t attr = H5Acreate2(set, "crc32", H5T_STD_U32LE, space, H5P_DEFAULT, H5P_DEFAULT);
+  const bool ok = attr >= 0 && H5Awrite(attr, H5T_NATIVE_UINT32, &value) >= 0;
+  if (attr >= 0) H5Aclose(attr);
+  H5Sclose(space);
+  return ok;
+}
+
+bool crcAttribute(hid_t set, unsigned long& crc) {
+  if (H5Aexists(set, "crc32") <= 0) return false;
+  std::uint32_t value = 0;
+  const hid_t attr = H5Aopen(set, "crc32", H5P_DEFAULT);
+  const bool ok = attr >= 0 && H5Aread(attr, H5T_NATIVE_UINT32, &value) >= 0;
+  if (attr >= 0) H5Aclose(attr);
+  crc = value;
+  return ok;
+}
+
 // A StateArchive over an open HDF5 file: groups nest as the stores do.
 class Hdf5Archive final : public StateArchive {
  public:
@@ -113,32 +146,23 @@ class Hdf5Archive final : public StateArchive {
   }
 
   [[noreturn]] void fail(const std::string& name, const std::string& what) override {
-    std::string where;
-    for (const auto& p : path_) where += "/" + p;
-    if (!name.empty()) where += "/" + name;
-    const std::string msg = fileName_ + ": " + (where.empty() ? "/" : where) + ": " + what;
+    const std::string msg = fileName_ + ": " + where(name) + ": " + what;
     if (loading_) throw InputError(msg + " (is it a checkpoint of this scenario?)");
     throw FileError(msg);
   }
 
  protected:
-  // Each dataset in chunks of about 1 MiB, each with its Fletcher-32
-  // checksum, which HDF5 verifies as it reads them (empty ones hold nothing).
+  // Each dataset carries the CRC-32 of its bytes (attribute `crc32`),
+  // checked as it is read. (HDF5's Fletcher-32 filter was tried first: it
+  // cannot tell a run of zero bytes from one of 0xff, as a flipped block of
+  // zeros, an idle DE's rolling moments, turns them.)
   void write(const char* name, ScalarKind kind, std::size_t rows, std::size_t cols, const void* data) override {
-    const int rank = cols == 1 ? 1 : 2;
     const hsize_t dims[2] = {rows, cols};
-    const hid_t space = H5Screate_simple(rank, dims, nullptr);
-    const hid_t layout = H5Pcreate(H5P_DATASET_CREATE);
-    if (rows > 0) {
-      const std::size_t rowBytes = cols * H5Tget_size(memoryType(kind));
-      const hsize_t chunk[2] = {std::clamp<hsize_t>((1u << 20) / rowBytes, 1, rows), cols};
-      H5Pset_chunk(layout, rank, chunk);
-      H5Pset_fletcher32(layout);
-    }
-    const hid_t set = H5Dcreate2(groups_.back(), name, memoryType(kind), space, H5P_DEFAULT, layout, H5P_DEFAULT);
-    const bool ok = set >= 0 && (rows == 0 || H5Dwrite(set, memoryType(kind), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0);
+    const hid_t space = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
+    const hid_t set = H5Dcreate2(groups_.back(), name, memoryType(kind), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    bool ok = set >= 0 && (rows == 0 || H5Dwrite(set, memoryType(kind), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0);
+    if (ok) ok = setCrcAttribute(set, crcOf(data, rows * cols * H5Tget_size(memoryType(kind))));
     if (set >= 0) H5Dclose(set);
-    H5Pclose(layout);
     H5Sclose(space);
     if (!ok) fail(name, "cannot build the dataset in memory (out of memory?)");
   }
@@ -171,16 +195,29 @@ class Hdf5Archive final : public StateArchive {
     // The memory type is the stored one's native form: checked in rows().
     const hid_t mem = H5Tget_native_type(type, H5T_DIR_ASCEND);
     const bool ok = H5Dread(open_, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0;
+    const hid_t space = H5Dget_space(open_);
+    const std::size_t bytes = std::size_t(H5Sget_simple_extent_npoints(space)) * H5Tget_size(mem);
+    H5Sclose(space);
+    unsigned long saved = 0;
+    const bool hasCrc = crcAttribute(open_, saved);
     H5Tclose(mem);
     H5Tclose(type);
     H5Dclose(open_);
     open_ = -1;
-    if (!ok)
-      fail(name, "cannot read the dataset: its checksum does not match, or the file is cut short (a disk, a copy or a "
-                 "transfer changed its bytes); restart from an earlier copy");
+    if (!ok) fail(name, "cannot read the dataset (the file is cut short?)");
+    if (!hasCrc) fail(name, "the dataset has no checksum (crc32)");
+    if (crcOf(data, bytes) != saved)
+      throw InputError(fileName_ + ": " + where(name) + ": its checksum does not match: the file's bytes were changed "
+                       "(by a disk, a copy or a transfer); restart from an earlier copy");
   }
 
  private:
+  std::string where(const std::string& name) const {
+    std::string w;
+    for (const auto& p : path_) w += "/" + p;
+    if (!name.empty()) w += "/" + name;
+    return w.empty() ? "/" : w;
+  }
   bool loading_;
   std::string fileName_;
   std::vector<hid_t> groups_;  // [0]: the file

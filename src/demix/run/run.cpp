@@ -6,13 +6,14 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "demix/core/error.hpp"
 #include "demix/core/file_write.hpp"
-#include "demix/core/stage.hpp"
 #include "demix/core/interrupt.hpp"
 #include "demix/core/progress.hpp"
+#include "demix/core/stage.hpp"
 #include "demix/coupling/fe_setup.hpp"
 #include "demix/fem/fe_model.hpp"
 #include "demix/io/checkpoint.hpp"
@@ -346,7 +347,18 @@ Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<
     I.out = std::make_unique<RunOutputs>(std::move(dir), vtk, I.bond != nullptr, false);
   }
   TetMesh mesh;
-  const Assembly a = obtainAssembly(s, o.maxMemoryGiB, mesh, I.setup, o.note);
+  std::optional<Assembly> packed;  // a restart's spheres, as its run packed them
+  if (restart) {
+    packed.emplace();
+    readCheckpoint(o.restart, [&](StateArchive& ar) {
+      ArchiveGroup g(ar, "model");
+      ArchiveGroup p(ar, "particles");
+      ar.array("initial_position", packed->center);
+      ar.array("radius", packed->radius);
+      ar.array("group", packed->group);
+    });
+  }
+  const Assembly a = obtainAssembly(s, o.maxMemoryGiB, mesh, I.setup, o.note, packed ? &*packed : nullptr);
 
   if (lab) {
     LabObserver obs;

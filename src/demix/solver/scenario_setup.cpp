@@ -33,7 +33,8 @@ nlohmann::json massInfo(const Assembly& a, std::optional<double> density) {
 }
 }  // namespace
 
-Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, nlohmann::json& info, const Note& say) {
+Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, nlohmann::json& info, const Note& say,
+                        const Assembly* packed) {
   auto note = [&](const std::string& line) {
     if (say) say(line);
   };
@@ -88,6 +89,11 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
   auto t1 = std::chrono::steady_clock::now();
   PaddingReport report;
   Assembly a = [&] {
+    if (packed) {
+      Assembly again = *packed;
+      again.volume = mesh.volume();
+      return again;
+    }
     const Stage stage(fmt::format("padding the mesh ({} tets) with spheres", mesh.n_tets()));
     return padMesh(mesh, s.packing, &report);
   }();
@@ -106,7 +112,9 @@ Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, n
                      {"size_distribution", s.packing.regularSizes ? "regular" : "greedy"},
                      {"stages", toJson(report)}};
   info["timing"] = {{"mesh_seconds", tMesh}, {"pad_seconds", tPad}};
-  note(fmt::format("{} spheres in {:.2f} s", a.size(), tPad));
+  if (packed) info["padding"]["from_checkpoint"] = true;
+  note(packed ? fmt::format("{} spheres, as the checkpoint holds them", a.size())
+              : fmt::format("{} spheres in {:.2f} s", a.size(), tPad));
   info["mass"] = massInfo(a, s.material.density);
   const auto parts = thinnestParts(mesh);
   for (const VolumeThickness& v : parts)

@@ -21,9 +21,12 @@ using Note = std::function<void(const std::string&)>;
 /// The scenario's assembly: packing.assembly if given, else mesh + pad.
 /// Fills `info` with what was done (mesh, padding, timings). Before meshing
 /// and before padding, the job's size is estimated and refused past
-/// `maxMemoryGiB` (packing/size_guard.hpp).
+/// `maxMemoryGiB` (packing/size_guard.hpp). `packed` (a restart's spheres,
+/// from its checkpoint): the mesh is made, for its groups and volume, but
+/// not padded again, since Gmsh may number a shape's corners otherwise in a
+/// process that did other work first, and the padding follows the numbering.
 Assembly obtainAssembly(const Scenario& s, double maxMemoryGiB, TetMesh& mesh, nlohmann::json& info,
-                        const Note& note = {});
+                        const Note& note = {}, const Assembly* packed = nullptr);
 
 /// E, nu, alpha, beta, gamma; InputError naming the first missing key.
 MicroMacroParams materialParams(const Scenario& s);
