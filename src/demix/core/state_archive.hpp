@@ -98,8 +98,7 @@ class StateArchive {
     for (std::size_t k = 0; k < v.size(); ++k)
       if (std::memcmp(&stored[k], &v[k], sizeof(T)) != 0)
         fail(name, "entry " + std::to_string(k) + " differs from the model the scenario builds now (the mesh or the "
-                   "packing did not repeat: another demix or Gmsh version, or a second build of the scenario in one "
-                   "process, where Gmsh may number a shape's corners otherwise?)");
+                   "packing did not repeat: another demix or Gmsh version?)");
   }
   /// A size the loaded arrays must agree with (the store was rebuilt from the scenario).
   void expectSize(const char* name, std::size_t n) {

@@ -116,118 +116,45 @@ const ScenarioKey kKeys[] = {
 
 std::span<const ScenarioKey> femKeys() { return kKeys; }
 
-void readFem(const Input& in, Scenario& s) {
+namespace {
+
+// [fem], one function per table, over the names the tables share.
+struct FemReading {
+  FemReading(const Input& input, Scenario& scenario) : in(input), s(scenario) {}
+  const Input& in;
+  Scenario& s;
   Reader& r = in.r;
-  [[maybe_unused]] const toml::table& root = in.root;
-  [[maybe_unused]] const std::string& path = in.path;
-  [[maybe_unused]] const auto& given = in.given;
-  namespace fs = std::filesystem;
+  const toml::table& root = in.root;
+  const std::string& path = in.path;
   LoadingSection& L = s.loading;
-  // Zones, platens and FE drives each name their series.csv columns: one name, one owner.
-  std::set<std::string> loadNames;
-  for (const auto& z : L.zones) loadNames.insert(z.name);
-  for (const auto& w : L.platens) loadNames.insert(w.name);
-  auto uniqueLoadName = [&](Reader& z, const toml::node& el, const std::string& name) {
+  FemSection& fem = s.fem;
+  std::set<std::string> loadNames;  // zones, platens and FE drives each name their series.csv columns: one owner
+  std::set<std::string> names;      // of FE parts, drives and probes: each used once
+
+  void uniqueLoadName(Reader& z, const toml::node& el, const std::string& name) {
     if (!loadNames.insert(name).second)
       z.fail(el.as_table()->get("name"), "name",
              "the name '" + name + "' is already used by another zone, platen or FE drive (their series.csv columns "
              "would clash)");
-  };
-  FemSection& fem = s.fem;
-  fem.damping = r.number("fem.damping");
-  if (r.has("fem.contact_friction_angle"))
-    fem.contactFrictionAngle = r.number("fem.contact_friction_angle") * kDeg;
-  r.forEachTable("fem.material", [&](Reader& z, const toml::node& el) {
-    FeMaterial mat;
-    if (!z.has("name")) z.fail(&el, "name", "each FE material needs a name");
-    mat.name = z.string("name", "");
-    for (const char* key : {"density", "young_modulus", "poisson_ratio"})
-      if (!z.has(key)) z.fail(&el, key, "FE material '" + mat.name + "' needs density, young_modulus and poisson_ratio");
-    mat.density = z.number("density");
-    mat.young = z.number("young_modulus");
-    mat.poisson = z.number("poisson_ratio");
-    mat.yield = z.number("yield_stress");
-    mat.tangent = z.number("tangent_modulus");
-    if (!(mat.tangent < mat.young))
-      z.fail(el.as_table()->get("tangent_modulus"), "tangent_modulus",
-             fmt::format("expected less than young_modulus = {:g}, got {:g}", mat.young, mat.tangent));
-    mat.failureStrain = z.number("failure_strain");
-    mat.bendFailureStrain = z.number("bend_failure_strain");
-    if (mat.tangent > 0 && !(mat.yield > 0)) z.fail(&el, "yield_stress", "a tangent_modulus needs a yield_stress");
-    fem.materials.push_back(mat);
-  });
-  std::set<std::string> names;  // of FE parts, drives and probes: each used once
-  auto needName = [&](Reader& z, const toml::node& el, const char* what) {
+  }
+
+  std::string needName(Reader& z, const toml::node& el, const char* what) {
     if (!z.has("name")) z.fail(&el, "name", std::string("each ") + what + " needs a name");
     const std::string name = z.string("name", "");
     if (!names.insert(std::string(what == std::string("drive") || what == std::string("probe") ? what : "part") + ":" + name).second)
       z.fail(el.as_table()->get("name"), "name", std::string("the name '") + name + "' is used twice");
     return name;
-  };
-  auto needMaterial = [&](Reader& z, const toml::node& el) {
+  }
+
+  std::string needMaterial(Reader& z, const toml::node& el) {
     const std::string m = z.string("material", "");
     for (const FeMaterial& x : fem.materials)
       if (x.name == m) return m;
     z.fail(z.has("material") ? el.as_table()->get("material") : &el, "material",
            "expected the name of a [[fem.material]]" + (m.empty() ? std::string() : ", got \"" + m + "\""));
-  };
-  r.forEachTable("fem.bar", [&](Reader& z, const toml::node& el) {
-    FeBarSpec b;
-    b.name = needName(z, el, "bar");
-    b.material = needMaterial(z, el);
-    b.points = z.points("points");
-    if (b.points.size() < 2) z.fail(el.as_table()->get("points"), "points", "a bar needs at least two points");
-    b.diameter = z.number("diameter");
-    if (!z.has("diameter")) z.fail(&el, "diameter", "a bar needs its diameter [m]");
-    b.elementSize = z.number("element_size");
-    if (!z.has("element_size")) z.fail(&el, "element_size", "a bar needs its element length [m]");
-    b.rings = int(z.integer("fibre_rings"));
-    b.sectors = int(z.integer("fibre_sectors"));
-    fem.bars.push_back(b);
-  });
-  r.forEachTable("fem.solid", [&](Reader& z, const toml::node& el) {
-    FeSolidSpec sp;
-    sp.name = needName(z, el, "FE solid");
-    sp.material = needMaterial(z, el);
-    sp.rigid = z.boolean("rigid", false);
-    const std::string shape = z.string("shape", "box", {"box", "cylinder", "half_cylinder", "mesh_file"});
-    if (shape == "mesh_file") {
-      if (!z.has("file")) z.fail(&el, "file", "shape = \"mesh_file\" needs file = \"path.msh\"");
-      fs::path f(z.string("file", ""));
-      if (f.is_relative()) f = fs::path(path).parent_path() / f;
-      sp.meshFile = f.lexically_normal().string();
-    } else {
-      sp.shape.kind = shape == "box" ? ShapeKind::Box : shape == "cylinder" ? ShapeKind::Cylinder : ShapeKind::HalfCylinder;
-      sp.shape.structured = true;
-      sp.origin = z.vec3("origin", Vec3::Zero());
-      sp.rotation = z.vec3("rotation", Vec3::Zero()) * kDeg;
-      if (shape == "box") {
-        if (!z.has("size")) z.fail(&el, "size", "a box needs its size [dx, dy, dz] [m]");
-        sp.shape.size = z.positiveVec3("size", Vec3::Ones());
-      } else {
-        sp.shape.diameter = z.number("diameter");
-        sp.shape.length = z.number("length");
-        if (!z.has("diameter") || !z.has("length"))
-          z.fail(&el, "diameter", "a (half-)cylinder needs diameter and length [m]");
-        if (shape == "cylinder") {
-          sp.shape.edgeRadius = z.number("edge_radius");
-          if (!(sp.shape.edgeRadius < 0.5 * sp.shape.diameter && sp.shape.edgeRadius < sp.shape.length))
-            z.fail(el.as_table()->get("edge_radius"), "edge_radius",
-                   "must be smaller than the cylinder's radius and its length");
-        }
-      }
-      if (!z.has("element_size")) z.fail(&el, "element_size", "an FE solid needs its element size [m]");
-      sp.elementSize = z.number("element_size");
-    }
-    sp.velocity = z.vec3("velocity", Vec3::Zero());
-    if (z.has("touch")) {
-      const Vec3 d = z.vec3("touch", Vec3::Zero());
-      if (!(d.norm() > 0)) z.fail(el.as_table()->get("touch"), "touch", "expected a direction towards the sample");
-      sp.touch = d;
-    }
-    fem.solids.push_back(sp);
-  });
-  auto needPart = [&](Reader& z, const toml::node& el, const char* key, bool barOnly) {
+  }
+
+  std::string needPart(Reader& z, const toml::node& el, const char* key, bool barOnly) {
     if (!z.has(key)) z.fail(&el, key, std::string("expected the name of ") + (barOnly ? "a [[fem.bar]]" : "an FE part"));
     const std::string name = z.string(key, "");
     for (const auto& b : fem.bars)
@@ -237,166 +164,290 @@ void readFem(const Input& in, Scenario& s) {
         if (b.name == name) return name;
     z.fail(el.as_table()->get(key), key,
            std::string("no ") + (barOnly ? "[[fem.bar]]" : "[[fem.bar]] or [[fem.solid]]") + " is named '" + name + "'");
-  };
-  r.forEachTable("fem.drive", [&](Reader& z, const toml::node& el) {
-    FeDriveSpec d;
-    d.name = needName(z, el, "drive");
-    uniqueLoadName(z, el, d.name);
-    d.part = needPart(z, el, "part", false);
-    d.nodes = z.string("nodes", "all");
-    if (z.has("velocity") && z.has("displacement")) z.fail(&el, "displacement", "give velocity or displacement, not both");
-    d.displacementMode = z.has("displacement");
-    d.velocity = d.displacementMode ? z.vec3("displacement", Vec3::Zero()) : z.vec3("velocity", Vec3::Zero());
-    d.ramp = z.number("ramp");
-    if (d.displacementMode && !(d.ramp > 0))
-      z.fail(&el, "ramp", "a displacement drive needs a ramp > 0 [s] (reached at once, it would be an infinite velocity)");
-    const std::string comps = z.string("components", "xyz");
-    if (comps.empty() || comps.find_first_not_of("xyz") != std::string::npos)
-      z.fail(el.as_table()->get("components"), "components", "expected letters among x, y, z, like \"y\" or \"xyz\"");
-    for (int a = 0; a < 3; ++a) d.axes[a] = comps.find(char('x' + a)) != std::string::npos;
-    d.fixRotation = z.boolean("fix_rotation", false);
-    fem.drives.push_back(d);
-  });
-  r.forEachTable("fem.tie", [&](Reader& z, const toml::node& el) {
-    FeTieSpec t;
-    t.bar = needPart(z, el, "bar", true);
-    t.end = z.string("end", "ends", {"first", "last", "ends"});
-    t.part = needPart(z, el, "part", false);
-    t.tolerance = z.number("tolerance");
-    fem.ties.push_back(t);
-  });
-  r.forEachTable("fem.probe", [&](Reader& z, const toml::node& el) {
-    FeProbeSpec p;
-    p.name = needName(z, el, "probe");
-    p.part = needPart(z, el, "part", false);
-    p.nodes = z.string("nodes", "all");
-    if (z.has("at")) p.at = z.vec3("at", Vec3::Zero());
-    fem.probes.push_back(p);
-  });
-  std::set<std::string> bonded;  // bars a law names
-  bool defaultLaw = false;       // a law without `bars`
-  std::vector<const toml::node*> lawNodes;
-  r.forOneOrEachTable("fem.bond", [&](Reader& z, const toml::node& el) {
-    FeBondSpec b;
-    if (fem.bars.empty()) r.fail(&el, "fem.bond", "bond links need a [[fem.bar]]");
-    if (z.has("bars")) {
-      const toml::array* list = el.as_table()->get("bars")->as_array();
-      z.markUsed("bars");
-      if (!list || list->empty()) z.fail(el.as_table()->get("bars"), "bars", "expected a list of bar names, like [\"top\"]");
-      for (const auto& x : *list) {
-        const std::string* name = x.as_string() ? &x.as_string()->get() : nullptr;
-        if (!name) z.fail(&x, "bars", "expected a list of bar names, like [\"top\"]");
-        if (!isNamed(fem.bars, *name)) z.fail(&x, "bars", "no [[fem.bar]] is named '" + *name + "'");
-        if (!bonded.insert(*name).second) z.fail(&x, "bars", "bar '" + *name + "' already has a bond law");
-        b.bars.push_back(*name);
-      }
-    } else {
-      if (defaultLaw) z.fail(&el, "bars", "two bond laws for every bar: name the bars of each with bars = [...]");
-      defaultLaw = true;
-    }
-    b.interactionFactor = z.number("interaction_factor");  // D_int beyond the bar, within 10 radii
-    if (z.has("calibration")) {  // lambda_a and K_s identified on a pull-out (demix calibrate)
-      if (z.has("interaction_factor") || z.has("slip_stiffness"))
-        z.fail(&el, "calibration", "give interaction_factor and slip_stiffness or a calibration file, not both");
-      std::filesystem::path f(z.string("calibration", ""));
-      const bool fromSet = root.at_path("fem.bond").is_table() && in.given.count("fem.bond.calibration");
-      if (f.is_relative() && !fromSet) f = std::filesystem::path(in.path).parent_path() / f;  // as Input::pathKey
-      b.calibration = f.lexically_normal().string();
-      try {
-        readBondCalibration(b.calibration, b, calibrationPacking(s));
-      } catch (const InputError& e) {
-        z.fail(el.as_table()->get("calibration"), "calibration", e.what());
-      }
-    }
-    b.fck = z.number("fck");
-    if (b.fck > 0) {
-      b.smooth = z.string("surface", "ribbed", {"ribbed", "smooth"}) == "smooth";
-      b.goodBond = z.string("condition", "good", {"good", "other"}) == "good";
-      if (!b.smooth) {  // a smooth bar's curve has neither
-        b.confined = z.string("confinement", "confined", {"confined", "unconfined"}) == "confined";
-        b.clearRibSpacing = z.numberOr("clear_rib_spacing", b.confined ? 0 : 1e-2);
-      }
-    } else {
-      for (const char* key : {"tau_max", "s1", "s2", "s3", "tau_f"})
-        if (!z.has(key)) z.fail(&el, key, "give fck (the fib MC2010 curve) or the envelope's tau_max, s1, s2, s3, tau_f");
-      b.tauMax = z.number("tau_max");
-      b.s1 = z.number("s1");
-      b.s2 = z.number("s2");
-      b.s3 = z.number("s3");
-      b.alpha = z.number("alpha");
-      b.tauF = z.number("tau_f");
-      if (!(b.s1 <= b.s2 && b.s2 <= b.s3)) z.fail(&el, "s2", "the slips must come in order: s1 <= s2 <= s3");
-      if (b.tauF > b.tauMax) z.fail(&el, "tau_f", "the residual bond stress tau_f cannot exceed tau_max");
-    }
-    for (const char* key : {"slip_stiffness", "normal_stiffness", "tensile_strength", "compressive_strength"})
-      if (!z.has(key) && !(b.calibratedDiameter > 0 && key == std::string("slip_stiffness")))
-        z.fail(&el, key, "required: [Pa/m] for the stiffnesses, [Pa] for the strengths");
-    b.slipStiffness = z.numberOr("slip_stiffness", b.slipStiffness);
-    b.normalStiffness = z.number("normal_stiffness");
-    b.tensileStrength = z.number("tensile_strength");
-    b.compressiveStrength = z.number("compressive_strength");
-    b.within = z.box("within");
-    fem.bonds.push_back(b);
-    lawNodes.push_back(&el);
-  });
-  for (std::size_t l = 0; l < fem.bonds.size(); ++l) {  // an identified lambda_a belongs to a bar diameter
-    const FeBondSpec& b = fem.bonds[l];
-    if (!(b.calibratedDiameter > 0)) continue;
-    for (const auto& bar : fem.bars) {
-      const bool follows = fem.bondLawOf(bar.name) == int(l);
-      if (follows && std::abs(bar.diameter - b.calibratedDiameter) > 0.01 * b.calibratedDiameter)
-        Reader(*lawNodes[l]->as_table(), in.path, root.at_path("fem.bond").is_table() ? std::string("fem.bond.") : fmt::format("fem.bond[{}].", l + 1))
-            .fail(lawNodes[l]->as_table()->get("calibration"), "calibration",
-                  fmt::format("{} was identified for a {:g} mm bar; bar '{}' is {:g} mm: give it a law of its own",
-                              b.calibration, 1e3 * b.calibratedDiameter, bar.name, 1e3 * bar.diameter));
-    }
   }
-  if (!fem.empty() && L.test != LoadingTest::Zones)
-    r.fail(root.at_path("fem").node(), "fem", "FE parts are used with loading.test = \"zones\"");
+
+  void materials() {
+    r.forEachTable("fem.material", [&](Reader& z, const toml::node& el) {
+      FeMaterial mat;
+      if (!z.has("name")) z.fail(&el, "name", "each FE material needs a name");
+      mat.name = z.string("name", "");
+      for (const char* key : {"density", "young_modulus", "poisson_ratio"})
+        if (!z.has(key)) z.fail(&el, key, "FE material '" + mat.name + "' needs density, young_modulus and poisson_ratio");
+      mat.density = z.number("density");
+      mat.young = z.number("young_modulus");
+      mat.poisson = z.number("poisson_ratio");
+      mat.yield = z.number("yield_stress");
+      mat.tangent = z.number("tangent_modulus");
+      if (!(mat.tangent < mat.young))
+        z.fail(el.as_table()->get("tangent_modulus"), "tangent_modulus",
+               fmt::format("expected less than young_modulus = {:g}, got {:g}", mat.young, mat.tangent));
+      mat.failureStrain = z.number("failure_strain");
+      mat.bendFailureStrain = z.number("bend_failure_strain");
+      if (mat.tangent > 0 && !(mat.yield > 0)) z.fail(&el, "yield_stress", "a tangent_modulus needs a yield_stress");
+      fem.materials.push_back(mat);
+    });
+  }
+
+  void bars() {
+    r.forEachTable("fem.bar", [&](Reader& z, const toml::node& el) {
+      FeBarSpec b;
+      b.name = needName(z, el, "bar");
+      b.material = needMaterial(z, el);
+      b.points = z.points("points");
+      if (b.points.size() < 2) z.fail(el.as_table()->get("points"), "points", "a bar needs at least two points");
+      b.diameter = z.number("diameter");
+      if (!z.has("diameter")) z.fail(&el, "diameter", "a bar needs its diameter [m]");
+      b.elementSize = z.number("element_size");
+      if (!z.has("element_size")) z.fail(&el, "element_size", "a bar needs its element length [m]");
+      b.rings = int(z.integer("fibre_rings"));
+      b.sectors = int(z.integer("fibre_sectors"));
+      fem.bars.push_back(b);
+    });
+  }
+
+  void solids() {
+    namespace fs = std::filesystem;
+    r.forEachTable("fem.solid", [&](Reader& z, const toml::node& el) {
+      FeSolidSpec sp;
+      sp.name = needName(z, el, "FE solid");
+      sp.material = needMaterial(z, el);
+      sp.rigid = z.boolean("rigid", false);
+      const std::string shape = z.string("shape", "box", {"box", "cylinder", "half_cylinder", "mesh_file"});
+      if (shape == "mesh_file") {
+        if (!z.has("file")) z.fail(&el, "file", "shape = \"mesh_file\" needs file = \"path.msh\"");
+        fs::path f(z.string("file", ""));
+        if (f.is_relative()) f = fs::path(path).parent_path() / f;
+        sp.meshFile = f.lexically_normal().string();
+      } else {
+        sp.shape.kind = shape == "box" ? ShapeKind::Box : shape == "cylinder" ? ShapeKind::Cylinder : ShapeKind::HalfCylinder;
+        sp.shape.structured = true;
+        sp.origin = z.vec3("origin", Vec3::Zero());
+        sp.rotation = z.vec3("rotation", Vec3::Zero()) * kDeg;
+        if (shape == "box") {
+          if (!z.has("size")) z.fail(&el, "size", "a box needs its size [dx, dy, dz] [m]");
+          sp.shape.size = z.positiveVec3("size", Vec3::Ones());
+        } else {
+          sp.shape.diameter = z.number("diameter");
+          sp.shape.length = z.number("length");
+          if (!z.has("diameter") || !z.has("length"))
+            z.fail(&el, "diameter", "a (half-)cylinder needs diameter and length [m]");
+          if (shape == "cylinder") {
+            sp.shape.edgeRadius = z.number("edge_radius");
+            if (!(sp.shape.edgeRadius < 0.5 * sp.shape.diameter && sp.shape.edgeRadius < sp.shape.length))
+              z.fail(el.as_table()->get("edge_radius"), "edge_radius",
+                     "must be smaller than the cylinder's radius and its length");
+          }
+        }
+        if (!z.has("element_size")) z.fail(&el, "element_size", "an FE solid needs its element size [m]");
+        sp.elementSize = z.number("element_size");
+      }
+      sp.velocity = z.vec3("velocity", Vec3::Zero());
+      if (z.has("touch")) {
+        const Vec3 d = z.vec3("touch", Vec3::Zero());
+        if (!(d.norm() > 0)) z.fail(el.as_table()->get("touch"), "touch", "expected a direction towards the sample");
+        sp.touch = d;
+      }
+      fem.solids.push_back(sp);
+    });
+  }
+
+  void drives() {
+    r.forEachTable("fem.drive", [&](Reader& z, const toml::node& el) {
+      FeDriveSpec d;
+      d.name = needName(z, el, "drive");
+      uniqueLoadName(z, el, d.name);
+      d.part = needPart(z, el, "part", false);
+      d.nodes = z.string("nodes", "all");
+      if (z.has("velocity") && z.has("displacement")) z.fail(&el, "displacement", "give velocity or displacement, not both");
+      d.displacementMode = z.has("displacement");
+      d.velocity = d.displacementMode ? z.vec3("displacement", Vec3::Zero()) : z.vec3("velocity", Vec3::Zero());
+      d.ramp = z.number("ramp");
+      if (d.displacementMode && !(d.ramp > 0))
+        z.fail(&el, "ramp", "a displacement drive needs a ramp > 0 [s] (reached at once, it would be an infinite velocity)");
+      const std::string comps = z.string("components", "xyz");
+      if (comps.empty() || comps.find_first_not_of("xyz") != std::string::npos)
+        z.fail(el.as_table()->get("components"), "components", "expected letters among x, y, z, like \"y\" or \"xyz\"");
+      for (int a = 0; a < 3; ++a) d.axes[a] = comps.find(char('x' + a)) != std::string::npos;
+      d.fixRotation = z.boolean("fix_rotation", false);
+      fem.drives.push_back(d);
+    });
+  }
+
+  void ties() {
+    r.forEachTable("fem.tie", [&](Reader& z, const toml::node& el) {
+      FeTieSpec t;
+      t.bar = needPart(z, el, "bar", true);
+      t.end = z.string("end", "ends", {"first", "last", "ends"});
+      t.part = needPart(z, el, "part", false);
+      t.tolerance = z.number("tolerance");
+      fem.ties.push_back(t);
+    });
+  }
+
+  void probes() {
+    r.forEachTable("fem.probe", [&](Reader& z, const toml::node& el) {
+      FeProbeSpec p;
+      p.name = needName(z, el, "probe");
+      p.part = needPart(z, el, "part", false);
+      p.nodes = z.string("nodes", "all");
+      if (z.has("at")) p.at = z.vec3("at", Vec3::Zero());
+      fem.probes.push_back(p);
+    });
+  }
+
+  void bonds() {
+    std::set<std::string> bonded;  // bars a law names
+    bool defaultLaw = false;       // a law without `bars`
+    std::vector<const toml::node*> lawNodes;
+    r.forOneOrEachTable("fem.bond", [&](Reader& z, const toml::node& el) {
+      FeBondSpec b;
+      if (fem.bars.empty()) r.fail(&el, "fem.bond", "bond links need a [[fem.bar]]");
+      if (z.has("bars")) {
+        const toml::array* list = el.as_table()->get("bars")->as_array();
+        z.markUsed("bars");
+        if (!list || list->empty()) z.fail(el.as_table()->get("bars"), "bars", "expected a list of bar names, like [\"top\"]");
+        for (const auto& x : *list) {
+          const std::string* name = x.as_string() ? &x.as_string()->get() : nullptr;
+          if (!name) z.fail(&x, "bars", "expected a list of bar names, like [\"top\"]");
+          if (!isNamed(fem.bars, *name)) z.fail(&x, "bars", "no [[fem.bar]] is named '" + *name + "'");
+          if (!bonded.insert(*name).second) z.fail(&x, "bars", "bar '" + *name + "' already has a bond law");
+          b.bars.push_back(*name);
+        }
+      } else {
+        if (defaultLaw) z.fail(&el, "bars", "two bond laws for every bar: name the bars of each with bars = [...]");
+        defaultLaw = true;
+      }
+      b.interactionFactor = z.number("interaction_factor");  // D_int beyond the bar, within 10 radii
+      if (z.has("calibration")) {  // lambda_a and K_s identified on a pull-out (demix calibrate)
+        if (z.has("interaction_factor") || z.has("slip_stiffness"))
+          z.fail(&el, "calibration", "give interaction_factor and slip_stiffness or a calibration file, not both");
+        std::filesystem::path f(z.string("calibration", ""));
+        const bool fromSet = root.at_path("fem.bond").is_table() && in.given.count("fem.bond.calibration");
+        if (f.is_relative() && !fromSet) f = std::filesystem::path(in.path).parent_path() / f;  // as Input::pathKey
+        b.calibration = f.lexically_normal().string();
+        try {
+          readBondCalibration(b.calibration, b, calibrationPacking(s));
+        } catch (const InputError& e) {
+          z.fail(el.as_table()->get("calibration"), "calibration", e.what());
+        }
+      }
+      b.fck = z.number("fck");
+      if (b.fck > 0) {
+        b.smooth = z.string("surface", "ribbed", {"ribbed", "smooth"}) == "smooth";
+        b.goodBond = z.string("condition", "good", {"good", "other"}) == "good";
+        if (!b.smooth) {  // a smooth bar's curve has neither
+          b.confined = z.string("confinement", "confined", {"confined", "unconfined"}) == "confined";
+          b.clearRibSpacing = z.numberOr("clear_rib_spacing", b.confined ? 0 : 1e-2);
+        }
+      } else {
+        for (const char* key : {"tau_max", "s1", "s2", "s3", "tau_f"})
+          if (!z.has(key)) z.fail(&el, key, "give fck (the fib MC2010 curve) or the envelope's tau_max, s1, s2, s3, tau_f");
+        b.tauMax = z.number("tau_max");
+        b.s1 = z.number("s1");
+        b.s2 = z.number("s2");
+        b.s3 = z.number("s3");
+        b.alpha = z.number("alpha");
+        b.tauF = z.number("tau_f");
+        if (!(b.s1 <= b.s2 && b.s2 <= b.s3)) z.fail(&el, "s2", "the slips must come in order: s1 <= s2 <= s3");
+        if (b.tauF > b.tauMax) z.fail(&el, "tau_f", "the residual bond stress tau_f cannot exceed tau_max");
+      }
+      for (const char* key : {"slip_stiffness", "normal_stiffness", "tensile_strength", "compressive_strength"})
+        if (!z.has(key) && !(b.calibratedDiameter > 0 && key == std::string("slip_stiffness")))
+          z.fail(&el, key, "required: [Pa/m] for the stiffnesses, [Pa] for the strengths");
+      b.slipStiffness = z.numberOr("slip_stiffness", b.slipStiffness);
+      b.normalStiffness = z.number("normal_stiffness");
+      b.tensileStrength = z.number("tensile_strength");
+      b.compressiveStrength = z.number("compressive_strength");
+      b.within = z.box("within");
+      fem.bonds.push_back(b);
+      lawNodes.push_back(&el);
+    });
+    for (std::size_t l = 0; l < fem.bonds.size(); ++l) {  // an identified lambda_a belongs to a bar diameter
+      const FeBondSpec& b = fem.bonds[l];
+      if (!(b.calibratedDiameter > 0)) continue;
+      for (const auto& bar : fem.bars) {
+        const bool follows = fem.bondLawOf(bar.name) == int(l);
+        if (follows && std::abs(bar.diameter - b.calibratedDiameter) > 0.01 * b.calibratedDiameter)
+          Reader(*lawNodes[l]->as_table(), in.path, root.at_path("fem.bond").is_table() ? std::string("fem.bond.") : fmt::format("fem.bond[{}].", l + 1))
+              .fail(lawNodes[l]->as_table()->get("calibration"), "calibration",
+                    fmt::format("{} was identified for a {:g} mm bar; bar '{}' is {:g} mm: give it a law of its own",
+                                b.calibration, 1e3 * b.calibratedDiameter, bar.name, 1e3 * bar.diameter));
+      }
+  }
+  }
 
   // A press stops at failure: [loading] stop_after_peak, watching stop_force.
-  L.stopAfterPeak = r.number("loading.stop_after_peak");
-  L.stopForce = r.string("loading.stop_force", "");
-  L.stopAbove = r.number("loading.stop_above");
-  if (L.stopAfterPeak > 0 || !L.stopForce.empty() || L.stopAbove > 0) {
-    const char* key = L.stopAfterPeak > 0 ? "loading.stop_after_peak"
-                      : L.stopAbove > 0   ? "loading.stop_above"
-                                          : "loading.stop_force";
-    if (L.test != LoadingTest::Zones) r.fail(root.at_path(key).node(), key, "ends a run with test = \"zones\" early");
-    if (L.stopForce.empty())
-      r.fail(root.at_path(key).node(), "loading.stop_force", "name the FE drive, zone or platen whose force is watched");
-    if (!(L.stopAfterPeak > 0))
-      r.fail(root.at_path(key).node(), "loading.stop_after_peak",
-             "give the fraction of its peak the force falls below when the run ends, in (0, 1)");
-    const auto& w = L.stopForce;
-    if (!isNamed(L.zones, w) && !isNamed(L.platens, w) && !isNamed(fem.drives, w))
-      r.fail(root.at_path("loading.stop_force").node(), "loading.stop_force",
-             "no [[fem.drive]], [[loading.zone]] or [[loading.platen]] is named \"" + w + "\"");
+  void stopAfterPeak() {
+    L.stopAfterPeak = r.number("loading.stop_after_peak");
+    L.stopForce = r.string("loading.stop_force", "");
+    L.stopAbove = r.number("loading.stop_above");
+    if (L.stopAfterPeak > 0 || !L.stopForce.empty() || L.stopAbove > 0) {
+      const char* key = L.stopAfterPeak > 0 ? "loading.stop_after_peak"
+                        : L.stopAbove > 0   ? "loading.stop_above"
+                                            : "loading.stop_force";
+      if (L.test != LoadingTest::Zones) r.fail(root.at_path(key).node(), key, "ends a run with test = \"zones\" early");
+      if (L.stopForce.empty())
+        r.fail(root.at_path(key).node(), "loading.stop_force", "name the FE drive, zone or platen whose force is watched");
+      if (!(L.stopAfterPeak > 0))
+        r.fail(root.at_path(key).node(), "loading.stop_after_peak",
+               "give the fraction of its peak the force falls below when the run ends, in (0, 1)");
+      const auto& w = L.stopForce;
+      if (!isNamed(L.zones, w) && !isNamed(L.platens, w) && !isNamed(fem.drives, w))
+        r.fail(root.at_path("loading.stop_force").node(), "loading.stop_force",
+               "no [[fem.drive]], [[loading.zone]] or [[loading.platen]] is named \"" + w + "\"");
+  }
+
   }
 
   // A drop test ends once it has settled: [loading.settle].
-  r.markSection("loading.settle");
-  if (const toml::node* sn = root.at_path("loading.settle").node()) {
-    SettleSpec& S = L.settle;
-    if (L.test != LoadingTest::Zones) r.fail(sn, "loading.settle", "ends a run with test = \"zones\" early");
-    S.window = r.number("loading.settle.window");
-    if (!(S.window > 0)) r.fail(sn, "loading.settle.window", "give the window [s] over which the probes must be still");
-    S.probes = r.strings("loading.settle.probes");
-    if (S.probes.empty()) r.fail(sn, "loading.settle.probes", "name the [[fem.probe]]s that must be still");
-    S.travel = r.numbers("loading.settle.travel", 0, kInf, true);
-    if (S.travel.size() != S.probes.size())
-      r.fail(sn, "loading.settle.travel",
-             fmt::format("give one travel [m] per probe: {} probes, {} travels", S.probes.size(), S.travel.size()));
-    const std::string comps = r.string("loading.settle.components", "xyz");
-    if (comps.empty() || comps.find_first_not_of("xyz") != std::string::npos)
-      r.fail(root.at_path("loading.settle.components").node(), "loading.settle.components",
-             "expected letters among x, y, z, like \"z\" or \"xyz\"");
-    for (int a = 0; a < 3; ++a) S.components[a] = comps.find(char('x' + a)) != std::string::npos ? 1.0 : 0.0;
-    for (const std::string& name : S.probes)
-      if (!isNamed(fem.probes, name))
-        r.fail(root.at_path("loading.settle.probes").node(), "loading.settle.probes",
-               "no [[fem.probe]] is named \"" + name + "\"");
+  void settle() {
+    r.markSection("loading.settle");
+    if (const toml::node* sn = root.at_path("loading.settle").node()) {
+      SettleSpec& S = L.settle;
+      if (L.test != LoadingTest::Zones) r.fail(sn, "loading.settle", "ends a run with test = \"zones\" early");
+      S.window = r.number("loading.settle.window");
+      if (!(S.window > 0)) r.fail(sn, "loading.settle.window", "give the window [s] over which the probes must be still");
+      S.probes = r.strings("loading.settle.probes");
+      if (S.probes.empty()) r.fail(sn, "loading.settle.probes", "name the [[fem.probe]]s that must be still");
+      S.travel = r.numbers("loading.settle.travel", 0, kInf, true);
+      if (S.travel.size() != S.probes.size())
+        r.fail(sn, "loading.settle.travel",
+               fmt::format("give one travel [m] per probe: {} probes, {} travels", S.probes.size(), S.travel.size()));
+      const std::string comps = r.string("loading.settle.components", "xyz");
+      if (comps.empty() || comps.find_first_not_of("xyz") != std::string::npos)
+        r.fail(root.at_path("loading.settle.components").node(), "loading.settle.components",
+               "expected letters among x, y, z, like \"z\" or \"xyz\"");
+      for (int a = 0; a < 3; ++a) S.components[a] = comps.find(char('x' + a)) != std::string::npos ? 1.0 : 0.0;
+      for (const std::string& name : S.probes)
+        if (!isNamed(fem.probes, name))
+          r.fail(root.at_path("loading.settle.probes").node(), "loading.settle.probes",
+                 "no [[fem.probe]] is named \"" + name + "\"");
   }
+  }
+};
+
+}  // namespace
+
+void readFem(const Input& in, Scenario& s) {
+  FemReading f(in, s);
+  for (const auto& z : s.loading.zones) f.loadNames.insert(z.name);
+  for (const auto& w : s.loading.platens) f.loadNames.insert(w.name);
+  Reader& r = in.r;
+  FemSection& fem = s.fem;
+  fem.damping = r.number("fem.damping");
+  if (r.has("fem.contact_friction_angle"))
+    fem.contactFrictionAngle = r.number("fem.contact_friction_angle") * kDeg;
+  f.materials();
+  f.bars();
+  f.solids();
+  f.drives();
+  f.ties();
+  f.probes();
+  f.bonds();
+  if (!fem.empty() && s.loading.test != LoadingTest::Zones)
+    r.fail(in.root.at_path("fem").node(), "fem", "FE parts are used with loading.test = \"zones\"");
+  f.stopAfterPeak();
+  f.settle();
 }
 
 }  // namespace demix::scenario_input
