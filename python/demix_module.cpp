@@ -336,9 +336,7 @@ PYBIND11_MODULE(demix, mod) {
   mod.def("calibrate_elastic", [](const PyScenario& ps, double maxMemoryGiB) {
         const Scenario& s = ps.scenario;
         const ElasticStage stage = elasticStage(s);
-        DemControls controls = demControls(s);
-        controls.frames = 0;
-        controls.fracture.reset();  // the elastic stage stays elastic
+        const DemControls controls = stageControls(s, true);
         TetMesh mesh;
         nlohmann::json info;
         const Assembly a = obtainAssembly(s, maxMemoryGiB, mesh, info);
@@ -360,8 +358,7 @@ PYBIND11_MODULE(demix, mod) {
   mod.def("calibrate_cohesion", [](const PyScenario& ps, double target, double tolerance, double maxMemoryGiB) {
         const Scenario& s = ps.scenario;
         const MicroMacroParams material = materialParams(s);
-        DemControls controls = demControls(s);
-        controls.frames = 0;
+        const DemControls controls = stageControls(s, false);
         if (!controls.fracture) throw InputError(s.path + ": the strength stage needs material.tensile_strength and the concrete law");
         const LabTestSpec spec = strengthStageTest(s, elasticStage(s).test);
         TetMesh mesh;

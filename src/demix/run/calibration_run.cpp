@@ -43,11 +43,10 @@ struct ZoneStage {
 
   ZoneStage(const Scenario& s, const CalibrationOptions& o, const std::string& test, const char* csvHeader)
       : material(materialParams(s)),
-        controls(demControls(s)),
+        controls(stageControls(s, false)),
         out(outputOf(s, o), "calibrate", s.path),
         sample(obtainAssembly(s, o.maxMemoryGiB, mesh, info, o.note)),
         csv(out.file("calibration.csv")) {
-    controls.frames = 0;
     csv.print("{}\n", csvHeader);
     hooks.progress = [this, test](long step, long total, double time) {
       if (!bar) bar = std::make_unique<Progress>(test + " " + std::to_string(history.size() + 1), std::size_t(total));
@@ -277,16 +276,20 @@ nlohmann::json calibratePullOut(const Scenario& s, const CalibrationOptions& o) 
 
 }  // namespace
 
+DemControls stageControls(const Scenario& s, bool elastic) {
+  DemControls c = demControls(s);
+  c.frames = 0;
+  if (elastic) c.fracture.reset();
+  return c;
+}
+
 nlohmann::json runCalibration(const Scenario& s, const CalibrationOptions& o) {
   const auto say = [&](const std::string& line) { if (o.note) o.note(line); };
   if (!s.calibration.interactionFactors.empty()) return calibratePullOut(s, o);
   if (s.calibration.tensileStrength > 0) return calibrateBrazilian(s, o);
   if (s.loading.test == LoadingTest::Zones && s.calibration.fractureEnergy > 0) return calibrateNotched(s, o);
   const ElasticStage stage = elasticStage(s);
-  DemControls controls = demControls(s);
-  controls.frames = 0;
-  const DemControls withFracture = controls;
-  controls.fracture.reset();  // the elastic stage stays elastic
+  const DemControls controls = stageControls(s, true), withFracture = stageControls(s, false);
   const LabTestSpec& spec = stage.test;
   const ElasticTargets& targets = stage.targets;
 

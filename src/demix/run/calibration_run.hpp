@@ -11,6 +11,7 @@
 #include <string>
 
 #include "demix/io/scenario.hpp"
+#include "demix/solver/time_loop.hpp"
 
 namespace demix {
 
@@ -20,6 +21,11 @@ struct CalibrationOptions {
   /// Lines for the user (each test, the result); may be empty.
   std::function<void(const std::string&)> note;
 };
+
+/// A calibration stage's controls, as demix calibrate sets them: the
+/// scenario's, without frames; `elastic`: without fracture too (the
+/// elastic stage stays elastic).
+DemControls stageControls(const Scenario& s, bool elastic);
 
 /// The scenario's calibration, written; returns its summary.json. Throws
 /// InputError, writing nothing, when the targets are not reached.
