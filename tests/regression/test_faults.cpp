@@ -23,75 +23,20 @@ using demix::test_support::CommandResult;
 
 namespace {
 
-// A small reinforced block struck by an FE head: every kind of output, a
-// checkpoint every 300 steps (956 steps in all), in a few seconds.
-const char* kScenario = R"(title = "faults"
-[geometry]
-shape = "box"
-size = [0.3, 0.1, 0.1]
-[packing]
-rmin = 0.006
-rmax = 0.018
-accept_thin_members = "a fault-injection test"
-[material]
-density = 2400
-young_modulus = 30e9
-poisson_ratio = 0.21
-alpha = 3.7051902669718886
-beta = 2.424714822502708
-gamma = 2.424714822502708
-tensile_strength = 5.8e6
-cohesion = 12.15e6
-friction_angle = 15
-contact_friction_angle = 38.66
-softening = 5.82
-[loading]
-test = "zones"
-duration = 2e-4
-[[loading.zone]]
-name = "base"
-face = "zmin"
-thickness = 0.02
-velocity = [0, 0, 0]
-[[fem.material]]
-name = "steel"
-density = 7850
-young_modulus = 210e9
-poisson_ratio = 0.3
-[[fem.bar]]
-name = "bar"
-material = "steel"
-points = [[0.02, 0.05, 0.05], [0.28, 0.05, 0.05]]
-diameter = 0.012
-element_size = 0.02
-[fem.bond]
-fck = 30e6
-clear_rib_spacing = 0.007
-slip_stiffness = 2e11
-normal_stiffness = 2e11
-tensile_strength = 3e6
-compressive_strength = 60e6
-[[fem.solid]]
-name = "head"
-material = "steel"
-shape = "cylinder"
-diameter = 0.04
-length = 0.04
-origin = [0.1, 0.05, 0.1]
-element_size = 0.01
-velocity = [0, 0, -20]
-touch = [0, 0, -1]
-[output]
-samples = 40
-frames = 4
-plots = false
-)";
+// Every kind of output (tests/data/every_contributor.toml), a checkpoint
+// every 300 steps (956 steps in all), in a few seconds.
+std::string scenarioText() {
+  std::ifstream in(DEMIX_SOURCE_DIR "/tests/data/every_contributor.toml");
+  std::stringstream t;
+  t << in.rdbuf();
+  return t.str();
+}
 
 class Faults : public demix::test_support::CliTest {
  protected:
   void SetUp() override {
     CliTest::SetUp();
-    write("s.toml", kScenario);
+    write("s.toml", scenarioText());
     write("notes.txt", "the user's own file\n");
   }
   // demix with a disk that fills up after `bytes` written to files whose path has `match`.

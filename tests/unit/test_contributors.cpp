@@ -243,116 +243,14 @@ TEST(Damping, ABlockClosesTheBalanceRestartsBitForBitAndGivesTheSameBitsOnTwoThr
 }
 
 // ---------------------------------------------------------------------------
-// Every entry of the table, on one small case in which each acts: a
-// reinforced block on a fixed base, pushed by a platen, struck by an FE
-// head, its bar's end against a rigid plate, under gravity, damped. A new
-// contributor must act here too (the first test says so), and then meets
-// the balance, checkpoint and thread checks below without a line more.
+// Every entry of the table, on one small case in which each acts
+// (tests/data/every_contributor.toml). A new contributor must act there too
+// (the first test says so), and then meets the balance, checkpoint and
+// thread checks below without a line more.
 
 namespace {
 
-const char* kEveryContributor = R"(title = "every force contributor"
-
-[geometry]
-shape = "box"
-size = [0.3, 0.1, 0.1]
-
-[packing]
-rmin = 0.006
-rmax = 0.018
-accept_thin_members = "a conformance test, not a result"
-
-[material]
-density = 2400
-young_modulus = 30e9
-poisson_ratio = 0.21
-alpha = 3.7051902669718886
-beta = 2.424714822502708
-gamma = 2.424714822502708
-tensile_strength = 5.8e6
-cohesion = 12.15e6
-friction_angle = 15
-contact_friction_angle = 38.66
-softening = 5.82
-rolling_stiffness = 1
-rolling_friction = 0.3
-
-[loading]
-test = "zones"
-duration = 2e-4
-gravity = [0, 0, -9.81]
-
-[[loading.zone]]
-name = "base"
-face = "zmin"
-thickness = 0.02
-velocity = [0, 0, 0]
-
-[[loading.platen]]
-name = "east"
-point = [0.3, 0, 0]
-normal = [-1, 0, 0]
-velocity = [-2, 0, 0]
-ramp = 2e-5
-
-[damping]
-non_viscous = 0.05
-
-[fem]
-contact_friction_angle = 30
-
-[[fem.material]]
-name = "steel"
-density = 7850
-young_modulus = 210e9
-poisson_ratio = 0.3
-yield_stress = 500e6
-tangent_modulus = 2e9
-
-[[fem.bar]]
-name = "bar"
-material = "steel"
-points = [[0.02, 0.05, 0.05], [0.32, 0.05, 0.05]]
-diameter = 0.012
-element_size = 0.02
-
-[fem.bond]
-fck = 30e6
-clear_rib_spacing = 0.007
-slip_stiffness = 2e11
-normal_stiffness = 2e11
-tensile_strength = 3e6
-compressive_strength = 60e6
-
-[[fem.solid]]
-name = "plate"
-material = "steel"
-shape = "box"
-origin = [0.319, 0.04, 0.04]
-size = [0.03, 0.02, 0.02]
-element_size = 0.01
-rigid = true
-
-[[fem.solid]]
-name = "head"
-material = "steel"
-shape = "cylinder"
-diameter = 0.04
-length = 0.04
-origin = [0.1, 0.05, 0.1]
-element_size = 0.01
-velocity = [0, 0, -20]
-touch = [0, 0, -1]
-
-[output]
-samples = 20
-frames = 0
-)";
-
-Scenario everyContributor() {
-  static const fs::path file = scenarioFile("every.toml", kEveryContributor);
-  return loadScenario(file.string());
-}
+Scenario everyContributor() { return loadScenario(DEMIX_SOURCE_DIR "/tests/data/every_contributor.toml"); }
 
 std::unique_ptr<Run> everyContributorRun() {
   RunOptions o;
@@ -437,7 +335,7 @@ std::vector<double> stateOf(const Model& m) {
 TEST(EveryContributor, EachEntryOfTheTableActsInTheSmallCase) {
   const auto run = everyContributorRun();
   for (const ForceContributor& c : forceContributors())
-    EXPECT_TRUE(c.present(run->model().stores())) << c.name << ": add what it needs to kEveryContributor";
+    EXPECT_TRUE(c.present(run->model().stores())) << c.name << ": add what it needs to tests/data/every_contributor.toml";
 }
 
 TEST(EveryContributor, TheEnergiesTheEntriesReportCloseTheBalance) {
@@ -445,7 +343,7 @@ TEST(EveryContributor, TheEnergiesTheEntriesReportCloseTheBalance) {
   Model& m = run->model();
   const Energies e0 = m.energies();
   const double start = balance(e0);  // the head's kinetic energy, and gravity's nothing yet
-  EXPECT_GT(e0.kinetic, 70.0);
+  EXPECT_GT(e0.kinetic, 70.0);  // the head: 0.395 kg at 20 m/s, 79 J, less what touch and the first step take
   m.run(900);
   const Energies e = m.energies();
   // Every entry took its part: the work went into springs and was dissipated.
@@ -453,7 +351,7 @@ TEST(EveryContributor, TheEnergiesTheEntriesReportCloseTheBalance) {
   const auto table = forceContributors();
   for (std::size_t k = 0; k < table.size(); ++k)
     if (hasOwnLoss(table[k])) EXPECT_GT(e.byContributor[k], 0.0) << table[k].name;
-  EXPECT_GT(e.work, 4 * start);
+  EXPECT_GT(e.work, 4 * start);  // the platen's work dominates (measured: 360 J against the head's 77 J)
   // 1 %: the balance of a discrete step that breaks links and opens contacts (measured: 0.07 %).
   EXPECT_NEAR(balance(e), start, 0.01 * (start + e.work)) << "kinetic " << e.kinetic << ", elastic " << e.elastic
                                                           << ", work " << e.work;

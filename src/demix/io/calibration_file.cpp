@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
 #include <sstream>
 
 #include "demix/core/error.hpp"
@@ -44,10 +43,9 @@ void writeCalibrationFile(const std::filesystem::path& file, const CalibrationFi
   text += "\n# alpha, beta, gamma belong to these: a scenario with others is refused.\n";
   text += fmt::format("[packing]\ninteraction_range = {}\n", c.packing.interactionRange);
   if (c.packing.radiusRatio > 0) text += fmt::format("radius_ratio = {}  # Rmax / Rmin of the padding\n", c.packing.radiusRatio);
-  std::ofstream out(file);
-  out << text;
+  TextFile out(file);
+  out.write(text);
   out.close();
-  if (!out) throwWriteError(file, errno);
 }
 
 }  // namespace demix

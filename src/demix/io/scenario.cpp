@@ -190,7 +190,7 @@ const ScenarioKey* findScenarioKey(const std::string& path) {
 namespace {
 
 std::string numberText(double x) {
-  if (std::abs(x) >= 1e300) return x > 0 ? "inf" : "-inf";  // kInf too
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   return fmt::format("{:g}", x);
 }
 

@@ -48,10 +48,9 @@ nlohmann::json toJson(const PaddingReport& r) {
 }
 
 void writeJson(const nlohmann::json& j, const std::string& path) {
-  std::ofstream out(path);
-  out << j.dump(2) << "\n";
+  TextFile out(path);
+  out.write(j.dump(2) + "\n");
   out.close();
-  if (!out) throwWriteError(path, errno);
 }
 
 nlohmann::json readJson(const std::string& path) {

@@ -3,32 +3,35 @@
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
+#include <vtkErrorCode.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkUnstructuredGrid.h>
-#include <cerrno>
-
-#include <vtkErrorCode.h>
 #include <vtkXMLUnstructuredGridWriter.h>
+
+#include <cerrno>
 
 #include "demix/core/error.hpp"
 #include "demix/core/file_write.hpp"
 
 namespace demix {
 
-namespace {
-void write(vtkUnstructuredGrid* grid, const std::string& path) {
+void writeVtu(vtkUnstructuredGrid* grid, const std::string& path, bool appended) {
   vtkNew<vtkXMLUnstructuredGridWriter> w;
   w->SetFileName(path.c_str());
   w->SetInputData(grid);
-  w->SetDataModeToBinary();
+  if (appended) {
+    w->SetDataModeToAppended();
+    w->EncodeAppendedDataOff();
+  } else {
+    w->SetDataModeToBinary();
+  }
   const bool ok = w->Write() == 1;  // VTK's writer may return 1 with a file it could not write
   if (!ok || w->GetErrorCode() != vtkErrorCode::NoError)
     throwWriteError(path, w->GetErrorCode() == vtkErrorCode::OutOfDiskSpaceError ? ENOSPC : errno);
 }
-}  // namespace
 
 void writeSpheresVtu(const Assembly& a, const std::string& path) {
   vtkNew<vtkPoints> pts;
@@ -58,7 +61,7 @@ void writeSpheresVtu(const Assembly& a, const std::string& path) {
   grid->GetPointData()->AddArray(id);
   grid->GetPointData()->AddArray(group);
   grid->GetPointData()->SetActiveScalars("radius");
-  write(grid, path);
+  writeVtu(grid, path);
 }
 
 void writeMeshVtu(const TetMesh& mesh, const std::string& path) {
@@ -78,7 +81,7 @@ void writeMeshVtu(const TetMesh& mesh, const std::string& path) {
   grid->SetPoints(pts);
   grid->SetCells(VTK_TETRA, cells);
   grid->GetCellData()->AddArray(group);
-  write(grid, path);
+  writeVtu(grid, path);
 }
 
 }  // namespace demix

@@ -11,10 +11,6 @@
 #include <vtkPoints.h>
 #include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
-#include <cerrno>
-
-#include <vtkErrorCode.h>
-#include <vtkXMLUnstructuredGridWriter.h>
 
 #include <array>
 #include <fstream>
@@ -27,6 +23,7 @@
 #include "demix/core/file_write.hpp"
 #include "demix/coupling/bond_links.hpp"
 #include "demix/fem/fe_model.hpp"
+#include "demix/io/vtk_output.hpp"
 
 namespace demix {
 
@@ -42,18 +39,6 @@ vtkNew<Array> namedArray(const char* name, std::size_t n, int components = 1) {
   return a;
 }
 vtkNew<vtkDoubleArray> vectorArray(const char* name, std::size_t n) { return namedArray<vtkDoubleArray>(name, n, 3); }
-
-void write(vtkUnstructuredGrid* grid, const std::string& path) {
-  vtkNew<vtkXMLUnstructuredGridWriter> w;
-  w->SetFileName(path.c_str());
-  w->SetInputData(grid);
-  w->SetDataModeToAppended();
-  w->EncodeAppendedDataOff();
-  // VTK's writer may return 1 with a file it could not write: its error code says so.
-  const bool ok = w->Write() == 1;
-  if (!ok || w->GetErrorCode() != vtkErrorCode::NoError)
-    throwWriteError(path, w->GetErrorCode() == vtkErrorCode::OutOfDiskSpaceError ? ENOSPC : errno);
-}
 
 vtkNew<vtkPoints> pointsOf(const Particles& p) {
   vtkNew<vtkPoints> pts;
@@ -109,7 +94,7 @@ void writeParticlesVtu(const Particles& p, const std::string& path, const Cohesi
                           static_cast<vtkDataArray*>(id)})
     g->GetPointData()->AddArray(a);
   g->GetPointData()->SetActiveScalars("radius");
-  write(g, path);
+  writeVtu(g, path, true);
 }
 
 void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string& path) {
@@ -145,7 +130,7 @@ void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string
     }
     for (vtkDataArray* a : std::initializer_list<vtkDataArray*>{broken, stretch, work}) g->GetCellData()->AddArray(a);
   }
-  write(g, path);
+  writeVtu(g, path, true);
 }
 
 void writeFeVtu(const FeModel& fe, const std::string& path) {
@@ -229,7 +214,7 @@ void writeFeVtu(const FeModel& fe, const std::string& path) {
        std::initializer_list<vtkDataArray*>{part, axial, stress, torsion, moment, mises, plastic, face, broken})
     g->GetCellData()->AddArray(a);
   g->GetFieldData()->AddArray(partNames);
-  write(g, path);
+  writeVtu(g, path, true);
 }
 
 void writeBondVtu(const Particles& p, const FeModel& fe, const BondLinks& b, const std::string& path) {
@@ -273,7 +258,7 @@ void writeBondVtu(const Particles& p, const FeModel& fe, const BondLinks& b, con
   for (vtkDataArray* a :
        std::initializer_list<vtkDataArray*>{bar, opening, slip, normal, tangential, stress, maxSlip, broken, released})
     g->GetCellData()->AddArray(a);
-  write(g, path);
+  writeVtu(g, path, true);
 }
 
 PvdSeries::PvdSeries(std::filesystem::path dir, std::string name) : dir_(std::move(dir)), name_(std::move(name)) {
@@ -317,7 +302,8 @@ void PvdSeries::writeIndex() const {
         out << fmt::format("    <DataSet timestep=\"{:.9g}\" part=\"{}\" name=\"{}\" file=\"{}\"/>\n", e.time,
                            only < 0 ? e.part : 0, kPartNames[std::size_t(e.part)], e.file);
     out << "  </Collection>\n</VTKFile>\n";
-    if (!out) throwWriteError(dir_ / file, errno);
+    out.close();
+    checkWritten(out, dir_ / file);
   };
   index(name_ + ".pvd", -1);
   for (int part : partsWritten()) index(name_ + "_" + kPartNames[std::size_t(part)] + ".pvd", part);

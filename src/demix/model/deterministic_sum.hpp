@@ -24,4 +24,9 @@ double deterministicSum(std::size_t n, F&& f) {
   return total;
 }
 
+/// The same of the entries of `v`.
+inline double deterministicSum(const std::vector<double>& v) {
+  return deterministicSum(v.size(), [&](std::size_t i) { return v[i]; });
+}
+
 }  // namespace demix

@@ -52,6 +52,26 @@ std::string joined(const std::vector<std::string>& overrides) {
   return o;
 }
 
+// joined()'s lines again.
+std::vector<std::string> overridesOf(const std::string& joinedText) {
+  std::vector<std::string> out;
+  std::istringstream in(joinedText);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.push_back(line);
+  return out;
+}
+
+// The spheres a restart's run packed, as its checkpoint holds them.
+Assembly savedSpheres(StateArchive& a) {
+  Assembly packed;
+  ArchiveGroup g(a, "model");
+  ArchiveGroup p(a, "particles");
+  a.array("initial_position", packed.center);
+  a.array("radius", packed.radius);
+  a.array("group", packed.group);
+  return packed;
+}
+
 // "1e-3" (seconds of simulated time) or "500steps".
 void parseCheckpointEvery(const std::string& text, LoopHooks& hooks) {
   std::size_t used = 0;
@@ -229,8 +249,6 @@ struct Run::Impl {
     return row + "\n";
   }
 
-  // The groups of a checkpoint: the Model, the loop, and (demix run's own,
-  // in its staging folder) the outputs' lengths and the bond peaks.
   // The run's checkpoint in its staging folder: the Model, the loop and the outputs' lengths.
   void saveRunCheckpoint(Model& m, const RunCounters& c) {
     const CheckpointInfo head{DEMIX_VERSION, out->dir().runId(), scenarioText, joined(o.overrides), c.step, m.time()};
@@ -252,6 +270,8 @@ struct Run::Impl {
       throwWriteError(e.path2().empty() ? e.path1() : e.path2(), e.code().value());
     }
   }
+  // The groups of a checkpoint: the Model, the loop, and (demix run's own,
+  // in its staging folder) the outputs' lengths and the bond peaks.
   void archive(StateArchive& a, Model& m, RunCounters& c, bool outputs) {
     {
       ArchiveGroup g(a, "model");
@@ -307,6 +327,7 @@ Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<
   }
   const bool vtk = s.output.vtk && I.controls.frames > 0;
   CheckpointInfo saved;
+  std::optional<Assembly> packed;  // a restart's spheres, as its run packed them (not padded again)
   const fs::path restartFolder = restart ? fs::weakly_canonical(fs::absolute(o.restart)).parent_path() : fs::path();
   if (restart) saved = readCheckpointInfo(o.restart);
   if (restart && isFinishedResultOf(restartFolder, saved.runId)) {
@@ -316,11 +337,8 @@ Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<
                        "name a new result folder with -o NEW (the result stays as it was)");
     if (fs::weakly_canonical(OutputDir::normalise(o.output, s.path)) == restartFolder)
       throw InputError("-o " + o.output.string() + ": the result the run goes on from; name a new folder");
-    std::vector<std::string> before;
-    for (std::size_t a = 0, b; a < saved.overrides.size(); a = b + 1)
-      if ((b = saved.overrides.find('\n', a)) != a) before.push_back(saved.overrides.substr(a, b - a));
-    if (const std::string key = changedScenarioKey(saved.scenarioText, before, I.scenarioText, o.overrides,
-                                                   kMayChangeGoingOn);
+    if (const std::string key = changedScenarioKey(saved.scenarioText, overridesOf(saved.overrides), I.scenarioText,
+                                                   o.overrides, kMayChangeGoingOn);
         !key.empty())
       throw InputError(s.path + ": key '" + key + "' differs from the scenario of " + o.restart.string() +
                        "; going on from a result may change only loading.duration, the [output] keys and "
@@ -328,7 +346,10 @@ Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<
     OutputDir dir(o.output, "run", s.path);
     Impl::copyAppendedOutputs(restartFolder, dir);
     I.out = std::make_unique<RunOutputs>(std::move(dir), vtk, I.bond != nullptr, true);
-    readCheckpoint(o.restart, [&](StateArchive& a) { I.archiveOutputs(a); });
+    readCheckpoint(o.restart, [&](StateArchive& a) {
+      I.archiveOutputs(a);
+      packed = savedSpheres(a);
+    });
     I.say(fmt::format("going on from the result {} (step {}, t = {:.6g} s) into {}", restartFolder.string(),
                       saved.step, saved.time, I.out->dir().finalPath().string()));
   } else if (restart) {
@@ -340,24 +361,16 @@ Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<
     std::error_code ec;
     fs::remove(dir.file("checkpoint.h5.tmp"), ec);  // a checkpoint the run did not finish writing
     I.out = std::make_unique<RunOutputs>(std::move(dir), vtk, I.bond != nullptr, true);
-    readCheckpoint(o.restart, [&](StateArchive& a) { I.archiveOutputs(a); });
+    readCheckpoint(o.restart, [&](StateArchive& a) {
+      I.archiveOutputs(a);
+      packed = savedSpheres(a);
+    });
     I.say(fmt::format("going on from {} (step {}, t = {:.6g} s)", o.restart.string(), saved.step, saved.time));
   } else if (o.write) {
     OutputDir dir(o.output.empty() ? fs::path(s.output.directory) : o.output, "run", s.path);
     I.out = std::make_unique<RunOutputs>(std::move(dir), vtk, I.bond != nullptr, false);
   }
   TetMesh mesh;
-  std::optional<Assembly> packed;  // a restart's spheres, as its run packed them
-  if (restart) {
-    packed.emplace();
-    readCheckpoint(o.restart, [&](StateArchive& ar) {
-      ArchiveGroup g(ar, "model");
-      ArchiveGroup p(ar, "particles");
-      ar.array("initial_position", packed->center);
-      ar.array("radius", packed->radius);
-      ar.array("group", packed->group);
-    });
-  }
   const Assembly a = obtainAssembly(s, o.maxMemoryGiB, mesh, I.setup, o.note, packed ? &*packed : nullptr);
 
   if (lab) {

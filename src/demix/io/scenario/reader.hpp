@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -343,8 +344,7 @@ class Reader {
     return x >= 9.2e18 ? std::string("inf") : std::to_string(std::int64_t(x));
   }
   static std::string range(double lo, double hi, bool lo_open, bool hi_open) {
-    auto f = [](double x) { return x >= 1e300 ? std::string("inf") : toml_value(x); };
-    return std::string(lo_open ? "(" : "[") + f(lo) + ", " + f(hi) + (hi_open ? ")" : "]");
+    return std::string(lo_open ? "(" : "[") + toml_value(lo) + ", " + toml_value(hi) + (hi_open ? ")" : "]");
   }
 
   // "--set ..." if `key`, or a section above it, came from the command line.
@@ -366,7 +366,7 @@ class Reader {
 
 // Apply "a.b.c=value" over the parsed table; returns the key.
 
-inline constexpr double kInf = 1e300;
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
 inline constexpr double kDeg = std::numbers::pi / 180;  // angles are given in degrees
 
 // loading.test: the one table of names.

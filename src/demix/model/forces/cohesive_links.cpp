@@ -83,15 +83,9 @@ void archiveLinks(Stores& s, StateArchive& a) {
 // only by laws that break.
 const Dissipation kDissipates[] = {
     {Loss::Fracture,
-     [](const Stores& s) {
-       const auto& w = s.links.fracture.fractureWork;
-       return s.links.canBreak() ? deterministicSum(w.size(), [&](std::size_t k) { return w[k]; }) : 0.0;
-     }},
+     [](const Stores& s) { return s.links.canBreak() ? deterministicSum(s.links.fracture.fractureWork) : 0.0; }},
     {Loss::Friction,
-     [](const Stores& s) {
-       const auto& w = s.links.fracture.frictionWork;
-       return s.links.canBreak() ? deterministicSum(w.size(), [&](std::size_t k) { return w[k]; }) : 0.0;
-     }},
+     [](const Stores& s) { return s.links.canBreak() ? deterministicSum(s.links.fracture.frictionWork) : 0.0; }},
 };
 
 }  // namespace

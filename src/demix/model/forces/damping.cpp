@@ -89,7 +89,7 @@ void archive(Stores& s, StateArchive& a) {
 
 double dissipated(const Stores& s) {
   const Damping& d = *damping(s);
-  return deterministicSum(d.work.size(), [&](std::size_t i) { return d.work[i]; });
+  return deterministicSum(d.work);
 }
 
 const Dissipation kDissipates[] = {{Loss::Own, dissipated}};

@@ -65,13 +65,12 @@ double energy(const Stores& s) {
 }
 
 // Sliding on the platens: a term of its own, "platens_energy".
-const Dissipation kDissipates[] = {{Loss::Own, [](const Stores& s) {
-                                      double e = 0;
-                                      for (const Platen& w : s.platens)
-                                        e += deterministicSum(w.frictionWork.size(),
-                                                              [&](std::size_t i) { return w.frictionWork[i]; });
-                                      return e;
-                                    }}};
+double slid(const Stores& s) {
+  double e = 0;
+  for (const Platen& w : s.platens) e += deterministicSum(w.frictionWork);
+  return e;
+}
+const Dissipation kDissipates[] = {{Loss::Own, slid}};
 
 }  // namespace
 
