@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev libgmsh-dev libtomlplusplus-dev libcli11-dev libfmt-dev
   nlohmann-json3-dev libvtk9-dev libhdf5-dev zlib1g-dev
+  libopenmpi-dev openmpi-bin
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev libomp-14-dev
   python3 python3-matplotlib python3-numpy python3-vtk9

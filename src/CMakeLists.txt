@@ -10,6 +10,10 @@ add_library(demix
   demix/calibration/tensile_calibration.cpp
   demix/core/child_process.cpp
   demix/core/error.cpp
+  demix/core/exact_sum.cpp
+  demix/parallel/communicator.cpp
+  demix/parallel/decomposition.cpp
+  demix/parallel/partition.cpp
   demix/core/file_write.cpp
   demix/core/stage.cpp
   demix/core/interrupt.cpp
@@ -104,4 +108,9 @@ target_link_libraries(demix
           VTK::CommonCore VTK::CommonDataModel VTK::IOXML PkgConfig::HDF5 ZLIB::ZLIB)
 if(DEMIX_USE_OPENMP)
   target_link_libraries(demix PUBLIC OpenMP::OpenMP_CXX)
+endif()
+if(DEMIX_USE_MPI)
+  target_link_libraries(demix PRIVATE MPI::MPI_CXX)
+  # Only the communicator sees MPI: no other file includes mpi.h.
+  set_source_files_properties(demix/parallel/communicator.cpp PROPERTIES COMPILE_DEFINITIONS DEMIX_WITH_MPI)
 endif()

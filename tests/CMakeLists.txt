@@ -34,6 +34,7 @@ target_link_libraries(test_bond PRIVATE VTK::CommonCore VTK::CommonDataModel VTK
 demix_test(test_elastic regression/test_elastic.cpp)
 demix_test(test_strength regression/test_strength.cpp)
 demix_test(test_io unit/test_io.cpp)
+demix_test(test_parallel unit/test_parallel.cpp)
 target_link_libraries(test_io PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML nlohmann_json::nlohmann_json)
 demix_test(test_cli regression/test_cli.cpp)
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
@@ -67,3 +68,7 @@ add_test(NAME scripts.plot_impact COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURC
 set_tests_properties(scripts.plot_impact PROPERTIES LABELS unit)
 add_test(NAME scripts.validate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_validate.py)
 set_tests_properties(scripts.validate PROPERTIES LABELS unit)
+# Runs spread over processes give the bits of one (mpirun, oversubscribed).
+add_test(NAME scripts.spread_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_spread_runs.py
+         $<TARGET_FILE:demix_cli>)
+set_tests_properties(scripts.spread_runs PROPERTIES LABELS regression TIMEOUT 900)

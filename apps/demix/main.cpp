@@ -29,9 +29,21 @@
 #include "demix/core/progress.hpp"
 #include "demix/core/stage.hpp"
 #include "demix/io/scenario.hpp"
+#include "demix/parallel/communicator.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int demixMain(int argc, char** argv) {
   using namespace demix;
+  const Communicator& world = Communicator::world();
+  // Spread over processes: input errors come alike on every one and the
+  // first says them; any other error ends the whole job, said by its own.
+  const bool root = world.rank() == 0;
+  const std::string who = world.several() ? fmt::format("process {} of {}: ", world.rank(), world.size()) : "";
+  auto failed = [&](int code) {
+    if (world.several()) world.abort(code);
+    return code;
+  };
   CLI::App app{"demix: DEM/FEM simulation of damage in reinforced concrete"};
   app.set_version_flag("--version", std::string("demix ") + DEMIX_VERSION);
   app.require_subcommand(1);
@@ -90,7 +102,7 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "demix: error: {}\nRun 'demix --help' or 'demix COMMAND --help' for the usage.\n", e.what());
     return 2;  // every usage error
   }
-  Progress::setMode(quiet ? 0 : progress ? 1 : -1);
+  Progress::setMode(quiet || !root ? 0 : progress ? 1 : -1);
 #ifdef _OPENMP
   if (threads > 0) omp_set_num_threads(threads);
 #endif
@@ -106,23 +118,32 @@ int main(int argc, char** argv) {
     }
   } catch (const Interrupted& e) {
     // Unwinding removed the staging folder; an earlier result is as it was.
-    fmt::print(stderr, "\ndemix: {}; stopped, no results written\n", e.what());
-    return 128 + e.signal();
+    fmt::print(stderr, "\ndemix: {}{}; stopped, no results written\n", who, e.what());
+    return failed(128 + e.signal());
   } catch (const InputError& e) {
-    fmt::print(stderr, "demix: error: {}\n", e.what());
+    if (root) fmt::print(stderr, "demix: error: {}\n", e.what());
     return 2;
   } catch (const FileError& e) {  // a full disk, an I/O error: the message says what is kept, and how to go on
     std::string lines = e.what();
     for (std::size_t at = lines.find('\n'); at != std::string::npos; at = lines.find('\n', at + 1))
       lines.replace(at, 1, "\ndemix: ");
-    fmt::print(stderr, "demix: error: {}\n", lines);
-    return 5;
+    fmt::print(stderr, "demix: error: {}{}\n", who, lines);
+    return failed(5);
   } catch (const std::bad_alloc&) {
-    fmt::print(stderr, "demix: error: {}\n", outOfMemoryMessage());
-    return 6;
+    fmt::print(stderr, "demix: error: {}{}\n", who, outOfMemoryMessage());
+    return failed(6);
   } catch (const std::exception& e) {
-    fmt::print(stderr, "demix: internal error: {}\n", e.what());
-    return 3;
+    fmt::print(stderr, "demix: internal error: {}{}\n", who, e.what());
+    return failed(3);
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  demix::startProcesses(argc, argv);
+  const int code = demixMain(argc, argv);
+  demix::stopProcesses();
+  return code;
 }

@@ -30,19 +30,24 @@ CohesiveLinks createLinks(const Particles& p, double range, const MicroMacroPara
     l.state[k] = {s.normal, s.shear, len, Vec3::Zero()};
     l.shareI[k] = p.radius[i] / (p.radius[i] + p.radius[j]);
   }
-  l.adjacencyStart.assign(p.size() + 1, 0);
-  for (auto [i, j] : l.ends) {
-    ++l.adjacencyStart[i + 1];
-    ++l.adjacencyStart[j + 1];
-  }
-  for (std::size_t i = 0; i < p.size(); ++i) l.adjacencyStart[i + 1] += l.adjacencyStart[i];
-  l.adjacency.resize(2 * n);
-  std::vector<int> fill(l.adjacencyStart.begin(), l.adjacencyStart.end() - 1);
-  for (std::size_t k = 0; k < n; ++k) {
-    l.adjacency[fill[l.ends[k][0]]++] = int(2 * k);
-    l.adjacency[fill[l.ends[k][1]]++] = int(2 * k + 1);
-  }
+  buildAdjacency(l.ends, p.size(), l.adjacencyStart, l.adjacency);
   return l;
+}
+
+void buildAdjacency(const std::vector<std::array<int, 2>>& ends, std::size_t particles, std::vector<int>& start,
+                    std::vector<int>& adjacency) {
+  start.assign(particles + 1, 0);
+  for (auto [i, j] : ends) {
+    ++start[i + 1];
+    ++start[j + 1];
+  }
+  for (std::size_t i = 0; i < particles; ++i) start[i + 1] += start[i];
+  adjacency.resize(2 * ends.size());
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (std::size_t k = 0; k < ends.size(); ++k) {
+    adjacency[fill[ends[k][0]]++] = int(2 * k);
+    adjacency[fill[ends[k][1]]++] = int(2 * k + 1);
+  }
 }
 
 }  // namespace demix

@@ -75,6 +75,25 @@ struct CohesiveLinks {
 /// Link every pair with centre distance < range x (R_I + R_J), stiffness from Eq. (1).
 CohesiveLinks createLinks(const Particles& p, double range, const MicroMacroParams& params);
 
+/// Per particle, the pairs it is in, in CSR form: entries pair * 2 + (0 if
+/// it is the pair's first, 1 if its second), in increasing pair order.
+void buildAdjacency(const std::vector<std::array<int, 2>>& ends, std::size_t particles, std::vector<int>& start,
+                    std::vector<int>& adjacency);
+
+/// Visit every array with one entry per link (those in use), as
+/// visit(vector&): for taking a subset of the links or gathering them.
+template <class Visit>
+void forEachLinkArray(CohesiveLinks& l, Visit&& visit) {
+  visit(l.ends), visit(l.state), visit(l.shareI), visit(l.forces);
+  if (!l.canBreak()) return;
+  LinkFracture& f = l.fracture;
+  visit(f.tensileForce), visit(f.cohesionForce), visit(f.maxStretch), visit(f.broken), visit(f.bearing);
+  visit(f.fractureWork), visit(f.frictionWork);
+  if (f.rate.enabled) visit(f.filteredRate);
+  if (f.rolling.enabled()) visit(f.rollingMoment);
+  if (f.rolling.enabled() && f.rolling.damping > 0) visit(f.rollingSpring);
+}
+
 /// Switch the links to a law that breaks them (`law`: the concrete law,
 /// Eqs. (2)-(5), or the brittle one) with these strengths;
 /// a broken link that bears slides at tan(contactFriction) (Phi_c, rad)

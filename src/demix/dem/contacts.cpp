@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "demix/core/exact_sum.hpp"
 #include "demix/geometry/pair_search.hpp"
 
 namespace demix {
@@ -13,9 +14,9 @@ std::size_t Contacts::n_active() const {
 }
 
 double Contacts::frictionEnergy() const {
-  double e = frictionWorkBefore;
-  for (double w : frictionWork) e += w;  // in list order: the same sum on any thread count
-  return e;
+  ExactSum e(frictionWorkBefore);
+  for (double w : frictionWork) e.add(w);
+  return e.value();
 }
 
 namespace {
@@ -47,7 +48,11 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
     for (std::ptrdiff_t i = 0; i < n; ++i) moved.add((p.position[i] - c.positionAtBuild[i]).squaredNorm());
     if (std::sqrt(moved.first) + std::sqrt(moved.second) < c.params.skin) return;
   }
-  auto pairs = findPairs(p.position, p.radius, 1.0, c.params.skin);
+  rebuildContactList(c, p, links, findPairs(p.position, p.radius, 1.0, c.params.skin));
+}
+
+void rebuildContactList(Contacts& c, const Particles& p, const CohesiveLinks& links,
+                        std::vector<std::array<int, 2>> pairs) {
   // Linked pairs stay listed with their link: the force loop skips them
   // while the link holds, so a link that breaks needs no rebuild.
   std::vector<std::array<int, 2>>& kept = pairs;
@@ -95,18 +100,7 @@ void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& lin
   c.rolling = std::move(rolling);
   c.rollingSpring = std::move(rollingSpring);
   c.forces.assign(c.pairs.size(), LinkForces{0.0, Vec3::Zero(), Vec3::Zero()});
-  c.adjacencyStart.assign(p.size() + 1, 0);
-  for (auto [i, j] : c.pairs) {
-    ++c.adjacencyStart[i + 1];
-    ++c.adjacencyStart[j + 1];
-  }
-  for (std::size_t i = 0; i < p.size(); ++i) c.adjacencyStart[i + 1] += c.adjacencyStart[i];
-  c.adjacency.resize(2 * c.pairs.size());
-  std::vector<int> fill(c.adjacencyStart.begin(), c.adjacencyStart.end() - 1);
-  for (std::size_t k = 0; k < c.pairs.size(); ++k) {
-    c.adjacency[fill[c.pairs[k][0]]++] = int(2 * k);
-    c.adjacency[fill[c.pairs[k][1]]++] = int(2 * k + 1);
-  }
+  buildAdjacency(c.pairs, p.size(), c.adjacencyStart, c.adjacency);
   c.positionAtBuild = p.position;
   ++c.builds;
 }

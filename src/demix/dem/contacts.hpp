@@ -64,6 +64,10 @@ inline bool pairActsAsContact(const CohesiveLinks& links, int link) {
 /// Rebuild the candidate list if needed; keeps the shear history of the
 /// pairs that stay. Allocates when it rebuilds (not at every step).
 void updateContactList(Contacts& c, const Particles& p, const CohesiveLinks& links, bool force = false);
+/// The list made anew of these candidates (I < J, sorted), with the shear
+/// history of the pairs that stay.
+void rebuildContactList(Contacts& c, const Particles& p, const CohesiveLinks& links,
+                        std::vector<std::array<int, 2>> pairs);
 
 /// Contact force: F_n = -K_N overlap (repulsive), incremental shear capped
 /// by Coulomb, |F_s| <= tan(Phi_c) |F_n|; zero and history reset when the

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "demix/core/exact_sum.hpp"
 #include "demix/core/state_archive.hpp"
 #include "demix/core/scenario_key.hpp"
 #include "demix/model/stores.hpp"
@@ -35,7 +36,9 @@ enum class Loss : unsigned char { Fracture, Friction, FeFriction, FePlastic, Bon
 
 struct Dissipation {
   Loss into;
-  double (*joules)(const Stores&);  ///< dissipated since t = 0 [J]
+  /// Dissipated since t = 0 [J], exactly summed over what this process
+  /// counts (Stores::counts), so that the processes' parts merge exactly.
+  ExactSum (*joules)(const Stores&);
 };
 
 struct ForceContributor {
@@ -47,8 +50,8 @@ struct ForceContributor {
   /// Add its force and torque on DEs [begin, end) to force[i], torque[i]
   /// (null: it acts on no DE). Called in parallel over disjoint blocks.
   void (*gather)(const Stores&, std::size_t begin, std::size_t end, Vec3* force, Vec3* torque);
-  /// Energy stored in its springs now [J] (null: none).
-  double (*energy)(const Stores&);
+  /// Energy stored in its springs now [J] (null: none), as `joules`.
+  ExactSum (*energy)(const Stores&);
   /// The largest stable step it allows (null: it sets none).
   CriticalStep (*criticalStep)(const Stores&);
   /// Its history, for checkpoints (null: it keeps none).

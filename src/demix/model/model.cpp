@@ -12,6 +12,8 @@
 #include "demix/fem/bar_contact.hpp"
 #include "demix/fem/fe_model.hpp"
 #include "demix/model/deterministic_sum.hpp"
+#include "demix/parallel/communicator.hpp"
+#include "demix/parallel/decomposition.hpp"
 
 namespace demix {
 
@@ -120,19 +122,49 @@ TimeStepChoice Model::decideTimeStep(double given, double safety) {
 
 // Every contributor's forces on each DE, summed in table order, block by
 // block; the blocks are fixed, so the sums do not depend on the threads.
+// Spread over processes, the blocks are those of the owned DEs.
 void Model::gatherForces() {
   constexpr std::ptrdiff_t kBlock = 512;
   const auto n = std::ptrdiff_t(s_.particles.size());
   const auto contributors = forceContributors();
   Vec3* F = s_.particles.force.data();
   Vec3* T = s_.particles.torque.data();
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t b = 0; b < n; b += kBlock) {
-    const std::ptrdiff_t e = std::min(n, b + kBlock);
-    for (std::ptrdiff_t i = b; i < e; ++i) F[i].setZero(), T[i].setZero();
+  auto block = [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) F[i].setZero(), T[i].setZero();
     for (const ForceContributor& c : contributors)
-      if (c.gather && c.present(s_)) c.gather(s_, std::size_t(b), std::size_t(e), F, T);
+      if (c.gather && c.present(s_)) c.gather(s_, b, e, F, T);
+  };
+  if (parts_) {
+    const auto& blocks = parts_->blocks;
+    const auto nb = std::ptrdiff_t(blocks.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t k = 0; k < nb; ++k) block(blocks[k][0], blocks[k][1]);
+    return;
   }
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t b = 0; b < n; b += kBlock) block(std::size_t(b), std::size_t(std::min(n, b + kBlock)));
+}
+
+// The zones' sums of the step, exact, merged over the processes: the
+// reactions (forces at t) and the work of the imposed components.
+void Model::sumZoneForces() {
+  const std::size_t nz = s_.zones.size();
+  if (nz == 0) return;
+  zoneSums_.assign(4 * nz, ExactSum());
+  const Particles& p = s_.particles;
+  const double dt = s_.clock.timeStep;
+  for (std::size_t z = 0; z < nz; ++z) {
+    const Zone& zone = s_.zones[z];
+    ExactSum* sum = &zoneSums_[4 * z];
+    for (int i : zone.members) {
+      if (s_.zoneOf[i] != int(z) || !counts(s_, std::size_t(i))) continue;
+      for (int a = 0; a < 3; ++a) sum[a].add(p.force[i][a]);
+      const Vec3 v = zone.motionOf(p.initialPosition[i]) * s_.zoneRate[z];
+      for (int a = 0; a < 3; ++a)
+        if (!zone.driven[a] && zone.imposed[a]) sum[3].add(-p.force[i][a] * v[a] * dt);
+    }
+  }
+  if (parts_) parts_->comm->sum(zoneSums_.data(), zoneSums_.size());
 }
 
 void Model::prepareZones() {
@@ -142,12 +174,14 @@ void Model::prepareZones() {
     s_.zoneRate[z] = (zone.profile(t + dt) - zone.profile(t)) / dt;
     for (int a = 0; a < 3; ++a)
       zone.driven[a] = zone.forceControlled[a] && (!zone.imposed[a] || t < zone.forceUntil);
+  }
+  sumZoneForces();
+  for (std::size_t z = 0; z < s_.zones.size(); ++z) {
+    Zone& zone = s_.zones[z];
     if (!(zone.driven[0] || zone.driven[1] || zone.driven[2]) || !(zone.mass > 0)) continue;
     // Force control: the zone as one rigid body, v(t + dt/2) = v(t - dt/2) +
     // dt (load + forces of the sample on it at t) / mass.
-    Vec3 r = Vec3::Zero();
-    for (int i : zone.members)
-      if (s_.zoneOf[i] == int(z)) r += s_.particles.force[i];
+    const Vec3 r(zoneSums_[4 * z].value(), zoneSums_[4 * z + 1].value(), zoneSums_[4 * z + 2].value());
     for (int a = 0; a < 3; ++a) {
       if (!zone.driven[a]) continue;
       double& v = zone.rigidVelocity[a];
@@ -165,8 +199,7 @@ void Model::integrate() {
   Particles& p = s_.particles;
   const auto n = std::ptrdiff_t(p.size());
   const double dt = s_.clock.timeStep;
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+  auto one = [&](std::ptrdiff_t i) {
     Vec3& v = p.velocity[i];
     v += (dt / p.mass[i]) * p.force[i];
     if (const int z = s_.zoneOf[i]; z >= 0) {
@@ -179,25 +212,29 @@ void Model::integrate() {
     }
     p.angularVelocity[i] += (dt / p.inertia[i]) * p.torque[i];
     p.position[i] += dt * v;
+  };
+  if (parts_) {
+    const auto& blocks = parts_->blocks;
+    const auto nb = std::ptrdiff_t(blocks.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t k = 0; k < nb; ++k)
+      for (std::size_t i = blocks[k][0]; i < blocks[k][1]; ++i) one(std::ptrdiff_t(i));
+    return;
   }
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) one(i);
 }
 
 // What holds each zone on its path acts on the sample with minus the link
 // forces on its particles; its power over the step is the zones' work.
 void Model::updateReactions() {
   const double t = s_.clock.time, dt = s_.clock.timeStep;
-  const Particles& p = s_.particles;
   for (std::size_t z = 0; z < s_.zones.size(); ++z) {
     Zone& zone = s_.zones[z];
-    Vec3 r = Vec3::Zero();
+    const ExactSum* sum = &zoneSums_[4 * z];
+    const Vec3 r(sum[0].value(), sum[1].value(), sum[2].value());
     const Vec3 rigid = zone.rigidVelocity;  // what the force-controlled components moved with this step
-    for (int i : zone.members) {
-      if (s_.zoneOf[i] != int(z)) continue;
-      r += p.force[i];
-      const Vec3 v = zone.motionOf(p.initialPosition[i]) * s_.zoneRate[z];
-      for (int a = 0; a < 3; ++a)
-        if (!zone.driven[a] && zone.imposed[a]) s_.work -= p.force[i][a] * v[a] * dt;
-    }
+    s_.work += sum[3].value();
     zone.reaction = -r;
     zone.peakReaction = std::max(zone.peakReaction, r.norm());
     for (int a = 0; a < 3; ++a)
@@ -216,6 +253,7 @@ void Model::step() {
     profile_[part] += std::chrono::duration<double>(now - mark).count();
     mark = now;
   };
+  if (parts_) updateContacts(s_, *parts_);
   for (std::size_t k = 0; k < contributors.size(); ++k)
     if (contributors[k].present(s_)) {
       contributors[k].compute(s_);
@@ -228,6 +266,7 @@ void Model::step() {
   lap(contributors.size() + 1);
   if (s_.fe) s_.fe->integrate(s_.clock.time, s_.clock.timeStep);
   updateReactions();
+  if (parts_) exchangeHalo(s_, *parts_);
   lap(contributors.size() + 2);
   s_.clock.time += s_.clock.timeStep;
   ++s_.clock.steps;
@@ -266,12 +305,18 @@ double& Energies::term(Loss loss) {
 
 Energies Model::energies() const {
   const Particles& p = s_.particles;
-  Energies e;
+  // Every term an exact sum over what this process counts, merged over the
+  // processes at once: kinetic, elastic, gravity's work, then the Losses, then
+  // each contributor's own.
+  enum : std::size_t { kKinetic, kElastic, kGravity, kLosses };
+  constexpr std::size_t kOwn = kLosses + std::size_t(Loss::Own);
+  std::array<ExactSum, kOwn + kMaxContributors> sum;
   // A zone's DEs move as imposed in its imposed (or force-driven)
   // components: that kinetic energy belongs to the loading device, not to
   // the sample's balance with the zones' work. Their free components and
   // their spin obey Newton like any DE's, and count.
-  e.kinetic = deterministicSum(p.size(), [&](std::size_t i) {
+  sum[kKinetic] = exactSum(p.size(), [&](std::size_t i) {
+    if (!counts(s_, i)) return 0.0;
     const double spin = 0.5 * p.inertia[i] * p.angularVelocity[i].squaredNorm();
     const int z = s_.zoneOf[i];
     if (z < 0) return 0.5 * p.mass[i] * p.velocity[i].squaredNorm() + spin;
@@ -285,15 +330,22 @@ Energies Model::energies() const {
   for (std::size_t k = 0; k < contributors.size(); ++k) {
     const ForceContributor& c = contributors[k];
     if (!c.present(s_)) continue;
-    if (c.energy) e.elastic += c.energy(s_);
+    if (c.energy) sum[kElastic] += c.energy(s_);
     for (const Dissipation& d : c.dissipates)
-      (d.into == Loss::Own ? e.byContributor[k] : e.term(d.into)) += d.joules(s_);
+      sum[d.into == Loss::Own ? kOwn + k : kLosses + std::size_t(d.into)] += d.joules(s_);
   }
-  e.work = s_.work;
   if (s_.gravity.squaredNorm() > 0)  // the work of constant gravity: its potential energy lost
-    e.work += deterministicSum(p.size(), [&](std::size_t i) {
-      return p.mass[i] * s_.gravity.dot(p.position[i] - p.initialPosition[i]);
+    sum[kGravity] = exactSum(p.size(), [&](std::size_t i) {
+      return counts(s_, i) ? p.mass[i] * s_.gravity.dot(p.position[i] - p.initialPosition[i]) : 0.0;
     });
+  if (parts_) parts_->comm->sum(sum.data(), sum.size());
+  Energies e;
+  e.kinetic = sum[kKinetic].value();
+  e.elastic = sum[kElastic].value();
+  e.work = s_.work + sum[kGravity].value();
+  for (Loss loss : {Loss::Fracture, Loss::Friction, Loss::FeFriction, Loss::FePlastic, Loss::Bond})
+    e.term(loss) = sum[kLosses + std::size_t(loss)].value();
+  for (std::size_t k = 0; k < kMaxContributors; ++k) e.byContributor[k] = sum[kOwn + k].value();
   if (s_.fe) {
     const FeEnergies f = s_.fe->energies();
     e.feKinetic = f.kinetic;
@@ -304,6 +356,20 @@ Energies Model::energies() const {
   }
   return e;
 }
+
+void Model::distribute(const Communicator& comm) {
+  if (!comm.several() || parts_) return;
+  parts_ = decompose(s_, comm);
+  gatherLinks(s_, *parts_);  // links() is the whole model's from the start
+}
+
+void Model::synchronise(bool links) {
+  if (!parts_) return;
+  gatherParticles(s_, *parts_);
+  if (links) gatherLinks(s_, *parts_);
+}
+
+const CohesiveLinks& Model::links() const { return parts_ ? parts_->whole : s_.links; }
 
 void Model::configure(const ContributorKeys& keys) {
   for (const ForceContributor& c : forceContributors())

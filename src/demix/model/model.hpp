@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "demix/core/exact_sum.hpp"
 #include "demix/core/state_archive.hpp"
 #include "demix/model/force_contributor.hpp"
 #include "demix/model/stores.hpp"
@@ -20,6 +21,8 @@
 namespace demix {
 
 struct BondParams;
+class Communicator;
+struct Decomposition;
 
 struct Energies {
   double kinetic = 0;  ///< of the DEs outside zones, translation + rotation, velocities at t - dt/2 [J]
@@ -102,9 +105,22 @@ class Model {
   /// expects a model built from the same scenario.
   void archive(StateArchive& a);
 
+  /// Spread the model over the processes of `comm` (parallel/decomposition),
+  /// once built alike on each and its time step decided. From then on,
+  /// step(), energies() and the zones' reactions are collective (every
+  /// process calls them, in the same order) and give the bits of one
+  /// process. A no-op on one process.
+  void distribute(const Communicator& comm);
+  bool distributed() const { return parts_ != nullptr; }
+  const Decomposition* decomposition() const { return parts_.get(); }
+  /// Collective: every DE's state current on every process, and with
+  /// `links` every link in links(); for outputs. A no-op on one process.
+  void synchronise(bool links);
+
   const Particles& particles() const { return s_.particles; }
   Particles& particles() { return s_.particles; }
-  const CohesiveLinks& links() const { return s_.links; }
+  /// Spread over processes: every link, as of the last synchronise(true).
+  const CohesiveLinks& links() const;
   const std::optional<Contacts>& contacts() const { return s_.contacts; }
   const std::vector<Zone>& zones() const { return s_.zones; }
   const std::vector<Platen>& platens() const { return s_.platens; }
@@ -122,11 +138,16 @@ class Model {
 
  private:
   void gatherForces();
+  void sumZoneForces();
   void prepareZones();
   void integrate();
   void updateReactions();
 
   Stores s_;
+  std::unique_ptr<Decomposition> parts_;  ///< null on one process
+  /// Per zone, the forces of the sample on it (x, y, z) and the work of its
+  /// imposed components over the step, summed over the processes.
+  std::vector<ExactSum> zoneSums_;
   bool profiling_ = false;
   std::vector<double> profile_;  ///< per contributor in table order, then gather, integrate, fe_integrate [s]
   long profiledSteps_ = 0;

@@ -2,6 +2,7 @@
 // Everything a step reads and writes, in one place: the stores of a Model.
 // Force contributors (forces/) and checkpoints see these; users of a Model
 // go through its accessors.
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -48,12 +49,24 @@ struct Stores {
   /// The state of the contributors that keep their own (forces/damping.cpp),
   /// by contributor name: set by their attach(), found by ownState().
   std::map<std::string, std::shared_ptr<void>, std::less<>> own;
+  /// Spread over several processes (parallel/decomposition): 1 for the DEs
+  /// this process owns, whose forces it sums and whose motion it integrates
+  /// (empty: one process, which owns them all). Sums of the energy balance
+  /// count a DE where it is owned, and a link or a contact where its first
+  /// DE is, so that each is counted once.
+  std::vector<std::uint8_t> owned;
+  /// Whether this process counts what every process holds the same
+  /// (a sum over earlier contact lists): the first one only.
+  bool countsShared = true;
 
   Stores();
   ~Stores();
   Stores(Stores&&) noexcept;
   Stores& operator=(Stores&&) noexcept;
 };
+
+/// Whether this process counts DE `i` in sums (Stores::owned).
+inline bool counts(const Stores& s, std::size_t i) { return s.owned.empty() || s.owned[i]; }
 
 /// A contributor's own state, or null before its attach() made it. Shallow
 /// const: a gather may write its own DEs' entries through it.

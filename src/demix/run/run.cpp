@@ -1,3 +1,5 @@
+#include "demix/parallel/communicator.hpp"
+#include "demix/parallel/decomposition.hpp"
 #include "demix/run/run.hpp"
 
 #include <fmt/format.h>
@@ -560,6 +562,13 @@ nlohmann::json Run::finishOrThrow() {
                     (I.out ? "; results in " + folder().string() + "/" : ""));
   }
   const Energies e = I.model().energies();
+  if (const Decomposition* d = I.model().decomposition()) {  // spread over processes: what the first one sent
+    const long steps = std::max(1L, I.model().steps());
+    j["timing"]["processes"] = d->comm->size();
+    j["timing"]["halo_neighbours_of_process_0"] = d->neighbours.size();
+    j["timing"]["halo_bytes_per_step_of_process_0"] = double(d->haloBytes) / double(steps);
+    j["timing"]["halo_messages_per_step_of_process_0"] = double(d->haloMessages) / double(steps);
+  }
   for (std::size_t k : I.dissipating) j["result"][std::string(forceContributors()[k].name) + "_energy"] = e.byContributor[k];
   const char* plot = I.lab ? "plot_run.py" : "plot_zones.py";
   if (I.out) {

@@ -8,6 +8,7 @@
 #include "demix/analysis/fragments.hpp"
 #include "demix/core/error.hpp"
 #include "demix/dem/time_step.hpp"
+#include "demix/parallel/communicator.hpp"
 #include "demix/solver/time_loop.hpp"
 
 namespace demix {
@@ -87,6 +88,7 @@ LabTest::LabTest(const Assembly& sample, const MicroMacroParams& material, const
   if (setup.contacts) solver.enableContacts(*setup.contacts);
   solver.configure(c.contributorKeys);
   const double dt = solver.decideTimeStep(c.timeStep, c.timeStepSafety).timeStep;
+  solver.distribute(Communicator::world());
   const double total = ramp * (1 + spec.hold);
   const long steps = std::max(1L, long(std::ceil(total / dt)));
   r.timeStep = dt;
@@ -138,6 +140,7 @@ bool LabTest::done() const { return loop_->done(); }
 long LabTest::totalSteps() const { return loop_->total(); }
 
 LabTestResult LabTest::result() const {
+  solver_->synchronise(true);
   const Model& solver = *solver_;
   const LabTestSpec& spec = spec_;
   const int a = spec.axis;

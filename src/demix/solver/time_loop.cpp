@@ -54,7 +54,7 @@ TimeLoop::TimeLoop(Model& solver, long steps, int samples, int frames, LoopHooks
     : solver_(solver),
       total_(steps),
       sampleEvery_(std::max(1L, steps / std::max(1, samples))),
-      frameEvery_(frames > 0 && hooks.frame ? std::max(1L, steps / frames) : 0),
+      frameEvery_(frames > 0 ? std::max(1L, steps / frames) : 0),  // with or without a hook: the same collectives
       checkpointEvery_(hooks.checkpointEvery > 0 ? hooks.checkpointEvery
                        : hooks.checkpointEveryTime > 0
                            ? std::max(1L, std::lround(hooks.checkpointEveryTime / solver.timeStep()))
@@ -72,7 +72,12 @@ long TimeLoop::advance(long n) {
   int& frame = c.frame;
   // Frames: the state at t = 0, every frameEvery steps, and the end, with no
   // frame closer than half an interval before the end's.
-  if (frameEvery_ && c.step == 0 && frame == 0) h.frame(solver_, frame++);
+  auto writeFrame = [&] {
+    solver_.synchronise(true);  // spread over processes: on every one, whichever writes
+    if (h.frame) h.frame(solver_, frame);
+    ++frame;
+  };
+  if (frameEvery_ && c.step == 0 && frame == 0) writeFrame();
   const auto frameNow = [&](long s) { return s == steps || (s % frameEvery_ == 0 && steps - s >= frameEvery_ / 2); };
   for (long s = c.step + 1; s <= last; ++s) {
     if (pendingInterrupt() && h.checkpoint) h.checkpoint(solver_, c);
@@ -92,14 +97,17 @@ long TimeLoop::advance(long n) {
                       s, solver_.time(), i, inside, e.work);
         throw std::runtime_error(msg);
       }
-      if (sampleNow && h.sample) h.sample(solver_, e);
+      if (sampleNow && h.sample) {
+        solver_.synchronise(false);  // spread over processes: every DE where the sample reads it
+        h.sample(solver_, e);
+      }
       if (sampleNow && h.stop && h.stop()) {
-        if (frameEvery_) h.frame(solver_, frame++);
+        if (frameEvery_) writeFrame();
         stopped_ = true;
         return s - first;
       }
     }
-    if (frameEvery_ && frameNow(s)) h.frame(solver_, frame++);
+    if (frameEvery_ && frameNow(s)) writeFrame();
     if (h.progress && (s % 256 == 0 || s == steps)) h.progress(s, steps, solver_.time());
     if (h.checkpoint && checkpointEvery_ > 0 && s % checkpointEvery_ == 0 && s < steps) h.checkpoint(solver_, c);
   }

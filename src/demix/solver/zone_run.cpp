@@ -1,3 +1,4 @@
+#include "demix/parallel/communicator.hpp"
 #include "demix/solver/zone_run.hpp"
 
 #include <algorithm>
@@ -77,6 +78,7 @@ ZoneModel buildZoneModel(const Assembly& sample, const MicroMacroParams& materia
   if (const BondLinks* b = solver.bond()) r.bondLinks = b->size();
   solver.configure(c.contributorKeys);
   const TimeStepChoice step = solver.decideTimeStep(c.timeStep, c.timeStepSafety);
+  solver.distribute(Communicator::world());
   r.timeStep = step.timeStep;
   r.timeStepLimit = step.critical.limitedBy;
   r.steps = std::max(1L, long(std::ceil(L.duration / r.timeStep)));
@@ -153,6 +155,7 @@ long ZoneRun::totalSteps() const { return loop_->total(); }
 
 ZoneRunResult ZoneRun::finish() {
   Model& solver = z_.model;
+  solver.synchronise(true);
   ZoneRunResult r = r_;
   r.steps = loop_->step();
   for (const auto& q : recent_) r.meanReactionsAtEnd.push_back(q.mean().norm());

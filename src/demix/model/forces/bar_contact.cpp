@@ -6,7 +6,7 @@
 namespace demix::forces {
 
 namespace {
-const Dissipation kDissipates[] = {{Loss::FeFriction, [](const Stores& s) { return s.barContact->frictionEnergy(); }}};
+const Dissipation kDissipates[] = {{Loss::FeFriction, [](const Stores& s) -> ExactSum { return s.barContact->frictionEnergy(); }}};
 }  // namespace
 
 const ForceContributor kBarContact{
@@ -14,7 +14,7 @@ const ForceContributor kBarContact{
     [](const Stores& s) { return s.barContact != nullptr; },
     [](Stores& s) { s.barContact->compute(*s.fe, s.clock.timeStep); },
     nullptr,  // on the FE nodes only
-    [](const Stores& s) { return s.barContact->energy(); },
+    [](const Stores& s) -> ExactSum { return s.barContact->energy(); },
     nullptr,  // the penalty is capped against the step itself
     [](Stores& s, StateArchive& a) { s.barContact->archive(a); },
     kDissipates,

@@ -30,7 +30,7 @@ CriticalStep criticalStep(const Stores& s) {
   return c;
 }
 
-const Dissipation kDissipates[] = {{Loss::Bond, [](const Stores& s) { return bondDissipation(*s.bond); }}};
+const Dissipation kDissipates[] = {{Loss::Bond, [](const Stores& s) -> ExactSum { return bondDissipation(*s.bond); }}};
 
 }  // namespace
 
@@ -43,7 +43,7 @@ const ForceContributor kBond{
       for (std::size_t i = b; i < e; ++i)
         for (int j = l.deStart[i]; j < l.deStart[i + 1]; ++j) F[i] += l.forceOnDe[l.deLinks[j]];
     },
-    [](const Stores& s) { return bondEnergy(*s.bond); },
+    [](const Stores& s) -> ExactSum { return bondEnergy(*s.bond); },
     criticalStep,
     [](Stores& s, StateArchive& a) { s.bond->archive(a); },
     kDissipates,

@@ -79,13 +79,18 @@ void archiveLinks(Stores& s, StateArchive& a) {
     a.fail("rolling_spring", "the saved rolling dashpot differs from the scenario's (material.rolling_damping)");
 }
 
+// A link counts where its first DE does (Stores::counts).
+ExactSum countedLinkSum(const Stores& s, const std::vector<double>& perLink) {
+  return exactSum(perLink.size(), [&](std::size_t k) { return counts(s, s.links.ends[k][0]) ? perLink[k] : 0.0; });
+}
+
 // Softening and rupture, and the broken links' bearing sliding: counted
 // only by laws that break.
 const Dissipation kDissipates[] = {
     {Loss::Fracture,
-     [](const Stores& s) { return s.links.canBreak() ? deterministicSum(s.links.fracture.fractureWork) : 0.0; }},
+     [](const Stores& s) { return s.links.canBreak() ? countedLinkSum(s, s.links.fracture.fractureWork) : ExactSum(); }},
     {Loss::Friction,
-     [](const Stores& s) { return s.links.canBreak() ? deterministicSum(s.links.fracture.frictionWork) : 0.0; }},
+     [](const Stores& s) { return s.links.canBreak() ? countedLinkSum(s, s.links.fracture.frictionWork) : ExactSum(); }},
 };
 
 }  // namespace
@@ -103,11 +108,14 @@ const ForceContributor kCohesiveLinks{
     [](const Stores& s) {
       const CohesiveLinks& l = s.links;
       if (!l.canBreak())
-        return deterministicSum(l.size(), [&](std::size_t k) { return linkEnergy(l.state[k], l.forces[k].normalForce); });
+        return exactSum(l.size(), [&](std::size_t k) {
+          return counts(s, l.ends[k][0]) ? linkEnergy(l.state[k], l.forces[k].normalForce) : 0.0;
+        });
       // A softened link holds what its secant gives back: F_n^2 / (2 k_secant).
       const LinkFracture& f = l.fracture;
       const BilinearIncrease tensileDif = tensileIncrease(f.rate);
-      return deterministicSum(l.size(), [&](std::size_t k) {
+      return exactSum(l.size(), [&](std::size_t k) {
+        if (!counts(s, l.ends[k][0])) return 0.0;
         const LinkState& st = l.state[k];
         const double fn = l.forces[k].normalForce;
         if (f.broken[k]) {

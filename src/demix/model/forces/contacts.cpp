@@ -11,7 +11,7 @@ void compute(Stores& s) {
   Contacts& c = *s.contacts;
   const CohesiveLinks& l = s.links;
   const Particles& p = s.particles;
-  updateContactList(c, p, l);
+  if (s.owned.empty()) updateContactList(c, p, l);  // spread over processes, the Model's step has (parallel/)
   const auto n = std::ptrdiff_t(c.size());
   const Vec3* x = p.position.data();
   const Vec3* v = p.velocity.data();
@@ -64,7 +64,16 @@ void archive(Stores& s, StateArchive& a) {
   a.value("builds", c.builds);
 }
 
-const Dissipation kDissipates[] = {{Loss::Friction, [](const Stores& s) { return s.contacts->frictionEnergy(); }}};
+// The pairs of earlier lists once (Contacts::frictionWorkBefore is the
+// same on every process), and each pair where its first DE counts.
+ExactSum friction(const Stores& s) {
+  const Contacts& c = *s.contacts;
+  ExactSum e = exactSum(c.size(), [&](std::size_t k) { return counts(s, c.pairs[k][0]) ? c.frictionWork[k] : 0.0; });
+  if (s.countsShared) e.add(c.frictionWorkBefore);
+  return e;
+}
+
+const Dissipation kDissipates[] = {{Loss::Friction, friction}};
 
 }  // namespace
 
@@ -79,7 +88,8 @@ const ForceContributor kContacts{
     },
     [](const Stores& s) {
       const Contacts& c = *s.contacts;
-      return deterministicSum(c.size(), [&](std::size_t k) {
+      return exactSum(c.size(), [&](std::size_t k) {
+        if (!counts(s, c.pairs[k][0])) return 0.0;
         const double rolling =
             c.rolling.empty() ? 0.0 : rollingEnergy(c.rollingSpringMoment(k), c.rollingStiffness(k, s.particles));
         return linkEnergy(c.state[k], c.forces[k].normalForce) + rolling;

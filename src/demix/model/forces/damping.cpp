@@ -87,9 +87,9 @@ void archive(Stores& s, StateArchive& a) {
   a.array("work", d.work);
 }
 
-double dissipated(const Stores& s) {
+ExactSum dissipated(const Stores& s) {
   const Damping& d = *damping(s);
-  return deterministicSum(d.work);
+  return exactSum(d.work.size(), [&](std::size_t i) { return counts(s, i) ? d.work[i] : 0.0; });
 }
 
 const Dissipation kDissipates[] = {{Loss::Own, dissipated}};

@@ -6,7 +6,7 @@
 namespace demix::forces {
 
 namespace {
-const Dissipation kDissipates[] = {{Loss::FeFriction, [](const Stores& s) { return s.feContact->frictionEnergy(); }}};
+const Dissipation kDissipates[] = {{Loss::FeFriction, [](const Stores& s) -> ExactSum { return s.feContact->frictionEnergy(); }}};
 }  // namespace
 
 const ForceContributor kFeContact{
@@ -19,7 +19,7 @@ const ForceContributor kFeContact{
     [](const Stores& s, std::size_t b, std::size_t e, Vec3* F, Vec3* T) {
       for (std::size_t i = b; i < e; ++i) s.feContact->addTo(int(i), F[i], T[i]);
     },
-    [](const Stores& s) { return s.feContact->energy(); },
+    [](const Stores& s) -> ExactSum { return s.feContact->energy(); },
     nullptr,  // the penalty is capped against the step itself (coupling/fe_contact.hpp)
     [](Stores& s, StateArchive& a) { s.feContact->archive(a); },
     kDissipates,

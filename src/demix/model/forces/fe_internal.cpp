@@ -5,7 +5,7 @@
 namespace demix::forces {
 
 namespace {
-const Dissipation kDissipates[] = {{Loss::FePlastic, [](const Stores& s) { return s.fe->energies().plastic; }}};
+const Dissipation kDissipates[] = {{Loss::FePlastic, [](const Stores& s) -> ExactSum { return s.fe->energies().plastic; }}};
 }  // namespace
 
 const ForceContributor kFeInternal{
@@ -13,7 +13,7 @@ const ForceContributor kFeInternal{
     [](const Stores& s) { return s.fe != nullptr; },
     [](Stores& s) { s.fe->computeForces(); },
     nullptr,  // on the FE nodes only
-    [](const Stores& s) { return s.fe->energies().strain; },
+    [](const Stores& s) -> ExactSum { return s.fe->energies().strain; },
     [](const Stores& s) {
       CriticalStep c;
       c.step = s.fe->criticalTimeStep(&c.limitedBy);

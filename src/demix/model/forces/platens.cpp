@@ -55,19 +55,21 @@ void archive(Stores& s, StateArchive& a) {
 }
 
 // The springs of every platen, DE by DE in a fixed order.
-double energy(const Stores& s) {
-  double e = 0;
+ExactSum energy(const Stores& s) {
+  ExactSum e;
   for (const Platen& w : s.platens)
-    e += deterministicSum(w.force.size(), [&](std::size_t i) {
-      return platenEnergy(w.stiffness[i], w.stiffness[i] * w.shearStiffnessRatio, w.normal, w.force[i]);
+    e += exactSum(w.force.size(), [&](std::size_t i) {
+      return counts(s, i) ? platenEnergy(w.stiffness[i], w.stiffness[i] * w.shearStiffnessRatio, w.normal, w.force[i])
+                          : 0.0;
     });
   return e;
 }
 
 // Sliding on the platens: a term of its own, "platens_energy".
-double slid(const Stores& s) {
-  double e = 0;
-  for (const Platen& w : s.platens) e += deterministicSum(w.frictionWork);
+ExactSum slid(const Stores& s) {
+  ExactSum e;
+  for (const Platen& w : s.platens)
+    e += exactSum(w.frictionWork.size(), [&](std::size_t i) { return counts(s, i) ? w.frictionWork[i] : 0.0; });
   return e;
 }
 const Dissipation kDissipates[] = {{Loss::Own, slid}};

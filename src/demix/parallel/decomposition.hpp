@@ -1,0 +1,60 @@
+#pragma once
+// A Model's stores spread over the processes of a run. Each process owns
+// the DEs of one part of space (parallel/partition: by their links, so by
+// work) and holds the links and contacts that have an owned DE at either
+// end, in the whole model's order. Its DE arrays keep the whole model's
+// numbering: only the owned DEs and their ghosts (the other ends of those
+// links and contacts) are current there, the ghosts refreshed from their
+// owners after every step (the halo). A pair across two parts is computed
+// by both owners, with the same inputs and so the same bits; each DE's
+// forces are summed from its pairs in the whole model's order, and every
+// sum over DEs or pairs is exact: the results are those of one process,
+// bit for bit, on any number of processes.
+//
+// DEs stay with the process that owned them at the start (no migration
+// yet): a fragment flying into another part goes on being computed where
+// it was, and its pairs with that part's DEs come into the halo.
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "demix/dem/cohesive_links.hpp"
+
+namespace demix {
+
+class Communicator;
+struct Stores;
+
+struct Decomposition {
+  const Communicator* comm = nullptr;
+  std::vector<int> owner;  ///< per DE: the process that owns it
+  /// The owned DEs in runs of consecutive numbers, at most kBlock long:
+  /// the blocks of the step's loops over DEs.
+  std::vector<std::array<std::size_t, 2>> blocks;
+  std::vector<std::size_t> linkId;  ///< per link held: its number in the whole model
+  std::size_t wholeLinkCount = 0;
+  double reach = 0;  ///< 2 R_max + skin: the farthest two DEs can be and pair at a contact list's build [m]
+  /// The halo: per neighbour process, the DEs sent to it and received from it after each step.
+  std::vector<int> neighbours;
+  std::vector<std::vector<int>> send, receive;
+  std::vector<std::vector<double>> sendBuffer, receiveBuffer;
+  CohesiveLinks whole;  ///< every link, as of the last gatherLinks
+  long haloBytes = 0, haloMessages = 0;  ///< sent by this process since the start
+};
+
+/// Keep this process's part of stores that every process built alike.
+/// Throws InputError for a model with a part that does not run spread yet
+/// (FE parts, platens), or too few DEs for the processes.
+std::unique_ptr<Decomposition> decompose(Stores& s, const Communicator& comm);
+/// The contact list rebuilt when the moves of all the DEs call for it,
+/// as on one process; then the halo follows the new pairs. Before the forces.
+void updateContacts(Stores& s, Decomposition& d, bool force = false);
+/// The owned DEs' new motion to the processes where they are ghosts.
+void exchangeHalo(Stores& s, Decomposition& d);
+/// Every DE's state current on every process (for outputs).
+void gatherParticles(Stores& s, const Decomposition& d);
+/// Every link, in the whole model's order, into d.whole (for outputs).
+void gatherLinks(const Stores& s, Decomposition& d);
+
+}  // namespace demix
