@@ -12,6 +12,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/install-deps.sh"
 export CCACHE_DIR="${CCACHE_DIR:-$root/.ccache}"
 build="$root/build-check"
+# One process (no MPI): the tests here never start mpirun, and Open MPI's
+# libraries are not instrumented either.
 # Gmsh and its libraries (FreeImage, VTK) are not instrumented: their own
 # allocations and frees at exit are not ours to report. Set before the build,
 # which runs the test programs to list their tests.
@@ -19,7 +21,7 @@ export ASAN_OPTIONS="detect_leaks=0:alloc_dealloc_mismatch=0:detect_odr_violatio
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDEMIX_BUILD_PYTHON=OFF \
   -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
-  -DDEMIX_SANITIZE=ON -DDEMIX_BUILD_FUZZERS=ON -DDEMIX_BUILD_BENCHMARKS=OFF >/dev/null
+  -DDEMIX_SANITIZE=ON -DDEMIX_BUILD_FUZZERS=ON -DDEMIX_BUILD_BENCHMARKS=OFF -DDEMIX_USE_MPI=OFF >/dev/null
 cmake --build "$build" -j 2
 
 # All but one: Solid.BarUnderTensionYields takes 12 s natively and 6 min
