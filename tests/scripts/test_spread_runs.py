@@ -65,9 +65,11 @@ def main():
                     first = h
                 elif h != first:
                     failures.append(f"{processes} x {threads}: {h} differs from 1 x 1: {first}")
-        r = launch(70, 1, scenario, tmp / "too-many")
-        if r.returncode != 2 or "each should own at least" not in r.stderr or r.stderr.count("demix: error") != 1:
-            failures.append(f"70 processes: expected one clear error (exit 2), got {r.returncode}: {r.stderr[-600:]}")
+        # 377 DEs (one tet per edge): 6 processes would own fewer than 64 each.
+        r = launch(6, 1, scenario, tmp / "too-many", "geometry.tets_per_edge=1")
+        if (r.returncode != 2 or "377 DEs over 6 processes: each should own at least 64 DEs; run on at most 5"
+                not in r.stderr or r.stderr.count("demix: error") != 1):
+            failures.append(f"6 processes: expected one clear error (exit 2), got {r.returncode}: {r.stderr[-600:]}")
         fe = root / "tests" / "data" / "every_contributor.toml"
         r = launch(2, 1, fe, tmp / "fe")
         if r.returncode != 2 or "do not run spread" not in r.stderr:

@@ -70,7 +70,9 @@ TEST(Partition, BalancesTheWeightsAndSplitsTheLongestSide) {
   const std::vector<int> part = bisectCoordinates(x, w, 4);
   std::vector<double> load(4, 0.0);
   for (int i = 0; i < 1000; ++i) load[part[i]] += w[i];
-  for (double l : load) EXPECT_NEAR(l, 500.0, 4.0);
+  // A cut lands within half a point's weight (1.5) of its target; a part is
+  // cut twice, the second target off by half the first's miss: 2.25 at most.
+  for (double l : load) EXPECT_NEAR(l, 500.0, 3.0);
   for (int i = 1; i < 1000; ++i) EXPECT_GE(part[i], part[i - 1]);  // cut across x only
   EXPECT_EQ(part, bisectCoordinates(x, w, 4));
   const std::vector<int> three = bisectCoordinates(x, w, 3);

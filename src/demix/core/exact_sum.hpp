@@ -73,9 +73,4 @@ class ExactSum {
   int pending_ = 0;
 };
 
-/// Three exact sums: a force or a moment.
-struct ExactVec3Sum {
-  ExactSum x, y, z;
-};
-
 }  // namespace demix

@@ -120,12 +120,28 @@ TimeStepChoice Model::decideTimeStep(double given, double safety) {
   return choice;
 }
 
+namespace {
+// f(begin, end) in parallel over the DEs this process owns: blocks of 512
+// (spread over processes, runs of owned DEs cut at 512: Decomposition::blocks).
+template <class F>
+void forEachBlock(const Decomposition* parts, std::size_t n, F&& f) {
+  if (parts) {
+    const auto& blocks = parts->blocks;
+    const auto nb = std::ptrdiff_t(blocks.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t k = 0; k < nb; ++k) f(blocks[k][0], blocks[k][1]);
+    return;
+  }
+  constexpr std::size_t kBlock = 512;
+  const auto nb = std::ptrdiff_t((n + kBlock - 1) / kBlock);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < nb; ++k) f(std::size_t(k) * kBlock, std::min(n, std::size_t(k + 1) * kBlock));
+}
+}  // namespace
+
 // Every contributor's forces on each DE, summed in table order, block by
 // block; the blocks are fixed, so the sums do not depend on the threads.
-// Spread over processes, the blocks are those of the owned DEs.
 void Model::gatherForces() {
-  constexpr std::ptrdiff_t kBlock = 512;
-  const auto n = std::ptrdiff_t(s_.particles.size());
   const auto contributors = forceContributors();
   Vec3* F = s_.particles.force.data();
   Vec3* T = s_.particles.torque.data();
@@ -134,15 +150,7 @@ void Model::gatherForces() {
     for (const ForceContributor& c : contributors)
       if (c.gather && c.present(s_)) c.gather(s_, b, e, F, T);
   };
-  if (parts_) {
-    const auto& blocks = parts_->blocks;
-    const auto nb = std::ptrdiff_t(blocks.size());
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t k = 0; k < nb; ++k) block(blocks[k][0], blocks[k][1]);
-    return;
-  }
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t b = 0; b < n; b += kBlock) block(std::size_t(b), std::size_t(std::min(n, b + kBlock)));
+  forEachBlock(parts_.get(), s_.particles.size(), block);
 }
 
 // The zones' sums of the step, exact, merged over the processes: the
@@ -197,9 +205,8 @@ void Model::prepareZones() {
 // Advance each particle: free components by Newton, imposed ones by their zone.
 void Model::integrate() {
   Particles& p = s_.particles;
-  const auto n = std::ptrdiff_t(p.size());
   const double dt = s_.clock.timeStep;
-  auto one = [&](std::ptrdiff_t i) {
+  auto one = [&](std::size_t i) {
     Vec3& v = p.velocity[i];
     v += (dt / p.mass[i]) * p.force[i];
     if (const int z = s_.zoneOf[i]; z >= 0) {
@@ -213,16 +220,9 @@ void Model::integrate() {
     p.angularVelocity[i] += (dt / p.inertia[i]) * p.torque[i];
     p.position[i] += dt * v;
   };
-  if (parts_) {
-    const auto& blocks = parts_->blocks;
-    const auto nb = std::ptrdiff_t(blocks.size());
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t k = 0; k < nb; ++k)
-      for (std::size_t i = blocks[k][0]; i < blocks[k][1]; ++i) one(std::ptrdiff_t(i));
-    return;
-  }
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) one(i);
+  forEachBlock(parts_.get(), p.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) one(i);
+  });
 }
 
 // What holds each zone on its path acts on the sample with minus the link

@@ -67,8 +67,10 @@ void Communicator::sum(ExactSum* sums, std::size_t n) const {
 #ifdef DEMIX_WITH_MPI
   // Normalised limbs are below 2^32: their integer sum over the processes
   // is exact and needs no order.
-  std::vector<std::int64_t> limbs(n * ExactSum::kLimbs);
-  std::vector<double> special(n);
+  std::vector<std::int64_t>& limbs = limbs_;
+  std::vector<double>& special = special_;
+  limbs.resize(n * ExactSum::kLimbs);
+  special.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     sums[k].normalise();
     std::memcpy(&limbs[k * ExactSum::kLimbs], sums[k].limbs().data(), sizeof(ExactSum::Limbs));
@@ -85,38 +87,15 @@ void Communicator::sum(ExactSum* sums, std::size_t n) const {
 #endif
 }
 
-void Communicator::sum(std::vector<long>& counts) const {
-  if (!several() || counts.empty()) return;
-#ifdef DEMIX_WITH_MPI
-  MPI_Allreduce(MPI_IN_PLACE, counts.data(), int(counts.size()), MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
-#endif
-}
-
-double Communicator::max(double x) const {
-#ifdef DEMIX_WITH_MPI
-  if (several()) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-#endif
-  return x;
-}
-
-bool Communicator::any(bool yes) const {
-  int v = yes;
-#ifdef DEMIX_WITH_MPI
-  if (several()) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD);
-#endif
-  return v != 0;
-}
-
-std::vector<char> Communicator::allGather(const void* data, std::size_t bytes) const {
-  std::vector<char> out(bytes * std::size_t(size_));
+void Communicator::allGather(const void* data, std::size_t bytes, std::vector<char>& out) const {
+  out.resize(bytes * std::size_t(size_));
 #ifdef DEMIX_WITH_MPI
   if (several()) {
     MPI_Allgather(data, int(bytes), MPI_BYTE, out.data(), int(bytes), MPI_BYTE, MPI_COMM_WORLD);
-    return out;
+    return;
   }
 #endif
   if (bytes) std::memcpy(out.data(), data, bytes);
-  return out;
 }
 
 std::vector<char> Communicator::allGatherV(const std::vector<char>& mine, std::vector<std::size_t>& offsets) const {
@@ -173,19 +152,16 @@ std::vector<std::vector<char>> Communicator::allToAll(const std::vector<std::vec
 void Communicator::exchange(const std::vector<int>& with, const std::vector<std::vector<double>>& send,
                             std::vector<std::vector<double>>& receive) const {
 #ifdef DEMIX_WITH_MPI
-  std::vector<MPI_Request> requests;
-  requests.reserve(2 * with.size());
+  requests_.resize(2 * with.size() * sizeof(MPI_Request));
+  auto* requests = reinterpret_cast<MPI_Request*>(requests_.data());
+  int n = 0;
   for (std::size_t k = 0; k < with.size(); ++k)
-    if (!receive[k].empty()) {
-      requests.emplace_back();
-      MPI_Irecv(receive[k].data(), int(receive[k].size()), MPI_DOUBLE, with[k], 3, MPI_COMM_WORLD, &requests.back());
-    }
+    if (!receive[k].empty())
+      MPI_Irecv(receive[k].data(), int(receive[k].size()), MPI_DOUBLE, with[k], 3, MPI_COMM_WORLD, &requests[n++]);
   for (std::size_t k = 0; k < with.size(); ++k)
-    if (!send[k].empty()) {
-      requests.emplace_back();
-      MPI_Isend(send[k].data(), int(send[k].size()), MPI_DOUBLE, with[k], 3, MPI_COMM_WORLD, &requests.back());
-    }
-  MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+    if (!send[k].empty())
+      MPI_Isend(send[k].data(), int(send[k].size()), MPI_DOUBLE, with[k], 3, MPI_COMM_WORLD, &requests[n++]);
+  MPI_Waitall(n, requests, MPI_STATUSES_IGNORE);
 #else
   (void)with, (void)send, (void)receive;
 #endif

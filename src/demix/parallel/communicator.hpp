@@ -4,6 +4,7 @@
 // it, in the same order. Sums of doubles go through exact sums only, so a
 // result never depends on the order the network delivers the parts in.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "demix/core/exact_sum.hpp"
@@ -21,10 +22,9 @@ class Communicator {
 
   /// Each sum becomes the merge of every process's, exactly.
   void sum(ExactSum* sums, std::size_t n) const;
-  void sum(std::vector<long>& counts) const;
-  double max(double x) const;
-  /// `bytes` from each process, in rank order, to every process.
-  std::vector<char> allGather(const void* data, std::size_t bytes) const;
+  /// `bytes` from each process, in rank order, to every process, into `out`
+  /// (kept by the caller: no allocation once it is large enough).
+  void allGather(const void* data, std::size_t bytes, std::vector<char>& out) const;
   /// Each process's bytes (of any length) to every process; `offsets` gets
   /// where each process's part starts (size() + 1 entries).
   std::vector<char> allGatherV(const std::vector<char>& mine, std::vector<std::size_t>& offsets) const;
@@ -33,14 +33,16 @@ class Communicator {
   /// With a few neighbours whose message lengths are known both ways (the halo).
   void exchange(const std::vector<int>& with, const std::vector<std::vector<double>>& send,
                 std::vector<std::vector<double>>& receive) const;
-  /// Whether any process says yes.
-  bool any(bool yes) const;
   /// Ends every process of the run (a process that cannot go on).
   [[noreturn]] void abort(int code) const;
 
  private:
   Communicator(int rank, int size) : rank_(rank), size_(size) {}
   int rank_ = 0, size_ = 1;
+  // What the collectives of every step use, kept: a step allocates nothing.
+  mutable std::vector<std::int64_t> limbs_;
+  mutable std::vector<double> special_;
+  mutable std::vector<char> requests_;  // MPI_Request, whose type only the .cpp knows
 };
 
 /// MPI starts when mpirun (or srun) started this process and demix was

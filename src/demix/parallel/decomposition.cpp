@@ -156,11 +156,11 @@ void updateContacts(Stores& s, Decomposition& d, bool force) {
     };
     for (auto [b, e] : d.blocks)
       for (std::size_t i = b; i < e; ++i) add((p.position[i] - c.positionAtBuild[i]).squaredNorm());
-    const std::vector<char> all = comm.allGather(two, sizeof two);
+    comm.allGather(two, sizeof two, d.gathered);
     two[0] = two[1] = 0;
     for (int r = 0; r < n; ++r) {
       double theirs[2];
-      std::memcpy(theirs, all.data() + r * sizeof theirs, sizeof theirs);
+      std::memcpy(theirs, d.gathered.data() + r * sizeof theirs, sizeof theirs);
       add(theirs[0]), add(theirs[1]);
     }
     if (std::sqrt(two[0]) + std::sqrt(two[1]) < c.params.skin) return;
@@ -177,7 +177,8 @@ void updateContacts(Stores& s, Decomposition& d, bool force) {
   for (auto [b, e] : d.blocks)
     for (std::size_t i = b; i < e; ++i)
       for (int a = 0; a < 3; ++a) box[a] = std::min(box[a], p.position[i][a]), box[3 + a] = std::max(box[3 + a], p.position[i][a]);
-  const std::vector<char> boxes = comm.allGather(box, sizeof box);
+  std::vector<char> boxes;
+  comm.allGather(box, sizeof box, boxes);
   std::vector<std::vector<char>> out(static_cast<std::size_t>(n));
   for (int r = 0; r < n; ++r) {
     if (r == me) continue;
@@ -199,8 +200,9 @@ void updateContacts(Stores& s, Decomposition& d, bool force) {
   for (const std::vector<char>& part : comm.allToAll(out)) {
     const std::size_t record = sizeof(int) + kHaloDoubles * sizeof(double);
     for (const char* in = part.data(); in < part.data() + part.size(); in += record) {
-      const int i = [&] { const char* at = in; return take<int>(at); }();
-      takeMotion(p, i, reinterpret_cast<const double*>(in + sizeof(int)));
+      int i;
+      std::memcpy(&i, in, sizeof i);
+      takeMotion(p, i, reinterpret_cast<const double*>(in + sizeof i));
       here[i] = 1;
     }
   }

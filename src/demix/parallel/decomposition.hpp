@@ -39,6 +39,7 @@ struct Decomposition {
   std::vector<int> neighbours;
   std::vector<std::vector<int>> send, receive;
   std::vector<std::vector<double>> sendBuffer, receiveBuffer;
+  std::vector<char> gathered;  ///< kept for the contact list's test of every step
   CohesiveLinks whole;  ///< every link, as of the last gatherLinks
   long haloBytes = 0, haloMessages = 0;  ///< sent by this process since the start
 };
