@@ -121,7 +121,10 @@ int demixMain(int argc, char** argv) {
     fmt::print(stderr, "\ndemix: {}{}; stopped, no results written\n", who, e.what());
     return failed(128 + e.signal());
   } catch (const InputError& e) {
-    if (root) fmt::print(stderr, "demix: error: {}\n", e.what());
+    // The others leave quietly: the launcher ends the job when the first
+    // has said why and exits, not before (its message would be lost).
+    if (!root) return 0;
+    fmt::print(stderr, "demix: error: {}\n", e.what());
     return 2;
   } catch (const FileError& e) {  // a full disk, an I/O error: the message says what is kept, and how to go on
     std::string lines = e.what();

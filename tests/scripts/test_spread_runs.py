@@ -1,10 +1,20 @@
 #!/usr/bin/env python3
-"""A run spread over processes gives the bits of one process: sample 3
-compressed to failure (its contacts, fracture and fragments), on 1 to 4
-processes (3 and 4 oversubscribed on a 2-core machine) times 1 and 2
-threads, must give the same series.csv, frames and summary.json result.
-Also: too many processes for the DEs is one clear error, and a model that
-does not run spread yet (FE parts) says so."""
+"""A run spread over processes gives the bits of one process. Each case
+below, on 1 to 4 processes (3 and 4 oversubscribed on a 2-core machine)
+times 1 and 2 threads, must give the same series.csv, frames and
+summary.json result as on one process and one thread:
+
+  - sample 3 compressed to failure (contacts, fracture, fragments);
+  - every force contributor at once (platens, FE solids and bars, a rigid
+    head, DE-FE contact, bar contact, bond links, gravity, damping);
+  - the CI-size Brazilian test with FE strips;
+  - the tie, up to its third crack, and the RC beam under impact (mesh 1),
+    its first millisecond, on fewer configurations to keep the suite short.
+
+With --full: the tie to its end (12 ms) and the beam's 3 ms of impact on
+every configuration too (about 25 min on 2 cores). Also: too many
+processes for the DEs is one clear error, and so are checkpoints on
+several processes."""
 import hashlib
 import json
 import os
@@ -15,21 +25,39 @@ import sys
 import tempfile
 
 root = pathlib.Path(__file__).resolve().parents[2]
-demix = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else root / "build" / "demix"
+args = [a for a in sys.argv[1:] if a != "--full"]
+full = "--full" in sys.argv[1:]
+demix = pathlib.Path(args[0]) if args else root / "build" / "demix"
 mpirun = shutil.which("mpirun")
 failures = []
+
+EVERY = [(p, t) for p in (1, 2, 3, 4) for t in (1, 2)]
+FEW = [(1, 1), (2, 1), (3, 2), (4, 1)]
+examples = root / "examples"
+BRAZILIAN_CI = ["geometry.element_size=0.04", "packing.rmin=0.004044", "packing.rmax=0.01213",
+                "loading.duration=4e-4", "output.frames=4", "material.alpha=3.79", "material.beta=2.77",
+                "material.gamma=2.77"]
+CASES = [
+    ("sample 3 to failure", examples / "09-compression-failure" / "scenario.toml", ["output.frames=3"], EVERY),
+    ("every contributor", root / "tests" / "data" / "every_contributor.toml", [], EVERY),
+    ("Brazilian, FE strips", examples / "08-brazilian-test" / "fe-strips.toml", BRAZILIAN_CI, EVERY),
+    ("tie", examples / "12-tie" / "tie.toml", [] if full else ["loading.duration=2.6e-3", "output.frames=2"],
+     EVERY if full else FEW[:3]),
+    ("beam impact, mesh 1", examples / "13-beam-impact" / "impact.toml",
+     ["loading.duration=3e-3" if full else "loading.duration=1e-3", "output.frames=3"], EVERY if full else FEW),
+]
 
 
 def launch(processes, threads, scenario, out, *sets):
     cmd = [mpirun, "--oversubscribe", "--mca", "mpi_yield_when_idle", "1", "-np", str(processes)]
     if os.geteuid() == 0:
         cmd.insert(1, "--allow-run-as-root")
-    cmd += [str(demix), "run", str(scenario), "-o", str(out)]
+    cmd += [str(demix), "run", str(scenario), "-o", str(out), "--set", "output.plots=false"]
     for s in sets:
         cmd += ["--set", s]
     # Oversubscribed, idle threads must give their core away.
     env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_WAIT_POLICY="PASSIVE")
-    return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=600)
+    return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=3600)
 
 
 def digest(folder):
@@ -47,33 +75,39 @@ def main():
     if mpirun is None:
         print("mpirun missing: install openmpi-bin (scripts/install-deps.sh)")
         return 1
-    scenario = root / "examples" / "09-compression-failure" / "scenario.toml"
     with tempfile.TemporaryDirectory() as tmp:
         tmp = pathlib.Path(tmp)
-        first = None
-        for processes in (1, 2, 3, 4):
-            for threads in (1, 2):
-                out = tmp / f"p{processes}t{threads}"
-                r = launch(processes, threads, scenario, out, "output.frames=3")
+        for k, (name, scenario, sets, configs) in enumerate(CASES):
+            first = None
+            for processes, threads in configs:
+                out = tmp / f"case{k}-p{processes}t{threads}"
+                r = launch(processes, threads, scenario, out, *sets)
                 if r.returncode != 0:
-                    failures.append(f"{processes} x {threads}: exit {r.returncode}: {r.stderr[-800:]}")
+                    failures.append(f"{name}, {processes} x {threads}: exit {r.returncode}: {r.stderr[-800:]}")
                     continue
                 h = digest(out)
-                print(f"{processes} processes x {threads} threads: series.csv {h['series.csv']}, "
-                      f"frames {h['frames']}, result {h['result']}")
+                print(f"{name}: {processes} processes x {threads} threads: series.csv {h['series.csv']}, "
+                      f"frames {h['frames']}, result {h['result']}", flush=True)
                 if first is None:
                     first = h
                 elif h != first:
-                    failures.append(f"{processes} x {threads}: {h} differs from 1 x 1: {first}")
+                    failures.append(f"{name}, {processes} x {threads}: {h} differs from 1 x 1: {first}")
+                shutil.rmtree(out)
+        scenario = examples / "09-compression-failure" / "scenario.toml"
         # 377 DEs (one tet per edge): 6 processes would own fewer than 64 each.
         r = launch(6, 1, scenario, tmp / "too-many", "geometry.tets_per_edge=1")
         if (r.returncode != 2 or "377 DEs over 6 processes: each should own at least 64 DEs; run on at most 5"
                 not in r.stderr or r.stderr.count("demix: error") != 1):
             failures.append(f"6 processes: expected one clear error (exit 2), got {r.returncode}: {r.stderr[-600:]}")
-        fe = root / "tests" / "data" / "every_contributor.toml"
-        r = launch(2, 1, fe, tmp / "fe")
-        if r.returncode != 2 or "do not run spread" not in r.stderr:
-            failures.append(f"FE parts on 2 processes: expected a clear refusal, got {r.returncode}: {r.stderr[-600:]}")
+        cmd = [mpirun, "--oversubscribe", "-np", "2", str(demix), "run", str(scenario), "-o", str(tmp / "ck"),
+               "--checkpoint-every", "100steps"]
+        if os.geteuid() == 0:
+            cmd.insert(1, "--allow-run-as-root")
+        r = subprocess.run(cmd, env=dict(os.environ, OMP_NUM_THREADS="1", OMP_WAIT_POLICY="PASSIVE"),
+                           capture_output=True, text=True, timeout=600)
+        if r.returncode != 2 or "run on one process only" not in r.stderr:
+            failures.append(f"checkpoints on 2 processes: expected a clear refusal, got {r.returncode}: "
+                            f"{r.stderr[-600:]}")
     for f in failures:
         print("FAIL:", f)
     return 1 if failures else 0

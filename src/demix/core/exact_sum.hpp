@@ -52,6 +52,12 @@ class ExactSum {
     special_ += b.special_;
     pending_ = 1;
   }
+  /// Minus this sum, exactly.
+  ExactSum& negate() {
+    for (auto& limb : limb_) limb = -limb;
+    special_ = -special_;
+    return *this;
+  }
   ExactSum& operator+=(double x) { add(x); return *this; }
   ExactSum& operator+=(const ExactSum& o) { add(o); return *this; }
 

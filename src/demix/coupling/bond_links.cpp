@@ -212,9 +212,15 @@ BondLinks createBondLinks(const FeModel& fe, const Particles& p, const std::vect
 }
 
 void computeBondForces(BondLinks& b, const Particles& p, FeModel& fe) {
+  computeBondLinkForces(b, p, fe);
+  addBondNodeForces(b, fe);
+}
+
+void computeBondLinkForces(BondLinks& b, const Particles& p, const FeModel& fe, const std::vector<std::uint8_t>& owned) {
   const auto n = std::ptrdiff_t(b.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
+    if (!owned.empty() && !owned[b.de[k]]) continue;
     if (b.released[k]) {  // gone for good (below)
       b.forceOnDe[k].setZero();
       b.nodeForce[k] = {Vec3::Zero(), Vec3::Zero()};
@@ -266,26 +272,33 @@ void computeBondForces(BondLinks& b, const Particles& p, FeModel& fe) {
     b.normalForce[k] = fn;
     b.openingNow[k] = opening;
   }
-  for (std::ptrdiff_t k = 0; k < n; ++k) {  // in link order: the same sums on any thread count
+}
+
+void addBondNodeForces(const BondLinks& b, FeModel& fe) {
+  for (std::size_t k = 0; k < b.size(); ++k) {  // in link order: the same sums on any thread count
     const auto& nodes = fe.beams.nodes[b.element[k]];
     fe.nodes.force[nodes[0]] += b.nodeForce[k][0];
     fe.nodes.force[nodes[1]] += b.nodeForce[k][1];
   }
 }
 
-double bondDissipation(const BondLinks& b) {
-  double w = 0;
-  for (double x : b.work) w += x;
-  return w - bondEnergy(b);
+ExactSum bondDissipation(const BondLinks& b, const std::vector<std::uint8_t>& owned) {
+  ExactSum w;
+  for (std::size_t k = 0; k < b.size(); ++k)
+    if (owned.empty() || owned[b.de[k]]) w.add(b.work[k]);
+  w += bondEnergy(b, owned).negate();
+  return w;
 }
 
-double bondEnergy(const BondLinks& b) {
-  double e = 0;
+ExactSum bondEnergy(const BondLinks& b, const std::vector<std::uint8_t>& owned) {
+  ExactSum e;
   for (std::size_t k = 0; k < b.size(); ++k) {
+    if (!owned.empty() && !owned[b.de[k]]) continue;
     const BondParams& q = b.laws[std::size_t(b.lawOfPart[b.part[k]])];
     const double A = b.area[k];
     const double fs = b.slip[k].stress * A;
-    e += 0.5 * b.normalForce[k] * b.normalForce[k] / (q.normalStiffness * A) + 0.5 * fs * fs / (q.slipStiffness * A);
+    e.add(0.5 * b.normalForce[k] * b.normalForce[k] / (q.normalStiffness * A));
+    e.add(0.5 * fs * fs / (q.slipStiffness * A));
   }
   return e;
 }

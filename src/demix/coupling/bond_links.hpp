@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "demix/coupling/bond_law.hpp"
+#include "demix/core/exact_sum.hpp"
 #include "demix/core/state_archive.hpp"
 #include "demix/dem/particles.hpp"
 #include "demix/fem/fe_model.hpp"
@@ -91,11 +92,29 @@ inline BondLinks createBondLinks(const FeModel& fe, const Particles& p, const Bo
 /// Forces of every link at time t: per link in parallel, then the nodes'
 /// shares added to fe.nodes.force in link order.
 void computeBondForces(BondLinks& b, const Particles& p, FeModel& fe);
+/// Its two halves. The links' forces, of those whose DE is `owned` (empty:
+/// every link; spread over processes, a link is computed where its DE is).
+void computeBondLinkForces(BondLinks& b, const Particles& p, const FeModel& fe,
+                           const std::vector<std::uint8_t>& owned = {});
+/// Every link's nodeForce onto fe.nodes.force, in link order: the same sums
+/// on any number of threads and processes.
+void addBondNodeForces(const BondLinks& b, FeModel& fe);
 
-/// Energy stored in the links' springs [J] (elastic parts).
-double bondEnergy(const BondLinks& b);
+/// Energy stored in the links' springs [J] (elastic parts), exactly summed
+/// over the links whose DE is `owned` (empty: all).
+ExactSum bondEnergy(const BondLinks& b, const std::vector<std::uint8_t>& owned);
+inline double bondEnergy(const BondLinks& b) { return bondEnergy(b, {}).value(); }
 /// Energy the links have dissipated: the work done on them less what they
 /// store [J].
-double bondDissipation(const BondLinks& b);
+ExactSum bondDissipation(const BondLinks& b, const std::vector<std::uint8_t>& owned);
+inline double bondDissipation(const BondLinks& b) { return bondDissipation(b, {}).value(); }
+
+/// Every array with one entry per link that a step changes, for gathering
+/// a run spread over processes (a link's entries are current where its DE is).
+template <class Visit>
+void forEachBondLinkState(BondLinks& b, Visit&& visit) {
+  visit(b.element), visit(b.parameter), visit(b.slip), visit(b.normal), visit(b.released), visit(b.forceOnDe);
+  visit(b.nodeForce), visit(b.slipNow), visit(b.normalForce), visit(b.openingNow), visit(b.work);
+}
 
 }  // namespace demix

@@ -7,6 +7,7 @@
 #include "demix/coupling/bond_links.hpp"
 #include "demix/geometry/cell_grid.hpp"
 #include "demix/geometry/primitives.hpp"
+#include "demix/parallel/communicator.hpp"
 
 namespace demix {
 
@@ -67,20 +68,24 @@ void FeContact::findEmbedded(const Particles& p, const FeModel& fe) {
     }
 }
 
-void FeContact::update(const Particles& p, const FeModel& fe, bool force) {
+void FeContact::update(const Particles& p, const FeModel& fe, bool force, const std::vector<std::uint8_t>& owned,
+                       const Communicator* comm) {
   if (!force) {
     double de = 0, fem = 0;
     const auto n = std::ptrdiff_t(p.size());
 #pragma omp parallel for reduction(max : de) schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) de = std::max(de, (p.position[i] - deAtBuild_[i]).squaredNorm());
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      if (owned.empty() || owned[i]) de = std::max(de, (p.position[i] - deAtBuild_[i]).squaredNorm());
+    if (comm) comm->max(&de, 1);
     for (std::size_t i = 0; i < fe.nodes.size(); ++i)
       fem = std::max(fem, (fe.nodes.position[i] - feAtBuild_[i]).squaredNorm());
     if (std::sqrt(de) + std::sqrt(fem) < params_.skin) return;
   }
-  rebuild(p, fe);
+  rebuild(p, fe, owned, comm);
 }
 
-void FeContact::rebuild(const Particles& p, const FeModel& fe) {
+void FeContact::rebuild(const Particles& p, const FeModel& fe, const std::vector<std::uint8_t>& owned,
+                        const Communicator* comm) {
   ++rebuilds_;
   deAtBuild_ = p.position;
   feAtBuild_ = fe.nodes.position;
@@ -105,6 +110,7 @@ void FeContact::rebuild(const Particles& p, const FeModel& fe) {
     binned.build(boxes);
     std::vector<int> found;
     for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!owned.empty() && !owned[i]) continue;
       const Vec3 x = p.position[i];
       const double reach = p.radius[i] + skin;
       if ((x.array() + reach < all.lo.array()).any() || (x.array() - reach > all.hi.array()).any()) continue;
@@ -133,7 +139,10 @@ void FeContact::rebuild(const Particles& p, const FeModel& fe) {
     else if (ka < kb) ++a;
     else ++b;
   }
-  slidBefore_ = frictionEnergy();
+  // What the old list slid, over every process, counted by the first.
+  ExactSum before = frictionSum();
+  if (comm) comm->sum(&before, 1);
+  slidBefore_ = !comm || comm->rank() == 0 ? before.value() : 0.0;
   groups_ = std::move(groups);
   candidates_ = std::move(candidates);
   shear_ = std::move(shear);
@@ -158,7 +167,7 @@ void FeContact::rebuild(const Particles& p, const FeModel& fe) {
   for (std::size_t i = 0; i < p.size(); ++i) deStart_[i + 1] += deStart_[i];
 }
 
-void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
+void FeContact::computeContacts(const Particles& p, const FeModel& fe, double dt) {
   const auto n = std::ptrdiff_t(groups_.size());
   const auto& xn = fe.nodes.position;
   const auto& vn = fe.nodes.velocity;
@@ -246,8 +255,11 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
     weight_[g] = best.weight;
     arm_[g] = best.arm;
   }
-  // Onto the FE nodes in group order: the same sums on any thread count.
-  for (std::ptrdiff_t g = 0; g < n; ++g) {
+}
+
+// Onto the FE nodes in group order: the same sums on any thread count.
+void FeContact::addToNodes(FeModel& fe) const {
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
     if (feature_[g] < 0) continue;
     const Feature& f = features_[feature_[g]];
     const Vec3 onFe = -force_[g];
@@ -259,9 +271,62 @@ void FeContact::compute(const Particles& p, FeModel& fe, double dt) {
   }
 }
 
-double FeContact::frictionEnergy() const {
-  double e = slidBefore_;
-  for (double w : slid_) e += w;
+void FeContact::sharesOfActive(std::vector<FeNodeShare>& out) const {
+  out.clear();
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    if (feature_[g] < 0) continue;
+    FeNodeShare& r = out.emplace_back();
+    r.de = groups_[g].de;
+    r.feature = feature_[g];
+    const Vec3 onFe = -force_[g];
+    const Vec3 moment = arm_[g].cross(onFe);
+    for (int a = 0; a < 3; ++a) r.weight[a] = weight_[g][a], r.force[a] = onFe[a], r.moment[a] = moment[a];
+  }
+}
+
+// The same operations as addToNodes, on the same numbers.
+void FeContact::addShares(const std::vector<FeNodeShare>& merged, FeModel& fe) const {
+  for (const FeNodeShare& r : merged) {
+    const Feature& f = features_[std::size_t(r.feature)];
+    const Vec3 onFe(r.force[0], r.force[1], r.force[2]), moment(r.moment[0], r.moment[1], r.moment[2]);
+    for (int c = 0; c < f.count; ++c) {
+      fe.nodes.force[f.nodes[c]] += r.weight[c] * onFe;
+      if (f.count == 2) fe.nodes.moment[f.nodes[c]] += r.weight[c] * moment;
+    }
+  }
+}
+
+void FeContact::keepOwned(const std::vector<std::uint8_t>& owned, bool earlier) {
+  std::vector<std::size_t> keep;
+  for (std::size_t g = 0; g < groups_.size(); ++g)
+    if (owned[groups_[g].de]) keep.push_back(g);
+  std::vector<int> candidates;
+  std::vector<Group> groups;
+  for (std::size_t g : keep) {
+    Group grp = groups_[g];
+    candidates.insert(candidates.end(), candidates_.begin() + grp.first, candidates_.begin() + grp.first + grp.count);
+    grp.first = int(candidates.size()) - grp.count;
+    groups.push_back(grp);
+  }
+  auto filter = [&](auto& v) {
+    std::decay_t<decltype(v)> out;
+    out.reserve(keep.size());
+    for (std::size_t g : keep) out.push_back(v[g]);
+    v.swap(out);
+  };
+  filter(shear_), filter(slid_), filter(force_), filter(torque_), filter(overlap_), filter(stiffness_);
+  filter(feature_), filter(weight_), filter(arm_), filter(groupBond_), filter(groupOffset_);
+  groups_ = std::move(groups);
+  candidates_ = std::move(candidates);
+  if (!earlier) slidBefore_ = 0;
+  std::fill(deStart_.begin(), deStart_.end(), 0);
+  for (const Group& g : groups_) ++deStart_[g.de + 1];
+  for (std::size_t i = 0; i + 1 < deStart_.size(); ++i) deStart_[i + 1] += deStart_[i];
+}
+
+ExactSum FeContact::frictionSum() const {
+  ExactSum e(slidBefore_);
+  for (double w : slid_) e.add(w);
   return e;
 }
 
@@ -275,13 +340,13 @@ double FeContact::maxOverlap() const {
   return m;
 }
 
-double FeContact::energy() const {
-  double e = 0;
+ExactSum FeContact::energySum() const {
+  ExactSum e;
   for (std::size_t g = 0; g < groups_.size(); ++g) {
     if (feature_[g] < 0) continue;
     const double k = stiffness_[g];
-    e += 0.5 * k * overlap_[g] * overlap_[g];
-    if (params_.shearRatio > 0) e += 0.5 * shear_[g].squaredNorm() / (params_.shearRatio * k);
+    e.add(0.5 * k * overlap_[g] * overlap_[g]);
+    if (params_.shearRatio > 0) e.add(0.5 * shear_[g].squaredNorm() / (params_.shearRatio * k));
   }
   return e;
 }

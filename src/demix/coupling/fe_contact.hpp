@@ -29,8 +29,10 @@
 // what they overlap beyond their initial overlap: the bar's volume is
 // concrete's too, and pushing those DEs out would blow the model apart.
 #include <array>
+#include <cstdint>
 #include <vector>
 
+#include "demix/core/exact_sum.hpp"
 #include "demix/core/state_archive.hpp"
 #include "demix/coupling/bond_law.hpp"
 #include "demix/dem/particles.hpp"
@@ -39,6 +41,15 @@
 namespace demix {
 
 struct BondLinks;
+class Communicator;
+
+/// A DE-FE contact's share of the FE nodes' forces: what a process sends
+/// the others when the DEs are spread over several.
+struct FeNodeShare {
+  double de, feature;
+  double weight[3];
+  double force[3], moment[3];  ///< on the FE part: at the contact point, and about the bar's axis
+};
 
 struct FeContactParams {
   std::vector<double> stiffness;   ///< per DE: normal penalty K [N/m]
@@ -52,10 +63,27 @@ class FeContact {
   FeContact(const FeModel& fe, const Particles& p, FeContactParams params);
 
   /// Rebuild the candidates if the skin may have been crossed (or `force`).
-  void update(const Particles& p, const FeModel& fe, bool force = false);
+  /// Spread over processes (`comm`), of the `owned` DEs only, on the moves
+  /// of every process's.
+  void update(const Particles& p, const FeModel& fe, bool force = false, const std::vector<std::uint8_t>& owned = {},
+              const Communicator* comm = nullptr);
   /// Contact forces at time t: kept per DE for the gather, and added to the
   /// FE nodes (force, and moment for bar nodes).
-  void compute(const Particles& p, FeModel& fe, double dt);
+  void compute(const Particles& p, FeModel& fe, double dt) {
+    computeContacts(p, fe, dt);
+    addToNodes(fe);
+  }
+  /// Its two halves: the contacts' forces; their shares onto the FE nodes, in group order.
+  void computeContacts(const Particles& p, const FeModel& fe, double dt);
+  void addToNodes(FeModel& fe) const;
+  /// Spread over processes: the acting contacts' shares, in group order
+  /// (by DE); and every process's, merged in DE order, onto the FE nodes:
+  /// the sums of one process.
+  void sharesOfActive(std::vector<FeNodeShare>& out) const;
+  void addShares(const std::vector<FeNodeShare>& merged, FeModel& fe) const;
+  /// Keep the candidates of the `owned` DEs only; `earlier`: this process
+  /// counts what the earlier lists slid.
+  void keepOwned(const std::vector<std::uint8_t>& owned, bool earlier);
   /// Add what the FE model exerts on DE i.
   void addTo(int i, Vec3& force, Vec3& torque) const {
     for (int g = deStart_[i]; g < deStart_[i + 1]; ++g) {
@@ -65,10 +93,12 @@ class FeContact {
   }
   std::size_t candidates() const { return groups_.size(); }
   std::size_t active() const;
-  double energy() const;   ///< stored in the penalty springs [J]
+  double energy() const { return energySum().value(); }  ///< stored in the penalty springs [J]
+  ExactSum energySum() const;
   /// Dissipated by friction since the start: what the shear springs lost to
-  /// sliding (trial less limit) and on parting [J]. Summed in group order.
-  double frictionEnergy() const;
+  /// sliding (trial less limit) and on parting [J].
+  double frictionEnergy() const { return frictionSum().value(); }
+  ExactSum frictionSum() const;
   double maxOverlap() const;  ///< of the acting contacts [m]
   long rebuilds() const { return rebuilds_; }
   /// A DE bonded to a bar (bond_links.hpp) touches that bar, while its
@@ -91,7 +121,7 @@ class FeContact {
   struct Group {
     int de, part, first, count;  // candidate features: features_[first, first + count)
   };
-  void rebuild(const Particles& p, const FeModel& fe);
+  void rebuild(const Particles& p, const FeModel& fe, const std::vector<std::uint8_t>& owned, const Communicator* comm);
 
   FeContactParams params_;
   std::vector<Feature> features_;

@@ -308,7 +308,7 @@ Energies Model::energies() const {
   // Every term an exact sum over what this process counts, merged over the
   // processes at once: kinetic, elastic, gravity's work, then the Losses, then
   // each contributor's own.
-  enum : std::size_t { kKinetic, kElastic, kGravity, kLosses };
+  enum : std::size_t { kKinetic, kElastic, kGravity, kFeContact, kLosses };
   constexpr std::size_t kOwn = kLosses + std::size_t(Loss::Own);
   std::array<ExactSum, kOwn + kMaxContributors> sum;
   // A zone's DEs move as imposed in its imposed (or force-driven)
@@ -338,6 +338,8 @@ Energies Model::energies() const {
     sum[kGravity] = exactSum(p.size(), [&](std::size_t i) {
       return counts(s_, i) ? p.mass[i] * s_.gravity.dot(p.position[i] - p.initialPosition[i]) : 0.0;
     });
+  if (s_.feContact) sum[kFeContact] = s_.feContact->energySum();
+  if (s_.barContact && s_.countsShared) sum[kFeContact] += s_.barContact->energy();
   if (parts_) parts_->comm->sum(sum.data(), sum.size());
   Energies e;
   e.kinetic = sum[kKinetic].value();
@@ -349,8 +351,7 @@ Energies Model::energies() const {
   if (s_.fe) {
     const FeEnergies f = s_.fe->energies();
     e.feKinetic = f.kinetic;
-    e.feStrain = f.strain + s_.feContact->energy();
-    if (s_.barContact) e.feStrain += s_.barContact->energy();
+    e.feStrain = f.strain + sum[kFeContact].value();
     e.kinetic += f.kinetic;
     e.work += f.work;
   }
@@ -360,12 +361,22 @@ Energies Model::energies() const {
 void Model::distribute(const Communicator& comm) {
   if (!comm.several() || parts_) return;
   parts_ = decompose(s_, comm);
+  s_.comm = &comm;
+  if (s_.feContact) s_.feContact->keepOwned(s_.owned, s_.countsShared);
   gatherLinks(s_, *parts_);  // links() is the whole model's from the start
+}
+
+std::size_t Model::activeFeContacts() const {
+  if (!s_.feContact) return 0;
+  ExactSum n(double(s_.feContact->active()));
+  if (parts_) parts_->comm->sum(&n, 1);
+  return std::size_t(n.value());
 }
 
 void Model::synchronise(bool links) {
   if (!parts_) return;
   gatherParticles(s_, *parts_);
+  if (s_.bond) gatherBond(s_, *parts_);
   if (links) gatherLinks(s_, *parts_);
 }
 

@@ -113,8 +113,9 @@ class Model {
   void distribute(const Communicator& comm);
   bool distributed() const { return parts_ != nullptr; }
   const Decomposition* decomposition() const { return parts_.get(); }
-  /// Collective: every DE's state current on every process, and with
-  /// `links` every link in links(); for outputs. A no-op on one process.
+  /// Collective: every DE's and bond link's state current on every
+  /// process, and with `links` every link in links(); for outputs. A no-op
+  /// on one process.
   void synchronise(bool links);
 
   const Particles& particles() const { return s_.particles; }
@@ -127,6 +128,8 @@ class Model {
   FeModel* fem() { return s_.fe.get(); }
   const FeModel* fem() const { return s_.fe.get(); }
   const FeContact* feContact() const { return s_.feContact.get(); }
+  /// The DE-FE contacts acting now, over every process (collective).
+  std::size_t activeFeContacts() const;
   const BarContact* barContact() const { return s_.barContact.get(); }  ///< null: no bar can touch a surface
   const Vec3& gravity() const { return s_.gravity; }
   double time() const { return s_.clock.time; }

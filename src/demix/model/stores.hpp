@@ -19,6 +19,7 @@
 
 namespace demix {
 
+class Communicator;
 class FeModel;
 class FeContact;
 class BarContact;
@@ -58,6 +59,10 @@ struct Stores {
   /// Whether this process counts what every process holds the same
   /// (a sum over earlier contact lists): the first one only.
   bool countsShared = true;
+  /// Spread over processes: the run's, for the contributors whose forces
+  /// on the FE nodes (held whole by every process) come from owned DEs
+  /// (null: one process).
+  const Communicator* comm = nullptr;
 
   Stores();
   ~Stores();

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 
 #ifdef DEMIX_WITH_MPI
 #include <mpi.h>
@@ -99,25 +100,39 @@ void Communicator::allGather(const void* data, std::size_t bytes, std::vector<ch
 }
 
 std::vector<char> Communicator::allGatherV(const std::vector<char>& mine, std::vector<std::size_t>& offsets) const {
+  std::vector<char> out;
+  allGatherV(mine.data(), mine.size(), out, offsets);
+  return out;
+}
+
+void Communicator::allGatherV(const void* data, std::size_t bytes, std::vector<char>& out,
+                              std::vector<std::size_t>& offsets) const {
   offsets.assign(std::size_t(size_) + 1, 0);
   if (!several()) {
-    offsets[1] = mine.size();
-    return mine;
+    offsets[1] = bytes;
+    out.resize(bytes);
+    if (bytes) std::memcpy(out.data(), data, bytes);
+    return;
   }
-  std::vector<char> out;
 #ifdef DEMIX_WITH_MPI
-  const long n = long(mine.size());
-  std::vector<long> lengths(static_cast<std::size_t>(size_));
-  MPI_Allgather(&n, 1, MPI_LONG, lengths.data(), 1, MPI_LONG, MPI_COMM_WORLD);
-  for (int r = 0; r < size_; ++r) offsets[r + 1] = offsets[r] + std::size_t(lengths[r]);
+  const long n = long(bytes);
+  lengths_.resize(std::size_t(size_));
+  MPI_Allgather(&n, 1, MPI_LONG, lengths_.data(), 1, MPI_LONG, MPI_COMM_WORLD);
+  for (int r = 0; r < size_; ++r) offsets[r + 1] = offsets[r] + std::size_t(lengths_[r]);
   if (offsets.back() > std::size_t(1) << 31)
     throw std::runtime_error("a gather of " + std::to_string(offsets.back()) + " bytes is beyond MPI's int counts");
-  std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
-  for (int r = 0; r < size_; ++r) counts[r] = int(lengths[r]), displs[r] = int(offsets[r]);
+  counts_.resize(std::size_t(size_)), displs_.resize(std::size_t(size_));
+  for (int r = 0; r < size_; ++r) counts_[r] = int(lengths_[r]), displs_[r] = int(offsets[r]);
   out.resize(offsets.back());
-  MPI_Allgatherv(mine.data(), int(n), MPI_BYTE, out.data(), counts.data(), displs.data(), MPI_BYTE, MPI_COMM_WORLD);
+  MPI_Allgatherv(data, int(n), MPI_BYTE, out.data(), counts_.data(), displs_.data(), MPI_BYTE, MPI_COMM_WORLD);
 #endif
-  return out;
+}
+
+void Communicator::max(double* values, std::size_t n) const {
+  if (!several() || n == 0) return;
+#ifdef DEMIX_WITH_MPI
+  MPI_Allreduce(MPI_IN_PLACE, values, int(n), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+#endif
 }
 
 std::vector<std::vector<char>> Communicator::allToAll(const std::vector<std::vector<char>>& send) const {

@@ -5,6 +5,7 @@
 // result never depends on the order the network delivers the parts in.
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "demix/core/exact_sum.hpp"
@@ -28,6 +29,17 @@ class Communicator {
   /// Each process's bytes (of any length) to every process; `offsets` gets
   /// where each process's part starts (size() + 1 entries).
   std::vector<char> allGatherV(const std::vector<char>& mine, std::vector<std::size_t>& offsets) const;
+  /// The same into `out`, kept by the caller (a step's gathers allocate nothing).
+  void allGatherV(const void* data, std::size_t bytes, std::vector<char>& out, std::vector<std::size_t>& offsets) const;
+  /// Each process's records, concatenated in rank order, into `all`.
+  template <class T>
+  void allGatherRecords(const std::vector<T>& mine, std::vector<T>& all) const {
+    allGatherV(mine.data(), mine.size() * sizeof(T), bytes_, offsets_);
+    all.resize(bytes_.size() / sizeof(T));
+    if (!bytes_.empty()) std::memcpy(static_cast<void*>(all.data()), bytes_.data(), bytes_.size());
+  }
+  /// Each entry becomes its largest over the processes (exact: no rounding, no order).
+  void max(double* values, std::size_t n) const;
   /// To each process r, send[r]; returns what each sent here (any lengths).
   std::vector<std::vector<char>> allToAll(const std::vector<std::vector<char>>& send) const;
   /// With a few neighbours whose message lengths are known both ways (the halo).
@@ -42,7 +54,11 @@ class Communicator {
   // What the collectives of every step use, kept: a step allocates nothing.
   mutable std::vector<std::int64_t> limbs_;
   mutable std::vector<double> special_;
-  mutable std::vector<char> requests_;  // MPI_Request, whose type only the .cpp knows
+  mutable std::vector<char> requests_;
+  mutable std::vector<long> lengths_;
+  mutable std::vector<int> counts_, displs_;
+  mutable std::vector<char> bytes_;
+  mutable std::vector<std::size_t> offsets_;  // MPI_Request, whose type only the .cpp knows
 };
 
 /// MPI starts when mpirun (or srun) started this process and demix was

@@ -7,6 +7,7 @@
 
 #include "demix/core/error.hpp"
 #include "demix/core/exact_sum.hpp"
+#include "demix/coupling/bond_links.hpp"
 #include "demix/dem/contacts.hpp"
 #include "demix/geometry/pair_search.hpp"
 #include "demix/model/stores.hpp"
@@ -96,10 +97,6 @@ void takeMotion(Particles& p, int i, const double* in) {
 }  // namespace
 
 std::unique_ptr<Decomposition> decompose(Stores& s, const Communicator& comm) {
-  const char* alone = s.fe ? "FE parts ([fem])" : !s.platens.empty() ? "platens (loading.platen)" : nullptr;
-  if (alone)
-    throw InputError(std::string("this scenario has ") + alone +
-                     ", which do not run spread over several processes yet: run it on one (without mpirun)");
   Particles& p = s.particles;
   const std::size_t n = p.size(), processes = std::size_t(comm.size());
   if (n < kLeastDes * processes)
@@ -284,6 +281,25 @@ void gatherLinks(const Stores& s, Decomposition& d) {
   }
   d.whole.fracture.vectorBlock.clear();
   buildAdjacency(d.whole.ends, s.particles.size(), d.whole.adjacencyStart, d.whole.adjacency);
+}
+
+void gatherBond(Stores& s, const Decomposition& d) {
+  BondLinks& b = *s.bond;
+  std::vector<char> mine;
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    if (!s.owned[b.de[k]]) continue;
+    put(mine, k);
+    forEachBondLinkState(b, [&](auto& v) { put(mine, v[k]); });
+  }
+  std::vector<std::size_t> offsets;
+  const std::vector<char> all = d.comm->allGatherV(mine, offsets);
+  for (const char* in = all.data(); in < all.data() + all.size();) {
+    const auto k = take<std::size_t>(in);
+    forEachBondLinkState(b, [&](auto& v) {
+      using T = typename std::decay_t<decltype(v)>::value_type;
+      v[k] = take<T>(in);
+    });
+  }
 }
 
 }  // namespace demix

@@ -45,8 +45,11 @@ struct Decomposition {
 };
 
 /// Keep this process's part of stores that every process built alike.
-/// Throws InputError for a model with a part that does not run spread yet
-/// (FE parts, platens), or too few DEs for the processes.
+/// Throws InputError for too few DEs for the processes. The FE parts stay
+/// whole on every process, which advances them alike from the same forces:
+/// a bond link or DE-FE contact is computed where its DE is owned, and its
+/// share of the FE nodes' forces goes to every process
+/// (model/forces/bond.cpp, fe_contact.cpp).
 std::unique_ptr<Decomposition> decompose(Stores& s, const Communicator& comm);
 /// The contact list rebuilt when the moves of all the DEs call for it,
 /// as on one process; then the halo follows the new pairs. Before the forces.
@@ -57,5 +60,7 @@ void exchangeHalo(Stores& s, Decomposition& d);
 void gatherParticles(Stores& s, const Decomposition& d);
 /// Every link, in the whole model's order, into d.whole (for outputs).
 void gatherLinks(const Stores& s, Decomposition& d);
+/// Every bond link's state current on every process (for outputs).
+void gatherBond(Stores& s, const Decomposition& d);
 
 }  // namespace demix

@@ -162,7 +162,7 @@ ZoneRunResult ZoneRun::finish() {
   if (hooks_.checkpoint) hooks_.checkpoint(solver, counters_);  // the final state
   if (const FeModel* m = solver.fem()) {
     for (const NodeDrive& d : m->drives) r.drives.push_back({d.name, d.reaction, d.peakForce});
-    r.feContacts = solver.feContact()->active();
+    r.feContacts = solver.activeFeContacts();
   }
   for (const auto& z : solver.zones()) {
     r.reactions.push_back(z.reaction);

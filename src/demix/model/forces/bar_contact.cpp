@@ -5,8 +5,11 @@
 
 namespace demix::forces {
 
+// Every process holds the FE parts whole and computes this alike (spread
+// over processes): its energies count on the first only.
 namespace {
-const Dissipation kDissipates[] = {{Loss::FeFriction, [](const Stores& s) -> ExactSum { return s.barContact->frictionEnergy(); }}};
+ExactSum shared(const Stores& s, double joules) { return s.countsShared ? ExactSum(joules) : ExactSum(); }
+const Dissipation kDissipates[] = {{Loss::FeFriction, [](const Stores& s) { return shared(s, s.barContact->frictionEnergy()); }}};
 }  // namespace
 
 const ForceContributor kBarContact{
@@ -14,7 +17,7 @@ const ForceContributor kBarContact{
     [](const Stores& s) { return s.barContact != nullptr; },
     [](Stores& s) { s.barContact->compute(*s.fe, s.clock.timeStep); },
     nullptr,  // on the FE nodes only
-    [](const Stores& s) -> ExactSum { return s.barContact->energy(); },
+    [](const Stores& s) { return shared(s, s.barContact->energy()); },
     nullptr,  // the penalty is capped against the step itself
     [](Stores& s, StateArchive& a) { s.barContact->archive(a); },
     kDissipates,

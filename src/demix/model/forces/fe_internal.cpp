@@ -4,8 +4,11 @@
 
 namespace demix::forces {
 
+// Every process holds the FE parts whole and advances them alike (spread
+// over processes): their energies count on the first only.
 namespace {
-const Dissipation kDissipates[] = {{Loss::FePlastic, [](const Stores& s) -> ExactSum { return s.fe->energies().plastic; }}};
+ExactSum shared(const Stores& s, double joules) { return s.countsShared ? ExactSum(joules) : ExactSum(); }
+const Dissipation kDissipates[] = {{Loss::FePlastic, [](const Stores& s) { return shared(s, s.fe->energies().plastic); }}};
 }  // namespace
 
 const ForceContributor kFeInternal{
@@ -13,7 +16,7 @@ const ForceContributor kFeInternal{
     [](const Stores& s) { return s.fe != nullptr; },
     [](Stores& s) { s.fe->computeForces(); },
     nullptr,  // on the FE nodes only
-    [](const Stores& s) -> ExactSum { return s.fe->energies().strain; },
+    [](const Stores& s) { return shared(s, s.fe->energies().strain); },
     [](const Stores& s) {
       CriticalStep c;
       c.step = s.fe->criticalTimeStep(&c.limitedBy);

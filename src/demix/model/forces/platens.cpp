@@ -4,6 +4,7 @@
 
 #include "demix/model/deterministic_sum.hpp"
 #include "demix/model/forces/contributors.hpp"
+#include "demix/parallel/communicator.hpp"
 
 namespace demix::forces {
 
@@ -18,15 +19,20 @@ void compute(Stores& s) {
     const Vec3 vw = w.velocity * ((w.travel(t + dt) - w.travel(t)) / dt);
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
+      if (!counts(s, std::size_t(i))) continue;  // spread over processes: an owned DE's
       const double k = w.stiffness[i];
       w.force[i] = platenForce(k, k * w.shearStiffnessRatio, w.tanFriction, at, w.normal, vw, p.position[i], p.radius[i],
                                p.velocity[i], p.angularVelocity[i], dt, w.shear[i], w.frictionWork[i]);
     }
-    Vec3 r = Vec3::Zero();
-    for (std::ptrdiff_t i = 0; i < n; ++i) r += w.force[i];
-    w.reaction = r;
-    s.work += r.dot(vw) * dt;
-    w.peakNormalForce = std::max(w.peakNormalForce, std::abs(r.dot(w.normal)));
+    // The reaction, exact over the DEs (and over the processes).
+    ExactSum r[3];
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      if (counts(s, std::size_t(i)))
+        for (int a = 0; a < 3; ++a) r[a].add(w.force[i][a]);
+    if (s.comm) s.comm->sum(r, 3);
+    w.reaction = Vec3(r[0].value(), r[1].value(), r[2].value());
+    s.work += w.reaction.dot(vw) * dt;
+    w.peakNormalForce = std::max(w.peakNormalForce, std::abs(w.reaction.dot(w.normal)));
   }
 }
 
