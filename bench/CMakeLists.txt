@@ -15,3 +15,6 @@ target_link_libraries(bench_link_layout PRIVATE demix benchmark::benchmark)
 # every lane (no trap is ever enabled): what lets the SIMD kernel vectorise;
 # no FMA contraction in its AVX-512 clone, as in the library's link law.
 target_compile_options(bench_link_layout PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
+# The real loop spread over processes (mpirun -np N): each process's step parts and the halo's share.
+add_executable(bench_spread_step bench_spread_step.cpp)
+target_link_libraries(bench_spread_step PRIVATE demix)

@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libgmsh-dev libtomlplusplus-dev libcli11-dev libfmt-dev
   nlohmann-json3-dev libvtk9-dev libhdf5-dev zlib1g-dev
   libopenmpi-dev openmpi-bin
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev hdf5-tools
   clang-14 libclang-rt-14-dev libomp-14-dev
   python3 python3-matplotlib python3-numpy python3-vtk9
   python3-dev pybind11-dev python3-pybind11 python3-pytest

@@ -20,11 +20,10 @@ int run(const CommonArgs& args) {
   o.restart = args.restart;
   o.note = printNote;
   const Communicator& world = Communicator::world();
-  if (world.several()) {
-    if (!args.checkpointEvery.empty() || !args.restart.empty())
-      throw InputError("--checkpoint-every and --restart run on one process only for now (without mpirun)");
-    o.write = world.rank() == 0;  // the others compute the same and write nothing
-    if (!o.write) o.note = nullptr, o.progress = false;
+  if (world.several() && world.rank() != 0) {  // the others compute the same and write nothing
+    o.write = false;
+    o.anotherWrites = true;
+    o.note = nullptr, o.progress = false;
   }
   Run run(s, std::move(o));
   try {
@@ -34,10 +33,13 @@ int run(const CommonArgs& args) {
     fmt::print(stderr, "demix: error: {}\n", e.what());
     if (!e.folder().empty()) fmt::print(stderr, "demix: output up to the last good step in {}/\n", e.folder().string());
     return 4;
-  } catch (const Interrupted& e) {
+  } catch (const Interrupted& e) {  // spread over processes, every one stops at the same step
+    if (world.rank() != 0) return 128 + e.signal();
     if (!run.checkpoints()) throw;
-    fmt::print(stderr, "\ndemix: {}; the state is saved in {}\ndemix: go on with: {}\n", e.what(),
-               run.checkpointFile().string(), run.restartCommand());
+    // On any number of processes: the checkpoint holds the model as one process does.
+    fmt::print(stderr, "\ndemix: {}; the state is saved in {}\ndemix: go on with: {}{}\n", e.what(),
+               run.checkpointFile().string(),
+               world.several() ? fmt::format("mpirun -np {} ", world.size()) : std::string(), run.restartCommand());
     return 128 + e.signal();
   }
   run.finish();

@@ -36,8 +36,9 @@ namespace {
 int demixMain(int argc, char** argv) {
   using namespace demix;
   const Communicator& world = Communicator::world();
-  // Spread over processes: input errors come alike on every one and the
-  // first says them; any other error ends the whole job, said by its own.
+  // Spread over processes: input errors and signals come alike to every one
+  // and the first says them; any other error ends the whole job, said by
+  // the process that met it.
   const bool root = world.rank() == 0;
   const std::string who = world.several() ? fmt::format("process {} of {}: ", world.rank(), world.size()) : "";
   auto failed = [&](int code) {
@@ -118,8 +119,10 @@ int demixMain(int argc, char** argv) {
     }
   } catch (const Interrupted& e) {
     // Unwinding removed the staging folder; an earlier result is as it was.
-    fmt::print(stderr, "\ndemix: {}{}; stopped, no results written\n", who, e.what());
-    return failed(128 + e.signal());
+    // Spread over processes, mpirun gave every one the signal: each stops
+    // (in the time loop, all at the same step), and the first says it.
+    if (root) fmt::print(stderr, "\ndemix: {}; stopped, no results written\n", e.what());
+    return 128 + e.signal();
   } catch (const InputError& e) {
     // The others leave quietly: the launcher ends the job when the first
     // has said why and exits, not before (its message would be lost).

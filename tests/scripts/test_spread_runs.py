@@ -13,16 +13,19 @@ summary.json result as on one process and one thread:
 
 With --full: the tie to its end (12 ms) and the beam's 3 ms of impact on
 every configuration too (about 25 min on 2 cores). Also: too many
-processes for the DEs is one clear error, and so are checkpoints on
-several processes."""
+processes for the DEs is one clear error; and a checkpoint written on 3
+processes and gone on from on 2 gives the bits of 1 process (checkpoints());
+and Ctrl-C stops every process (interrupt())."""
 import hashlib
 import json
 import os
 import pathlib
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 
 root = pathlib.Path(__file__).resolve().parents[2]
 args = [a for a in sys.argv[1:] if a != "--full"]
@@ -48,11 +51,11 @@ CASES = [
 ]
 
 
-def launch(processes, threads, scenario, out, *sets):
+def launch(processes, threads, scenario, out, *sets, extra=()):
     cmd = [mpirun, "--oversubscribe", "--mca", "mpi_yield_when_idle", "1", "-np", str(processes)]
     if os.geteuid() == 0:
         cmd.insert(1, "--allow-run-as-root")
-    cmd += [str(demix), "run", str(scenario), "-o", str(out), "--set", "output.plots=false"]
+    cmd += [str(demix), "run", str(scenario), "-o", str(out), "--set", "output.plots=false", *extra]
     for s in sets:
         cmd += ["--set", s]
     # Oversubscribed, idle threads must give their core away.
@@ -69,6 +72,60 @@ def digest(folder):
     result = json.loads((folder / "summary.json").read_text())["result"]
     h["result"] = hashlib.md5(json.dumps(result, sort_keys=True).encode()).hexdigest()
     return h
+
+
+def checkpoints(tmp):
+    """A checkpoint written on 3 processes, the run gone on from it on 2,
+    gives the bits of the same on 1 then 1: series.csv and the final
+    checkpoint's model (every array of every store). That model is also the
+    one of a straight run on 1, bit for bit."""
+    scenario = root / "tests" / "data" / "every_contributor.toml"
+    runs = {"straight": (1, None), "first-3": (3, None), "then-2": (2, "first-3"), "first-1": (1, None),
+            "then-1": (1, "first-1")}
+    for name, (processes, after) in runs.items():
+        extra = ["--checkpoint-every", "100steps"] if after is None else ["--restart", str(tmp / after / "checkpoint.h5")]
+        duration = "loading.duration=1e-4" if name.startswith("first") else "loading.duration=2e-4"
+        r = launch(processes, 1, scenario, tmp / name, duration, extra=extra)
+        if r.returncode != 0:
+            failures.append(f"checkpoints, {name} on {processes}: exit {r.returncode}: {r.stderr[-800:]}")
+            return
+    same = lambda a, b: (tmp / a / "series.csv").read_bytes() == (tmp / b / "series.csv").read_bytes()
+    if not same("first-3", "first-1") or not same("then-2", "then-1"):
+        failures.append("checkpoints: written on 3 and gone on on 2, series.csv differs from 1 then 1")
+    for a, b in (("then-2", "then-1"), ("then-2", "straight"), ("first-3", "first-1")):
+        r = subprocess.run([shutil.which("h5diff") or "h5diff", str(tmp / a / "checkpoint.h5"),
+                            str(tmp / b / "checkpoint.h5"), "/model", "/model"], capture_output=True, text=True)
+        if r.returncode != 0:
+            failures.append(f"checkpoints: the model in {a} differs from {b}'s: {r.stdout[-600:]}")
+    print("checkpoints: written on 3, gone on on 2: the bits of 1 then 1 and of a straight run on 1", flush=True)
+
+
+def interrupt(tmp):
+    """Ctrl-C on mpirun (it passes SIGTERM on to every process) stops the
+    run on every process, at the same step: one message, and no result
+    left behind."""
+    cmd = [mpirun, "--oversubscribe", "--mca", "mpi_yield_when_idle", "1", "-np", "2", str(demix), "run",
+           str(examples / "09-compression-failure" / "scenario.toml"), "-o", str(tmp / "interrupted")]
+    if os.geteuid() == 0:
+        cmd.insert(1, "--allow-run-as-root")
+    env = dict(os.environ, OMP_NUM_THREADS="1", OMP_WAIT_POLICY="PASSIVE")
+    p = subprocess.Popen(cmd, env=env, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
+    lines = []
+    for line in p.stderr:  # once padded: the loop runs for seconds after it
+        lines.append(line)
+        if "spheres in" in line:
+            break
+    time.sleep(1.5)
+    p.send_signal(signal.SIGINT)
+    rest = p.stderr.read()
+    p.wait(timeout=120)
+    said = rest.count("stopped, no results written")
+    left = [f.name for f in tmp.iterdir() if f.name.startswith("interrupted")]
+    if said != 1 or "process" in rest or left:
+        failures.append(f"Ctrl-C on 2 processes: expected one message and nothing left, got {said} messages, "
+                        f"{left}: {rest[-600:]}")
+    else:
+        print("Ctrl-C on 2 processes: stopped, one message, nothing left", flush=True)
 
 
 def main():
@@ -93,21 +150,14 @@ def main():
                 elif h != first:
                     failures.append(f"{name}, {processes} x {threads}: {h} differs from 1 x 1: {first}")
                 shutil.rmtree(out)
+        checkpoints(tmp)
+        interrupt(tmp)
         scenario = examples / "09-compression-failure" / "scenario.toml"
         # 377 DEs (one tet per edge): 6 processes would own fewer than 64 each.
         r = launch(6, 1, scenario, tmp / "too-many", "geometry.tets_per_edge=1")
         if (r.returncode != 2 or "377 DEs over 6 processes: each should own at least 64 DEs; run on at most 5"
                 not in r.stderr or r.stderr.count("demix: error") != 1):
             failures.append(f"6 processes: expected one clear error (exit 2), got {r.returncode}: {r.stderr[-600:]}")
-        cmd = [mpirun, "--oversubscribe", "-np", "2", str(demix), "run", str(scenario), "-o", str(tmp / "ck"),
-               "--checkpoint-every", "100steps"]
-        if os.geteuid() == 0:
-            cmd.insert(1, "--allow-run-as-root")
-        r = subprocess.run(cmd, env=dict(os.environ, OMP_NUM_THREADS="1", OMP_WAIT_POLICY="PASSIVE"),
-                           capture_output=True, text=True, timeout=600)
-        if r.returncode != 2 or "run on one process only" not in r.stderr:
-            failures.append(f"checkpoints on 2 processes: expected a clear refusal, got {r.returncode}: "
-                            f"{r.stderr[-600:]}")
     for f in failures:
         print("FAIL:", f)
     return 1 if failures else 0

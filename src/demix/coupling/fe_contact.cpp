@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "demix/core/byte_pack.hpp"
 #include "demix/core/error.hpp"
 #include "demix/coupling/bond_links.hpp"
 #include "demix/geometry/cell_grid.hpp"
@@ -314,11 +315,68 @@ void FeContact::keepOwned(const std::vector<std::uint8_t>& owned, bool earlier) 
     for (std::size_t g : keep) out.push_back(v[g]);
     v.swap(out);
   };
-  filter(shear_), filter(slid_), filter(force_), filter(torque_), filter(overlap_), filter(stiffness_);
-  filter(feature_), filter(weight_), filter(arm_), filter(groupBond_), filter(groupOffset_);
+  forEachGroupArray(filter);
   groups_ = std::move(groups);
   candidates_ = std::move(candidates);
   if (!earlier) slidBefore_ = 0;
+  std::fill(deStart_.begin(), deStart_.end(), 0);
+  for (const Group& g : groups_) ++deStart_[g.de + 1];
+  for (std::size_t i = 0; i + 1 < deStart_.size(); ++i) deStart_[i + 1] += deStart_[i];
+}
+
+void FeContact::packOwned(std::vector<char>& out) const {
+  auto& self = const_cast<FeContact&>(*this);  // only read
+  out.clear();
+  put(out, slidBefore_);
+  put(out, groups_.size());
+  for (const Group& g : groups_) {
+    put(out, g);
+    for (int c = g.first; c < g.first + g.count; ++c) put(out, candidates_[c]);
+  }
+  self.forEachGroupArray([&](auto& v) {
+    for (const auto& x : v) put(out, x);
+  });
+}
+
+void FeContact::unpackWhole(const std::vector<char>& all, const std::vector<std::size_t>& offsets) {
+  std::vector<Group> groups;
+  std::vector<int> candidates;
+  forEachGroupArray([](auto& v) { v.clear(); });
+  slidBefore_ = 0;
+  for (std::size_t r = 0; r + 1 < offsets.size(); ++r) {
+    const char* in = all.data() + offsets[r];
+    slidBefore_ += take<double>(in);  // the first process's: the others count none
+    const auto n = take<std::size_t>(in);
+    for (std::size_t k = 0; k < n; ++k) {
+      Group g = take<Group>(in);
+      g.first = int(candidates.size());
+      for (int c = 0; c < g.count; ++c) candidates.push_back(take<int>(in));
+      groups.push_back(g);
+    }
+    forEachGroupArray([&](auto& v) {
+      using T = typename std::decay_t<decltype(v)>::value_type;
+      for (std::size_t k = 0; k < n; ++k) v.push_back(take<T>(in));
+    });
+  }
+  // In DE order (each DE's groups came from one process, in part order).
+  std::vector<std::size_t> order(groups.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return groups[a].de < groups[b].de; });
+  auto reorder = [&](auto& v) {
+    std::decay_t<decltype(v)> out;
+    out.reserve(order.size());
+    for (std::size_t k : order) out.push_back(v[k]);
+    v.swap(out);
+  };
+  forEachGroupArray(reorder);
+  groups_.clear();
+  candidates_.clear();
+  for (std::size_t k : order) {
+    Group g = groups[k];
+    candidates_.insert(candidates_.end(), candidates.begin() + g.first, candidates.begin() + g.first + g.count);
+    g.first = int(candidates_.size()) - g.count;
+    groups_.push_back(g);
+  }
   std::fill(deStart_.begin(), deStart_.end(), 0);
   for (const Group& g : groups_) ++deStart_[g.de + 1];
   for (std::size_t i = 0; i + 1 < deStart_.size(); ++i) deStart_[i + 1] += deStart_[i];

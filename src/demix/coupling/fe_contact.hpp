@@ -84,6 +84,13 @@ class FeContact {
   /// Keep the candidates of the `owned` DEs only; `earlier`: this process
   /// counts what the earlier lists slid.
   void keepOwned(const std::vector<std::uint8_t>& owned, bool earlier);
+  /// The candidates held here with their state, into bytes; and the whole
+  /// list again from every process's (`offsets`: where each one's starts),
+  /// in DE order, as one process holds it. Then positionsAtBuild() is
+  /// current for this process's DEs only, and the caller fills the rest.
+  void packOwned(std::vector<char>& out) const;
+  void unpackWhole(const std::vector<char>& all, const std::vector<std::size_t>& offsets);
+  std::vector<Vec3>& positionsAtBuild() { return deAtBuild_; }
   /// Add what the FE model exerts on DE i.
   void addTo(int i, Vec3& force, Vec3& torque) const {
     for (int g = deStart_[i]; g < deStart_[i + 1]; ++g) {
@@ -146,6 +153,11 @@ class FeContact {
   std::vector<double> embeddedOverlap_;       // their initial overlap [m]
   std::vector<double> groupOffset_;           // per group: the initial overlap its bar contact starts from [m]
   void findEmbedded(const Particles& p, const FeModel& fe);
+  template <class Visit>
+  void forEachGroupArray(Visit&& visit) {
+    visit(shear_), visit(slid_), visit(force_), visit(torque_), visit(overlap_), visit(stiffness_);
+    visit(feature_), visit(weight_), visit(arm_), visit(groupBond_), visit(groupOffset_);
+  }
   void findBonds();
   long rebuilds_ = 0;
 };

@@ -55,6 +55,16 @@ struct Contacts {
   const Vec3& rollingSpringMoment(std::size_t k) const { return rollingSpring.empty() ? rolling[k] : rollingSpring[k]; }
 };
 
+/// visit(v) on every array with one entry per pair: a list spread over
+/// processes is cut and joined with it.
+template <class Visit>
+void forEachContactArray(Contacts& c, Visit&& visit) {
+  visit(c.pairs), visit(c.link), visit(c.live), visit(c.state), visit(c.shareI), visit(c.forces);
+  visit(c.frictionWork);
+  if (c.params.rolling.enabled()) visit(c.rolling);
+  if (c.rollingDamped()) visit(c.rollingSpring);
+}
+
 /// A pair acts as a contact unless its link (-1: none) holds it, or,
 /// broken, still bears from D_init.
 inline bool pairActsAsContact(const CohesiveLinks& links, int link) {

@@ -97,6 +97,30 @@ void writeParticlesVtu(const Particles& p, const std::string& path, const Cohesi
   writeVtu(g, path, true);
 }
 
+void writePartitionVtu(const Particles& p, const std::vector<int>& owner, const std::string& path) {
+  const std::size_t n = p.size();
+  auto radius = namedArray<vtkDoubleArray>("radius", n);
+  auto rank = namedArray<vtkIntArray>("rank", n);
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(vtkIdType(n));
+  vtkNew<vtkCellArray> cells;
+  for (std::size_t i = 0; i < n; ++i) {
+    pts->SetPoint(vtkIdType(i), p.initialPosition[i].data());
+    radius->SetValue(vtkIdType(i), p.radius[i]);
+    rank->SetValue(vtkIdType(i), owner[i]);
+    vtkIdType v = vtkIdType(i);
+    cells->InsertNextCell(1, &v);
+  }
+  vtkNew<vtkUnstructuredGrid> g;
+  g->SetPoints(pts);
+  g->SetCells(VTK_VERTEX, cells);
+  g->GetPointData()->AddArray(radius);
+  g->GetPointData()->AddArray(rank);
+  g->GetPointData()->SetActiveScalars("rank");
+  writeVtu(g, path, true);
+}
+
 void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string& path) {
   vtkNew<vtkCellArray> cells;
   auto fn = namedArray<vtkDoubleArray>("normal_force", l.size());

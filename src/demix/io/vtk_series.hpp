@@ -47,6 +47,9 @@ class PvdSeries {
 /// under fracture also damage (share of broken links) and fragment id.
 void writeParticlesVtu(const Particles& p, const std::string& path, const CohesiveLinks* links = nullptr);
 void writeLinksVtu(const Particles& p, const CohesiveLinks& l, const std::string& path);
+/// A run spread over processes: the DEs at their initial positions, with
+/// radius and `rank`, the process that owns each (the partition, fixed).
+void writePartitionVtu(const Particles& p, const std::vector<int>& owner, const std::string& path);
 /// The FE model: bars as lines, solids as tets, rigid bodies as their
 /// surface triangles. Points: displacement, velocity, radius (bars: for
 /// ParaView's Tube filter). Cells: part id (field data part_names names

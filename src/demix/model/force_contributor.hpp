@@ -20,10 +20,6 @@ namespace demix {
 /// The table's length is bounded so that Energies holds a fixed array.
 constexpr std::size_t kMaxContributors = 16;
 
-/// What a contributor reads beyond a process's own DEs and nodes (to come
-/// with runs spread over several processes).
-struct NeighbourNeeds;
-
 struct CriticalStep {
   double step = std::numeric_limits<double>::infinity();  ///< [s]; infinite: sets no bound
   std::string limitedBy;  ///< what sets it, for messages ("DEM", "bar 'rebar' element 3", ...)
@@ -66,10 +62,10 @@ struct ForceContributor {
   std::span<const ScenarioKey> keys = {};
   /// Set up in the built model from its keys' values (null: nothing to set).
   void (*attach)(Stores&, const ContributorKeys&) = nullptr;
-  /// What it reads of the DEs and FE nodes that a process of a run spread
-  /// over several would not own (null everywhere for now: every run holds
-  /// the whole model, and needs nothing of neighbours).
-  void (*neighbourNeeds)(const Stores&, NeighbourNeeds&) = nullptr;
+  /// An array of its own state with one entry per DE (null: none). Spread
+  /// over processes, an entry is current where its DE is owned; a
+  /// checkpoint gathers it whole (parallel/decomposition).
+  std::vector<double>* (*perDe)(Stores&) = nullptr;
 };
 
 /// Whether `c` counts a term of its own ("<name>_energy").

@@ -253,21 +253,28 @@ void Model::step() {
     profile_[part] += std::chrono::duration<double>(now - mark).count();
     mark = now;
   };
-  if (parts_) updateContacts(s_, *parts_);
+  const std::size_t nc = contributors.size();
+  if (parts_) {
+    updateContacts(s_, *parts_);
+    lap(nc + 3);
+  }
   for (std::size_t k = 0; k < contributors.size(); ++k)
     if (contributors[k].present(s_)) {
       contributors[k].compute(s_);
       lap(k);
     }
   gatherForces();
-  lap(contributors.size());
+  lap(nc);
   prepareZones();
   integrate();
-  lap(contributors.size() + 1);
+  lap(nc + 1);
   if (s_.fe) s_.fe->integrate(s_.clock.time, s_.clock.timeStep);
   updateReactions();
-  if (parts_) exchangeHalo(s_, *parts_);
-  lap(contributors.size() + 2);
+  lap(nc + 2);
+  if (parts_) {
+    exchangeHalo(s_, *parts_);
+    lap(nc + 4);
+  }
   s_.clock.time += s_.clock.timeStep;
   ++s_.clock.steps;
   profiledSteps_ += profiling_;
@@ -275,7 +282,7 @@ void Model::step() {
 
 void Model::profileSteps(bool on) {
   profiling_ = on;
-  if (profile_.empty()) profile_.assign(forceContributors().size() + 3, 0.0);
+  if (profile_.empty()) profile_.assign(forceContributors().size() + 5, 0.0);
 }
 
 Model::StepProfile Model::stepProfile() const {
@@ -285,9 +292,9 @@ Model::StepProfile Model::stepProfile() const {
   const auto contributors = forceContributors();
   for (std::size_t k = 0; k < contributors.size(); ++k)
     if (contributors[k].present(s_)) p.seconds.emplace_back(contributors[k].name, profile_[k]);
-  const char* rest[] = {"gather", "integrate", "fe_integrate"};
-  for (std::size_t k = 0; k < 3; ++k)
-    if (k < 2 || s_.fe) p.seconds.emplace_back(rest[k], profile_[contributors.size() + k]);
+  const char* rest[] = {"gather", "integrate", "fe_integrate", "contact_exchange", "halo"};
+  for (std::size_t k = 0; k < 5; ++k)
+    if (k < 2 || (k == 2 && s_.fe) || (k > 2 && parts_)) p.seconds.emplace_back(rest[k], profile_[contributors.size() + k]);
   return p;
 }
 
@@ -364,6 +371,18 @@ void Model::distribute(const Communicator& comm) {
   s_.comm = &comm;
   if (s_.feContact) s_.feContact->keepOwned(s_.owned, s_.countsShared);
   gatherLinks(s_, *parts_);  // links() is the whole model's from the start
+}
+
+void Model::asOneProcess(const std::function<void()>& f) {
+  if (!parts_) return f();
+  const Communicator& comm = *parts_->comm;
+  const long bytes = parts_->haloBytes, messages = parts_->haloMessages;
+  gatherWhole(s_, *parts_);
+  parts_.reset();
+  f();
+  distribute(comm);
+  parts_->haloBytes += bytes;
+  parts_->haloMessages += messages;
 }
 
 std::size_t Model::activeFeContacts() const {

@@ -10,6 +10,7 @@
 // only its own entries and sums in a fixed order, so results are the same
 // bit for bit on any number of threads. A step allocates nothing.
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -93,7 +94,10 @@ class Model {
   /// Wall time of the step's parts, from profileSteps(true) on: each force
   /// contributor present (by name), the sum on the DEs ("gather"), the DEs'
   /// integration with the zones ("integrate"), and the FE integration with
-  /// the reactions ("fe_integrate"). Timing does not change the results.
+  /// the reactions ("fe_integrate"); spread over processes, also the
+  /// contact list's test and its exchange across the parts
+  /// ("contact_exchange") and the halo, with the wait for the neighbours
+  /// ("halo"). Timing does not change the results.
   struct StepProfile {
     std::vector<std::pair<std::string, double>> seconds;  ///< per part, summed over the steps [s]
     long steps = 0;
@@ -113,6 +117,10 @@ class Model {
   void distribute(const Communicator& comm);
   bool distributed() const { return parts_ != nullptr; }
   const Decomposition* decomposition() const { return parts_.get(); }
+  /// Collective: `f` sees the stores as one process holds them, on every
+  /// process (a checkpoint saved or loaded), and the model is spread anew
+  /// after it. On one process, just f().
+  void asOneProcess(const std::function<void()>& f);
   /// Collective: every DE's and bond link's state current on every
   /// process, and with `links` every link in links(); for outputs. A no-op
   /// on one process.
@@ -152,7 +160,7 @@ class Model {
   /// imposed components over the step, summed over the processes.
   std::vector<ExactSum> zoneSums_;
   bool profiling_ = false;
-  std::vector<double> profile_;  ///< per contributor in table order, then gather, integrate, fe_integrate [s]
+  std::vector<double> profile_;  ///< per contributor in table order, then gather, integrate, fe_integrate, contact_exchange, halo [s]
   long profiledSteps_ = 0;
 };
 

@@ -5,11 +5,14 @@
 #include <cstring>
 #include <string>
 
+#include "demix/core/byte_pack.hpp"
 #include "demix/core/error.hpp"
 #include "demix/core/exact_sum.hpp"
 #include "demix/coupling/bond_links.hpp"
+#include "demix/coupling/fe_contact.hpp"
 #include "demix/dem/contacts.hpp"
 #include "demix/geometry/pair_search.hpp"
+#include "demix/model/force_contributor.hpp"
 #include "demix/model/stores.hpp"
 #include "demix/parallel/communicator.hpp"
 #include "demix/parallel/partition.hpp"
@@ -28,21 +31,6 @@ void keepRows(std::vector<T>& v, const std::vector<std::size_t>& keep) {
   out.reserve(keep.size());
   for (std::size_t k : keep) out.push_back(v[k]);
   v.swap(out);
-}
-
-template <class T>
-void put(std::vector<char>& out, const T& x) {
-  const std::size_t at = out.size();
-  out.resize(at + sizeof(T));
-  std::memcpy(out.data() + at, &x, sizeof(T));
-}
-
-template <class T>
-T take(const char*& in) {
-  T x;
-  std::memcpy(&x, in, sizeof(T));
-  in += sizeof(T);
-  return x;
 }
 
 void findBlocks(Decomposition& d, int me) {
@@ -94,6 +82,67 @@ void takeMotion(Particles& p, int i, const double* in) {
   std::memcpy(p.angularVelocity[i].data(), in + 6, 3 * sizeof(double));
 }
 
+// The pairs of the whole model's contact list with an owned end, their
+// links renumbered as held here.
+void keepOwnedContacts(Stores& s, const Decomposition& d) {
+  Contacts& c = *s.contacts;
+  std::vector<int> held(d.wholeLinkCount, -1);
+  for (std::size_t k = 0; k < d.linkId.size(); ++k) held[d.linkId[k]] = int(k);
+  std::vector<std::size_t> keep;
+  for (std::size_t k = 0; k < c.size(); ++k)
+    if (s.owned[c.pairs[k][0]] || s.owned[c.pairs[k][1]]) keep.push_back(k);
+  forEachContactArray(c, [&](auto& v) { keepRows(v, keep); });
+  for (int& l : c.link)
+    if (l >= 0) l = held[std::size_t(l)];
+  buildAdjacency(c.pairs, s.particles.size(), c.adjacencyStart, c.adjacency);
+}
+
+// Each process's entries of a per-DE array, for the DEs it owns, to every
+// process: the whole array current everywhere.
+template <class T>
+void gatherOwned(std::vector<T>& v, const Decomposition& d) {
+  std::vector<T> mine, all;
+  for (auto [b, e] : d.blocks) mine.insert(mine.end(), v.begin() + std::ptrdiff_t(b), v.begin() + std::ptrdiff_t(e));
+  d.comm->allGatherRecords(mine, all);
+  std::vector<std::size_t> at(std::size_t(d.comm->size()) + 1, 0);  // where each process's part starts
+  for (int o : d.owner) ++at[std::size_t(o) + 1];
+  for (std::size_t r = 1; r < at.size(); ++r) at[r] += at[r - 1];
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = all[at[std::size_t(d.owner[i])]++];
+}
+
+// The contact list as one process holds it: each pair from the process
+// that counts it (its first DE's), in the whole model's (sorted) order.
+void gatherContacts(Stores& s, const Decomposition& d) {
+  Contacts& c = *s.contacts;
+  for (int& l : c.link)
+    if (l >= 0) l = int(d.linkId[std::size_t(l)]);
+  std::vector<std::size_t> counted;
+  for (std::size_t k = 0; k < c.size(); ++k)
+    if (s.owned[c.pairs[k][0]]) counted.push_back(k);
+  std::vector<char> mine;
+  put(mine, counted.size());
+  forEachContactArray(c, [&](auto& v) {
+    for (std::size_t k : counted) put(mine, v[k]);
+  });
+  std::vector<std::size_t> offsets;
+  const std::vector<char> all = d.comm->allGatherV(mine, offsets);
+  forEachContactArray(c, [](auto& v) { v.clear(); });
+  for (int r = 0; r < d.comm->size(); ++r) {
+    const char* in = all.data() + offsets[r];
+    const auto count = take<std::size_t>(in);
+    forEachContactArray(c, [&](auto& v) {
+      using T = typename std::decay_t<decltype(v)>::value_type;
+      for (std::size_t k = 0; k < count; ++k) v.push_back(take<T>(in));
+    });
+  }
+  std::vector<std::size_t> order(c.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.pairs[a] < c.pairs[b]; });
+  forEachContactArray(c, [&](auto& v) { keepRows(v, order); });
+  gatherOwned(c.positionAtBuild, d);
+  buildAdjacency(c.pairs, s.particles.size(), c.adjacencyStart, c.adjacency);
+}
+
 }  // namespace
 
 std::unique_ptr<Decomposition> decompose(Stores& s, const Communicator& comm) {
@@ -128,13 +177,8 @@ std::unique_ptr<Decomposition> decompose(Stores& s, const Communicator& comm) {
   for (double r : p.radius) rmax = std::max(rmax, r);
   d->reach = 2 * rmax + (s.contacts ? s.contacts->params.skin : 0.0);
   findBlocks(*d, me);
-  if (s.contacts) {  // the list of the whole model's build, this process's part of it
-    const long builds = s.contacts->builds;
-    updateContacts(s, *d, true);
-    s.contacts->builds = builds;
-  } else {
-    findHalo(s, *d);
-  }
+  if (s.contacts) keepOwnedContacts(s, *d);
+  findHalo(s, *d);
   return d;
 }
 
@@ -300,6 +344,28 @@ void gatherBond(Stores& s, const Decomposition& d) {
       v[k] = take<T>(in);
     });
   }
+}
+
+void gatherWhole(Stores& s, Decomposition& d) {
+  gatherParticles(s, d);
+  gatherLinks(s, d);
+  s.links = std::move(d.whole);
+  if (s.contacts) gatherContacts(s, d);
+  for (Platen& w : s.platens) gatherOwned(w.shear, d), gatherOwned(w.force, d), gatherOwned(w.frictionWork, d);
+  if (s.bond) gatherBond(s, d);
+  if (s.feContact) {
+    std::vector<char> mine;
+    s.feContact->packOwned(mine);
+    std::vector<std::size_t> offsets;
+    s.feContact->unpackWhole(d.comm->allGatherV(mine, offsets), offsets);
+    gatherOwned(s.feContact->positionsAtBuild(), d);
+  }
+  for (const ForceContributor& c : forceContributors())
+    if (c.perDe && c.present(s))
+      if (std::vector<double>* v = c.perDe(s)) gatherOwned(*v, d);
+  s.owned.clear();
+  s.countsShared = true;
+  s.comm = nullptr;
 }
 
 }  // namespace demix

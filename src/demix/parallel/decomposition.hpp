@@ -44,7 +44,8 @@ struct Decomposition {
   long haloBytes = 0, haloMessages = 0;  ///< sent by this process since the start
 };
 
-/// Keep this process's part of stores that every process built alike.
+/// Keep this process's part of stores that every process built alike
+/// (at the start, or whole again by gatherWhole).
 /// Throws InputError for too few DEs for the processes. The FE parts stay
 /// whole on every process, which advances them alike from the same forces:
 /// a bond link or DE-FE contact is computed where its DE is owned, and its
@@ -62,5 +63,8 @@ void gatherParticles(Stores& s, const Decomposition& d);
 void gatherLinks(const Stores& s, Decomposition& d);
 /// Every bond link's state current on every process (for outputs).
 void gatherBond(Stores& s, const Decomposition& d);
+/// The stores as one process holds them, on every process (for
+/// checkpoints): then `d` no longer applies, and decompose() spreads them anew.
+void gatherWhole(Stores& s, Decomposition& d);
 
 }  // namespace demix

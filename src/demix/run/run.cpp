@@ -133,6 +133,7 @@ struct Run::Impl {
   std::vector<std::size_t> dissipating;    // contributors present that count their own dissipation
   double loopSeconds = 0;
   bool failed = false;
+  bool savesCheckpoints = false;  // this run saves checkpoints (on every process of a spread run)
   bool uniaxial = false;   // a lab test's kind, for the lines at the end
   nlohmann::json summary;  // once finished
 
@@ -316,7 +317,8 @@ Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<
     throw InputError(s.path + ": checkpoints and restarts are for zone runs ([[loading.zone]], FE parts); "
                      "loading.test = \"" + std::string(loadingTestName(s.loading.test)) +
                      "\" runs are short lab tests without checkpoints");
-  if (restart && !o.write) throw InputError("a restart goes on writing its run's folder; it needs a run that writes");
+  if (restart && !o.write && !o.anotherWrites)
+    throw InputError("a restart goes on writing its run's folder; it needs a run that writes");
   LoopHooks hooks;
   if (!o.checkpointEvery.empty()) parseCheckpointEvery(o.checkpointEvery, hooks);
   I.stage = lab ? loadingTestName(s.loading.test) : stageName(s);
@@ -332,7 +334,12 @@ Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<
   std::optional<Assembly> packed;  // a restart's spheres, as its run packed them (not padded again)
   const fs::path restartFolder = restart ? fs::weakly_canonical(fs::absolute(o.restart)).parent_path() : fs::path();
   if (restart) saved = readCheckpointInfo(o.restart);
-  if (restart && isFinishedResultOf(restartFolder, saved.runId)) {
+  if (restart && o.anotherWrites) {  // the first process checks it and writes: this one only reads it
+    readCheckpoint(o.restart, [&](StateArchive& a) {
+      I.archiveOutputs(a);
+      packed = savedSpheres(a);
+    });
+  } else if (restart && isFinishedResultOf(restartFolder, saved.runId)) {
     // Going on from the final state of a result, into a new one.
     if (o.output.empty())
       throw InputError("--restart " + o.restart.string() + ": the checkpoint of a finished result; to go on from it, "
@@ -390,16 +397,21 @@ Run::Run(const Scenario& scenario, RunOptions options) : impl_(std::make_unique<
     return;
   }
 
-  if (I.out && (!o.checkpointEvery.empty() || restart)) {
-    I.out->checkpoints = true;
+  // Spread over processes, saving and loading are collective: the model is
+  // whole on every process meanwhile, and the first writes.
+  if ((I.out || o.anotherWrites) && (!o.checkpointEvery.empty() || restart)) {
+    if (I.out) I.out->checkpoints = true;
+    I.savesCheckpoints = true;
     hooks.checkpoint = [&I](Model& m, const RunCounters& c) {
-      I.saveRunCheckpoint(m, c);
+      m.asOneProcess([&] {
+        if (I.out) I.saveRunCheckpoint(m, c);
+      });
       I.sayDuringRun(fmt::format("checkpoint saved at t = {:.6g} s (step {})", m.time(), c.step));
     };
   }
   if (restart)
     hooks.restore = [&I](Model& m, RunCounters& c) {
-      readCheckpoint(I.o.restart, [&](StateArchive& ar) { I.archive(ar, m, c, false); });
+      m.asOneProcess([&] { readCheckpoint(I.o.restart, [&](StateArchive& ar) { I.archive(ar, m, c, false); }); });
     };
   hooks.sample = [&I](const Model& m, const Energies& e) {
     if (I.out) I.out->series(I.zoneRow(m, e));
@@ -536,7 +548,10 @@ nlohmann::json Run::finishOrThrow() {
     const ZoneRunResult r = I.zoneRun->finish();
     Model& m = I.zone->model;
     if (I.out && I.bond) I.out->profile(m, *I.bond);  // the final state
-    if (checkpoints()) I.saveRunCheckpoint(m, I.zoneRun->counters());  // the result's own: a later run goes on from it
+    if (I.savesCheckpoints)  // the result's own: a later run goes on from it
+      m.asOneProcess([&] {
+        if (checkpoints()) I.saveRunCheckpoint(m, I.zoneRun->counters());
+      });
     I.closeOutputs();
     j["result"] = toJson(r);
     if (I.controls.fracture) {

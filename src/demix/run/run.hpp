@@ -25,6 +25,10 @@ class FileError;
 /// How a run is asked for.
 struct RunOptions {
   bool write = true;                    ///< a result folder with the run's files; false: none at all
+  /// Spread over processes, on all but the first: another process writes
+  /// the folder (write is false), this one computes alike, and reads a
+  /// restart's checkpoint.
+  bool anotherWrites = false;
   std::filesystem::path output;         ///< the result folder; empty: the scenario's output.directory
   std::vector<std::string> overrides;   ///< as given (--set KEY=VALUE), kept by checkpoints
   double maxMemoryGiB = 8;              ///< the size guard's limit on meshing and padding

@@ -8,6 +8,7 @@
 #include "demix/io/summary.hpp"
 #include "demix/io/vtk_series.hpp"
 #include "demix/model/model.hpp"
+#include "demix/parallel/decomposition.hpp"
 #include "demix/solver/bond_report.hpp"
 
 namespace demix {
@@ -49,7 +50,12 @@ void RunOutputs::series(const std::string& text) {
 }
 
 void RunOutputs::frame(const Model& m, int frame) {
-  if (frames_) frames_->writeFrame(m.time(), frame, m.particles(), m.links(), m.fem(), m.bond());
+  if (!frames_) return;
+  frames_->writeFrame(m.time(), frame, m.particles(), m.links(), m.fem(), m.bond());
+  if (const Decomposition* d = m.decomposition(); d && !partition_) {
+    writePartitionVtu(m.particles(), d->owner, dir_.file("partition.vtu").string());
+    partition_ = true;
+  }
 }
 
 void RunOutputs::profile(const Model& m, BondReport& bond) {
@@ -86,6 +92,7 @@ nlohmann::json RunOutputs::files() const {
   if (barProfile_) f.push_back("bar_profile.csv");
   if (frames_)
     for (const auto& name : frames_->files()) f.push_back(name);
+  if (partition_) f.push_back("partition.vtu");
   if (checkpoints) f.push_back("checkpoint.h5");
   return f;
 }

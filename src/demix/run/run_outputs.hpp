@@ -49,6 +49,7 @@ class RunOutputs {
  private:
   OutputDir dir_;
   std::ofstream csv_, profile_;
+  bool partition_ = false;  // partition.vtu written (spread over processes)
   bool barProfile_, tables_ = false;
   double profileTime_ = -1;
   std::unique_ptr<PvdSeries> frames_;

@@ -8,6 +8,8 @@
 
 #include "demix/core/error.hpp"
 #include "demix/core/interrupt.hpp"
+#include "demix/parallel/communicator.hpp"
+#include "demix/parallel/decomposition.hpp"
 
 namespace demix {
 
@@ -63,6 +65,19 @@ TimeLoop::TimeLoop(Model& solver, long steps, int samples, int frames, LoopHooks
       initialEnergy_(initialEnergy),
       counters_(counters) {}
 
+// A signal, once every process has it in view: spread over processes, they
+// agree every kAgreeEvery steps (at the same step on each), so that all
+// stop, and save, at the same one.
+int TimeLoop::agreedInterrupt(long step) const {
+  const Decomposition* d = solver_.decomposition();
+  if (!d) return pendingInterrupt();
+  constexpr long kAgreeEvery = 16;
+  if (step % kAgreeEvery != 0) return 0;
+  double signal = pendingInterrupt();
+  d->comm->max(&signal, 1);
+  return int(signal);
+}
+
 long TimeLoop::advance(long n) {
   RunCounters& c = counters();
   const LoopHooks& h = hooks_;
@@ -80,8 +95,11 @@ long TimeLoop::advance(long n) {
   if (frameEvery_ && c.step == 0 && frame == 0) writeFrame();
   const auto frameNow = [&](long s) { return s == steps || (s % frameEvery_ == 0 && steps - s >= frameEvery_ / 2); };
   for (long s = c.step + 1; s <= last; ++s) {
-    if (pendingInterrupt() && h.checkpoint) h.checkpoint(solver_, c);
-    checkInterrupt();  // between steps: the state is whole when a signal ends the run
+    // Between steps: the state is whole when a signal ends the run.
+    if (const int signal = agreedInterrupt(s)) {
+      if (h.checkpoint) h.checkpoint(solver_, c);
+      throw Interrupted(signal);
+    }
     solver_.step();
     c.step = s;
     const bool sampleNow = s % sampleEvery_ == 0 || s == steps;

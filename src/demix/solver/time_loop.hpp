@@ -125,6 +125,7 @@ class TimeLoop {
   const LoopHooks& hooks() const { return hooks_; }
 
  private:
+  int agreedInterrupt(long step) const;
   Model& solver_;
   long total_, sampleEvery_, frameEvery_, checkpointEvery_;
   LoopHooks hooks_;

@@ -107,6 +107,7 @@ const ForceContributor kDamping{
     kDissipates,
     kKeys,
     attach,
+    [](Stores& s) { return &const_cast<Damping*>(damping(s))->work; },
 };
 
 }  // namespace demix::forces
