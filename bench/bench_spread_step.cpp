@@ -9,12 +9,12 @@
 // Every process builds the block alike, then the model is spread over them.
 // After 20 steps, each times `--steps` more; the first process prints, per
 // process, its DEs and links, its step in ms and each part's share, and the
-// halo's, then the whole run's throughput. Run it on 1 process, then on 2,
+// halo's, then the whole run's throughput and what spreading the model
+// anew costs (in steps). Run it on 1 process, then on 2,
 // and compare the DE updates per second:
 //   OMP_NUM_THREADS=1 build/bench/bench_spread_step --size 1.3 0.15 0.2
 //   OMP_NUM_THREADS=1 mpirun -np 2 build/bench/bench_spread_step --size 1.3 0.15 0.2
-// --size 4 1 1.1 gives about a million DEs (packing takes minutes, memory
-// about 2 GB a process).
+// --size 2 1 0.925 gives about a million DEs (packing takes minutes).
 #include <fmt/core.h>
 #include <omp.h>
 
@@ -88,6 +88,11 @@ int run(const Options& o) {
   m.run(o.steps);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
 
+  // What spreading the model anew costs (Model: past an imbalance, and around checkpoints).
+  const auto t2 = std::chrono::steady_clock::now();
+  m.asOneProcess([] {});
+  const double respread = std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count();
+
   // This process's line: DEs owned, links held, halo bytes a step, step [ms], then each part [ms].
   const Model::StepProfile profile = m.stepProfile();
   std::vector<double> mine;
@@ -104,6 +109,7 @@ int run(const Options& o) {
   for (const auto& part : profile.seconds) mine.push_back(1e3 * part.second / double(profile.steps));
   std::vector<double> all;
   world.allGatherRecords(mine, all);
+  m.synchronise(true);  // every link, for the count of the broken
   if (!first) return 0;
 
   fmt::print("{:.0f} DEs, {:.0f} links, padded in {:.0f} s; {} processes x {} threads; {} steps of {:.3g} s; "
@@ -124,6 +130,10 @@ int run(const Options& o) {
   }
   fmt::print("throughput: {:.3g} DE updates a second ({:.3g} link updates a second)\n", des / (1e-3 * slowest),
              links / (1e-3 * slowest));
+  if (world.several())
+    fmt::print("spreading the model anew (whole on every process, then cut again): {:.1f} ms, {:.1f} steps; "
+               "work imbalance at the last contact list {:.3f}\n",
+               1e3 * respread, 1e3 * respread / slowest, m.decomposition()->imbalance);
   return 0;
 }
 

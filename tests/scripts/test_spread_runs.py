@@ -4,7 +4,8 @@ below, on 1 to 4 processes (3 and 4 oversubscribed on a 2-core machine)
 times 1 and 2 threads, must give the same series.csv, frames and
 summary.json result as on one process and one thread:
 
-  - sample 3 compressed to failure (contacts, fracture, fragments);
+  - sample 3 compressed to failure (contacts, fracture, fragments), and
+    the same spread anew whenever the work is out of balance by 1 %;
   - every force contributor at once (platens, FE solids and bars, a rigid
     head, DE-FE contact, bar contact, bond links, gravity, damping);
   - the CI-size Brazilian test with FE strips;
@@ -42,6 +43,9 @@ BRAZILIAN_CI = ["geometry.element_size=0.04", "packing.rmin=0.004044", "packing.
                 "material.gamma=2.77"]
 CASES = [
     ("sample 3 to failure", examples / "09-compression-failure" / "scenario.toml", ["output.frames=3"], EVERY),
+    # Spread anew at every contact list whose work is off by 1 %: 140 times on 3 processes.
+    ("sample 3, rebalanced", examples / "09-compression-failure" / "scenario.toml",
+     ["output.frames=3", "dem.rebalance_above=1.01"], [(1, 1), (3, 1), (4, 2)]),
     ("every contributor", root / "tests" / "data" / "every_contributor.toml", [], EVERY),
     ("Brazilian, FE strips", examples / "08-brazilian-test" / "fe-strips.toml", BRAZILIAN_CI, EVERY),
     ("tie", examples / "12-tie" / "tie.toml", [] if full else ["loading.duration=2.6e-3", "output.frames=2"],
@@ -143,6 +147,9 @@ def main():
                     failures.append(f"{name}, {processes} x {threads}: exit {r.returncode}: {r.stderr[-800:]}")
                     continue
                 h = digest(out)
+                timing = json.loads((out / "summary.json").read_text())["timing"]
+                if "rebalanced" in name and processes > 1 and not timing.get("rebalances"):
+                    failures.append(f"{name}, {processes} x {threads}: never spread anew")
                 print(f"{name}: {processes} processes x {threads} threads: series.csv {h['series.csv']}, "
                       f"frames {h['frames']}, result {h['result']}", flush=True)
                 if first is None:

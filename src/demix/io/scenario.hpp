@@ -54,6 +54,7 @@ struct MaterialSection {
 struct DemSection {
   double timeStep = 0;          ///< [s]; 0: automatic
   double timeStepSafety = 0.5;  ///< fraction of the critical step [-]
+  double rebalanceAbove = 1.2;  ///< spread over processes: the work imbalance that re-spreads the model [-]
 };
 
 /// [loading] test: one of the virtual lab tests on the sample, or the user's

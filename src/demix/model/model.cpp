@@ -255,7 +255,12 @@ void Model::step() {
   };
   const std::size_t nc = contributors.size();
   if (parts_) {
-    updateContacts(s_, *parts_);
+    // Out of balance (fragments flown, contacts gathered under an
+    // impactor): the model spread anew by its present work.
+    if (updateContacts(s_, *parts_) && parts_->imbalance > rebalanceAbove_) {
+      asOneProcess([] {});
+      ++rebalances_;
+    }
     lap(nc + 3);
   }
   for (std::size_t k = 0; k < contributors.size(); ++k)
@@ -365,8 +370,9 @@ Energies Model::energies() const {
   return e;
 }
 
-void Model::distribute(const Communicator& comm) {
+void Model::distribute(const Communicator& comm, double rebalanceAbove) {
   if (!comm.several() || parts_) return;
+  rebalanceAbove_ = rebalanceAbove;
   parts_ = decompose(s_, comm);
   s_.comm = &comm;
   if (s_.feContact) s_.feContact->keepOwned(s_.owned, s_.countsShared);
@@ -377,12 +383,14 @@ void Model::asOneProcess(const std::function<void()>& f) {
   if (!parts_) return f();
   const Communicator& comm = *parts_->comm;
   const long bytes = parts_->haloBytes, messages = parts_->haloMessages;
+  const double imbalance = parts_->imbalance;
   gatherWhole(s_, *parts_);
   parts_.reset();
   f();
-  distribute(comm);
+  distribute(comm, rebalanceAbove_);
   parts_->haloBytes += bytes;
   parts_->haloMessages += messages;
+  parts_->imbalance = imbalance;
 }
 
 std::size_t Model::activeFeContacts() const {

@@ -114,8 +114,12 @@ class Model {
   /// step(), energies() and the zones' reactions are collective (every
   /// process calls them, in the same order) and give the bits of one
   /// process. A no-op on one process.
-  void distribute(const Communicator& comm);
+  /// `rebalanceAbove`: the busiest process's work over the mean past which
+  /// the model is spread anew, at a contact list's build.
+  void distribute(const Communicator& comm, double rebalanceAbove = 1.2);
   bool distributed() const { return parts_ != nullptr; }
+  /// How often the work went out of balance and the model was spread anew.
+  long rebalances() const { return rebalances_; }
   const Decomposition* decomposition() const { return parts_.get(); }
   /// Collective: `f` sees the stores as one process holds them, on every
   /// process (a checkpoint saved or loaded), and the model is spread anew
@@ -159,6 +163,8 @@ class Model {
   /// Per zone, the forces of the sample on it (x, y, z) and the work of its
   /// imposed components over the step, summed over the processes.
   std::vector<ExactSum> zoneSums_;
+  long rebalances_ = 0;
+  double rebalanceAbove_ = 1.2;
   bool profiling_ = false;
   std::vector<double> profile_;  ///< per contributor in table order, then gather, integrate, fe_integrate, contact_exchange, halo [s]
   long profiledSteps_ = 0;

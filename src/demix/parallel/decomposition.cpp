@@ -154,10 +154,14 @@ std::unique_ptr<Decomposition> decompose(Stores& s, const Communicator& comm) {
                      std::to_string(std::max<std::size_t>(1, n / kLeastDes)) + " processes");
   auto d = std::make_unique<Decomposition>();
   d->comm = &comm;
-  // The work of a DE: its links, each computed where either end is owned.
+  // The work of a DE: its links and its pairs that act as contacts, each
+  // computed where either end is owned.
   std::vector<double> weight(n, 1.0);
   for (std::size_t i = 0; i < n; ++i)
     weight[i] += double(s.links.adjacencyStart[i + 1] - s.links.adjacencyStart[i]);
+  if (s.contacts)
+    for (std::size_t k = 0; k < s.contacts->size(); ++k)
+      if (s.contacts->live[k]) weight[s.contacts->pairs[k][0]] += 1, weight[s.contacts->pairs[k][1]] += 1;
   d->owner = bisectCoordinates(p.position, weight, comm.size());
   const int me = comm.rank();
   s.owned.assign(n, 0);
@@ -182,8 +186,8 @@ std::unique_ptr<Decomposition> decompose(Stores& s, const Communicator& comm) {
   return d;
 }
 
-void updateContacts(Stores& s, Decomposition& d, bool force) {
-  if (!s.contacts) return;
+bool updateContacts(Stores& s, Decomposition& d, bool force) {
+  if (!s.contacts) return false;
   Contacts& c = *s.contacts;
   Particles& p = s.particles;
   const Communicator& comm = *d.comm;
@@ -204,7 +208,7 @@ void updateContacts(Stores& s, Decomposition& d, bool force) {
       std::memcpy(theirs, d.gathered.data() + r * sizeof theirs, sizeof theirs);
       add(theirs[0]), add(theirs[1]);
     }
-    if (std::sqrt(two[0]) + std::sqrt(two[1]) < c.params.skin) return;
+    if (std::sqrt(two[0]) + std::sqrt(two[1]) < c.params.skin) return false;
   }
   // What the old list's pairs slid, once over the processes (Contacts::frictionEnergy).
   ExactSum before;
@@ -263,6 +267,17 @@ void updateContacts(Stores& s, Decomposition& d, bool force) {
   rebuildContactList(c, p, s.links, std::move(pairs));
   c.frictionWorkBefore = before.value();
   findHalo(s, d);
+  // The work of each process: its links and the pairs that act as contacts.
+  double work = double(s.links.size()) + double(std::count(c.live.begin(), c.live.end(), std::uint8_t(1)));
+  comm.allGather(&work, sizeof work, d.gathered);
+  double most = 0, total = 0;
+  for (int r = 0; r < n; ++r) {
+    double w;
+    std::memcpy(&w, d.gathered.data() + r * sizeof w, sizeof w);
+    most = std::max(most, w), total += w;
+  }
+  d.imbalance = total > 0 ? most * n / total : 1.0;
+  return true;
 }
 
 void exchangeHalo(Stores& s, Decomposition& d) {

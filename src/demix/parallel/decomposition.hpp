@@ -11,9 +11,10 @@
 // sum over DEs or pairs is exact: the results are those of one process,
 // bit for bit, on any number of processes.
 //
-// DEs stay with the process that owned them at the start (no migration
-// yet): a fragment flying into another part goes on being computed where
-// it was, and its pairs with that part's DEs come into the halo.
+// DEs stay with the process that owns them until the model is spread anew
+// (Model: when the work is out of balance, and around checkpoints): a
+// fragment flying into another part goes on being computed where it was
+// until then, and its pairs with that part's DEs come into the halo.
 #include <array>
 #include <cstddef>
 #include <memory>
@@ -42,6 +43,9 @@ struct Decomposition {
   std::vector<char> gathered;  ///< kept for the contact list's test of every step
   CohesiveLinks whole;  ///< every link, as of the last gatherLinks
   long haloBytes = 0, haloMessages = 0;  ///< sent by this process since the start
+  /// The busiest process's work (links and acting contacts held) over the
+  /// mean, at the last contact list's build.
+  double imbalance = 1;
 };
 
 /// Keep this process's part of stores that every process built alike
@@ -53,8 +57,9 @@ struct Decomposition {
 /// (model/forces/bond.cpp, fe_contact.cpp).
 std::unique_ptr<Decomposition> decompose(Stores& s, const Communicator& comm);
 /// The contact list rebuilt when the moves of all the DEs call for it,
-/// as on one process; then the halo follows the new pairs. Before the forces.
-void updateContacts(Stores& s, Decomposition& d, bool force = false);
+/// as on one process; then the halo follows the new pairs, and
+/// d.imbalance is measured. Before the forces. Whether it rebuilt.
+bool updateContacts(Stores& s, Decomposition& d, bool force = false);
 /// The owned DEs' new motion to the processes where they are ghosts.
 void exchangeHalo(Stores& s, Decomposition& d);
 /// Every DE's state current on every process (for outputs).

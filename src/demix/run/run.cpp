@@ -583,6 +583,8 @@ nlohmann::json Run::finishOrThrow() {
     j["timing"]["halo_neighbours_of_process_0"] = d->neighbours.size();
     j["timing"]["halo_bytes_per_step_of_process_0"] = double(d->haloBytes) / double(steps);
     j["timing"]["halo_messages_per_step_of_process_0"] = double(d->haloMessages) / double(steps);
+    j["timing"]["imbalance"] = d->imbalance;
+    j["timing"]["rebalances"] = I.model().rebalances();
   }
   for (std::size_t k : I.dissipating) j["result"][std::string(forceContributors()[k].name) + "_energy"] = e.byContributor[k];
   const char* plot = I.lab ? "plot_run.py" : "plot_zones.py";

@@ -88,7 +88,7 @@ LabTest::LabTest(const Assembly& sample, const MicroMacroParams& material, const
   if (setup.contacts) solver.enableContacts(*setup.contacts);
   solver.configure(c.contributorKeys);
   const double dt = solver.decideTimeStep(c.timeStep, c.timeStepSafety).timeStep;
-  solver.distribute(Communicator::world());
+  solver.distribute(Communicator::world(), c.rebalanceAbove);
   const double total = ramp * (1 + spec.hold);
   const long steps = std::max(1L, long(std::ceil(total / dt)));
   r.timeStep = dt;

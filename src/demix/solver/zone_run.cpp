@@ -78,7 +78,7 @@ ZoneModel buildZoneModel(const Assembly& sample, const MicroMacroParams& materia
   if (const BondLinks* b = solver.bond()) r.bondLinks = b->size();
   solver.configure(c.contributorKeys);
   const TimeStepChoice step = solver.decideTimeStep(c.timeStep, c.timeStepSafety);
-  solver.distribute(Communicator::world());
+  solver.distribute(Communicator::world(), c.rebalanceAbove);
   r.timeStep = step.timeStep;
   r.timeStepLimit = step.critical.limitedBy;
   r.steps = std::max(1L, long(std::ceil(L.duration / r.timeStep)));
