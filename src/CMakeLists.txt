@@ -17,6 +17,7 @@ add_library(demix
   demix/core/file_write.cpp
   demix/core/stage.cpp
   demix/core/interrupt.cpp
+  demix/core/thread_tuner.cpp
   demix/dem/cohesive_links.cpp
   demix/dem/contacts.cpp
   demix/dem/laws/brittle_link.cpp

@@ -71,4 +71,5 @@ set_tests_properties(scripts.validate PROPERTIES LABELS unit)
 # Runs spread over processes give the bits of one (mpirun, oversubscribed).
 add_test(NAME scripts.spread_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_spread_runs.py
          $<TARGET_FILE:demix_cli>)
-set_tests_properties(scripts.spread_runs PROPERTIES LABELS regression TIMEOUT 1800)
+# It runs up to 4 processes of 2 threads: alone, so that no other test slows its oversubscribed runs.
+set_tests_properties(scripts.spread_runs PROPERTIES LABELS regression TIMEOUT 1800 PROCESSORS 2)

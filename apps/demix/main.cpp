@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include <cstdlib>
 #include <new>
 #include <string>
 
@@ -28,6 +29,7 @@
 #include "demix/core/interrupt.hpp"
 #include "demix/core/progress.hpp"
 #include "demix/core/stage.hpp"
+#include "demix/core/thread_tuner.hpp"
 #include "demix/io/scenario.hpp"
 #include "demix/parallel/communicator.hpp"
 
@@ -107,6 +109,9 @@ int demixMain(int argc, char** argv) {
 #ifdef _OPENMP
   if (threads > 0) omp_set_num_threads(threads);
 #endif
+  // Threads nobody chose: every core, or one where that runs faster (a
+  // shared machine, a small model); core/thread_tuner.hpp.
+  chooseThreadsInLoop(threads == 0 && !std::getenv("OMP_NUM_THREADS"));
   installInterruptHandlers();
   try {
     if (*pack) return cli::pack(args);

@@ -1,6 +1,10 @@
-// What a run spread over processes rests on: exact sums, whose result
-// depends on the terms alone, and the partition of space.
+// What a run spread over processes or threads rests on: exact sums, whose
+// result depends on the terms alone, the partition of space, and the
+// loop's choice of its threads.
 #include <gtest/gtest.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +13,7 @@
 #include <vector>
 
 #include "demix/core/exact_sum.hpp"
+#include "demix/core/thread_tuner.hpp"
 #include "demix/model/deterministic_sum.hpp"
 #include "demix/parallel/partition.hpp"
 
@@ -79,3 +84,47 @@ TEST(Partition, BalancesTheWeightsAndSplitsTheLongestSide) {
   for (int p = 0; p < 3; ++p) EXPECT_NE(std::count(three.begin(), three.end(), p), 0);
   EXPECT_THROW(bisectCoordinates(x, w, 0), std::invalid_argument);
 }
+
+TEST(ExactSum, NegatesExactly) {
+  ExactSum a, b;
+  a.add(1e300), a.add(3.0), a.add(-1e-300);
+  b.add(1e300), b.add(3.0), b.add(-1e-300);
+  a += b.negate();
+  EXPECT_EQ(a.value(), 0.0);
+}
+
+#ifdef _OPENMP
+// Steps that take what the threads in use say: the tuner keeps the faster.
+static int tunedTo(double onOne, double onTwo, long steps) {
+  omp_set_num_threads(2);
+  ThreadTuner t(true);
+  for (long k = 0; k < steps; ++k) t.stepTook(omp_get_max_threads() == 1 ? onOne : onTwo);
+  return omp_get_max_threads();
+}
+
+TEST(ThreadTuner, KeepsTheFasterAndTriesAgain) {
+  const long trial = 2 * ThreadTuner::kWindow;
+  EXPECT_EQ(tunedTo(1e-3, 3e-3, trial + 10), 1);  // a busy machine: one thread
+  EXPECT_EQ(tunedTo(1e-3, 0.55e-3, trial + 10), 2);  // a quiet one: both
+  // After the kept windows, it tries both again: all the threads first;
+  // confirmed, it keeps the choice twice as long.
+  const long keep = ThreadTuner::kKeepWindows * ThreadTuner::kWindow;
+  EXPECT_EQ(tunedTo(1e-3, 3e-3, trial + keep + 10), 2);
+  EXPECT_EQ(tunedTo(1e-3, 3e-3, 2 * trial + keep + 10), 1);
+  EXPECT_EQ(tunedTo(1e-3, 3e-3, 2 * trial + 2 * keep + 10), 1);
+  EXPECT_EQ(tunedTo(1e-3, 3e-3, 2 * trial + 3 * keep + 10), 2);
+  {
+    omp_set_num_threads(2);
+    ThreadTuner off(false);
+    for (int k = 0; k < 1000; ++k) off.stepTook(omp_get_max_threads() == 1 ? 1e-3 : 3e-3);
+    EXPECT_EQ(omp_get_max_threads(), 2);  // the user's threads are never changed
+    EXPECT_EQ(off.stepsOnOne(), 0);
+  }
+  omp_set_num_threads(2);
+  {
+    ThreadTuner t(true);
+    for (long k = 0; k < trial + 10; ++k) t.stepTook(omp_get_max_threads() == 1 ? 1e-3 : 3e-3);
+  }
+  EXPECT_EQ(omp_get_max_threads(), 2);  // back to all of them after the loop
+}
+#endif

@@ -577,6 +577,11 @@ nlohmann::json Run::finishOrThrow() {
                     (I.out ? "; results in " + folder().string() + "/" : ""));
   }
   const Energies e = I.model().energies();
+  {
+    const ThreadTuner& t = I.lab ? I.lab->threads() : I.zoneRun->threads();
+    j["timing"]["threads"] = t.most();
+    j["timing"]["steps_on_one_thread"] = t.stepsOnOne();
+  }
   if (const Decomposition* d = I.model().decomposition()) {  // spread over processes: what the first one sent
     const long steps = std::max(1L, I.model().steps());
     j["timing"]["processes"] = d->comm->size();

@@ -138,6 +138,7 @@ double LabTest::stressNow(const Model& s) const {
 long LabTest::advance(long n) { return loop_->advance(n); }
 bool LabTest::done() const { return loop_->done(); }
 long LabTest::totalSteps() const { return loop_->total(); }
+const ThreadTuner& LabTest::threads() const { return loop_->threads(); }
 
 LabTestResult LabTest::result() const {
   solver_->synchronise(true);

@@ -99,6 +99,7 @@ class LabTest {
   long advance(long n);
   bool done() const;
   long totalSteps() const;
+  const ThreadTuner& threads() const;  ///< the loop's threads (chosen in the loop, or as given)
   /// The figures of the test at its end (or where the steps stopped).
   LabTestResult result() const;
 

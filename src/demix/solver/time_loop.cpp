@@ -1,6 +1,7 @@
 #include "demix/solver/time_loop.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -100,7 +101,9 @@ long TimeLoop::advance(long n) {
       if (h.checkpoint) h.checkpoint(solver_, c);
       throw Interrupted(signal);
     }
+    const auto began = std::chrono::steady_clock::now();
     solver_.step();
+    threads_.stepTook(std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count());
     c.step = s;
     const bool sampleNow = s % sampleEvery_ == 0 || s == steps;
     if (sampleNow || s % 1000 == 0) {

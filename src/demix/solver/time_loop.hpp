@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "demix/core/thread_tuner.hpp"
 #include "demix/dem/time_step.hpp"
 #include "demix/packing/assembly.hpp"
 #include "demix/model/model.hpp"
@@ -124,10 +125,12 @@ class TimeLoop {
   const RunCounters& counters() const { return counters_ ? *counters_ : own_; }
   RunCounters& counters() { return counters_ ? *counters_ : own_; }
   const LoopHooks& hooks() const { return hooks_; }
+  const ThreadTuner& threads() const { return threads_; }
 
  private:
   int agreedInterrupt(long step) const;
   Model& solver_;
+  ThreadTuner threads_{threadsChosenInLoop()};
   long total_, sampleEvery_, frameEvery_, checkpointEvery_;
   LoopHooks hooks_;
   double initialEnergy_;

@@ -152,6 +152,7 @@ ZoneRun::~ZoneRun() = default;
 long ZoneRun::advance(long n) { return loop_->advance(n); }
 bool ZoneRun::done() const { return loop_->done(); }
 long ZoneRun::totalSteps() const { return loop_->total(); }
+const ThreadTuner& ZoneRun::threads() const { return loop_->threads(); }
 
 ZoneRunResult ZoneRun::finish() {
   Model& solver = z_.model;

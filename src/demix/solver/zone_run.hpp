@@ -93,6 +93,7 @@ class ZoneRun {
   long advance(long n);
   bool done() const;
   long totalSteps() const;
+  const ThreadTuner& threads() const;  ///< the loop's threads (chosen in the loop, or as given)
   /// Where the loop stands: a restart restores them before the first advance().
   RunCounters& counters() { return counters_; }
   /// The final checkpoint (with hooks.checkpoint) and the run's figures.
