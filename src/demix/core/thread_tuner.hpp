@@ -8,7 +8,8 @@
 // on all the threads and one on a single thread, keeps the faster for the
 // next kKeepWindows windows, and tries again; each trial that confirms the
 // choice doubles the windows until the next, up to kMostKeepWindows, so
-// that a quiet machine pays less than half a percent of a long run.
+// that a quiet machine pays about 1 % of a long run (the beam's impact:
+// 320 of 47,197 steps on one thread, docs/parallel.md).
 #include <cstddef>
 
 namespace demix {
