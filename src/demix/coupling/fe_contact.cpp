@@ -164,8 +164,13 @@ void FeContact::rebuild(const Particles& p, const FeModel& fe, const std::vector
     if (it != embedded_.end() && *it == key) groupOffset_[g] = embeddedOverlap_[std::size_t(it - embedded_.begin())];
   }
   deStart_.assign(p.size() + 1, 0);
+  indexByDe();
+}
+
+void FeContact::indexByDe() {
+  std::fill(deStart_.begin(), deStart_.end(), 0);
   for (const Group& g : groups_) ++deStart_[g.de + 1];
-  for (std::size_t i = 0; i < p.size(); ++i) deStart_[i + 1] += deStart_[i];
+  for (std::size_t i = 0; i + 1 < deStart_.size(); ++i) deStart_[i + 1] += deStart_[i];
 }
 
 void FeContact::computeContacts(const Particles& p, const FeModel& fe, double dt) {
@@ -297,35 +302,35 @@ void FeContact::addShares(const std::vector<FeNodeShare>& merged, FeModel& fe) c
   }
 }
 
+void FeContact::selectGroups(const std::vector<std::size_t>& rows) {
+  std::vector<int> candidates;
+  std::vector<Group> groups;
+  for (std::size_t k : rows) {
+    Group g = groups_[k];
+    candidates.insert(candidates.end(), candidates_.begin() + g.first, candidates_.begin() + g.first + g.count);
+    g.first = int(candidates.size()) - g.count;
+    groups.push_back(g);
+  }
+  forEachGroupArray(*this, [&](auto& v) {
+    std::decay_t<decltype(v)> out;
+    out.reserve(rows.size());
+    for (std::size_t k : rows) out.push_back(v[k]);
+    v.swap(out);
+  });
+  groups_ = std::move(groups);
+  candidates_ = std::move(candidates);
+  indexByDe();
+}
+
 void FeContact::keepOwned(const std::vector<std::uint8_t>& owned, bool earlier) {
   std::vector<std::size_t> keep;
   for (std::size_t g = 0; g < groups_.size(); ++g)
     if (owned[groups_[g].de]) keep.push_back(g);
-  std::vector<int> candidates;
-  std::vector<Group> groups;
-  for (std::size_t g : keep) {
-    Group grp = groups_[g];
-    candidates.insert(candidates.end(), candidates_.begin() + grp.first, candidates_.begin() + grp.first + grp.count);
-    grp.first = int(candidates.size()) - grp.count;
-    groups.push_back(grp);
-  }
-  auto filter = [&](auto& v) {
-    std::decay_t<decltype(v)> out;
-    out.reserve(keep.size());
-    for (std::size_t g : keep) out.push_back(v[g]);
-    v.swap(out);
-  };
-  forEachGroupArray(filter);
-  groups_ = std::move(groups);
-  candidates_ = std::move(candidates);
+  selectGroups(keep);
   if (!earlier) slidBefore_ = 0;
-  std::fill(deStart_.begin(), deStart_.end(), 0);
-  for (const Group& g : groups_) ++deStart_[g.de + 1];
-  for (std::size_t i = 0; i + 1 < deStart_.size(); ++i) deStart_[i + 1] += deStart_[i];
 }
 
 void FeContact::packOwned(std::vector<char>& out) const {
-  auto& self = const_cast<FeContact&>(*this);  // only read
   out.clear();
   put(out, slidBefore_);
   put(out, groups_.size());
@@ -333,15 +338,15 @@ void FeContact::packOwned(std::vector<char>& out) const {
     put(out, g);
     for (int c = g.first; c < g.first + g.count; ++c) put(out, candidates_[c]);
   }
-  self.forEachGroupArray([&](auto& v) {
+  forEachGroupArray(*this, [&](const auto& v) {
     for (const auto& x : v) put(out, x);
   });
 }
 
 void FeContact::unpackWhole(const std::vector<char>& all, const std::vector<std::size_t>& offsets) {
-  std::vector<Group> groups;
-  std::vector<int> candidates;
-  forEachGroupArray([](auto& v) { v.clear(); });
+  groups_.clear();
+  candidates_.clear();
+  forEachGroupArray(*this, [](auto& v) { v.clear(); });
   slidBefore_ = 0;
   for (std::size_t r = 0; r + 1 < offsets.size(); ++r) {
     const char* in = all.data() + offsets[r];
@@ -349,37 +354,20 @@ void FeContact::unpackWhole(const std::vector<char>& all, const std::vector<std:
     const auto n = take<std::size_t>(in);
     for (std::size_t k = 0; k < n; ++k) {
       Group g = take<Group>(in);
-      g.first = int(candidates.size());
-      for (int c = 0; c < g.count; ++c) candidates.push_back(take<int>(in));
-      groups.push_back(g);
+      g.first = int(candidates_.size());
+      for (int c = 0; c < g.count; ++c) candidates_.push_back(take<int>(in));
+      groups_.push_back(g);
     }
-    forEachGroupArray([&](auto& v) {
+    forEachGroupArray(*this, [&](auto& v) {
       using T = typename std::decay_t<decltype(v)>::value_type;
       for (std::size_t k = 0; k < n; ++k) v.push_back(take<T>(in));
     });
   }
   // In DE order (each DE's groups came from one process, in part order).
-  std::vector<std::size_t> order(groups.size());
+  std::vector<std::size_t> order(groups_.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return groups[a].de < groups[b].de; });
-  auto reorder = [&](auto& v) {
-    std::decay_t<decltype(v)> out;
-    out.reserve(order.size());
-    for (std::size_t k : order) out.push_back(v[k]);
-    v.swap(out);
-  };
-  forEachGroupArray(reorder);
-  groups_.clear();
-  candidates_.clear();
-  for (std::size_t k : order) {
-    Group g = groups[k];
-    candidates_.insert(candidates_.end(), candidates.begin() + g.first, candidates.begin() + g.first + g.count);
-    g.first = int(candidates_.size()) - g.count;
-    groups_.push_back(g);
-  }
-  std::fill(deStart_.begin(), deStart_.end(), 0);
-  for (const Group& g : groups_) ++deStart_[g.de + 1];
-  for (std::size_t i = 0; i + 1 < deStart_.size(); ++i) deStart_[i + 1] += deStart_[i];
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return groups_[a].de < groups_[b].de; });
+  selectGroups(order);
 }
 
 ExactSum FeContact::frictionSum() const {

@@ -153,11 +153,17 @@ class FeContact {
   std::vector<double> embeddedOverlap_;       // their initial overlap [m]
   std::vector<double> groupOffset_;           // per group: the initial overlap its bar contact starts from [m]
   void findEmbedded(const Particles& p, const FeModel& fe);
-  template <class Visit>
-  void forEachGroupArray(Visit&& visit) {
-    visit(shear_), visit(slid_), visit(force_), visit(torque_), visit(overlap_), visit(stiffness_);
-    visit(feature_), visit(weight_), visit(arm_), visit(groupBond_), visit(groupOffset_);
+  // visit(v) on every array with one entry per group (of `self`, const or not).
+  template <class Self, class Visit>
+  static void forEachGroupArray(Self& self, Visit&& visit) {
+    visit(self.shear_), visit(self.slid_), visit(self.force_), visit(self.torque_), visit(self.overlap_);
+    visit(self.stiffness_), visit(self.feature_), visit(self.weight_), visit(self.arm_), visit(self.groupBond_);
+    visit(self.groupOffset_);
   }
+  /// Keep the groups `rows`, in that order, with their candidates and state.
+  void selectGroups(const std::vector<std::size_t>& rows);
+  /// deStart_ from groups_ (its size kept: one more than the DEs).
+  void indexByDe();
   void findBonds();
   long rebuilds_ = 0;
 };

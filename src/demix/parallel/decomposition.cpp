@@ -186,30 +186,28 @@ std::unique_ptr<Decomposition> decompose(Stores& s, const Communicator& comm) {
   return d;
 }
 
-bool updateContacts(Stores& s, Decomposition& d, bool force) {
+bool updateContacts(Stores& s, Decomposition& d) {
   if (!s.contacts) return false;
   Contacts& c = *s.contacts;
   Particles& p = s.particles;
   const Communicator& comm = *d.comm;
   const int me = comm.rank(), n = comm.size();
-  if (!force) {
-    // The two largest moves over every DE, from each process's two.
-    double two[2] = {0, 0};
-    auto add = [&](double m) {
-      if (m > two[0]) two[1] = two[0], two[0] = m;
-      else if (m > two[1]) two[1] = m;
-    };
-    for (auto [b, e] : d.blocks)
-      for (std::size_t i = b; i < e; ++i) add((p.position[i] - c.positionAtBuild[i]).squaredNorm());
-    comm.allGather(two, sizeof two, d.gathered);
-    two[0] = two[1] = 0;
-    for (int r = 0; r < n; ++r) {
-      double theirs[2];
-      std::memcpy(theirs, d.gathered.data() + r * sizeof theirs, sizeof theirs);
-      add(theirs[0]), add(theirs[1]);
-    }
-    if (std::sqrt(two[0]) + std::sqrt(two[1]) < c.params.skin) return false;
+  // The two largest moves over every DE, from each process's two.
+  double two[2] = {0, 0};
+  auto add = [&](double m) {
+    if (m > two[0]) two[1] = two[0], two[0] = m;
+    else if (m > two[1]) two[1] = m;
+  };
+  for (auto [b, e] : d.blocks)
+    for (std::size_t i = b; i < e; ++i) add((p.position[i] - c.positionAtBuild[i]).squaredNorm());
+  comm.allGather(two, sizeof two, d.gathered);
+  two[0] = two[1] = 0;
+  for (int r = 0; r < n; ++r) {
+    double theirs[2];
+    std::memcpy(theirs, d.gathered.data() + r * sizeof theirs, sizeof theirs);
+    add(theirs[0]), add(theirs[1]);
   }
+  if (std::sqrt(two[0]) + std::sqrt(two[1]) < c.params.skin) return false;
   // What the old list's pairs slid, once over the processes (Contacts::frictionEnergy).
   ExactSum before;
   for (std::size_t k = 0; k < c.size(); ++k)

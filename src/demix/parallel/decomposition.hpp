@@ -59,7 +59,7 @@ std::unique_ptr<Decomposition> decompose(Stores& s, const Communicator& comm);
 /// The contact list rebuilt when the moves of all the DEs call for it,
 /// as on one process; then the halo follows the new pairs, and
 /// d.imbalance is measured. Before the forces. Whether it rebuilt.
-bool updateContacts(Stores& s, Decomposition& d, bool force = false);
+bool updateContacts(Stores& s, Decomposition& d);
 /// The owned DEs' new motion to the processes where they are ghosts.
 void exchangeHalo(Stores& s, Decomposition& d);
 /// Every DE's state current on every process (for outputs).
