@@ -40,6 +40,7 @@ add_library(demix
   demix/loading/settle.cpp
   demix/loading/zones.cpp
   demix/model/model.cpp
+  demix/model/spectral_step.cpp
   demix/model/forces/cohesive_links.cpp
   demix/model/forces/bar_contact.cpp
   demix/model/forces/bond.cpp

@@ -11,10 +11,13 @@
 
 #include "demix/analysis/strain_fit.hpp"
 #include "demix/core/error.hpp"
+#include "demix/dem/pair_stiffness.hpp"
 #include "demix/dem/time_step.hpp"
 #include "demix/mesh/gmsh_mesher.hpp"
 #include "demix/packing/sphere_padder.hpp"
 #include "demix/model/model.hpp"
+#include "demix/model/spectral_step.hpp"
+#include <Eigen/Eigenvalues>
 #include "support.hpp"
 
 using namespace demix;
@@ -307,6 +310,87 @@ TEST(StrainFit, RecoversAnAffineField) {
   StrainFit f = fitStrain(p);
   EXPECT_LT((f.gradient - G).norm(), 1e-12);
   EXPECT_LT((f.strain - 0.5 * (G + G.transpose())).norm(), 1e-12);
+}
+
+TEST(PairStiffness, IsTheLinkLawsTangent) {
+  // A small motion over one step of 1 s: the law's force and torques on I
+  // are -K u of the pair's stiffness, to first order in the motion.
+  Pair pair;
+  const Vec3 axis = Vec3(1, 2, -0.5).normalized();
+  pair.p.position[1] = pair.p.initialPosition[1] = 3e-3 * axis;
+  pair.l = createLinks(pair.p, 1.01, concrete());
+  const LinkState s0 = pair.l.state[0];
+  const double eps = 1e-9;
+  const Vec3 ui(0.3, -0.7, 0.2), ti(150, 40, -90), uj(-0.4, 0.1, 0.9), tj(-60, 120, 30);
+  pair.p.position[0] += eps * ui, pair.p.position[1] += eps * uj;
+  pair.p.velocity[0] = eps * ui, pair.p.velocity[1] = eps * uj;
+  pair.p.angularVelocity[0] = eps * ti, pair.p.angularVelocity[1] = eps * tj;
+  const LinkForces f = pair.update(1.0);
+  Vec3 kui = Vec3::Zero(), kti = Vec3::Zero(), kuj = Vec3::Zero(), ktj = Vec3::Zero();
+  const double ai = pair.l.shareI[0] * s0.restLength;
+  addPairStiffness(s0.kn, s0.ks, 0, axis, ai, s0.restLength - ai, ui, ti, uj, tj, kui, kti, kuj, ktj);
+  const double scale = s0.kn * eps;  // a force of the motion's size [N]
+  EXPECT_LT((f.forceOnI + eps * kui).norm(), 1e-6 * scale);
+  EXPECT_LT((pair.l.shareI[0] * f.couple + eps * kti).norm(), 1e-6 * scale * s0.restLength);
+  EXPECT_LT(((1 - pair.l.shareI[0]) * f.couple + eps * ktj).norm(), 1e-6 * scale * s0.restLength);
+  EXPECT_LT((kui + kuj).norm(), 1e-12 * s0.kn);  // it balances
+}
+
+TEST(SpectralStep, ANormalSpringAloneGivesTheTwoMassOscillator) {
+  // Without shear the pair's only mode is axial: omega^2 = K_N (1/m_I + 1/m_J).
+  Pair pair;
+  pair.l.state[0].ks = 0;
+  Model m(std::move(pair.p), std::move(pair.l), {});
+  const Particles& p = m.particles();
+  const double kn = m.stores().links.state[0].kn;
+  const double omega2 = kn * (1 / p.mass[0] + 1 / p.mass[1]);
+  const CriticalStep c = m.criticalStep(TimeStepBound::Spectral);
+  EXPECT_NEAR(c.step, 2 / std::sqrt(omega2), 1e-9 * c.step);
+}
+
+TEST(SpectralStep, FindsTheLargestEigenvalueOfAPackingsStiffness) {
+  // The links of a small sample: K assembled column by column from the
+  // links' product and solved densely; Lanczos within its 2e-3.
+  ShapeSpec box;
+  box.size = {0.02, 0.02, 0.03};
+  PaddingParams coarse;
+  coarse.rmin = 1.2e-3, coarse.rmax = 3.6e-3;
+  Assembly a = padMesh(meshShape(box, 0.01), coarse);
+  Particles p = Particles::fromAssembly(a, 2400);
+  CohesiveLinks l = createLinks(p, 1.2, concrete());
+  Model m(std::move(p), std::move(l), {});
+  const Stores& s = m.stores();
+  const std::size_t n = s.particles.size(), dofs = 6 * n;
+  ASSERT_LT(dofs, 3000u);
+  const ForceContributor* links = nullptr;
+  for (const ForceContributor& c : forceContributors())
+    if (std::string(c.name) == "cohesive_links") links = &c;
+  ASSERT_TRUE(links && links->stiffness);
+  Eigen::MatrixXd A(dofs, dofs);
+  DeMotion u(n), ku(n);
+  auto scale = [&](std::size_t r) {
+    return 1 / std::sqrt(r % 6 < 3 ? s.particles.mass[r / 6] : s.particles.inertia[r / 6]);
+  };
+  for (std::size_t c = 0; c < dofs; ++c) {
+    u.setZero(), ku.setZero();
+    (c % 6 < 3 ? u.move : u.turn)[c / 6][c % 3] = scale(c);
+    links->stiffness(s, u, ku);
+    for (std::size_t r = 0; r < dofs; ++r) A(r, c) = (r % 6 < 3 ? ku.move : ku.turn)[r / 6][r % 3] * scale(r);
+  }
+  EXPECT_LT((A - A.transpose()).norm(), 1e-9 * A.norm());
+  const double exact = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(A, Eigen::EigenvaluesOnly).eigenvalues()(dofs - 1);
+  const SpectrumEstimate e = largestEigenvalue(s.particles.mass, s.particles.inertia,
+                                               [&](const DeMotion& x, DeMotion& kx) { links->stiffness(s, x, kx); });
+  EXPECT_GE(e.omega2, exact * (1 - 1e-9));  // the Ritz value plus its residual: on the safe side
+  EXPECT_LE(e.omega2, exact * (1 + 2e-3 + 1e-9));
+  // Against the Gershgorin bound per DE: longer, never shorter.
+  const double gershgorin = criticalTimeStep(s.particles, s.links).critical;
+  const CriticalStep spectral = m.criticalStep(TimeStepBound::Spectral);
+  EXPECT_NEAR(spectral.step, 2 / std::sqrt(e.omega2), 1e-12 * spectral.step);
+  EXPECT_GT(spectral.step, gershgorin);
+  EXPECT_NEAR(m.criticalStep(TimeStepBound::Gershgorin).step, gershgorin, 1e-15);
+  std::printf("%zu DEs: spectral step %.4g s, Gershgorin %.4g s (x%.3f), %d iterations\n", n, spectral.step, gershgorin,
+              spectral.step / gershgorin, e.iterations);
 }
 
 TEST(CriticalStep, RollingResistanceCountsAsIfEveryLinkHadBroken) {

@@ -56,6 +56,7 @@ struct MaterialSection {
 struct DemSection {
   double timeStep = 0;          ///< [s]; 0: automatic
   double timeStepSafety = 0.5;  ///< fraction of the critical step [-]
+  bool gershgorinStep = false;  ///< the DEs' critical step from a bound per DE, not the spectrum
   double rebalanceAbove = 1.2;  ///< spread over processes: the work imbalance that re-spreads the model [-]
 };
 

@@ -17,6 +17,8 @@
 
 namespace demix {
 
+struct DeMotion;  // model/spectral_step.hpp
+
 /// The table's length is bounded so that Energies holds a fixed array.
 constexpr std::size_t kMaxContributors = 16;
 
@@ -48,7 +50,9 @@ struct ForceContributor {
   void (*gather)(const Stores&, std::size_t begin, std::size_t end, Vec3* force, Vec3* torque);
   /// Energy stored in its springs now [J] (null: none), as `joules`.
   ExactSum (*energy)(const Stores&);
-  /// The largest stable step it allows (null: it sets none).
+  /// The largest stable step it allows alone (null: it sets none). With a
+  /// stiffness product (below), its bound on the DEs' spectrum: what the
+  /// spectral estimate replaces (dem.time_step_bound).
   CriticalStep (*criticalStep)(const Stores&);
   /// Its history, for checkpoints (null: it keeps none).
   void (*archive)(Stores&, StateArchive&);
@@ -69,6 +73,9 @@ struct ForceContributor {
   /// Spread over processes: what it keeps current only where it computes
   /// it, made whole on every process, for a checkpoint (null: nothing).
   void (*makeWhole)(Stores&) = nullptr;
+  /// Its springs' elastic stiffness on the DEs, as a product: K u added
+  /// into ku (null: none), for the spectral time step (model/spectral_step.hpp).
+  void (*stiffness)(const Stores&, const DeMotion& u, DeMotion& ku) = nullptr;
 };
 
 /// Whether `c` counts a term of its own ("<name>_energy").

@@ -12,6 +12,7 @@
 #include "demix/fem/bar_contact.hpp"
 #include "demix/fem/fe_model.hpp"
 #include "demix/model/deterministic_sum.hpp"
+#include "demix/model/spectral_step.hpp"
 #include "demix/parallel/communicator.hpp"
 #include "demix/parallel/decomposition.hpp"
 
@@ -89,19 +90,39 @@ void Model::addPlaten(Platen w, const MicroMacroParams& m) {
   s_.platens.push_back(std::move(w));
 }
 
-CriticalStep Model::criticalStep() const {
+CriticalStep Model::criticalStep(TimeStepBound bound) const {
   CriticalStep least;
-  for (const ForceContributor& c : forceContributors())
-    if (c.criticalStep && c.present(s_))
+  std::vector<const ForceContributor*> springs;  // those in the spectrum
+  for (const ForceContributor& c : forceContributors()) {
+    if (!c.present(s_)) continue;
+    if (bound == TimeStepBound::Spectral && c.stiffness) {
+      springs.push_back(&c);  // its own bound on the DEs is what the spectrum replaces
+      continue;
+    }
+    if (c.criticalStep)
       if (CriticalStep b = c.criticalStep(s_); b.step < least.step) least = b;
+  }
+  if (springs.empty()) return least;
+  const SpectrumEstimate e =
+      largestEigenvalue(s_.particles.mass, s_.particles.inertia, [&](const DeMotion& u, DeMotion& ku) {
+        for (const ForceContributor* c : springs) c->stiffness(s_, u, ku);
+      });
+  if (!(e.omega2 > 0)) return least;
+  // A rolling dashpot beside its spring shortens the central difference's
+  // stable step by sqrt(1 + zeta^2) - zeta (on the safe side: for all modes).
+  const CohesiveLinks& l = s_.links;
+  double zeta = l.canBreak() && l.fracture.rolling.enabled() ? l.fracture.rolling.damping : 0.0;
+  if (s_.contacts && s_.contacts->rollingDamped()) zeta = std::max(zeta, s_.contacts->params.rolling.damping);
+  const double step = (std::sqrt(1 + zeta * zeta) - zeta) * 2 / std::sqrt(e.omega2);
+  if (step < least.step) least = {step, "the DEs' springs (largest eigenfrequency)"};
   return least;
 }
 
-TimeStepChoice Model::decideTimeStep(double given, double safety) {
+TimeStepChoice Model::decideTimeStep(double given, double safety, TimeStepBound bound) {
   if (!(safety > 0 && safety <= 1))
     throw InputError("dem.time_step_safety must lie in (0, 1], got " + std::to_string(safety));
   TimeStepChoice choice;
-  choice.critical = criticalStep();
+  choice.critical = criticalStep(bound);
   if (given > 0) {
     if (given > choice.critical.step) {
       std::ostringstream m;

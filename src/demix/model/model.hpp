@@ -43,6 +43,12 @@ struct Energies {
   double& term(Loss loss);
 };
 
+/// How the DEs' critical step is found (dem.time_step_bound).
+enum class TimeStepBound {
+  Spectral,    ///< the assembled stiffness's largest eigenvalue (model/spectral_step.hpp)
+  Gershgorin,  ///< a bound per DE, every spring at its worst (dem/time_step.hpp)
+};
+
 /// What sets the step, decided once every store is in the model.
 struct TimeStepChoice {
   double timeStep = 0;  ///< [s]
@@ -84,9 +90,11 @@ class Model {
   /// The one place the step is chosen: `given` > 0 is checked against the
   /// critical step of every contributor (InputError naming the one it
   /// exceeds); otherwise safety x the smallest of them.
-  TimeStepChoice decideTimeStep(double given, double safety);
-  /// The smallest critical step over the contributors present.
-  CriticalStep criticalStep() const;
+  TimeStepChoice decideTimeStep(double given, double safety, TimeStepBound bound = TimeStepBound::Spectral);
+  /// The smallest critical step over the contributors present, now: the
+  /// DEs' from their springs' assembled stiffness, or each contributor's
+  /// own bound (Gershgorin), with the FE parts' and the damping's.
+  CriticalStep criticalStep(TimeStepBound bound = TimeStepBound::Spectral) const;
 
   void step();
   void run(long steps) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 
 #include "demix/dem/contacts.hpp"
@@ -10,6 +11,10 @@
 #include "demix/fem/fe_model.hpp"
 
 namespace demix {
+
+namespace {
+nlohmann::json finiteOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+}  // namespace
 
 nlohmann::json materialJson(const MicroMacroParams& m, const DemControls& c) {
   nlohmann::json j = {{"young_modulus", m.youngModulus}, {"poisson_ratio", m.poissonRatio}, {"alpha", m.alpha},
@@ -42,7 +47,8 @@ nlohmann::json toJson(const LabTestResult& r) {
           {"max_kinetic_to_elastic", r.maxKineticToElastic},
           {"time_step", r.timeStep},
           {"critical_time_step", r.criticalTimeStep},
-          {"time_step_limited_by", r.timeStepRotational ? "rotation" : "translation"},
+          {"least_critical_time_step", finiteOrNull(r.leastCriticalTimeStep)},
+          {"time_step_limited_by", r.timeStepLimit},
           {"steps", r.steps},
           {"duration", r.duration},
           {"particles", r.particles},
@@ -112,6 +118,7 @@ nlohmann::json toJson(const ZoneRunResult& r) {
           {"friction_energy", r.energies.friction},
           {"time_step", r.timeStep},
           {"critical_time_step", r.criticalTimeStep},
+          {"least_critical_time_step", finiteOrNull(r.leastCriticalTimeStep)},
           {"steps", r.steps},
           {"stopped_after_peak", r.stoppedAfterPeak},
           {"settled_at", r.settledAt >= 0 ? nlohmann::json(r.settledAt) : nlohmann::json()},

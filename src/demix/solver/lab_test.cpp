@@ -79,7 +79,6 @@ LabTest::LabTest(const Assembly& sample, const MicroMacroParams& material, const
   std::vector<Zone> zones;
   for (const auto& s : specs) zones.push_back(makeZone(s, p, nullptr));
 
-  const TimeStepEstimate crit = setup.critical;
   LabTestResult& r = r_;
   r.particles = p.size();
   r.links = setup.links.size();
@@ -87,13 +86,14 @@ LabTest::LabTest(const Assembly& sample, const MicroMacroParams& material, const
   Model& solver = *solver_;
   if (setup.contacts) solver.enableContacts(*setup.contacts);
   solver.configure(c.contributorKeys);
-  const double dt = solver.decideTimeStep(c.timeStep, c.timeStepSafety).timeStep;
+  const TimeStepChoice choice = solver.decideTimeStep(c.timeStep, c.timeStepSafety, c.timeStepBound);
+  const double dt = choice.timeStep;
   solver.distribute(Communicator::world(), c.rebalanceAbove);
   const double total = ramp * (1 + spec.hold);
   const long steps = std::max(1L, long(std::ceil(total / dt)));
   r.timeStep = dt;
-  r.criticalTimeStep = crit.critical;
-  r.timeStepRotational = crit.rotational;
+  r.criticalTimeStep = choice.critical.step;
+  r.timeStepLimit = choice.critical.limitedBy;
 
   // Moduli from the interior: the loaded slabs are excluded from the fit.
   interior_.assign(solver.particles().size(), 1);
@@ -121,6 +121,7 @@ LabTest::LabTest(const Assembly& sample, const MicroMacroParams& material, const
   hooks.progress = observer_.progress;
   if (spec.stopAfterPeak > 0)
     hooks.stop = [this] { return std::abs(stressNow(*solver_)) < spec_.stopAfterPeak * std::abs(r_.peakStress); };
+  hooks.recheckStep = c.timeStepBound == TimeStepBound::Spectral;
   loop_ = std::make_unique<TimeLoop>(solver, steps, c.samples, c.frames, std::move(hooks));
 }
 
@@ -158,6 +159,7 @@ LabTestResult LabTest::result() const {
     r.fragments = fragmentTables(solver.links(), solver.particles());
   }
   r.steps = loop_->step();
+  r.leastCriticalTimeStep = loop_->leastCriticalStep();
   r.duration = solver.time();
   if (spec.kind == LabTestSpec::Kind::Uniaxial) {
     const auto moduli = [&](double stress, const StrainFit& f) {

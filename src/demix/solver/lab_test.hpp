@@ -52,7 +52,8 @@ struct LabTestResult {
   double kineticToElastic = 0;     ///< at the end of the run [-]
   double maxKineticToElastic = 0;  ///< over the second half of the ramp and the hold [-]
   double timeStep = 0, criticalTimeStep = 0;
-  bool timeStepRotational = false;
+  double leastCriticalTimeStep = 0;  ///< of the rechecks in the run (infinite: none)
+  std::string timeStepLimit;  ///< what set the critical step
   long steps = 0;
   double duration = 0;
   std::size_t particles = 0, links = 0;

@@ -35,7 +35,6 @@ DemSetup prepareDem(const Assembly& sample, const MicroMacroParams& material, co
   validate(material);
   Particles p = Particles::fromAssembly(sample, c.density);
   CohesiveLinks l = createLinks(p, c.interactionRange, material);
-  TimeStepEstimate crit = criticalTimeStep(p, l);
   std::optional<ContactParams> contacts;
   if (c.fracture) {
     if (!(c.contactFrictionAngle >= 0 && c.contactFrictionAngle < 1.5707963267948966))
@@ -49,7 +48,7 @@ DemSetup prepareDem(const Assembly& sample, const MicroMacroParams& material, co
     for (double r : p.radius) rmin = std::min(rmin, r);
     contacts = ContactParams{material, std::tan(c.contactFrictionAngle), 0.2 * rmin, c.rolling, zeta};
   }
-  return {std::move(p), std::move(l), crit, contacts};
+  return {std::move(p), std::move(l), contacts};
 }
 
 TimeLoop::TimeLoop(Model& solver, long steps, int samples, int frames, LoopHooks hooks, double initialEnergy,
@@ -64,7 +63,22 @@ TimeLoop::TimeLoop(Model& solver, long steps, int samples, int frames, LoopHooks
                            : 0),
       hooks_(std::move(hooks)),
       initialEnergy_(initialEnergy),
-      counters_(counters) {}
+      counters_(counters) {
+  // Spread over processes, a process holds its DEs and their halo only.
+  if (hooks_.recheckStep && !solver.decomposition()) recheckEvery_ = std::max(1000L, steps / 10);
+}
+
+void TimeLoop::recheckStep(long step) {
+  const CriticalStep now = solver_.criticalStep(TimeStepBound::Spectral);
+  leastCritical_ = std::min(leastCritical_, now.step);
+  if (solver_.timeStep() <= now.step) return;
+  char msg[400];
+  std::snprintf(msg, sizeof msg,
+                "at step %ld (t = %.6g s) the step of %.4g s is above the critical step of %s, now %.4g s, as links "
+                "broke and contacts formed: reduce dem.time_step_safety (or dem.time_step)",
+                step, solver_.time(), solver_.timeStep(), now.limitedBy.c_str(), now.step);
+  throw std::runtime_error(msg);
+}
 
 // A signal, once every process has it in view: spread over processes, they
 // compare at the same steps on each, so that all stop, and save, at the
@@ -139,6 +153,7 @@ long TimeLoop::advance(long n) {
         return s - first;
       }
     }
+    if (recheckEvery_ && s % recheckEvery_ == 0 && s < steps) recheckStep(s);
     if (frameEvery_ && frameNow(s)) writeFrame();
     if (h.progress && (s % 256 == 0 || s == steps)) h.progress(s, steps, solver_.time());
     if (h.checkpoint && checkpointEvery_ > 0 && s % checkpointEvery_ == 0 && s < steps) h.checkpoint(solver_, c);

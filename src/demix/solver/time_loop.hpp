@@ -3,6 +3,7 @@
 // for time series, ParaView frames, progress, and the instability check.
 #include <algorithm>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,7 @@ struct DemControls {
   double interactionRange = 1.2;   ///< link creation factor [-]
   double timeStep = 0;             ///< [s]; 0: safety x critical
   double timeStepSafety = 0.5;     ///< [-]
+  TimeStepBound timeStepBound = TimeStepBound::Spectral;
   double rebalanceAbove = 1.2;     ///< spread over processes: the work imbalance that re-spreads the model [-]
   int samples = 200;               ///< time-series rows over the run
   int frames = 0;                  ///< ParaView frames over the run (0: none)
@@ -61,7 +63,6 @@ struct DemControls {
 struct DemSetup {
   Particles particles;
   CohesiveLinks links;
-  TimeStepEstimate critical;  ///< of the DEM alone, and what sets it
   std::optional<ContactParams> contacts;  ///< to enable on the model (with fracture)
 };
 /// Throws InputError for bad material or controls.
@@ -100,6 +101,10 @@ struct LoopHooks {
   /// Spread over processes: what `sample` reads, made current before it;
   /// unset, every DE and bond link is.
   std::optional<StateNeeded> sampleReads;
+  /// Estimate the DEs' critical step again (its spectral estimate) about
+  /// ten times over the run, as links break and contacts form: a step that
+  /// it no longer allows stops the run with a message (on one process).
+  bool recheckStep = false;
 };
 
 /// A run's steps, taken in as many calls as the caller likes with the same
@@ -129,9 +134,14 @@ class TimeLoop {
   RunCounters& counters() { return counters_ ? *counters_ : own_; }
   const LoopHooks& hooks() const { return hooks_; }
   const ThreadTuner& threads() const { return threads_; }
+  /// The smallest critical step of the rechecks so far (infinite: none).
+  double leastCriticalStep() const { return leastCritical_; }
 
  private:
   int agreedInterrupt(long step);
+  void recheckStep(long step);
+  long recheckEvery_ = 0;
+  double leastCritical_ = std::numeric_limits<double>::infinity();
   long nextAgreement_ = 0, lastAgreement_ = 0;  // spread over processes: when they compare signals
   double sinceAgreement_ = 0;  // [s] of steps since the last comparison, on this process
   Model& solver_;

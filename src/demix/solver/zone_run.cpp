@@ -62,7 +62,6 @@ ZoneModel buildZoneModel(const Assembly& sample, const MicroMacroParams& materia
     r.zoneNames.push_back(z.name);
     r.zoneSizes.push_back(z.members.size());
   }
-  r.criticalTimeStep = setup.critical.critical;
   r.particles = setup.particles.size();
   r.links = setup.links.size();
   Model solver(std::move(setup.particles), std::move(setup.links), std::move(zones));
@@ -77,10 +76,11 @@ ZoneModel buildZoneModel(const Assembly& sample, const MicroMacroParams& materia
   }
   if (const BondLinks* b = solver.bond()) r.bondLinks = b->size();
   solver.configure(c.contributorKeys);
-  const TimeStepChoice step = solver.decideTimeStep(c.timeStep, c.timeStepSafety);
+  const TimeStepChoice step = solver.decideTimeStep(c.timeStep, c.timeStepSafety, c.timeStepBound);
   solver.distribute(Communicator::world(), c.rebalanceAbove);
   r.timeStep = step.timeStep;
   r.timeStepLimit = step.critical.limitedBy;
+  r.criticalTimeStep = step.critical.step;
   r.steps = std::max(1L, long(std::ceil(L.duration / r.timeStep)));
   if (L.settle.window > 0) {
     settleProbes(solver, L);  // bad names fail now
@@ -144,6 +144,7 @@ ZoneRun::ZoneRun(ZoneModel& z, LoopHooks hooks) : z_(z), hooks_(std::move(hooks)
     for (std::size_t q = 0; q < recent_.size(); ++q) recent_[q].add(m.zones()[q].reaction);
     if (sample) sample(m, e);
   };
+  h.recheckStep = c.timeStepBound == TimeStepBound::Spectral;
   loop_ = std::make_unique<TimeLoop>(solver, r_.steps, c.samples, c.frames, std::move(h), z.initialEnergy, &counters_);
 }
 
@@ -159,6 +160,7 @@ ZoneRunResult ZoneRun::finish() {
   solver.synchronise(true);
   ZoneRunResult r = r_;
   r.steps = loop_->step();
+  r.leastCriticalTimeStep = loop_->leastCriticalStep();
   for (const auto& q : recent_) r.meanReactionsAtEnd.push_back(q.mean().norm());
   if (hooks_.checkpoint) hooks_.checkpoint(solver, counters_);  // the final state
   if (const FeModel* m = solver.fem()) {

@@ -27,6 +27,7 @@ struct ZoneRunResult {
   std::vector<Platen> platens;          ///< with their final and peak reactions
   Energies energies;                    ///< at the end
   double timeStep = 0, criticalTimeStep = 0;
+  double leastCriticalTimeStep = 0;  ///< of the rechecks in the run (infinite: none)
   long steps = 0;                       ///< steps run
   bool stoppedAfterPeak = false;        ///< ended early by stopAfterPeak
   double settledAt = -1;                ///< [s]: when the settle test ended the run; -1: it did not
@@ -34,7 +35,7 @@ struct ZoneRunResult {
   std::size_t brokenLinks = 0;
   std::size_t brokenInShear = 0;  ///< of them, by the shear criterion
   FragmentTables fragments;                   ///< at the end (empty without fracture)
-  std::string timeStepLimit = "DEM";          ///< what set the step
+  std::string timeStepLimit;          ///< what set the step
   struct Drive {
     std::string name;
     Vec3 reaction{Vec3::Zero()};

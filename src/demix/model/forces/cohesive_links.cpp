@@ -1,9 +1,11 @@
 // Cohesive links: the law chosen for the links (dem/link_laws.hpp) updates
 // them all in one call.
 #include "demix/dem/link_laws.hpp"
+#include "demix/dem/pair_stiffness.hpp"
 #include "demix/dem/time_step.hpp"
 #include "demix/model/deterministic_sum.hpp"
 #include "demix/model/forces/contributors.hpp"
+#include "demix/model/spectral_step.hpp"
 
 namespace demix::forces {
 
@@ -96,6 +98,27 @@ const Dissipation kDissipates[] = {
      [](const Stores& s) { return s.links.canBreak() ? countedLinkSum(s, s.links.fracture.frictionWork) : ExactSum(); }},
 };
 
+// The links that hold or bear, at their elastic stiffness (a softening
+// link unloads along K_N). With rolling resistance every such pair counts
+// its rolling spring as if already broken, as the Gershgorin bound does:
+// the rubble's contacts are, to a few, the links' pairs.
+void stiffness(const Stores& s, const DeMotion& u, DeMotion& ku) {
+  const CohesiveLinks& l = s.links;
+  const Particles& p = s.particles;
+  const bool breaks = l.canBreak();
+  const bool rolling = breaks && l.fracture.rolling.enabled();
+  for (std::size_t k = 0; k < l.size(); ++k) {
+    if (breaks && l.fracture.broken[k] && !l.fracture.bearing[k]) continue;
+    const auto [i, j] = l.ends[k];
+    const LinkState& st = l.state[k];
+    const LinkGeometry g = linkGeometry(p.position[i], p.position[j]);
+    const double ai = l.shareI[k] * g.length;
+    const double kr = rolling ? rollingStiffness(l.fracture.rolling, st.ks, p.radius[i], p.radius[j]) : 0.0;
+    addPairStiffness(st.kn, st.ks, kr, g.normal, ai, g.length - ai, u.move[i], u.turn[i], u.move[j], u.turn[j],
+                     ku.move[i], ku.turn[i], ku.move[j], ku.turn[j]);
+  }
+}
+
 }  // namespace
 
 const ForceContributor kCohesiveLinks{
@@ -136,10 +159,15 @@ const ForceContributor kCohesiveLinks{
     },
     [](const Stores& s) {
       const TimeStepEstimate t = criticalTimeStep(s.particles, s.links);
-      return CriticalStep{t.critical, "DEM"};
+      return CriticalStep{t.critical, t.rotational ? "a DE's rotation (Gershgorin bound)" : "a DE's translation (Gershgorin bound)"};
     },
     archiveLinks,
     kDissipates,
+    {},
+    nullptr,
+    nullptr,
+    nullptr,
+    stiffness,
 };
 
 }  // namespace demix::forces

@@ -1,7 +1,9 @@
 // Frictional contacts between DEs that touch without an intact link
 // (dem/contacts.hpp): the Verlet list is refreshed, then every pair's force.
+#include "demix/dem/pair_stiffness.hpp"
 #include "demix/model/deterministic_sum.hpp"
 #include "demix/model/forces/contributors.hpp"
+#include "demix/model/spectral_step.hpp"
 
 namespace demix::forces {
 
@@ -75,6 +77,22 @@ ExactSum friction(const Stores& s) {
 
 const Dissipation kDissipates[] = {{Loss::Friction, friction}};
 
+// The pairs touching now, with their rolling springs.
+void stiffness(const Stores& s, const DeMotion& u, DeMotion& ku) {
+  const Contacts& c = *s.contacts;
+  const Particles& p = s.particles;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    if (!pairActsAsContact(s.links, c.link[k])) continue;
+    const auto [i, j] = c.pairs[k];
+    const LinkState& st = c.state[k];
+    const LinkGeometry g = linkGeometry(p.position[i], p.position[j]);
+    if (g.length >= st.restLength) continue;  // apart
+    const double ai = c.shareI[k] * g.length;
+    addPairStiffness(st.kn, st.ks, c.rollingStiffness(k, p), g.normal, ai, g.length - ai, u.move[i], u.turn[i],
+                     u.move[j], u.turn[j], ku.move[i], ku.turn[i], ku.move[j], ku.turn[j]);
+  }
+}
+
 }  // namespace
 
 const ForceContributor kContacts{
@@ -95,9 +113,14 @@ const ForceContributor kContacts{
         return linkEnergy(c.state[k], c.forces[k].normalForce) + rolling;
       });
     },
-    nullptr,  // contact springs are as stiff as the links, which set the step
+    nullptr,  // no bound of its own: the links' Gershgorin bound stands for the rubble's contacts
     archive,
     kDissipates,
+    {},
+    nullptr,
+    nullptr,
+    nullptr,
+    stiffness,
 };
 
 }  // namespace demix::forces

@@ -2,8 +2,10 @@
 // own entry); reactions summed in DE order.
 #include <cmath>
 
+#include "demix/dem/pair_stiffness.hpp"
 #include "demix/model/deterministic_sum.hpp"
 #include "demix/model/forces/contributors.hpp"
+#include "demix/model/spectral_step.hpp"
 #include "demix/parallel/communicator.hpp"
 
 namespace demix::forces {
@@ -80,6 +82,19 @@ ExactSum slid(const Stores& s) {
 }
 const Dissipation kDissipates[] = {{Loss::Own, slid}};
 
+// The DEs within their radius of a platen: those it presses now, and the
+// layer it is about to press (at the start, the outermost DE only touches).
+void stiffness(const Stores& s, const DeMotion& u, DeMotion& ku) {
+  const Particles& p = s.particles;
+  for (const Platen& w : s.platens) {
+    const Vec3 at = w.pointAt(s.clock.time);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if ((p.position[i] - at).dot(w.normal) < 2 * p.radius[i])
+        addPlaneStiffness(w.stiffness[i], w.stiffness[i] * w.shearStiffnessRatio, w.normal, p.radius[i], u.move[i],
+                          u.turn[i], ku.move[i], ku.turn[i]);
+  }
+}
+
 }  // namespace
 
 const ForceContributor kPlatens{
@@ -88,9 +103,14 @@ const ForceContributor kPlatens{
     compute,
     gather,
     energy,
-    nullptr,  // as stiff as a link of the DE's own radius: the links set the step
+    nullptr,  // as stiff as a link of the DE's own radius: the links' Gershgorin bound stands for it
     archive,
     kDissipates,
+    {},
+    nullptr,
+    nullptr,
+    nullptr,
+    stiffness,
 };
 
 }  // namespace demix::forces
