@@ -171,7 +171,7 @@ TEST_F(Cli, UnstableRunStopsAndKeepsItsGoodOutput) {
   EXPECT_TRUE(fs::exists(dir_ / "u/series.csv"));
   CommandResult big = demix("run u.toml --set dem.time_step=2e-6 -o big");
   EXPECT_EQ(big.status, 2) << big.err;
-  EXPECT_NE(big.err.find("dem.time_step = 2e-06 s is above the critical step of the DEs' springs"), std::string::npos) << big.err;
+  EXPECT_NE(big.err.find("dem.time_step = 2e-06 s is above the critical step of a DE's"), std::string::npos) << big.err;
 }
 
 TEST_F(Cli, RunNamesMissingOrBadKeys) {

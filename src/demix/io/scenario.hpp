@@ -56,7 +56,7 @@ struct MaterialSection {
 struct DemSection {
   double timeStep = 0;          ///< [s]; 0: automatic
   double timeStepSafety = 0.5;  ///< fraction of the critical step [-]
-  bool gershgorinStep = false;  ///< the DEs' critical step from a bound per DE, not the spectrum
+  bool spectralStep = false;  ///< the DEs' critical step from their springs' spectrum, not a bound per DE
   double rebalanceAbove = 1.2;  ///< spread over processes: the work imbalance that re-spreads the model [-]
 };
 

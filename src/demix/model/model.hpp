@@ -90,11 +90,11 @@ class Model {
   /// The one place the step is chosen: `given` > 0 is checked against the
   /// critical step of every contributor (InputError naming the one it
   /// exceeds); otherwise safety x the smallest of them.
-  TimeStepChoice decideTimeStep(double given, double safety, TimeStepBound bound = TimeStepBound::Spectral);
+  TimeStepChoice decideTimeStep(double given, double safety, TimeStepBound bound = TimeStepBound::Gershgorin);
   /// The smallest critical step over the contributors present, now: the
   /// DEs' from their springs' assembled stiffness, or each contributor's
   /// own bound (Gershgorin), with the FE parts' and the damping's.
-  CriticalStep criticalStep(TimeStepBound bound = TimeStepBound::Spectral) const;
+  CriticalStep criticalStep(TimeStepBound bound = TimeStepBound::Gershgorin) const;
 
   void step();
   void run(long steps) {

@@ -154,7 +154,7 @@ DemControls demControls(const Scenario& s) {
   c.interactionRange = s.interactionRange;
   c.timeStep = s.dem.timeStep;
   c.timeStepSafety = s.dem.timeStepSafety;
-  c.timeStepBound = s.dem.gershgorinStep ? TimeStepBound::Gershgorin : TimeStepBound::Spectral;
+  c.timeStepBound = s.dem.spectralStep ? TimeStepBound::Spectral : TimeStepBound::Gershgorin;
   c.rebalanceAbove = s.dem.rebalanceAbove;
   c.samples = s.output.samples;
   c.frames = s.output.vtk ? s.output.frames : 0;

@@ -45,7 +45,7 @@ struct DemControls {
   double interactionRange = 1.2;   ///< link creation factor [-]
   double timeStep = 0;             ///< [s]; 0: safety x critical
   double timeStepSafety = 0.5;     ///< [-]
-  TimeStepBound timeStepBound = TimeStepBound::Spectral;
+  TimeStepBound timeStepBound = TimeStepBound::Gershgorin;
   double rebalanceAbove = 1.2;     ///< spread over processes: the work imbalance that re-spreads the model [-]
   int samples = 200;               ///< time-series rows over the run
   int frames = 0;                  ///< ParaView frames over the run (0: none)
