@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """The DEs' critical step of the bundled scenarios, from the springs'
-largest eigenfrequency (dem.time_step_bound = "spectral", the default)
-against the bound per DE ("gershgorin"): the ratio is how many times fewer
-steps a run takes. Each scenario is built and run for a few steps only.
+largest eigenfrequency (dem.time_step_bound = "spectral") against the
+bound per DE ("gershgorin", the default): the ratio is how many times
+fewer steps a run would take at the same safety. Each scenario is built and run for a few steps only.
 
     bench/time_step_gain.py [--demix build/demix] [--full] [-o DIR]
 
