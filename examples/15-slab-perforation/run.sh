@@ -8,7 +8,9 @@
 # `--sensitivity` runs the 0.4-scale slab at 135 m/s with the contact
 # friction at 15 deg, without the strain-rate laws, without compaction,
 # at 200 and 50 m/s, and at the spectral step (0.5 and 0.65 of it,
-# dem.time_step_bound), 1.2 ms each, and writes sensitivity.md.
+# dem.time_step_bound), and with the concrete identified on a direct
+# tension (calibration-direct-tension.toml), 1.2 ms each, and writes
+# sensitivity.md.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 here="$root/examples/15-slab-perforation"
@@ -32,7 +34,7 @@ if [[ "${1:-}" == "--quick" ]]; then
   exit 0
 fi
 if [[ "${1:-}" == "--sensitivity" ]]; then
-  runs=(base fric15 norate nocompaction v200 v50 spectral50 spectral65)
+  runs=(base fric15 norate nocompaction v200 v50 spectral50 spectral65 directtension)
   variant base
   variant fric15 's/^contact_friction_angle = 38.66/contact_friction_angle = 15/'
   variant norate '/^strain_rate_\|^cohesion_strain_rate_/d'
@@ -41,6 +43,7 @@ if [[ "${1:-}" == "--sensitivity" ]]; then
   variant v50 's/velocity = \[0, 0, -135\]/velocity = [0, 0, -50]/'
   variant spectral50 's/^time_step_safety = 0.65.*/time_step_safety = 0.5\ntime_step_bound = "spectral"/'
   variant spectral65 's/^time_step_safety = 0.65.*/time_step_safety = 0.65\ntime_step_bound = "spectral"/'
+  variant directtension "s|^calibration = .*13-beam-impact/calibration.toml\".*|calibration = \"$here/calibration-direct-tension.toml\"|"
   {
     echo "| run | perforated | residual speed [m/s] | travel [mm] | fracture [kJ] | friction [kJ] | balance |"
     echo "|---|---|---|---|---|---|---|"

@@ -153,6 +153,38 @@ TEST_F(Cli, StrengthStageFileCarriesTheTAndXiOfItsC0) {
   EXPECT_NEAR(m["friction_angle"].get<double>(), 15.0, 1e-9);
 }
 
+TEST_F(Cli, DirectTensionAndSofteningStagesSettleTogether) {
+  // T for a direct tensile strength and xi for a fracture energy together:
+  // G_f / f_t^2 depends on xi alone, f_t scales with T. The file carries
+  // both, each met within its tolerance.
+  write("d.toml",
+        "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n"
+        "[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\ntensile_strength = 3e6\n"
+        "cohesion = 6e6\nfriction_angle = 15\ncontact_friction_angle = 15\nsoftening = 5\n"
+        "[loading]\ntest = \"compression\"\ntransits = 10\n"
+        "[calibration]\ntolerance = 0.01\ndirect_tensile_strength = 2e6\nfracture_energy = 25\n"
+        "fracture_energy_tolerance = 0.1\n"
+        "[output]\ndirectory = \"cal\"\nframes = 0\n");
+  CommandResult c = demix("calibrate d.toml");
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto j = nlohmann::json::parse(std::ifstream(dir_ / "cal/summary.json"));
+  EXPECT_NEAR(j["direct_tensile_strength_measured"].get<double>(), 2e6, 0.03 * 2e6);
+  EXPECT_NEAR(j["fracture_energy_measured"].get<double>(), 25, 0.1 * 25);
+  EXPECT_LT(j["tensile_strength"].get<double>(), 3e6);  // the tension's peak is about T or more
+  EXPECT_GT(j["softening"].get<double>(), 5);           // a lower T needs more softening for the same G_f
+  std::ifstream in(dir_ / "cal/calibration.toml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string toml = ss.str();
+  EXPECT_NE(toml.find("[direct_tension]"), std::string::npos) << toml;
+  EXPECT_NE(toml.find("[fracture_energy]"), std::string::npos) << toml;
+  const std::size_t t = toml.find("\ntensile_strength = ");
+  ASSERT_NE(t, std::string::npos) << toml;
+  const std::string line = toml.substr(t + 1, toml.find('\n', t + 1) - t - 1);
+  EXPECT_NE(line.find("# identified"), std::string::npos) << line;
+  EXPECT_NEAR(std::stod(line.substr(line.find('=') + 1)), j["tensile_strength"].get<double>(), 1e-6 * 2e6);
+}
+
 TEST_F(Cli, UnstableRunStopsAndKeepsItsGoodOutput) {
   // dem.time_step above the critical step is refused before the run (below);
   // an absurd imposed velocity still overflows the state as it runs.

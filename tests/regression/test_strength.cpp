@@ -137,3 +137,22 @@ TEST(Strength, TooSmallAFractureEnergyIsOutOfReach) {
   EXPECT_TRUE(c.outOfReach);
   EXPECT_DOUBLE_EQ(c.softening, kSmallestSoftening);
 }
+
+TEST(Strength, TensileStrengthForADirectTensileStrength) {
+  const StrengthCase& s = setup();
+  LabTestSpec tension = s.tension;
+  tension.stopAfterPeak = 0.7;  // the peak is all the stage reads
+  // The peak is nearly proportional to T (C0 and xi held): sample 3 of
+  // examples/09 gave 1.15 T at xi = 5.4 and 1.34 T at xi = 20.
+  const double target = 3e6;
+  DirectTensionCalibration c = calibrateDirectTension(s.sample, s.elastic, tension, s.controls, target, 0.03, 10);
+  ASSERT_TRUE(c.converged);
+  EXPECT_NEAR(c.directTensileStrength, target, 0.03 * target);
+  EXPECT_LE(c.history.size(), 4u);
+  const DirectTensionStep& first = c.history.front();  // T = 6 MPa
+  EXPECT_GT(first.peakStress, 0.8 * first.tensileStrength);
+  EXPECT_LT(first.peakStress, 1.6 * first.tensileStrength);
+  EXPECT_NEAR(c.tensileStrength / target, first.tensileStrength / first.peakStress,
+              0.1 * first.tensileStrength / first.peakStress);
+  EXPECT_THROW(calibrateDirectTension(s.sample, s.elastic, s.compression, s.controls, target, 0.03, 10), InputError);
+}

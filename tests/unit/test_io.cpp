@@ -171,6 +171,8 @@ TEST(Scenario, MistakesNameFileLineAndKey) {
       {notched + "crack_area = 0.01\n", "key 'calibration.pull': name the [[loading.zone]] that pulls"},
       {notched + "crack_area = 0.01\npull = \"side\"\n", "key 'calibration.pull': no [[loading.zone]] is named \"side\""},
       {"[calibration]\ncrack_area = 0.01\n", ":2: key 'calibration.crack_area': belongs to xi on a notched sample"},
+      {notched.substr(0, notched.find("fracture_energy")) + "direct_tensile_strength = 3e6\n",
+       "key 'calibration.direct_tensile_strength': T for a direct tensile strength is identified on a uniaxial"},
       {"[geometry]\nshape = \"box\"\nsizes = [1, 1, 1]\n", ":3: key 'geometry.sizes': unknown key in [geometry]"},
       {"[geometry]\nshape = \"sphere\"\n", ":2: key 'geometry.shape': expected one of \"box\""},
       {"[packing]\nrmin = \"small\"\nrmax = 0.01\n", ":2: key 'packing.rmin': expected a number"},

@@ -31,4 +31,12 @@ LabTestSpec strengthStageTest(const Scenario& s, const LabTestSpec& elasticTest)
   return comp;
 }
 
+LabTestSpec directTensionStageTest(const Scenario& s, const LabTestSpec& elasticTest) {
+  LabTestSpec tension = elasticTest;
+  tension.strain = s.calibration.fractureStrain;
+  tension.transits = s.calibration.fractureTransits;
+  tension.stopAfterPeak = 0.7;
+  return tension;
+}
+
 }  // namespace demix

@@ -20,4 +20,8 @@ ElasticStage elasticStage(const Scenario& s);
 /// elastic stage's test and the scenario's [calibration] strength keys.
 LabTestSpec strengthStageTest(const Scenario& s, const LabTestSpec& elasticTest);
 
+/// The direct tension to the peak of the T stage: the softening stage's
+/// ramp (fracture_strain over fracture_transits), stopped past the peak.
+LabTestSpec directTensionStageTest(const Scenario& s, const LabTestSpec& elasticTest);
+
 }  // namespace demix

@@ -45,6 +45,33 @@ StrengthCalibration calibrateCohesion(const Assembly& sample, const MicroMacroPa
   return out;
 }
 
+DirectTensionCalibration calibrateDirectTension(const Assembly& sample, const MicroMacroParams& elastic,
+                                                const LabTestSpec& test, const DemControls& controls, double target,
+                                                double tolerance, int maxIterations,
+                                                const std::function<void(const DirectTensionStep&)>& onStep) {
+  if (!controls.fracture) throw InputError("the direct tension stage needs the concrete law: material.tensile_strength ...");
+  if (!(target > 0)) throw InputError("calibration.direct_tensile_strength must be positive");
+  if (!(test.strain > 0)) throw InputError("the direct tensile strength is measured in tension: the test's strain must be positive");
+  DirectTensionCalibration out;
+  LogSecant secant(std::log(controls.fracture->tensileStrength), std::log(target));
+  for (int it = 0; it < maxIterations; ++it) {
+    DemControls c = controls;
+    c.fracture->tensileStrength = std::exp(secant.x());
+    const LabTestResult r = runLabTest(sample, elastic, test, c);
+    const DirectTensionStep st{c.fracture->tensileStrength, std::abs(r.peakStress), r.steps};
+    out.history.push_back(st);
+    if (onStep) onStep(st);
+    out.tensileStrength = st.tensileStrength;
+    out.directTensileStrength = st.peakStress;
+    if (std::abs(st.peakStress - target) <= tolerance * target) {
+      out.converged = true;
+      return out;
+    }
+    secant.step(std::log(st.peakStress));
+  }
+  return out;
+}
+
 double fractureEnergy(const LabTestResult& r) {
   // Separated: the load is gone (5 % of the peak, on average over the end of
   // the run: the halves ring freely once apart). Not "two fragments": DEs
@@ -106,6 +133,49 @@ SofteningCalibration calibrateSoftening(const Assembly& sample, const MicroMacro
     return SofteningStep{c.fracture->softening, fractureEnergy(r), r.steps};
   };
   return identifySoftening(controls, target, tolerance, maxIterations, measure, onStep);
+}
+
+TensionSofteningCalibration calibrateTensionAndSoftening(const Assembly& sample, const MicroMacroParams& elastic,
+                                                         const LabTestSpec& test, const DemControls& controls,
+                                                         double tensileTarget, double tensileTolerance,
+                                                         double energyTarget, double energyTolerance, int maxIterations,
+                                                         const std::function<void(const TensionSofteningStep&)>& onStep) {
+  if (!controls.fracture) throw InputError("the tension stages need the concrete law: material.tensile_strength ...");
+  if (!(tensileTarget > 0)) throw InputError("calibration.direct_tensile_strength must be positive");
+  if (!(energyTarget > 0)) throw InputError("calibration.fracture_energy must be positive");
+  if (!(test.strain > 0)) throw InputError("the fracture energy is measured in tension: the test's strain must be positive");
+  TensionSofteningCalibration out;
+  const double lowest = std::log1p(kSmallestSoftening);
+  const double targetRatio = energyTarget / (tensileTarget * tensileTarget);
+  LogSecant secant(std::log1p(std::max(controls.fracture->softening, kSmallestSoftening)), std::log(targetRatio), 0.1);
+  double t = controls.fracture->tensileStrength;
+  for (int it = 0; it < maxIterations; ++it) {
+    DemControls c = controls;
+    c.fracture->tensileStrength = t;
+    c.fracture->softening = std::expm1(secant.x());
+    const LabTestResult r = runLabTest(sample, elastic, test, c);
+    const TensionSofteningStep st{t, c.fracture->softening, std::abs(r.peakStress), fractureEnergy(r), r.steps};
+    out.history.push_back(st);
+    if (onStep) onStep(st);
+    out.tensileStrength = st.tensileStrength;
+    out.softening = st.softening;
+    out.directTensileStrength = st.peakStress;
+    out.fractureEnergy = st.fractureEnergy;
+    const double ratio = st.fractureEnergy / (st.peakStress * st.peakStress);
+    if (std::abs(st.peakStress - tensileTarget) <= tensileTolerance * tensileTarget &&
+        std::abs(st.fractureEnergy - energyTarget) <= energyTolerance * energyTarget) {
+      out.converged = true;
+      return out;
+    }
+    if (secant.x() <= lowest && ratio > targetRatio) {
+      out.outOfReach = true;
+      return out;
+    }
+    t *= tensileTarget / st.peakStress;
+    secant.step(std::log(ratio));
+    secant.floor(lowest);
+  }
+  return out;
 }
 
 double fractureEnergy(const ZoneRunResult& r, const std::string& pull, double crackArea) {

@@ -1,6 +1,7 @@
 #pragma once
 // Identification of the strength parameters after alpha, beta, gamma:
-// the softening factor xi from a target fracture energy G_f (direct tension
+// the local tensile strength T from a direct tensile strength, the
+// softening factor xi from a target fracture energy G_f (direct tension
 // to separation), then the cohesion C0 from a target compressive strength.
 // The seed names sigma_c, sigma_t and G_f as the macroscopic targets. G_f
 // is measured either in an unnotched lab test or, better for a crack that
@@ -36,6 +37,27 @@ StrengthCalibration calibrateCohesion(const Assembly& sample, const MicroMacroPa
                                       double tolerance, int maxIterations,
                                       const std::function<void(const StrengthStep&)>& onStep = {});
 
+struct DirectTensionStep {
+  double tensileStrength;  ///< T tried [Pa]
+  double peakStress;       ///< peak of the tension test [Pa]
+  long steps;
+};
+
+struct DirectTensionCalibration {
+  double tensileStrength = 0;        ///< identified T [Pa]
+  double directTensileStrength = 0;  ///< measured with it [Pa]
+  bool converged = false;
+  std::vector<DirectTensionStep> history;
+};
+
+/// Secant iterations on log T, C0 and xi held, until the peak of a direct
+/// tension test is within tolerance of the target. The peak is nearly
+/// proportional to T; it also grows with xi (docs/calibration.md).
+DirectTensionCalibration calibrateDirectTension(const Assembly& sample, const MicroMacroParams& elastic,
+                                                const LabTestSpec& test, const DemControls& controls, double target,
+                                                double tolerance, int maxIterations,
+                                                const std::function<void(const DirectTensionStep&)>& onStep = {});
+
 struct SofteningStep {
   double softening;       ///< xi tried [-]
   double fractureEnergy;  ///< G_f measured with it [J/m^2]
@@ -65,6 +87,33 @@ SofteningCalibration calibrateSoftening(const Assembly& sample, const MicroMacro
                                         const LabTestSpec& test, const DemControls& controls, double target,
                                         double tolerance, int maxIterations,
                                         const std::function<void(const SofteningStep&)>& onStep = {});
+
+struct TensionSofteningStep {
+  double tensileStrength;  ///< T tried [Pa]
+  double softening;        ///< xi tried [-]
+  double peakStress;       ///< the direct tensile strength it gave [Pa]
+  double fractureEnergy;   ///< G_f it gave [J/m^2]
+  long steps;
+};
+
+struct TensionSofteningCalibration {
+  double tensileStrength = 0, softening = 0;        ///< identified
+  double directTensileStrength = 0, fractureEnergy = 0;  ///< measured with them
+  bool converged = false;
+  bool outOfReach = false;  ///< even the smallest xi gives a G_f / f_t^2 above the target's
+  std::vector<TensionSofteningStep> history;
+};
+
+/// T and xi together, for a direct tensile strength f_t and a fracture
+/// energy G_f, from one tension to separation per test: f_t grows as T and
+/// G_f as T^2, so G_f / f_t^2 (the characteristic length E G_f / f_t^2
+/// over E) depends on xi alone. Secant steps on log(1 + xi) for that ratio;
+/// T rescaled by the target over the measured f_t after every test.
+TensionSofteningCalibration calibrateTensionAndSoftening(const Assembly& sample, const MicroMacroParams& elastic,
+                                                         const LabTestSpec& test, const DemControls& controls,
+                                                         double tensileTarget, double tensileTolerance,
+                                                         double energyTarget, double energyTolerance, int maxIterations,
+                                                         const std::function<void(const TensionSofteningStep&)>& onStep = {});
 
 /// A notched sample pulled apart by zones: one crack runs through the
 /// ligament, so the energy the run dissipated over that area is G_f.

@@ -107,7 +107,8 @@ struct CalibrationSection {
   double fractureStrain = 1e-3;    ///< the tension test to separation goes to this strain [-]
   double fractureTransits = 200;   ///< its ramp, in P-wave transits [-]
   double tensileStrength = 0;      ///< target splitting strength for T (Brazilian test, a zones run) [Pa]; 0: none
-  double tensileTolerance = 0.03;  ///< relative, on sigma_t [-]
+  double tensileTolerance = 0.03;  ///< relative, on sigma_t (splitting or direct) [-]
+  double directTensileStrength = 0;  ///< target peak of a direct tension test for T (a uniaxial scenario) [Pa]; 0: none
   std::string press;               ///< the FE drive or platen whose peak force is P
   double crackArea = 0;            ///< a zones run: xi on a notched sample, G_f over this ligament [m^2]
   std::string pull;                ///< ... and the zone that pulls it apart

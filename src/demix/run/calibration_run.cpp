@@ -283,6 +283,89 @@ DemControls stageControls(const Scenario& s, bool elastic) {
   return c;
 }
 
+namespace {
+
+// The tension stages of a uniaxial calibration: T for a direct tensile
+// strength, xi for a fracture energy, or both together (one tension to
+// separation gives both). InputError, naming the scenario, if one misses.
+struct Identified {
+  double value = 0, measured = 0;  ///< the parameter, and the target's measure with it
+  long tests = 0;
+};
+struct TensionStages {
+  std::optional<Identified> directT, softeningXi;
+};
+
+TensionStages identifyTensionStages(const Scenario& s, const Assembly& a, const MicroMacroParams& elastic,
+                                    const LabTestSpec& spec, const DemControls& controls,
+                                    const std::function<void(const std::string&)>& say) {
+  TensionStages out;
+  const double directTarget = s.calibration.directTensileStrength, energyTarget = s.calibration.fractureEnergy;
+  LabTestSpec separation = spec;
+  separation.strain = s.calibration.fractureStrain;
+  separation.transits = s.calibration.fractureTransits;
+  const auto outOfReach = [&](double energy) {
+    return InputError(fmt::format("{}: even xi = {} dissipates G_f = {:.4g} J/m^2, more than the target {:.4g}: the "
+                                  "links of this packing are too long for so small a fracture energy (smaller DEs "
+                                  "or a smaller material.tensile_strength reach it). No calibration written",
+                                  s.path, kSmallestSoftening, energy, energyTarget));
+  };
+  try {  // a test that did not separate: say which file to change
+    if (directTarget > 0 && energyTarget > 0) {
+      const TensionSofteningCalibration x = calibrateTensionAndSoftening(
+          a, elastic, separation, controls, directTarget, s.calibration.tensileTolerance, energyTarget,
+          s.calibration.fractureTolerance, s.calibration.maxIterations, [&](const TensionSofteningStep& st) {
+            say(fmt::format("tension with T = {:.4g} Pa, xi = {:.4g} -> f_t = {:.4g} Pa, G_f = {:.4g} J/m^2 ({} steps)",
+                            st.tensileStrength, st.softening, st.peakStress, st.fractureEnergy, st.steps));
+          });
+      if (x.outOfReach) throw outOfReach(x.fractureEnergy);
+      if (!x.converged)
+        throw InputError(fmt::format("{}: T and xi did not reach f_t = {:.4g} Pa within {} and G_f = {:.4g} J/m^2 "
+                                     "within {} (last: T = {:.4g} Pa, xi = {:.4g} gave {:.4g} Pa, {:.4g} J/m^2); no "
+                                     "calibration written",
+                                     s.path, directTarget, s.calibration.tensileTolerance, energyTarget,
+                                     s.calibration.fractureTolerance, x.tensileStrength, x.softening,
+                                     x.directTensileStrength, x.fractureEnergy));
+      const long n = long(x.history.size());
+      out.directT = Identified{x.tensileStrength, x.directTensileStrength, n};
+      out.softeningXi = Identified{x.softening, x.fractureEnergy, n};
+    } else if (directTarget > 0) {
+      const DirectTensionCalibration x = calibrateDirectTension(
+          a, elastic, directTensionStageTest(s, spec), controls, directTarget, s.calibration.tensileTolerance,
+          s.calibration.maxIterations, [&](const DirectTensionStep& st) {
+            say(fmt::format("direct tension with T = {:.4g} Pa -> {:.4g} Pa ({} steps)", st.tensileStrength,
+                            st.peakStress, st.steps));
+          });
+      if (!x.converged)
+        throw InputError(fmt::format("{}: T did not reach a direct tensile strength of {:.4g} Pa within {} (last: T = "
+                                     "{:.4g} Pa gave {:.4g} Pa); no calibration written",
+                                     s.path, directTarget, s.calibration.tensileTolerance, x.tensileStrength,
+                                     x.directTensileStrength));
+      out.directT = Identified{x.tensileStrength, x.directTensileStrength, long(x.history.size())};
+    } else if (energyTarget > 0) {
+      const SofteningCalibration x = calibrateSoftening(
+          a, elastic, separation, controls, energyTarget, s.calibration.fractureTolerance,
+          s.calibration.maxIterations, [&](const SofteningStep& st) {
+            say(fmt::format("tension with xi = {:.4g} -> G_f = {:.4g} J/m^2 ({} steps)", st.softening,
+                            st.fractureEnergy, st.steps));
+          });
+      if (x.outOfReach) throw outOfReach(x.fractureEnergy);
+      if (!x.converged)
+        throw InputError(fmt::format("{}: xi did not reach G_f = {:.4g} J/m^2 within {} (last: xi = {:.4g} gave {:.4g}); "
+                                     "no calibration written",
+                                     s.path, energyTarget, s.calibration.fractureTolerance, x.softening,
+                                     x.fractureEnergy));
+      out.softeningXi = Identified{x.softening, x.fractureEnergy, long(x.history.size())};
+    }
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    throw what.rfind(s.path, 0) == 0 ? e : InputError(s.path + ": " + what);
+  }
+  return out;
+}
+
+}  // namespace
+
 nlohmann::json runCalibration(const Scenario& s, const CalibrationOptions& o) {
   const auto say = [&](const std::string& line) { if (o.note) o.note(line); };
   if (!s.calibration.interactionFactors.empty()) return calibratePullOut(s, o);
@@ -321,35 +404,12 @@ nlohmann::json runCalibration(const Scenario& s, const CalibrationOptions& o) {
                                  "0.25 is out of reach of normal + shear links; a larger interaction_range helps",
                                  s.path, targets.youngModulus, targets.poissonRatio, targets.tolerance,
                                  c.history.size(), c.youngModulus, c.poissonRatio));
-  // Softening stage: xi for the target fracture energy, in tension to separation.
+  // The tension stages, then C0 with their T and xi.
   DemControls strengthControls = withFracture;
-  std::optional<SofteningCalibration> softening;
-  if (s.calibration.fractureEnergy > 0) {
-    LabTestSpec tension = spec;
-    tension.strain = s.calibration.fractureStrain;
-    tension.transits = s.calibration.fractureTransits;
-    try {
-      softening = calibrateSoftening(a, c.params, tension, strengthControls, s.calibration.fractureEnergy,
-                                     s.calibration.fractureTolerance, s.calibration.maxIterations,
-                                     [&](const SofteningStep& st) {
-                                       say(fmt::format("tension with xi = {:.4g} -> G_f = {:.4g} J/m^2 ({} steps)",
-                                                  st.softening, st.fractureEnergy, st.steps));
-                                     });
-    } catch (const InputError& e) {  // a test that did not separate: say which file to change
-      throw InputError(s.path + ": " + e.what());
-    }
-    if (softening->outOfReach)
-      throw InputError(fmt::format("{}: even xi = {} dissipates G_f = {:.4g} J/m^2, more than the target {:.4g}: the "
-                                   "links of this packing are too long for so small a fracture energy (smaller DEs "
-                                   "or a smaller material.tensile_strength reach it). No calibration written",
-                                   s.path, kSmallestSoftening, softening->fractureEnergy, s.calibration.fractureEnergy));
-    if (!softening->converged)
-      throw InputError(fmt::format("{}: xi did not reach G_f = {:.4g} J/m^2 within {} (last: xi = {:.4g} gave {:.4g}); "
-                                   "no calibration written",
-                                   s.path, s.calibration.fractureEnergy, s.calibration.fractureTolerance,
-                                   softening->softening, softening->fractureEnergy));
-    strengthControls.fracture->softening = softening->softening;
-  }
+  const auto [directT, softeningXi] = identifyTensionStages(s, a, c.params, spec, strengthControls, say);
+  const double directTarget = s.calibration.directTensileStrength, energyTarget = s.calibration.fractureEnergy;
+  if (directT) strengthControls.fracture->tensileStrength = directT->value;
+  if (softeningXi) strengthControls.fracture->softening = softeningXi->value;
   // Strength stage: C0 for the target compressive strength, with that xi.
   std::optional<StrengthCalibration> strength;
   if (s.calibration.compressiveStrength > 0) {
@@ -378,13 +438,15 @@ nlohmann::json runCalibration(const Scenario& s, const CalibrationOptions& o) {
                  "  calibration = \"calibration.toml\"\nalpha, beta, gamma belong to the packing generator, its "
                  "settings and\nthe interaction range; E and nu come from the scenario that uses them.";
   file.material = elasticEntries(c.params);
+  if (directT) file.material.push_back({"tensile_strength", directT->value, "identified: replaces the scenario's"});
   if (strength) {
     file.material.push_back({"cohesion", strength->cohesion, "identified: replaces the scenario's"});
-    file.material.push_back({"tensile_strength", strengthControls.fracture->tensileStrength, "the T C0 was identified with"});
-    if (!softening)
+    if (!directT)
+      file.material.push_back({"tensile_strength", strengthControls.fracture->tensileStrength, "the T C0 was identified with"});
+    if (!softeningXi)
       file.material.push_back({"softening", strengthControls.fracture->softening, "the xi C0 was identified with"});
   }
-  if (softening) file.material.push_back({"softening", softening->softening, "identified: replaces the scenario's"});
+  if (softeningXi) file.material.push_back({"softening", softeningXi->value, "identified: replaces the scenario's"});
   file.tables.push_back({"", "calibration",
                          {{"scenario", s.path, ""},
                           {"young_modulus_target", targets.youngModulus, ""},
@@ -395,21 +457,31 @@ nlohmann::json runCalibration(const Scenario& s, const CalibrationOptions& o) {
                           {"particles", long(a.size()), ""},
                           {"links", long(c.history.back().test.links), ""},
                           {"tests", long(c.history.size()), ""}}});
-  if (softening)
-    file.tables.push_back({"xi identified for the fracture energy below (with the scenario's T), in direct\n"
+  const double identifiedT = strengthControls.fracture ? strengthControls.fracture->tensileStrength : 0;
+  if (directT)
+    file.tables.push_back({"T identified for the direct tensile strength below (with the xi and C0 listed), the\n"
+                           "peak of a tension test; it replaces material.tensile_strength of the scenarios that use this file.",
+                           "direct_tension",
+                           {{"target", directTarget, ""},
+                            {"measured", directT->measured, ""},
+                            {"softening", strengthControls.fracture->softening, ""},
+                            {"cohesion", *s.material.cohesion, ""},
+                            {"tests", directT->tests, ""}}});
+  if (softeningXi)
+    file.tables.push_back({"xi identified for the fracture energy below (with the T listed), in direct\n"
                            "tension to separation; it replaces material.softening of the scenarios that use this file.",
                            "fracture_energy",
-                           {{"target", s.calibration.fractureEnergy, ""},
-                            {"measured", softening->fractureEnergy, ""},
-                            {"tensile_strength", *s.material.tensileStrength, ""},
-                            {"tests", long(softening->history.size()), ""}}});
+                           {{"target", energyTarget, ""},
+                            {"measured", softeningXi->measured, ""},
+                            {"tensile_strength", identifiedT, ""},
+                            {"tests", softeningXi->tests, ""}}});
   if (strength)
     file.tables.push_back({"C0 identified for the compressive strength below (with the T, Phi_i and xi listed);\n"
                            "it replaces material.cohesion of the scenarios that use this file.",
                            "strength",
                            {{"compressive_strength_target", s.calibration.compressiveStrength, ""},
                             {"compressive_strength_measured", strength->compressiveStrength, ""},
-                            {"tensile_strength", *s.material.tensileStrength, ""},
+                            {"tensile_strength", identifiedT, ""},
                             {"friction_angle_deg", *s.material.frictionAngle * 180 / std::numbers::pi, ""},
                             {"softening", strengthControls.fracture->softening, ""}}});
   file.packing = calibrationPacking(s);
@@ -429,9 +501,12 @@ nlohmann::json runCalibration(const Scenario& s, const CalibrationOptions& o) {
                       {"cohesion", strength ? nlohmann::json(strength->cohesion) : nlohmann::json(nullptr)},
                       {"compressive_strength_measured",
                        strength ? nlohmann::json(strength->compressiveStrength) : nlohmann::json(nullptr)},
-                      {"softening", softening ? nlohmann::json(softening->softening) : nlohmann::json(nullptr)},
+                      {"softening", softeningXi ? nlohmann::json(softeningXi->value) : nlohmann::json(nullptr)},
                       {"fracture_energy_measured",
-                       softening ? nlohmann::json(softening->fractureEnergy) : nlohmann::json(nullptr)},
+                       softeningXi ? nlohmann::json(softeningXi->measured) : nlohmann::json(nullptr)},
+                      {"tensile_strength", directT ? nlohmann::json(directT->value) : nlohmann::json(nullptr)},
+                      {"direct_tensile_strength_measured",
+                       directT ? nlohmann::json(directT->measured) : nlohmann::json(nullptr)},
                       {"files", {"calibration.toml", "calibration.csv"}}};
   j.update(info);
   writeJson(j, out.file("summary.json").string());

@@ -31,7 +31,11 @@ const ScenarioKey kKeys[] = {
     {"calibration.tensile_strength", "[Pa]", 0, {0, kInf},
      "target splitting strength sigma_t of the Brazilian stage: identify T (C0 / T kept) on a cylinder loaded by "
      "zones, platens or FE strips, with `material.calibration` giving alpha, beta, gamma; 0: none"},
-    {"calibration.tensile_tolerance", "[-]", 0.03, {0, 0.5, true}, "relative, on sigma_t"},
+    {"calibration.tensile_tolerance", "[-]", 0.03, {0, 0.5, true}, "relative, on sigma_t (splitting or direct)"},
+    {"calibration.direct_tensile_strength", "[Pa]", 0, {0, kInf},
+     "target direct tensile strength of the T stage, on a uniaxial scenario: identify T (C0 and xi held) for the "
+     "peak of a direct tension (fracture_strain over fracture_transits); with fracture_energy, T and xi together, "
+     "from tensions to separation, before the strength stage; 0: none"},
     {"calibration.press", "name", "-",
      "the FE drive or platen that pushes; P in sigma_t = 2 P / (pi d L) is the peak, over the run's samples "
      "(`output.samples`), of the mean force on it and on the other drive or platen, the support (the press's own if "
@@ -71,6 +75,7 @@ void readCalibrationSection(const Input& in, Scenario& s) {
   s.calibration.fractureTransits = r.number("calibration.fracture_transits");
   s.calibration.tensileStrength = r.number("calibration.tensile_strength");
   s.calibration.tensileTolerance = r.number("calibration.tensile_tolerance");
+  s.calibration.directTensileStrength = r.number("calibration.direct_tensile_strength");
   s.calibration.press = r.string("calibration.press", "");
   s.calibration.crackArea = r.number("calibration.crack_area");
   s.calibration.pull = r.string("calibration.pull", "");
@@ -128,7 +133,15 @@ void readCalibrationSection(const Input& in, Scenario& s) {
       r.fail(root.at_path("calibration.press").node(), "calibration.press",
              "no [[loading.platen]] or [[fem.drive]] is named \"" + press + "\"");
   }
+  if (s.calibration.directTensileStrength > 0) {
+    const toml::node* n = root.at_path("calibration.direct_tensile_strength").node();
+    if (L.test == LoadingTest::Zones || L.test == LoadingTest::Shear)
+      r.fail(n, "calibration.direct_tensile_strength",
+             "T for a direct tensile strength is identified on a uniaxial scenario (loading.test = \"compression\" or "
+             "\"tension\"), the one alpha, beta, gamma are identified on");
+  }
   for (auto [key, target] : {std::pair{"calibration.compressive_strength", s.calibration.compressiveStrength},
+                             {"calibration.direct_tensile_strength", s.calibration.directTensileStrength},
                              {"calibration.fracture_energy", s.calibration.fractureEnergy},
                              {"calibration.tensile_strength", s.calibration.tensileStrength}})
     if (target > 0 && m.law != LinkLaw::Concrete)
