@@ -406,7 +406,9 @@ nlohmann::json runCalibration(const Scenario& s, const CalibrationOptions& o) {
                                  c.history.size(), c.youngModulus, c.poissonRatio));
   // The tension stages, then C0 with their T and xi.
   DemControls strengthControls = withFracture;
-  const auto [directT, softeningXi] = identifyTensionStages(s, a, c.params, spec, strengthControls, say);
+  const TensionStages tension = identifyTensionStages(s, a, c.params, spec, strengthControls, say);
+  const std::optional<Identified>& directT = tension.directT;
+  const std::optional<Identified>& softeningXi = tension.softeningXi;
   const double directTarget = s.calibration.directTensileStrength, energyTarget = s.calibration.fractureEnergy;
   if (directT) strengthControls.fracture->tensileStrength = directT->value;
   if (softeningXi) strengthControls.fracture->softening = softeningXi->value;
