@@ -156,7 +156,11 @@ TEST_F(Cli, StrengthStageFileCarriesTheTAndXiOfItsC0) {
 TEST_F(Cli, DirectTensionAndSofteningStagesSettleTogether) {
   // T for a direct tensile strength and xi for a fracture energy together:
   // G_f / f_t^2 depends on xi alone, f_t scales with T. The file carries
-  // both, each met within its tolerance.
+  // both, each met within its tolerance (tensile_tolerance's default 3 %,
+  // and the 10 % given). 25 J/m^2 at 2 MPa is within this small sample's
+  // reach; 60 J/m^2 was not: G_f / f_t^2 (J/m^2 per MPa^2) went from 2.0 at
+  // xi = 5 to 5.9 at 26 and 9.0 at 95, short of 15, and at xi = 95 the
+  // tension no longer separated.
   write("d.toml",
         "[geometry]\nshape = \"box\"\nsize = [0.04, 0.04, 0.08]\ntets_per_edge = 2\n"
         "[material]\ndensity = 2400\nyoung_modulus = 30e9\npoisson_ratio = 0.2\ntensile_strength = 3e6\n"

@@ -148,8 +148,9 @@ TEST(Strength, TensileStrengthForADirectTensileStrength) {
   DirectTensionCalibration c = calibrateDirectTension(s.sample, s.elastic, tension, s.controls, target, 0.03, 10);
   ASSERT_TRUE(c.converged);
   EXPECT_NEAR(c.directTensileStrength, target, 0.03 * target);
-  EXPECT_LE(c.history.size(), 4u);
+  EXPECT_LE(c.history.size(), 4u);  // a secant on log T of a near-proportional peak: 2 or 3 tests
   const DirectTensionStep& first = c.history.front();  // T = 6 MPa
+  // About T (1.15-1.34 T on sample 3); within 10 % of proportional.
   EXPECT_GT(first.peakStress, 0.8 * first.tensileStrength);
   EXPECT_LT(first.peakStress, 1.6 * first.tensileStrength);
   EXPECT_NEAR(c.tensileStrength / target, first.tensileStrength / first.peakStress,
