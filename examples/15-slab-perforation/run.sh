@@ -8,7 +8,7 @@
 # `--mesh2` runs slab.toml at the RC beam's mesh 2 sizes (about 1.4
 # million DEs; hours on 2 cores) into case/slab-mesh2, with its figures.
 # `--sensitivity` runs the 0.4-scale slab at 135 m/s with the contact
-# friction at 15 deg, without the strain-rate laws, without compaction,
+# friction at the RC beam's 38.66 deg, without the strain-rate laws, without compaction,
 # at 200 and 50 m/s, and at the spectral step (0.5 and 0.65 of it,
 # dem.time_step_bound), and with the concrete identified on a direct
 # tension (calibration-direct-tension.toml), 1.2 ms each, and writes
@@ -41,9 +41,9 @@ if [[ "${1:-}" == "--mesh2" ]]; then
   exit 0
 fi
 if [[ "${1:-}" == "--sensitivity" ]]; then
-  runs=(base fric15 norate nocompaction v200 v50 spectral50 spectral65 directtension)
+  runs=(base fric3866 norate nocompaction v200 v50 spectral50 spectral65 directtension)
   variant base
-  variant fric15 's/^contact_friction_angle = 38.66/contact_friction_angle = 15/'
+  variant fric3866 's/^contact_friction_angle = 15 .*/contact_friction_angle = 38.66/'
   variant norate '/^strain_rate_\|^cohesion_strain_rate_/d'
   variant nocompaction '/^compaction_/d'
   variant v200 's/velocity = \[0, 0, -135\]/velocity = [0, 0, -200]/'

@@ -20,6 +20,7 @@ from figures import at_least, at_most, between, failed, holds, shown, within
 
 SCRIPTS = pathlib.Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(SCRIPTS))
+import perforation_formulas as pf  # noqa: E402
 
 
 @dataclass
@@ -285,13 +286,26 @@ def slab_perforation(out, quick):
     run = "reduced" if quick else "slab"
     f = json.loads((d / f"{run}.json").read_text())
     label = "0.4-scale slab" if quick else "mesh 1"
+    # Recht-Ipson's residual speed on the formulas' ballistic limits at the model's f_c, for slab.toml's
+    # slab, bars (0.35 %) and missile: from the missile carrying the model's whole cone along (the lower
+    # bound) to the missile alone (the higher).
+    mass, speed, fc, diameter, thickness = f["missile_mass"], f["impact_speed"], 33e6, 0.168, 0.25
+    x = lambda v: pf.ndrc_penetration(mass, diameter, v, fc, pf.NOSE["flat"])  # noqa: E731
+    degen = pf.limit_speed(lambda v: pf.degen_thickness(x(v), diameter), thickness)
+    cea = pf.cea_edf_limit(mass, diameter, thickness, fc, 2400.0, 0.35)
+    cone = f.get("cone_mass") or 0.0
+    low, high = pf.recht_ipson(speed, max(degen, cea), mass, cone), pf.recht_ipson(speed, min(degen, cea), mass)
+    residual = (shown(f"{label}: the missile's residual speed", f["residual_speed"], "not public",
+                      "the 0.4-scale slab has no reference of its own", unit="m/s", digits=1) if quick else
+                between(f"{label}: the missile's residual speed", f["residual_speed"], low, high,
+                        f"the tests' not public; Recht-Ipson on Degen's and CEA-EDF's limits at f_c 33 MPa "
+                        f"({degen:.0f} and {cea:.0f} m/s), from the missile carrying the model's {cone:.0f} kg "
+                        f"cone along to the missile alone",
+                        "scripts/perforation_formulas.py (sources in its header)", unit="m/s", digits=1))
     figs = [
         holds(f"{label}: perforated at 135 m/s", "perforated" if f["perforated"] else "not perforated",
               f["perforated"], "perforated, three tests of three", "the IRIS_2010 punching tests (CNSC abstract)"),
-        shown(f"{label}: the missile's residual speed", f["residual_speed"],
-              "not public; Recht-Ipson on Degen's and CEA-EDF's limits at f_c 33 MPa: 86-108 m/s for the missile "
-              "alone, 9.7-12.1 m/s with the model's cone carried along", "scripts/perforation_formulas.py",
-              unit="m/s", digits=1),
+        residual,
         between(f"{label}: the punching cone's angle from the slab's plane", f["cone_angle"], 20, 60,
                 "30-45 deg, what punching-shear codes assume", "those codes; the 20-60 bounds are ours",
                 unit="deg", digits=0),

@@ -11,7 +11,8 @@ stamp DIR/.validate lists what it wrote; anything else stops it). A case
 that fails does not stop the others. The report goes to DIR/report/:
 index.md with the table, one page per case, figures/. --publish writes the
 same pages and figures into docs/validation/, where each page keeps its
-hand-written part above the marker line. --no-run measures and reports
+hand-written part above the marker line; with --case, the published
+index keeps the other cases' rows and says which were rerun alone. --no-run measures and reports
 the results of the last run again without rerunning it (after a change of
 a check). Exits 1 if any figure fails."""
 import argparse
@@ -147,8 +148,10 @@ def hand_written(path: pathlib.Path):
     return text.split(MARKER)[0]
 
 
-def write_report(where: pathlib.Path, results, m, quick, cases, docs: pathlib.Path, remeasured=None):
-    """index.md, a page per case and figures/ into where."""
+def write_report(where: pathlib.Path, results, m, quick, cases, docs: pathlib.Path, remeasured=None,
+                 merge_into=None):
+    """index.md, a page per case and figures/ into where. With merge_into (a
+    published index.md), the cases not rerun keep their rows there."""
     (where / "figures").mkdir(parents=True, exist_ok=True)
     by_slug = {c.slug: c for c in cases}
     for r in results:
@@ -162,13 +165,46 @@ def write_report(where: pathlib.Path, results, m, quick, cases, docs: pathlib.Pa
                                                     remeasured))
     head = hand_written(docs / "index.md") or "# Validation\n"
     n_fail = sum(f.passed is False for r in results for f in r["figures"])
-    index = [head.rstrip() + "\n", MARKER, "",
-             f"Last run: {'quick' if quick else 'full'} mode, {m['date']}, {m['cpu']} ({m['cores']} cores), "
-             f"commit {m['commit']}; {len(results)} cases in {sum(r['seconds'] for r in results) / 60:.0f} min, "
+    stamp = (f"{'quick' if quick else 'full'} mode, {m['date']}, {m['cpu']} ({m['cores']} cores), "
+             f"commit {m['commit']}; {len(results)} case{'s' if len(results) != 1 else ''} in {sum(r['seconds'] for r in results) / 60:.0f} min, "
              f"{'every figure within its tolerance' if not n_fail else f'{n_fail} figures out of their tolerance'}"
-             + (f" (measured again without rerunning, by the checks of commit {remeasured})." if remeasured else "."),
-             "", table(results), ""]
+             + (f" (measured again without rerunning, by the checks of commit {remeasured})." if remeasured else "."))
+    rows = table(results)
+    if merge_into is not None:
+        stamps, kept = published_index(merge_into)
+        rerun = {r["slug"] for r in results}
+        stamps = [s for s in stamps if not s.startswith(f"Rerun alone: {', '.join(sorted(rerun))};")]
+        stamps.append(f"Rerun alone: {', '.join(sorted(rerun))}; {stamp}")
+        body = table(results).splitlines()
+        ours, slug = {}, None
+        for line in body[2:]:
+            slug = row_slug(line) or slug
+            ours.setdefault(slug, []).append(line)
+        rows = "\n".join(body[:2] + [line for c in CASES for line in ours.get(c.slug, kept.get(c.slug, []))])
+        index = [head.rstrip() + "\n", MARKER, ""] + [x for s in stamps for x in (s, "")] + [rows, ""]
+    else:
+        index = [head.rstrip() + "\n", MARKER, "", f"Last run: {stamp}", "", rows, ""]
     (where / "index.md").write_text("\n".join(index))
+
+
+def row_slug(line: str):
+    """The case a table row opens ("| [slug](slug.md) | ..."), or None for its further rows."""
+    cell = line.split("|")[1].strip()
+    return cell[1:cell.index("]")] if cell.startswith("[") else None
+
+
+def published_index(path: pathlib.Path):
+    """The generated part of a published index.md: its run lines, and its table's rows by case."""
+    text = path.read_text() if path.is_file() else ""
+    generated = text.split(MARKER)[1] if MARKER in text else ""
+    stamps, rows, slug = [], {}, None
+    for line in generated.splitlines():
+        if line.startswith(("Last run:", "Rerun alone:")):
+            stamps.append(line)
+        elif line.startswith("| ") and not line.startswith(("| case |", "|---")):
+            slug = row_slug(line) or slug
+            rows.setdefault(slug, []).append(line)
+    return stamps, rows
 
 
 def main():
@@ -233,7 +269,9 @@ def main():
                 for f in r["figures"]]} for r in results]}, indent=1) + "\n")
     print(f"\nvalidate: the report is in {out / 'report'} (index.md)")
     if a.publish:
-        write_report(docs, results, m, a.quick, cases, docs, remeasured)
+        subset = bool(a.case) and {c.slug for c in cases} != {c.slug for c in CASES if c.quick or not a.quick}
+        write_report(docs, results, m, a.quick, cases, docs, remeasured,
+                     merge_into=docs / "index.md" if subset else None)
         print(f"validate: published into {docs}")
     n_fail = sum(f.passed is False for r in results for f in r["figures"])
     print(f"validate: {len(results)} cases, {n_fail} figures failed" if n_fail else

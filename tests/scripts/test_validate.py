@@ -106,9 +106,30 @@ def test_driver():
         check("FAIL" in again and code == 1, "--no-run measures the results again, without rerunning")
 
 
+def test_publish_one_case():
+    """A case published alone replaces its own rows only, and says so."""
+    validate.CASES[:] = stand_in_cases()
+    m = {"cpu": "a CPU", "cores": 2, "commit": "abc1234", "date": "2026-01-01 00:00 UTC"}
+    result = lambda slug, v: {"slug": slug, "seconds": 60.0, "plots": [], "plot_paths": {},  # noqa: E731
+                              "figures": [within("sigma", v, 33.0, 0.05, "a stand-in")]}
+    with tempfile.TemporaryDirectory() as tmp:
+        docs = pathlib.Path(tmp)
+        validate.write_report(docs, [result("good", 33.0), result("bad", 40.0)], m, False, validate.CASES, docs)
+        for _ in range(2):
+            validate.write_report(docs, [result("bad", 33.1)], dict(m, commit="def5678"), False, validate.CASES,
+                                  docs, merge_into=docs / "index.md")
+        index = (docs / "index.md").read_text()
+        check("[good](good.md)" in index and 0 < index.index("[good]") < index.index("[bad]"),
+              "the case not rerun keeps its row, in the cases' order")
+        check("| FAIL |" not in index and "40.0" not in index, "the rerun case's rows are replaced")
+        check("Last run: full mode" in index and index.count("Rerun alone: bad; full mode") == 1
+              and "commit def5678" in index, "the index says which case was rerun alone, once")
+
+
 def main():
     test_checks()
     test_driver()
+    test_publish_one_case()
     if failures:
         sys.exit("validation scripts:\n  " + "\n  ".join(failures))
     print("validation scripts: the checks hold at their bounds; the driver keeps going, exits 1, "

@@ -1,6 +1,7 @@
 #include "demix/run/run_summary.hpp"
 
 #include <fmt/format.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,6 +15,12 @@ namespace demix {
 
 namespace {
 nlohmann::json finiteOrNull(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+
+/// The process's largest resident memory so far [bytes] (Linux gives ru_maxrss in KiB).
+double peakMemoryBytes() {
+  rusage u{};
+  return getrusage(RUSAGE_SELF, &u) == 0 ? 1024.0 * double(u.ru_maxrss) : 0.0;
+}
 }  // namespace
 
 nlohmann::json materialJson(const MicroMacroParams& m, const DemControls& c) {
@@ -166,8 +173,11 @@ nlohmann::json stepTiming(const Model& m, double loopSeconds, std::size_t links,
   }
   parts["outputs_and_loop"] = rest / steps;
   shares += fmt::format(", outputs and loop {:.0f} %", loopSeconds > 0 ? 100 * rest / loopSeconds : 0.0);
-  line = fmt::format("{:.1f} s in the loop, {:.3g} ms a step{}", loopSeconds, 1e3 * loopSeconds / steps, shares);
+  const double peak = peakMemoryBytes();
+  line = fmt::format("{:.1f} s in the loop, {:.3g} ms a step{}; {:.2f} GB of memory at the peak", loopSeconds,
+                     1e3 * loopSeconds / steps, shares, peak / 1e9);
   nlohmann::json j = {{"run_seconds", loopSeconds},
+                      {"peak_memory_bytes", peak},
                       {"steps_timed", p.steps},
                       {"seconds_per_step", parts},
                       {"link_updates_per_second", loopSeconds > 0 ? double(links) * double(p.steps) / loopSeconds : 0.0}};

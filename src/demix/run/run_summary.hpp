@@ -24,7 +24,8 @@ nlohmann::json toJson(const ZoneRunResult& r);
 nlohmann::json fePartsJson(const FeModel& fe, std::vector<std::string>& brokenBars);
 /// Per step, each part of the step (Model::stepProfile) and the rest of the
 /// loop (samples, frames, checkpoints, progress), and the link updates per
-/// second; `line` gets the same in one line for the user.
+/// second, and the process's peak memory; `line` gets the same in one line
+/// for the user.
 nlohmann::json stepTiming(const Model& m, double loopSeconds, std::size_t links, std::string& line);
 
 }  // namespace demix
