@@ -165,46 +165,39 @@ def write_report(where: pathlib.Path, results, m, quick, cases, docs: pathlib.Pa
                                                     remeasured))
     head = hand_written(docs / "index.md") or "# Validation\n"
     n_fail = sum(f.passed is False for r in results for f in r["figures"])
+    n_cases = f"{len(results)} case{'s' if len(results) != 1 else ''}"
     stamp = (f"{'quick' if quick else 'full'} mode, {m['date']}, {m['cpu']} ({m['cores']} cores), "
-             f"commit {m['commit']}; {len(results)} case{'s' if len(results) != 1 else ''} in {sum(r['seconds'] for r in results) / 60:.0f} min, "
+             f"commit {m['commit']}; {n_cases} in {sum(r['seconds'] for r in results) / 60:.0f} min, "
              f"{'every figure within its tolerance' if not n_fail else f'{n_fail} figures out of their tolerance'}"
              + (f" (measured again without rerunning, by the checks of commit {remeasured})." if remeasured else "."))
-    rows = table(results)
+    stamps, rows = [f"Last run: {stamp}"], table(results)
     if merge_into is not None:
         stamps, kept = published_index(merge_into)
-        rerun = {r["slug"] for r in results}
-        stamps = [s for s in stamps if not s.startswith(f"Rerun alone: {', '.join(sorted(rerun))};")]
-        stamps.append(f"Rerun alone: {', '.join(sorted(rerun))}; {stamp}")
-        body = table(results).splitlines()
-        ours, slug = {}, None
-        for line in body[2:]:
-            slug = row_slug(line) or slug
-            ours.setdefault(slug, []).append(line)
-        rows = "\n".join(body[:2] + [line for c in CASES for line in ours.get(c.slug, kept.get(c.slug, []))])
-        index = [head.rstrip() + "\n", MARKER, ""] + [x for s in stamps for x in (s, "")] + [rows, ""]
-    else:
-        index = [head.rstrip() + "\n", MARKER, "", f"Last run: {stamp}", "", rows, ""]
+        rerun = f"Rerun alone: {', '.join(sorted(r['slug'] for r in results))};"
+        stamps = [s for s in stamps if not s.startswith(rerun)] + [f"{rerun} {stamp}"]
+        head_rows, ours = rows.splitlines()[:2], rows_by_case(rows.splitlines())
+        rows = "\n".join(head_rows + [line for c in CASES for line in ours.get(c.slug, kept.get(c.slug, []))])
+    index = [head.rstrip() + "\n", MARKER, ""] + [x for s in stamps for x in (s, "")] + [rows, ""]
     (where / "index.md").write_text("\n".join(index))
 
 
-def row_slug(line: str):
-    """The case a table row opens ("| [slug](slug.md) | ..."), or None for its further rows."""
-    cell = line.split("|")[1].strip()
-    return cell[1:cell.index("]")] if cell.startswith("[") else None
+def rows_by_case(lines):
+    """A report table's rows by case: a case's first row names it ("| [slug](slug.md) | ..."), its
+    further rows leave that cell empty."""
+    rows, slug = {}, None
+    for line in lines:
+        if line.startswith("| ") and not line.startswith(("| case |", "|---")):
+            cell = line.split("|")[1].strip()
+            slug = cell[1:cell.index("]")] if cell.startswith("[") else slug
+            rows.setdefault(slug, []).append(line)
+    return rows
 
 
 def published_index(path: pathlib.Path):
     """The generated part of a published index.md: its run lines, and its table's rows by case."""
     text = path.read_text() if path.is_file() else ""
-    generated = text.split(MARKER)[1] if MARKER in text else ""
-    stamps, rows, slug = [], {}, None
-    for line in generated.splitlines():
-        if line.startswith(("Last run:", "Rerun alone:")):
-            stamps.append(line)
-        elif line.startswith("| ") and not line.startswith(("| case |", "|---")):
-            slug = row_slug(line) or slug
-            rows.setdefault(slug, []).append(line)
-    return stamps, rows
+    lines = (text.split(MARKER)[1] if MARKER in text else "").splitlines()
+    return [x for x in lines if x.startswith(("Last run:", "Rerun alone:"))], rows_by_case(lines)
 
 
 def main():
