@@ -267,8 +267,9 @@ def main():
                      merge_into=docs / "index.md" if subset else None)
         print(f"validate: published into {docs}")
     n_fail = sum(f.passed is False for r in results for f in r["figures"])
-    print(f"validate: {len(results)} cases, {n_fail} figures failed" if n_fail else
-          f"validate: {len(results)} cases, every checked figure within its tolerance")
+    n_cases = f"{len(results)} case{'s' if len(results) != 1 else ''}"
+    print(f"validate: {n_cases}, {n_fail} figures failed" if n_fail else
+          f"validate: {n_cases}, every checked figure within its tolerance")
     return 1 if n_fail else 0
 
 
