@@ -71,6 +71,13 @@ def limit_speed(thickness_of_speed, thickness, low=1.0, high=2000.0):
     return 0.5 * (low + high)
 
 
+def degen_limit(mass, diameter, thickness, fc, nose=0.72):
+    """Degen's ballistic limit [m/s]: the speed whose NDRC penetration gives a perforation thickness of
+    `thickness`."""
+    return limit_speed(lambda v: degen_thickness(ndrc_penetration(mass, diameter, v, fc, nose), diameter),
+                       thickness)
+
+
 def cea_edf_limit(mass, diameter, thickness, fc, density, rebar_ratio):
     """CEA-EDF ballistic limit [m/s] for a circular missile (as recalled, unchecked)."""
     perimeter = math.pi * diameter
@@ -110,7 +117,7 @@ def main(argv=None):
         print(f"V = {v:g} m/s: NDRC penetration {1e3 * xv:.1f} mm, scabbing thickness "
               f"{1e3 * scabbing_thickness(xv, a.diameter):.1f} mm, Degen perforation thickness {1e3 * tp:.1f} mm: "
               f"{'perforated' if tp >= a.thickness else 'not perforated'}")
-    degen = limit_speed(lambda v: degen_thickness(x(v), a.diameter), a.thickness)
+    degen = degen_limit(a.mass, a.diameter, a.thickness, a.fc, n)
     scab = limit_speed(lambda v: scabbing_thickness(x(v), a.diameter), a.thickness)
     cea = cea_edf_limit(a.mass, a.diameter, a.thickness, a.fc, a.density, a.rebar_ratio)
     print(f"scabbing limit (NDRC): {scab:.1f} m/s")

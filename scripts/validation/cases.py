@@ -290,8 +290,7 @@ def slab_perforation(out, quick):
     # slab, bars (0.35 %) and missile: from the missile carrying the model's whole cone along (the lower
     # bound) to the missile alone (the higher).
     mass, speed, fc, diameter, thickness = f["missile_mass"], f["impact_speed"], 33e6, 0.168, 0.25
-    x = lambda v: pf.ndrc_penetration(mass, diameter, v, fc, pf.NOSE["flat"])  # noqa: E731
-    degen = pf.limit_speed(lambda v: pf.degen_thickness(x(v), diameter), thickness)
+    degen = pf.degen_limit(mass, diameter, thickness, fc, pf.NOSE["flat"])
     cea = pf.cea_edf_limit(mass, diameter, thickness, fc, 2400.0, 0.35)
     cone = f.get("cone_mass") or 0.0
     low, high = pf.recht_ipson(speed, max(degen, cea), mass, cone), pf.recht_ipson(speed, min(degen, cea), mass)

@@ -175,8 +175,9 @@ def write_report(where: pathlib.Path, results, m, quick, cases, docs: pathlib.Pa
         stamps, kept = published_index(merge_into)
         rerun = f"Rerun alone: {', '.join(sorted(r['slug'] for r in results))};"
         stamps = [s for s in stamps if not s.startswith(rerun)] + [f"{rerun} {stamp}"]
-        head_rows, ours = rows.splitlines()[:2], rows_by_case(rows.splitlines())
-        rows = "\n".join(head_rows + [line for c in CASES for line in ours.get(c.slug, kept.get(c.slug, []))])
+        lines = rows.splitlines()
+        ours = rows_by_case(lines)
+        rows = "\n".join(lines[:2] + [line for c in CASES for line in ours.get(c.slug, kept.get(c.slug, []))])
     index = [head.rstrip() + "\n", MARKER, ""] + [x for s in stamps for x in (s, "")] + [rows, ""]
     (where / "index.md").write_text("\n".join(index))
 
